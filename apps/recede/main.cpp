@@ -1,0 +1,54 @@
+// recede — the command-line front end. Exit codes: 0 success, 2 invalid usage or config,
+// 3 plugin load error, 4 the task failed.
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+#include <recede/error.hpp>
+#include <recede/version.hpp>
+
+#include "commands.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"recede: plugin-based MPC motion framework for robot arms"};
+  app.set_version_flag("--version", std::string("recede ") + RECEDE_VERSION_STRING);
+  app.require_subcommand(1);
+
+  recede::cli::RunArgs run_args;
+  auto* run = app.add_subcommand("run", "plan, control and simulate a pipeline config");
+  run->add_option("config", run_args.config, "pipeline YAML")->required();
+  run->add_option("--out", run_args.out_dir, "output folder (metrics.json, trajectory.csv, config.resolved.yaml)");
+  run->add_option("--set", run_args.overrides, "override a config value: KEY.PATH=VALUE (repeatable)");
+  run->add_option("--seed", run_args.seed, "random seed (overrides the config's seed)");
+  run->add_flag("--quiet", run_args.quiet, "warnings and errors only");
+
+  std::string validate_config;
+  std::vector<std::string> validate_overrides;
+  auto* validate = app.add_subcommand("validate", "check a config and every plugin parameter without running");
+  validate->add_option("config", validate_config, "pipeline YAML")->required();
+  validate->add_option("--set", validate_overrides, "override a config value: KEY.PATH=VALUE");
+
+  std::string plugin_name;
+  std::vector<std::string> plugin_paths;
+  auto* plugins = app.add_subcommand("plugins", "list plugins, or show one plugin's parameter schema");
+  plugins->add_option("name", plugin_name, "plugin name");
+  plugins->add_option("--plugin-path", plugin_paths, "extra plugin folder (searched first)");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : static_cast<int>(recede::ExitCode::kUsage);
+  }
+  try {
+    if (*run) return recede::cli::run(run_args);
+    if (*validate) return recede::cli::validate(validate_config, validate_overrides);
+    if (*plugins) return recede::cli::plugins(plugin_name, plugin_paths);
+  } catch (const recede::Error& e) {
+    std::cerr << "recede: error: " << e.what() << "\n";
+    return static_cast<int>(e.exit_code());
+  } catch (const std::exception& e) {
+    std::cerr << "recede: internal error: " << e.what() << "\n";
+    return static_cast<int>(recede::ExitCode::kError);
+  }
+  return static_cast<int>(recede::ExitCode::kUsage);
+}

@@ -1,0 +1,3 @@
+add_subdirectory(mesh)
+add_subdirectory(fcl)
+add_subdirectory(scene_file)

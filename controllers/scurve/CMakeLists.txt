@@ -1,0 +1,5 @@
+add_library(recede_scurve STATIC scurve.cpp)
+target_include_directories(recede_scurve PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(recede_scurve PUBLIC recede_core PRIVATE recede_warnings)
+set_target_properties(recede_scurve PROPERTIES POSITION_INDEPENDENT_CODE ON)
+recede_add_plugin(NAME scurve SOURCES scurve_plugin.cpp LIBRARIES recede_scurve)

@@ -1,0 +1,49 @@
+#pragma once
+// Context: what a plugin's factory may use — the robot, the scene, a seed, a logger, and other
+// plugins by name (a planner can make a controller to score paths). Valid for the plugin's life.
+#include <cstdint>
+#include <random>
+#include <string>
+#include <string_view>
+
+#include <recede/plugin.hpp>
+
+namespace recede {
+
+class RobotModel;
+class Scene;
+class Planner;
+class Controller;
+class CollisionChecker;
+class ConfigNode;
+
+enum class LogLevel { kDebug, kInfo, kWarning, kError };
+
+class Logger {
+ public:
+  virtual ~Logger();
+  virtual void log(LogLevel level, std::string_view message) = 0;
+  void info(std::string_view m) { log(LogLevel::kInfo, m); }
+  void warn(std::string_view m) { log(LogLevel::kWarning, m); }
+};
+
+class Context {
+ public:
+  virtual ~Context();
+  virtual const RobotModel& robot() const = 0;
+  virtual const Scene& scene() const = 0;
+  /// The run's seed (--seed); the same seed gives the same results.
+  virtual std::uint64_t seed() const = 0;
+  /// A generator seeded from the run seed and `stream` (e.g. the plugin name), so independent
+  /// users get independent, reproducible streams.
+  std::mt19937_64 make_rng(std::string_view stream) const;
+  virtual Logger& logger() = 0;
+  /// Creates another plugin by name; `params` is validated against its schema.
+  virtual PluginPtr<Planner> make_planner(std::string_view name, const ConfigNode& params) = 0;
+  virtual PluginPtr<Controller> make_controller(std::string_view name,
+                                                const ConfigNode& params) = 0;
+  virtual PluginPtr<CollisionChecker> make_collision(std::string_view name,
+                                                     const ConfigNode& params) = 0;
+};
+
+}  // namespace recede

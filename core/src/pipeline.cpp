@@ -1,0 +1,443 @@
+// The pipeline runner behind `recede run` and `recede validate`.
+#include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <fstream>
+#include <iostream>
+#include <recede/collision.hpp>
+#include <recede/context.hpp>
+#include <recede/controller.hpp>
+#include <recede/pipeline.hpp>
+#include <recede/planner.hpp>
+#include <recede/registry.hpp>
+#include <recede/robot_model.hpp>
+#include <recede/scene.hpp>
+#include <recede/scene_source.hpp>
+#include <recede/simulator.hpp>
+#include <recede/trajectory.hpp>
+#include <recede/validator.hpp>
+
+namespace recede {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::vector<std::string> kTopKeys = {"schema",   "name",       "description", "seed",      "plugin_paths",
+                                           "robot",    "scene",      "task",        "planner",   "controller",
+                                           "collision", "simulator", "execution",   "validation"};
+
+class StderrLogger final : public Logger {
+ public:
+  explicit StderrLogger(bool quiet) : quiet_(quiet) {}
+  void log(LogLevel level, std::string_view message) override {
+    if (quiet_ && level < LogLevel::kWarning) return;
+    static const char* names[] = {"debug", "info", "warning", "error"};
+    std::cerr << "[recede " << names[static_cast<int>(level)] << "] " << message << "\n";
+  }
+
+ private:
+  bool quiet_;
+};
+
+/// The plugins' window on the run.
+class RunContext final : public Context {
+ public:
+  RunContext(const RobotModel& robot, const Scene& scene, std::uint64_t seed, Logger& logger)
+      : robot_(robot), scene_(&scene), seed_(seed), logger_(logger) {}
+  const RobotModel& robot() const override { return robot_; }
+  const Scene& scene() const override { return *scene_; }
+  void set_scene(const Scene& scene) { scene_ = &scene; }
+  std::uint64_t seed() const override { return seed_; }
+  Logger& logger() override { return logger_; }
+  PluginPtr<Planner> make_planner(std::string_view name, const ConfigNode& params) override {
+    return Registry::instance().create<Planner>(Kind::kPlanner, name, params, *this);
+  }
+  PluginPtr<Controller> make_controller(std::string_view name, const ConfigNode& params) override {
+    return Registry::instance().create<Controller>(Kind::kController, name, params, *this);
+  }
+  PluginPtr<CollisionChecker> make_collision(std::string_view name, const ConfigNode& params) override {
+    return Registry::instance().create<CollisionChecker>(Kind::kCollision, name, params, *this);
+  }
+
+ private:
+  const RobotModel& robot_;
+  const Scene* scene_;
+  std::uint64_t seed_;
+  Logger& logger_;
+};
+
+struct Stage {
+  std::string plugin;
+  ConfigNode params;
+  const ConfigNode* node = nullptr;
+};
+
+Stage read_stage(const ConfigNode& config, const std::string& key, const std::string& default_plugin,
+                 const std::vector<std::string>& extra_keys = {}) {
+  Stage s;
+  s.node = config.find(key);
+  s.plugin = default_plugin;
+  s.params = ConfigNode::make_map(config.mark(), key + ".params");
+  if (s.node == nullptr || s.node->is_null()) {
+    if (default_plugin.empty()) config.fail("missing required section '" + key + "'");
+    return s;
+  }
+  std::vector<std::string> allowed = {"plugin", "params"};
+  allowed.insert(allowed.end(), extra_keys.begin(), extra_keys.end());
+  s.node->require_keys_in(allowed, "'" + key + "'");
+  if (const ConfigNode* p = s.node->find("plugin")) {
+    s.plugin = p->scalar();
+  } else if (default_plugin.empty()) {
+    s.node->fail("'" + key + "' needs 'plugin: NAME'");
+  }
+  if (const ConfigNode* p = s.node->find("params")) s.params = *p;
+  return s;
+}
+
+JointVector read_configuration(const ConfigNode& n, const RobotModel& robot, const char* what) {
+  if (n.is_scalar()) {
+    for (const auto& [name, q] : robot.named_states())
+      if (name == n.scalar()) return q;
+    n.fail(std::string(what) + " '" + n.scalar() + "' is not a named state of the robot's SRDF");
+  }
+  const std::vector<double> v = n.as_double_vector();
+  if (static_cast<int>(v.size()) != robot.dof())
+    n.fail(std::string(what) + " has " + std::to_string(v.size()) + " values but the robot has " +
+           std::to_string(robot.dof()) + " joints");
+  JointVector q(robot.dof());
+  for (int i = 0; i < robot.dof(); ++i) q[i] = v[static_cast<std::size_t>(i)];
+  if (!robot.limits().contains(q, 1e-9)) {
+    std::string detail;
+    for (int i = 0; i < robot.dof(); ++i)
+      if (q[i] < robot.limits().lower()[i] - 1e-9 || q[i] > robot.limits().upper()[i] + 1e-9)
+        detail += " joint " + std::to_string(i + 1) + " = " + std::to_string(q[i]) + " not in [" +
+                  std::to_string(robot.limits().lower()[i]) + ", " + std::to_string(robot.limits().upper()[i]) + "];";
+    n.fail(std::string(what) + " is outside the joint limits:" + detail);
+  }
+  return q;
+}
+
+/// Everything built from a config before anything runs.
+struct Setup {
+  std::optional<RobotModel> robot;
+  Scene scene;
+  std::uint64_t seed = 0;
+  JointVector start, goal;
+  double planning_time_s = 10.0;
+  double control_period_s = 1e-3;
+  double max_duration_s = 60.0;
+  double goal_tolerance_rad = 1e-3;
+  double goal_velocity_tolerance = 1e-3;
+  double validation_resolution_rad = 0.005;
+  int clearance_stride = 10;
+  Stage scene_stage, collision, planner, controller, simulator, validation_collision;
+  bool scene_from_plugin = false;
+};
+
+Setup read_setup(const ConfigNode& config, const RunOptions* options) {
+  if (!config.is_map()) config.fail("a pipeline config must be a map");
+  config.require_keys_in(kTopKeys, "the pipeline config");
+  Setup s;
+  if (const ConfigNode* v = config.find("schema"))
+    if (v->as_int() != 1) v->fail("unsupported config schema " + v->scalar() + " (this recede reads schema 1)");
+  s.seed = config.has("seed") ? static_cast<std::uint64_t>(config.at("seed").as_int()) : 1;
+  if (options != nullptr && options->seed) s.seed = *options->seed;
+
+  std::vector<fs::path> plugin_paths;
+  if (const ConfigNode* pp = config.find("plugin_paths"))
+    for (const auto& e : pp->elements()) plugin_paths.push_back(e.as_path());
+  Registry::instance().scan(plugin_paths);
+
+  const ConfigNode& r = config.at("robot");
+  r.require_keys_in({"urdf", "limits", "srdf", "package_paths"}, "'robot'");
+  RobotLoadOptions ro;
+  ro.urdf = r.at("urdf").as_path();
+  if (!fs::exists(ro.urdf)) r.at("urdf").fail("URDF file '" + ro.urdf.string() + "' does not exist");
+  if (const ConfigNode* l = r.find("limits")) {
+    ro.limits = l->as_path();
+    if (!fs::exists(ro.limits)) l->fail("limits file '" + ro.limits.string() + "' does not exist");
+  }
+  if (const ConfigNode* l = r.find("srdf")) {
+    ro.srdf = l->as_path();
+    if (!fs::exists(ro.srdf)) l->fail("SRDF file '" + ro.srdf.string() + "' does not exist");
+  }
+  if (const ConfigNode* pp = r.find("package_paths"))
+    for (const auto& e : pp->elements()) ro.package_paths.push_back(e.as_path());
+  s.robot = RobotModel::load(ro);
+
+  // Scene: inline obstacles, or a scene plugin.
+  if (const ConfigNode* sc = config.find("scene"); sc != nullptr && !sc->is_null()) {
+    if (sc->has("obstacles")) {
+      sc->require_keys_in({"obstacles"}, "'scene'");
+      s.scene = Scene(parse_obstacles(sc->at("obstacles")));
+    } else {
+      s.scene_stage = read_stage(config, "scene", "");
+      s.scene_from_plugin = true;
+    }
+  }
+
+  const ConfigNode& t = config.at("task");
+  t.require_keys_in({"start", "goal"}, "'task'");
+  s.start = read_configuration(t.at("start"), *s.robot, "task.start");
+  s.goal = read_configuration(t.at("goal"), *s.robot, "task.goal");
+
+  s.collision = read_stage(config, "collision", "fcl");
+  s.planner = read_stage(config, "planner", "direct", {"time_limit_s"});
+  if (s.planner.node != nullptr)
+    if (const ConfigNode* tl = s.planner.node->find("time_limit_s")) {
+      s.planning_time_s = tl->as_double();
+      if (!(s.planning_time_s > 0)) tl->fail("time_limit_s must be > 0");
+    }
+  s.controller = read_stage(config, "controller", "");
+  s.simulator = read_stage(config, "simulator", "kinematic");
+
+  if (const ConfigNode* e = config.find("execution")) {
+    e->require_keys_in({"control_period_s", "max_duration_s", "goal_tolerance_rad", "goal_velocity_tolerance_rad_s"},
+                       "'execution'");
+    auto positive = [&](const char* key, double& out) {
+      if (const ConfigNode* v = e->find(key)) {
+        out = v->as_double();
+        if (!(out > 0)) v->fail(std::string(key) + " must be > 0");
+      }
+    };
+    positive("control_period_s", s.control_period_s);
+    positive("max_duration_s", s.max_duration_s);
+    positive("goal_tolerance_rad", s.goal_tolerance_rad);
+    positive("goal_velocity_tolerance_rad_s", s.goal_velocity_tolerance);
+  }
+  s.validation_collision.plugin = "fcl";
+  s.validation_collision.params = ConfigNode::make_map(config.mark(), "validation.collision.params");
+  if (const ConfigNode* v = config.find("validation")) {
+    v->require_keys_in({"collision", "resolution_rad", "clearance_stride"}, "'validation'");
+    if (const ConfigNode* c = v->find("collision")) {
+      c->require_keys_in({"plugin", "params"}, "'validation.collision'");
+      if (const ConfigNode* p = c->find("plugin")) s.validation_collision.plugin = p->scalar();
+      if (const ConfigNode* p = c->find("params")) s.validation_collision.params = *p;
+    }
+    if (const ConfigNode* x = v->find("resolution_rad")) {
+      s.validation_resolution_rad = x->as_double();
+      if (!(s.validation_resolution_rad > 0) || s.validation_resolution_rad > 0.1)
+        x->fail("resolution_rad must be in (0, 0.1]");
+    }
+    if (const ConfigNode* x = v->find("clearance_stride")) {
+      s.clearance_stride = static_cast<int>(x->as_int());
+      if (s.clearance_stride < 1) x->fail("clearance_stride must be >= 1");
+    }
+  }
+  return s;
+}
+
+void check_stage(const Stage& st, Kind kind) {
+  const ParamSchema schema = Registry::instance().schema(kind, st.plugin);
+  (void)validate_params(schema, st.params, st.plugin);
+}
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const auto idx = static_cast<std::size_t>(std::min<double>(v.size() - 1, std::ceil(p * v.size()) - 1));
+  return v[std::max<std::size_t>(idx, 0)];
+}
+
+nlohmann::json json_number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+}  // namespace
+
+void validate_pipeline_config(const ConfigNode& config) {
+  Setup s = read_setup(config, nullptr);
+  if (s.scene_from_plugin) check_stage(s.scene_stage, Kind::kScene);
+  check_stage(s.collision, Kind::kCollision);
+  check_stage(s.planner, Kind::kPlanner);
+  check_stage(s.controller, Kind::kController);
+  check_stage(s.simulator, Kind::kSimulator);
+  check_stage(s.validation_collision, Kind::kCollision);
+}
+
+RunOutcome run_pipeline(const ConfigNode& config, const RunOptions& options) {
+  using Clock = std::chrono::steady_clock;
+  Setup s = read_setup(config, &options);
+  // Fail fast on every plugin's parameters before constructing anything.
+  validate_pipeline_config(config);
+  StderrLogger logger(options.quiet);
+  const RobotModel& robot = *s.robot;
+  RunContext context(robot, s.scene, s.seed, logger);
+  Registry& registry = Registry::instance();
+
+  ConfigNode resolved = config;
+  auto record_params = [&](const std::string& section, const Stage& st, Kind kind) {
+    const Params p = validate_params(registry.schema(kind, st.plugin), st.params, st.plugin);
+    ConfigNode sec = ConfigNode::make_map({}, "");
+    sec.set("plugin", ConfigNode::make_scalar(st.plugin, {}, ""));
+    sec.set("params", p.to_node());
+    if (const ConfigNode* old = resolved.find(section))
+      for (const auto& [k, v] : old->items())
+        if (k != "plugin" && k != "params") sec.set(k, v);
+    resolved.set(section, std::move(sec));
+  };
+
+  if (s.scene_from_plugin) {
+    auto source = registry.create<SceneSource>(Kind::kScene, s.scene_stage.plugin, s.scene_stage.params, context);
+    s.scene = source->load();
+    record_params("scene", s.scene_stage, Kind::kScene);
+  }
+  context.set_scene(s.scene);
+  record_params("collision", s.collision, Kind::kCollision);
+  record_params("planner", s.planner, Kind::kPlanner);
+  record_params("controller", s.controller, Kind::kController);
+  record_params("simulator", s.simulator, Kind::kSimulator);
+  resolved.set("seed", ConfigNode::make_scalar(std::to_string(s.seed), {}, ""));
+
+  auto checker = registry.create<CollisionChecker>(Kind::kCollision, s.collision.plugin, s.collision.params, context);
+  auto planner = registry.create<Planner>(Kind::kPlanner, s.planner.plugin, s.planner.params, context);
+  auto controller = registry.create<Controller>(Kind::kController, s.controller.plugin, s.controller.params, context);
+  auto simulator = registry.create<Simulator>(Kind::kSimulator, s.simulator.plugin, s.simulator.params, context);
+  auto validator_checker = registry.create<CollisionChecker>(Kind::kCollision, s.validation_collision.plugin,
+                                                             s.validation_collision.params, context);
+
+  nlohmann::json m;
+  m["success"] = false;
+  m["seed"] = s.seed;
+  m["plugins"] = {{"planner", s.planner.plugin},
+                  {"controller", s.controller.plugin},
+                  {"collision", s.collision.plugin},
+                  {"simulator", s.simulator.plugin},
+                  {"validation_collision", s.validation_collision.plugin}};
+  m["planning_time_s"] = 0.0;
+  m["controller_time_s"] = 0.0;
+  m["execution_time_s"] = 0.0;
+  m["final_error_rad"] = nullptr;
+  m["max_limit_violation"] = 0.0;
+  m["min_clearance_m"] = nullptr;
+  m["collision_free"] = false;
+  RunOutcome out;
+  Trajectory trajectory;
+
+  auto finish = [&](bool success, const std::string& message) {
+    m["success"] = success;
+    m["message"] = message;
+    out.success = success;
+    out.exit_code = success ? ExitCode::kSuccess : ExitCode::kTaskFailed;
+    out.message = message;
+    out.metrics_json = m.dump(2);
+    if (!options.out_dir.empty()) {
+      fs::create_directories(options.out_dir);
+      std::ofstream(options.out_dir / "metrics.json") << out.metrics_json << "\n";
+      std::ofstream(options.out_dir / "config.resolved.yaml") << resolved.to_yaml();
+      write_trajectory_csv(options.out_dir / "trajectory.csv", trajectory, robot.joint_names());
+    }
+    return out;
+  };
+
+  // Start and goal must be collision-free (checked by the validator's independent checker too).
+  if (validator_checker->in_collision(s.start) || checker->in_collision(s.start))
+    return finish(false, "the start configuration is in collision");
+  if (validator_checker->in_collision(s.goal) || checker->in_collision(s.goal))
+    return finish(false, "the goal configuration is in collision");
+
+  // 1. Plan.
+  PlanningProblem problem{s.start, s.goal, checker.get(), &robot.limits(), s.seed};
+  const auto t_plan = Clock::now();
+  PlanResult plan = planner->plan(problem, Termination(s.planning_time_s));
+  const double planning_time = std::chrono::duration<double>(Clock::now() - t_plan).count();
+  m["planning_time_s"] = planning_time;
+  m["plan"] = {{"status", to_string(plan.status)},
+               {"waypoints", plan.path.size()},
+               {"collision_checks", plan.collision_checks},
+               {"message", plan.message}};
+  for (const auto& [k, v] : plan.stats) m["plan"]["stats"][k] = json_number(v);
+  if (plan.status != PlanStatus::kSolved)
+    return finish(false, std::string("planner '") + s.planner.plugin + "' returned " + to_string(plan.status) +
+                             (plan.message.empty() ? "" : ": " + plan.message));
+  if (plan.path.size() < 2 || (plan.path.front() - s.start).cwiseAbs().maxCoeff() > 1e-9 ||
+      (plan.path.back() - s.goal).cwiseAbs().maxCoeff() > 1e-9)
+    return finish(false, "planner '" + s.planner.plugin + "' returned a path that does not start at the start and "
+                         "end at the goal");
+  double path_length = 0;
+  for (std::size_t i = 1; i < plan.path.size(); ++i) path_length += (plan.path[i] - plan.path[i - 1]).norm();
+  m["plan"]["path_length_rad"] = path_length;
+
+  // 2. Control + simulate.
+  ControlTask task{JointState::at_rest(s.start), plan.path, &robot.limits(), s.control_period_s};
+  const auto t_ctrl0 = Clock::now();
+  try {
+    controller->start(task);
+  } catch (const TaskError& e) {
+    m["controller_time_s"] = std::chrono::duration<double>(Clock::now() - t_ctrl0).count();
+    return finish(false, std::string("controller '") + s.controller.plugin + "' refused the task: " + e.what());
+  }
+  double controller_time = std::chrono::duration<double>(Clock::now() - t_ctrl0).count();
+  simulator->reset(task.start, 0.0);
+  const int n = robot.dof();
+  Command cmd{JointVector::Zero(n), JointVector::Zero(n), s.start, JointVector::Zero(n), JointVector::Zero(n)};
+  std::vector<double> step_times;
+  const auto max_steps = static_cast<long>(std::ceil(s.max_duration_s / s.control_period_s));
+  step_times.reserve(static_cast<std::size_t>(std::min<long>(max_steps, 1000000)));
+  ControlStatus status = ControlStatus::kRunning;
+  long k = 0;
+  for (; k < max_steps; ++k) {
+    const double t = static_cast<double>(k) * s.control_period_s;
+    const JointState& x = simulator->state();
+    const auto t0 = Clock::now();
+    status = controller->step(t, x, cmd);
+    const double dt_step = std::chrono::duration<double>(Clock::now() - t0).count();
+    step_times.push_back(dt_step);
+    controller_time += dt_step;
+    trajectory.push_back({t, x.q, x.qd, x.qdd, cmd.jerk_begin});
+    if (status != ControlStatus::kRunning) break;
+    simulator->step(cmd, s.control_period_s);
+  }
+  if (status == ControlStatus::kRunning && k == max_steps) {
+    const JointState& x = simulator->state();
+    trajectory.push_back({static_cast<double>(k) * s.control_period_s, x.q, x.qd, x.qdd, JointVector::Zero(n)});
+  }
+  if (!trajectory.empty()) trajectory.back().jerk.setZero();
+  const JointState& xf = simulator->state();
+  const double final_error = (xf.q - s.goal).cwiseAbs().maxCoeff();
+  const double final_speed = xf.qd.cwiseAbs().maxCoeff();
+  m["controller_time_s"] = controller_time;
+  m["execution_time_s"] = trajectory.empty() ? 0.0 : trajectory.back().t_s;
+  m["final_error_rad"] = final_error;
+  m["final_speed_rad_s"] = final_speed;
+  m["controller"] = {{"status", to_string(status)},
+                     {"message", controller->message()},
+                     {"steps", step_times.size()},
+                     {"step_time_median_s", percentile(step_times, 0.5)},
+                     {"step_time_p99_s", percentile(step_times, 0.99)},
+                     {"step_time_max_s", percentile(step_times, 1.0)}};
+  nlohmann::json events = nlohmann::json::array();
+  for (const auto& e : simulator->events())
+    events.push_back({{"t_s", e.t_s}, {"kind", e.kind}, {"joint", e.joint}, {"value", e.value}, {"limit", e.limit}});
+  m["simulator_events"] = events;
+
+  // 3. Independent validation of what was executed.
+  ValidationOptions vo;
+  vo.resolution_rad = s.validation_resolution_rad;
+  vo.clearance_stride = s.clearance_stride;
+  const auto t_val = Clock::now();
+  const ValidationReport report = validate_trajectory(trajectory, robot.limits(), *validator_checker, vo);
+  m["validation"] = {{"plugin", s.validation_collision.plugin},
+                     {"resolution_rad", vo.resolution_rad},
+                     {"configurations_checked", report.configurations_checked},
+                     {"within_limits", report.within_limits},
+                     {"first_violation", report.first_violation},
+                     {"time_s", std::chrono::duration<double>(Clock::now() - t_val).count()}};
+  m["collision_free"] = report.collision_free;
+  m["max_limit_violation"] = report.max_limit_violation;
+  m["min_clearance_m"] = json_number(report.min_clearance_m);
+
+  if (status == ControlStatus::kFailed)
+    return finish(false, "controller '" + s.controller.plugin + "' failed: " + controller->message());
+  if (status == ControlStatus::kRunning)
+    return finish(false, "the goal was not reached within max_duration_s = " + std::to_string(s.max_duration_s));
+  if (final_error > s.goal_tolerance_rad || final_speed > s.goal_velocity_tolerance)
+    return finish(false, "not converged: final error " + std::to_string(final_error) + " rad, speed " +
+                             std::to_string(final_speed) + " rad/s");
+  if (!report.collision_free) return finish(false, "the executed trajectory collides: " + report.first_violation);
+  if (!report.within_limits) return finish(false, "the executed trajectory violates limits: " + report.first_violation);
+  return finish(true, "goal reached");
+}
+
+}  // namespace recede

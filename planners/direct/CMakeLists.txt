@@ -1,0 +1,1 @@
+recede_add_plugin(NAME direct SOURCES direct_planner.cpp)

@@ -1,0 +1,399 @@
+#!/usr/bin/env python3
+"""Fit covering collision primitives (capsules, cylinders, boxes) to the Panda collision meshes.
+
+Pure Python (no numpy). Input: the reference collision meshes of the MotionBenchMaker/VAMP Panda
+(/work/shared/panda_reference/meshes/collision/*.obj, read only) placed in their link frames with the
+reference URDF's <collision><origin> (only panda_rightfinger has one: rpy 0 0 pi).
+
+Method, per link:
+  * points = mesh vertices + surface samples on every triangle (grid, ~SAMPLE_SPACING apart), so that
+    the union covers the triangles too, not only the vertices (a triangle whose corners lie in two
+    different primitives could otherwise poke out in between);
+  * a part (point subset) is covered by the cheapest (smallest-volume) of
+      - capsule along d in {x, y, z, principal axis}: the axis line passes through the centre of the
+        minimal enclosing circle (Welzl) of the points projected on the plane normal to d; the radius
+        is swept from that circle's radius upwards and, for each radius, the shortest segment that
+        still covers every point is computed exactly; the smallest-volume (radius, segment) wins;
+      - cylinder along the same d (enclosing-circle radius, min/max extent);
+      - axis-aligned box (in the link frame);
+    then MARGIN is added (radius / half-extents), so every point is at least MARGIN inside;
+  * recursive binary split of a part by an axis-aligned plane (3 axes x 19 quantile thresholds) when
+    the two halves' primitives together are < SPLIT_GAIN of the part's volume (at most MAX_PRIMS per
+    link). The search runs on vertices only; the final primitives are fitted to vertices + samples.
+Output: scripts/panda/fitted_primitives.json (link frame; capsule = segment a-b + radius) and a table:
+max uncovered distance (max over points of the signed distance to the nearest primitive surface,
+negative = inside) for vertices and for surface samples, union volume of the primitives (2.5 mm grid),
+mesh volume, and the ratios to the mesh bounding box and to the mesh volume. The same grid gives the
+uniform-density centre of mass and inertia (per unit mass) used by make_urdf.py.
+"""
+import json
+import math
+import os
+import random
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import pandakin as pk  # noqa: E402
+
+MARGIN = 0.003          # [m] every mesh point at least this far inside its primitive
+SAMPLE_SPACING = 0.004  # [m] surface sample spacing
+GRID = 0.0025           # [m] grid for union volume / inertia
+ALLOWED = ("capsule",)  # primitive kinds the fit may use (capsules keep the SRDF analysis exact)
+OUT_JSON = os.path.join(pk.HERE, "fitted_primitives.json")
+
+LINKS = ["panda_link0", "panda_link1", "panda_link2", "panda_link3", "panda_link4", "panda_link5",
+         "panda_link6", "panda_link7", "panda_hand", "panda_leftfinger", "panda_rightfinger"]
+
+
+# ----------------------------------------------------------------------------------------------
+def dot(a, b):
+    return a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
+
+
+def cross(a, b):
+    return (a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0])
+
+
+def normalize(v):
+    n = math.sqrt(dot(v, v))
+    return (v[0] / n, v[1] / n, v[2] / n)
+
+
+def basis(d):
+    a = (1.0, 0.0, 0.0) if abs(d[0]) < 0.9 else (0.0, 1.0, 0.0)
+    u = normalize(cross(d, a))
+    w = cross(d, u)
+    return u, w
+
+
+def principal_axis(P):
+    n = len(P)
+    m = [sum(p[i] for p in P) / n for i in range(3)]
+    C = [[sum((p[i] - m[i]) * (p[j] - m[j]) for p in P) / n for j in range(3)] for i in range(3)]
+    v = (0.577, 0.577, 0.577)
+    for _ in range(200):  # power iteration
+        v = normalize(tuple(C[i][0] * v[0] + C[i][1] * v[1] + C[i][2] * v[2] for i in range(3)))
+    return v
+
+
+def min_enclosing_circle(pts):
+    P = list(pts)
+    random.Random(1).shuffle(P)
+
+    def circ2(a, b):
+        c = ((a[0] + b[0]) / 2, (a[1] + b[1]) / 2)
+        return c, math.dist(a, b) / 2
+
+    def circ3(a, b, c):
+        ax, ay = a
+        bx, by = b
+        cx, cy = c
+        d = 2 * (ax * (by - cy) + bx * (cy - ay) + cx * (ay - by))
+        if abs(d) < 1e-18:  # collinear: widest pair
+            cands = [circ2(a, b), circ2(a, c), circ2(b, c)]
+            return max(cands, key=lambda t: t[1])
+        ux = ((ax * ax + ay * ay) * (by - cy) + (bx * bx + by * by) * (cy - ay) + (cx * cx + cy * cy) * (ay - by)) / d
+        uy = ((ax * ax + ay * ay) * (cx - bx) + (bx * bx + by * by) * (ax - cx) + (cx * cx + cy * cy) * (bx - ax)) / d
+        return (ux, uy), math.dist((ux, uy), a)
+
+    eps = 1e-12
+    c, r = P[0], 0.0
+    for i in range(1, len(P)):
+        if math.dist(P[i], c) > r + eps:
+            c, r = P[i], 0.0
+            for j in range(i):
+                if math.dist(P[j], c) > r + eps:
+                    c, r = circ2(P[i], P[j])
+                    for k in range(j):
+                        if math.dist(P[k], c) > r + eps:
+                            c, r = circ3(P[i], P[j], P[k])
+    r = max(math.dist(p, c) for p in P)  # exact cover
+    return c, r
+
+
+def fit_axis(P, d):
+    """Best capsule and cylinder along direction d covering P (before margin)."""
+    u, w = basis(d)
+    proj = [(dot(p, u), dot(p, w)) for p in P]
+    t = [dot(p, d) for p in P]
+    c2, r0 = min_enclosing_circle(proj)
+    rho2 = [(x - c2[0]) ** 2 + (y - c2[1]) ** 2 for x, y in proj]
+    axis_pt = (c2[0] * u[0] + c2[1] * w[0], c2[0] * u[1] + c2[1] * w[1], c2[0] * u[2] + c2[1] * w[2])
+
+    def seg_for(r):
+        rr = r * r
+        hs = [math.sqrt(max(0.0, rr - q)) for q in rho2]
+        t1 = max(ti - h for ti, h in zip(t, hs))
+        t0 = min(ti + h for ti, h in zip(t, hs))
+        if t1 < t0:
+            t0 = t1 = 0.5 * (t0 + t1)
+        return t0, t1
+
+    def cap_vol(r, t0, t1):
+        R = r + MARGIN
+        return math.pi * R * R * (t1 - t0) + 4.0 / 3.0 * math.pi * R ** 3
+
+    best = None
+    span = max(t) - min(t)
+    for k in range(0, 41):
+        r = r0 + 1e-9 + k * (0.5 * span + r0) / 40.0 * 0.5
+        t0, t1 = seg_for(r)
+        v = cap_vol(r, t0, t1)
+        if best is None or v < best[0]:
+            best = (v, r, t0, t1)
+    # local refinement around the best radius
+    step = (0.5 * span + r0) / 80.0
+    v, r, t0, t1 = best
+    while step > 1e-5:
+        improved = False
+        for rr in (r - step, r + step):
+            if rr <= r0:
+                continue
+            a0, a1 = seg_for(rr)
+            vv = cap_vol(rr, a0, a1)
+            if vv < v:
+                v, r, t0, t1 = vv, rr, a0, a1
+                improved = True
+        if not improved:
+            step *= 0.5
+    R = r + MARGIN
+    pa = tuple(axis_pt[i] + t0 * d[i] for i in range(3))
+    pb = tuple(axis_pt[i] + t1 * d[i] for i in range(3))
+    capsule = {"type": "capsule", "a": pa, "b": pb, "radius": R, "volume": v}
+    Rc = r0 + 1e-9 + MARGIN
+    tmin, tmax = min(t) - MARGIN, max(t) + MARGIN
+    centre = tuple(axis_pt[i] + 0.5 * (tmin + tmax) * d[i] for i in range(3))
+    cylinder = {"type": "cylinder", "center": centre, "axis": d, "radius": Rc,
+                "length": tmax - tmin, "volume": math.pi * Rc * Rc * (tmax - tmin)}
+    return capsule, cylinder
+
+
+def fit_box(P):
+    lo = [min(p[i] for p in P) - MARGIN for i in range(3)]
+    hi = [max(p[i] for p in P) + MARGIN for i in range(3)]
+    size = [hi[i] - lo[i] for i in range(3)]
+    return {"type": "box", "center": tuple(0.5 * (lo[i] + hi[i]) for i in range(3)), "size": size,
+            "volume": size[0] * size[1] * size[2]}
+
+
+def fit_capsule_dir(P, d):
+    return fit_axis(P, d)[0]
+
+
+def line_dist(p, c, d):
+    v = (p[0] - c[0], p[1] - c[1], p[2] - c[2])
+    t = dot(v, d)
+    return math.sqrt(max(0.0, dot(v, v) - t * t))
+
+
+def cluster_fit(P, spec, iters=12):
+    """Lloyd-style fit of len(spec) capsules with fixed directions to the points P.
+
+    spec: list of (direction, point on the initial axis line). Points are first assigned to the
+    nearest initial axis line; then repeatedly to the capsule they are deepest inside (smallest
+    signed distance), and each capsule is refitted (fixed direction, exact cover of its points).
+    The iterate with the smallest total volume is returned as (volume, capsules, assignment)."""
+    dirs = [normalize(d) for d, _ in spec]
+    assign = [min(range(len(spec)), key=lambda k: line_dist(p, spec[k][1], dirs[k])) for p in P]
+    best = None
+    for _ in range(iters):
+        caps = []
+        for k in range(len(spec)):
+            Q = [p for p, a in zip(P, assign) if a == k]
+            caps.append(fit_capsule_dir(Q, dirs[k]) if len(Q) >= 2 else None)
+        if any(c is None for c in caps):
+            break
+        vol = sum(c["volume"] for c in caps)
+        if best is None or vol < best[0] - 1e-12:
+            best = (vol, caps, list(assign))
+        new = [min(range(len(caps)), key=lambda k: signed_dist(caps[k], p)) for p in P]
+        if new == assign:
+            break
+        assign = new
+    return best
+
+
+# ----------------------------------------------------------------------------------------------
+def signed_dist(prim, p):
+    t = prim["type"]
+    if t == "capsule":
+        return pk.seg_point_dist(prim["a"], prim["b"], p) - prim["radius"]
+    if t == "sphere":
+        return math.dist(prim["center"], p) - prim["radius"]
+    if t == "cylinder":
+        c, d = prim["center"], prim["axis"]
+        v = (p[0] - c[0], p[1] - c[1], p[2] - c[2])
+        ta = dot(v, d)
+        rad = math.sqrt(max(0.0, dot(v, v) - ta * ta))
+        dr, da = rad - prim["radius"], abs(ta) - 0.5 * prim["length"]
+        if dr <= 0 and da <= 0:
+            return max(dr, da)
+        return math.hypot(max(dr, 0.0), max(da, 0.0))
+    if t == "box":
+        q = [abs(p[i] - prim["center"][i]) - 0.5 * prim["size"][i] for i in range(3)]
+        out = math.sqrt(sum(max(x, 0.0) ** 2 for x in q))
+        return out if out > 0 else max(q)
+    raise ValueError(t)
+
+
+def prim_bbox(prim):
+    t = prim["type"]
+    if t == "capsule":
+        r = prim["radius"]
+        return ([min(prim["a"][i], prim["b"][i]) - r for i in range(3)],
+                [max(prim["a"][i], prim["b"][i]) + r for i in range(3)])
+    if t == "cylinder":
+        r, h, c, d = prim["radius"], 0.5 * prim["length"], prim["center"], prim["axis"]
+        e = [h * abs(d[i]) + r * math.sqrt(max(0.0, 1 - d[i] * d[i])) for i in range(3)]
+        return [c[i] - e[i] for i in range(3)], [c[i] + e[i] for i in range(3)]
+    if t == "box":
+        c, s = prim["center"], prim["size"]
+        return [c[i] - s[i] / 2 for i in range(3)], [c[i] + s[i] / 2 for i in range(3)]
+    r, c = prim["radius"], prim["center"]
+    return [c[i] - r for i in range(3)], [c[i] + r for i in range(3)]
+
+
+def grid_mass_properties(prims, h=GRID):
+    """Volume, centroid and inertia about the centroid (per unit mass) of the union of prims."""
+    lo = [min(prim_bbox(p)[0][i] for p in prims) for i in range(3)]
+    hi = [max(prim_bbox(p)[1][i] for p in prims) for i in range(3)]
+    n = [int(math.ceil((hi[i] - lo[i]) / h)) for i in range(3)]
+    bbs = [prim_bbox(p) for p in prims]
+    cnt = 0
+    S = [0.0] * 3
+    S2 = [[0.0] * 3 for _ in range(3)]
+    for i in range(n[0]):
+        x = lo[0] + (i + 0.5) * h
+        px = [k for k, b in enumerate(bbs) if b[0][0] <= x <= b[1][0]]
+        for j in range(n[1]):
+            y = lo[1] + (j + 0.5) * h
+            pxy = [k for k in px if bbs[k][0][1] <= y <= bbs[k][1][1]]
+            if not pxy:
+                continue
+            for k in range(n[2]):
+                z = lo[2] + (k + 0.5) * h
+                p = (x, y, z)
+                for m in pxy:
+                    if signed_dist(prims[m], p) <= 0.0:
+                        cnt += 1
+                        S[0] += x; S[1] += y; S[2] += z
+                        S2[0][0] += x * x; S2[1][1] += y * y; S2[2][2] += z * z
+                        S2[0][1] += x * y; S2[0][2] += x * z; S2[1][2] += y * z
+                        break
+    vol = cnt * h ** 3
+    c = [S[i] / cnt for i in range(3)]
+    cov = [[0.0] * 3 for _ in range(3)]
+    for a in range(3):
+        for b in range(a, 3):
+            cov[a][b] = cov[b][a] = S2[min(a, b)][max(a, b)] / cnt - c[a] * c[b]
+    cell = h * h / 12.0  # each cell's own second moment
+    for a in range(3):
+        cov[a][a] += cell
+    tr = cov[0][0] + cov[1][1] + cov[2][2]
+    inertia = [[(tr if a == b else 0.0) - cov[a][b] for b in range(3)] for a in range(3)]
+    return vol, c, inertia
+
+
+# ----------------------------------------------------------------------------------------------
+def link_points(ref, link):
+    col = ref.collisions[link][0]
+    fname = col["attrib"]["filename"].replace("package://", pk.REFERENCE_DIR + "/")
+    V, F = pk.read_obj(fname)
+    T = col["T"]
+    V = [pk.apply(T, v) for v in V]
+    S = pk.surface_samples(V, F, SAMPLE_SPACING)
+    uniq = sorted({(round(v[0], 7), round(v[1], 7), round(v[2], 7)) for v in V})
+    return os.path.basename(fname), V, F, uniq, S
+
+
+X, Y, Z = (1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0)
+XY = (1.0 / math.sqrt(2.0), 1.0 / math.sqrt(2.0), 0.0)
+# Hand-chosen capsule directions (and a point on each initial axis line), per link frame: the joint
+# housings of the Panda lie along the link's own joint axis (z) and along the next joint's axis
+# (+-y in the link frame for links 1-6); link7's flange carries a bulge along the x=y diagonal.
+# Alternatives with fewer/more capsules were tried (see README); the extra capsule is kept only
+# where it reduced the summed volume by >= 10 %.
+SPECS = {
+    "panda_link0": "cylinder_z_flat_bottom",  # fixed base: flat bottom on the mounting plane
+    "panda_link1": [(Z, (0, 0, -0.1)), (Y, (0, 0, 0))],
+    "panda_link2": [(Z, (0, 0, 0.03)), (Y, (0, -0.12, 0))],
+    "panda_link3": [(Z, (0, 0, -0.05)), (Y, (0.0825, 0, 0))],
+    "panda_link4": [(Z, (0, 0, 0)), (Y, (-0.0825, 0, 0))],
+    "panda_link5": [(Z, (0, 0, -0.1)), (Y, (0, 0, 0)), (Z, (0, 0.08, -0.2))],
+    "panda_link6": [(Z, (0, 0, 0)), (Y, (0.088, 0, 0))],
+    "panda_link7": [(Z, (0, 0, 0.08)), (XY, (0.03, 0.03, 0.08))],
+    "panda_hand": [(Y, (0, 0, 0.05)), (Y, (0, 0, 0.0))],
+    "panda_leftfinger": [(Z, (0, 0.009, 0.02)), (Z, (0, 0.026, 0.01))],
+    "panda_rightfinger": [(Z, (0, -0.009, 0.02)), (Z, (0, -0.026, 0.01))],
+}
+
+
+def fit_link0(P):
+    """Vertical cylinder: enclosing circle of the footprint, top + MARGIN, bottom ON the lowest
+    vertex (the mounting plane z = 0), so the base does not reach below the surface it stands on."""
+    cap, cyl = fit_axis(P, Z)
+    zmin = min(p[2] for p in P)
+    zmax = max(p[2] for p in P) + MARGIN
+    c = cyl["center"]
+    R = cyl["radius"]
+    return {"type": "cylinder", "center": (c[0], c[1], 0.5 * (zmin + zmax)), "axis": Z, "radius": R,
+            "length": zmax - zmin, "volume": math.pi * R * R * (zmax - zmin)}
+
+
+def main():
+    ref = pk.Urdf(os.path.join(pk.REFERENCE_DIR, "panda.urdf"))
+    results = {}
+    rows = []
+    for link in LINKS:
+        mesh, V, F, Vu, S = link_points(ref, link)
+        allpts = Vu + S
+        spec = SPECS[link]
+        if spec == "cylinder_z_flat_bottom":
+            prims = [fit_link0(allpts)]
+        else:
+            # clustering on the vertices, then every surface sample joins the capsule it is deepest
+            # in and each capsule is refitted (same direction) to its vertices + samples
+            _, caps, assign = cluster_fit(Vu, spec)
+            groups = [[p for p, a in zip(Vu, assign) if a == k] for k in range(len(caps))]
+            for p in S:
+                groups[min(range(len(caps)), key=lambda k: signed_dist(caps[k], p))].append(p)
+            prims = [fit_capsule_dir(g, normalize(spec[k][0])) for k, g in enumerate(groups)]
+        for p in prims:
+            if p["type"] == "capsule" and math.dist(p["a"], p["b"]) < 1e-4:
+                c = tuple(0.5 * (p["a"][i] + p["b"][i]) for i in range(3))
+                p.update({"type": "sphere", "center": c, "radius": p["radius"] + 0.5 * math.dist(p["a"], p["b"])})
+                del p["a"], p["b"]
+        worst_v = max(min(signed_dist(pr, p) for pr in prims) for p in V)
+        worst_s = max(min(signed_dist(pr, p) for pr in prims) for p in S)
+        vol, com, inertia = grid_mass_properties(prims)
+        mvol = pk.mesh_volume(V, F)
+        lo = [min(v[i] for v in V) for i in range(3)]
+        hi = [max(v[i] for v in V) for i in range(3)]
+        bbox = (hi[0] - lo[0]) * (hi[1] - lo[1]) * (hi[2] - lo[2])
+        for p in prims:
+            p.pop("volume", None)
+        results[link] = {"mesh": mesh, "vertices": len(V), "triangles": len(F),
+                         "surface_samples": len(S), "primitives": prims,
+                         "max_uncovered_vertex_m": worst_v, "max_uncovered_sample_m": worst_s,
+                         "union_volume_m3": vol, "mesh_volume_m3": mvol, "mesh_bbox_volume_m3": bbox,
+                         "unit_mass_com": com, "unit_mass_inertia_about_com": inertia}
+        desc = " + ".join(p["type"] for p in prims)
+        rows.append((link, desc, worst_v, worst_s, vol, mvol, bbox))
+    meta = {"margin_m": MARGIN, "sample_spacing_m": SAMPLE_SPACING, "grid_m": GRID,
+            "source_meshes": "panda_reference/meshes/collision (MotionBenchMaker/VAMP Panda)"}
+    with open(OUT_JSON, "w") as f:
+        json.dump({"meta": meta, "links": results}, f, indent=1, sort_keys=True)
+    print(f"margin {MARGIN*1000:.1f} mm, surface sample spacing {SAMPLE_SPACING*1000:.1f} mm, grid {GRID*1000:.1f} mm")
+    print("| link | primitives | max uncovered, vertices [mm] | max uncovered, surface samples [mm] |"
+          " union vol [cm^3] | mesh vol [cm^3] | mesh bbox [cm^3] | union/bbox | union/mesh |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for link, desc, wv, ws, vol, mvol, bbox in rows:
+        print(f"| {link} | {desc} | {wv*1000:.2f} | {ws*1000:.2f} | {vol*1e6:.0f} | {mvol*1e6:.0f} |"
+              f" {bbox*1e6:.0f} | {vol/bbox:.2f} | {vol/mvol:.2f} |")
+    ok = all(r[2] <= 0 and r[3] <= 0 for r in rows)
+    print("ALL COVERED (every vertex and surface sample inside a primitive)" if ok else "NOT COVERED")
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

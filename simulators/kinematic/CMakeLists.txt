@@ -1,0 +1,5 @@
+add_library(recede_kinematic_sim STATIC kinematic_simulator.cpp)
+target_include_directories(recede_kinematic_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(recede_kinematic_sim PUBLIC recede_core PRIVATE recede_warnings)
+set_target_properties(recede_kinematic_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)
+recede_add_plugin(NAME kinematic SOURCES kinematic_plugin.cpp LIBRARIES recede_kinematic_sim)
