@@ -59,3 +59,8 @@ endif()
 if(RECEDE_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+
+# ------------------------------------------------------------------ install / CMake package (SDK)
+if(EXISTS "${PROJECT_SOURCE_DIR}/cmake/sdk.cmake")
+  include(cmake/sdk.cmake)
+endif()
