@@ -15,6 +15,7 @@
 #include <limits>
 #include <vector>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 
 #include "recede/mpc/foh.hpp"
@@ -78,6 +79,11 @@ struct Factor {
   Eigen::VectorXd e;         // Jacobi scaling: û = e .* s  (nz)
   Eigen::MatrixXd j0;        // L^-T of the scaled Hessian (nz x nz, upper triangular)
   Eigen::MatrixXd row_norm;  // |row| in s-space of state row 3(k-1)+c, per block (3Nmax x nb)
+  // GI state after adding the terminal equalities (depends only on the Hessian and T̂_N):
+  Eigen::MatrixXd j_eq;      // J after the equality rotations (nz x nz)
+  Eigen::MatrixXd r_eq;      // R of the equalities (3nb x 3nb)
+  std::vector<int> eq_block, eq_local;  // equality rows in insertion order
+  int n_eq = 0;
 };
 
 struct BlockData {  // one joint, hat units
@@ -160,6 +166,7 @@ struct JerkQpSolver::Impl {
   Eigen::MatrixXd mu_x;  // 3n x (Nmax+1)
   Eigen::MatrixXd mu_u;  // n x (Nmax+1)
   Eigen::VectorXd v3n, w3n;
+  Eigen::MatrixXd evec;  // 3Nmax x n: Q̂ (F̂_k − ĝ) stacked per joint, row 3(k-1)+c
 
   void setup(int n_joints, int max_h, bool allow_coupled) {
     n = n_joints;
@@ -170,17 +177,18 @@ struct JerkQpSolver::Impl {
     that.setZero(3 * max_h, nvmax);
     for (auto& m : m_hat) m.setZero(nvmax, nvmax);
     factors.assign(n, Factor{});
-    for (auto& f : factors) {
-      f.e.setZero(nvmax);
-      f.j0.setZero(nvmax, nvmax);
-      f.row_norm.setZero(3 * max_h, 1);
-    }
+    auto size_factor = [&](Factor& f, int nzz, int nbb) {
+      f.e.setZero(nzz);
+      f.j0.setZero(nzz, nzz);
+      f.j_eq.setZero(nzz, nzz);
+      f.r_eq.setZero(3 * nbb, 3 * nbb);
+      f.eq_block.assign(3 * nbb, 0);
+      f.eq_local.assign(3 * nbb, 0);
+      f.row_norm.setZero(3 * max_h, nbb);
+    };
+    for (auto& f : factors) size_factor(f, nvmax, 1);
     coupled = Factor{};
-    if (allow_coupled) {
-      coupled.e.setZero(nzmax);
-      coupled.j0.setZero(nzmax, nzmax);
-      coupled.row_norm.setZero(3 * max_h, n);
-    }
+    if (allow_coupled) size_factor(coupled, nzmax, n);
     joint_slot.assign(n, 0);
     blk.assign(n, BlockData{});
     qj.setZero(9, n);
@@ -209,6 +217,7 @@ struct JerkQpSolver::Impl {
     mu_x.setZero(3 * n, nvmax);
     mu_u.setZero(n, nvmax);
     v3n.setZero(3 * n);
+    evec.setZero(3 * max_h, n);
     w3n.setZero(3 * n);
     s_horizon = -1;
     is_setup = true;
@@ -280,14 +289,11 @@ struct JerkQpSolver::Impl {
           rr = (*r_full)(bj, bl);
         }
         for (int c = 0; c < 9; ++c) qq[c] *= 2.0 * hp[c / 3 + c % 3];
-        for (int b = 0; b < nv; ++b) {
-          for (int a = 0; a < nv; ++a) {
-            double s = 0.0;
-            for (int c = 0; c < 9; ++c) s += qq[c] * m_hat[c](off + a, off + b);
-            hs(bj * nv + a, bl * nv + b) = s;
-          }
-        }
-        for (int a = 0; a < nv; ++a) hs(bj * nv + a, bl * nv + a) += 2.0 * rr * h6;
+        auto blk_h = hs.block(bj * nv, bl * nv, nv, nv);
+        blk_h.setZero();
+        for (int c = 0; c < 9; ++c)
+          if (qq[c] != 0.0) blk_h += qq[c] * m_hat[c].block(off, off, nv, nv);
+        blk_h.diagonal().array() += 2.0 * rr * h6;
       }
     }
     for (int i = 0; i < nzz; ++i) {
@@ -295,24 +301,22 @@ struct JerkQpSolver::Impl {
       if (!(dii > 0.0) || !std::isfinite(dii)) return false;
       f.e(i) = 1.0 / std::sqrt(dii);
     }
-    for (int b = 0; b < nzz; ++b)
-      for (int a = 0; a < nzz; ++a) hs(a, b) *= f.e(a) * f.e(b);
-    if (!cholesky_in_place(hs)) return false;
-    // Invert L in place (lower), then store its transpose in the upper triangle: J0 = L^-T.
-    for (int j = 0; j < nzz; ++j) {
-      hs(j, j) = 1.0 / hs(j, j);
-      for (int i = j + 1; i < nzz; ++i) {
-        double s = 0.0;
-        for (int k = j; k < i; ++k) s -= hs(i, k) * hs(k, j);
-        hs(i, j) = s / hs(i, i);
+    for (int b = 0; b < nzz; ++b) hs.col(b).array() *= f.e.head(nzz).array() * f.e(b);
+    {
+      Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>> llt(hs);  // in place: lower triangle holds L
+      if (llt.info() != Eigen::Success) return false;
+      double dmin = kInf, dmax = 0.0;
+      for (int i = 0; i < nzz; ++i) {
+        dmin = std::min(dmin, hs(i, i));
+        dmax = std::max(dmax, hs(i, i));
       }
+      if (!(dmin > 1e-7 * dmax)) return false;  // cond(H_s) > ~1e14: treat as not PD
     }
-    for (int j = 0; j < nzz; ++j) {
-      for (int i = j + 1; i < nzz; ++i) {
-        hs(j, i) = hs(i, j);
-        hs(i, j) = 0.0;
-      }
-    }
+    // J0 = L^-T: solve L X = I in the scratch jm, store Xᵀ (upper triangular).
+    auto x = jm.topLeftCorner(nzz, nzz);
+    x.setIdentity();
+    hs.triangularView<Eigen::Lower>().solveInPlace(x);
+    hs = x.transpose();
     // Row norms of the state rows in s-space.
     for (int bj = 0; bj < nblocks; ++bj) {
       for (int rr = 0; rr < 3 * horizon; ++rr) {
@@ -324,6 +328,27 @@ struct JerkQpSolver::Impl {
         f.row_norm(rr, bj) = std::sqrt(s);
       }
     }
+    // Terminal equalities: their rotations of J depend only on this factor, so do them once.
+    gi_f = &f;
+    nb = nblocks;
+    nz = nzz;
+    q = 0;
+    jm.topLeftCorner(nz, nz) = f.j0.topLeftCorner(nz, nz);
+    f.n_eq = 0;
+    for (int b = 0; b < nblocks; ++b) {
+      for (int c = 0; c < 3; ++c) {
+        compute_d(b, c, 1.0);
+        double d2, dall;
+        d_norms(d2, dall);
+        if (d2 <= kDependentTol * kDependentTol * dall) continue;  // checked on the residual
+        add_to_active(Active{b, c, 1.0, 0.0, true});
+        f.eq_block[f.n_eq] = b;
+        f.eq_local[f.n_eq] = c;
+        ++f.n_eq;
+      }
+    }
+    f.j_eq.topLeftCorner(nz, nz) = jm.topLeftCorner(nz, nz);
+    f.r_eq.topLeftCorner(f.n_eq, f.n_eq) = rm.topLeftCorner(f.n_eq, f.n_eq);
     f.valid = true;
     return true;
   }
@@ -433,7 +458,7 @@ struct JerkQpSolver::Impl {
       const double aa = d(j - 1);
       const double bb = d(j);
       if (bb == 0.0) continue;
-      const double rho = std::hypot(aa, bb);
+      const double rho = std::sqrt(aa * aa + bb * bb);
       const double c = aa / rho;
       const double s = bb / rho;
       d(j - 1) = rho;
@@ -465,7 +490,7 @@ struct JerkQpSolver::Impl {
       const double aa = rm(i, i);
       const double bb = rm(i + 1, i);
       if (bb == 0.0) continue;
-      const double rho = std::hypot(aa, bb);
+      const double rho = std::sqrt(aa * aa + bb * bb);
       const double c = aa / rho;
       const double s = bb / rho;
       rm(i, i) = rho;
@@ -519,20 +544,30 @@ struct JerkQpSolver::Impl {
     nz = nb * nv;
     q = 0;
     std::fill(is_active.begin(), is_active.end(), 0);
-    jm.topLeftCorner(nz, nz) = gi_f->j0.topLeftCorner(nz, nz);
+    // 1. equalities (terminal state): J, R after their insertion are cached in the factor; only
+    // the right-hand sides depend on x0 / goal / u0: b_z = ĝ − x̂_N(z = 0).
+    z.head(nz).setZero();
+    propagate_all();
+    const Factor& f = *gi_f;
+    jm.topLeftCorner(nz, nz) = f.j_eq.topLeftCorner(nz, nz);
+    rm.topLeftCorner(f.n_eq, f.n_eq) = f.r_eq.topLeftCorner(f.n_eq, f.n_eq);
+    for (int i = 0; i < f.n_eq; ++i) {
+      const int b = f.eq_block[i], c = f.eq_local[i];
+      double v, lo, hi;
+      constraint(b, c, v, lo, hi);
+      act[i] = Active{b, c, 1.0, lo - v, true};
+      is_active[static_cast<size_t>(b) * m_loc + c] = 1;
+    }
+    q = f.n_eq;
     compute_direct();
     propagate_all();
-    // 1. equalities (terminal state)
     for (int b = 0; b < nb; ++b) {
       for (int c = 0; c < 3; ++c) {
         double v, lo, hi;
         constraint(b, c, v, lo, hi);
-        Active a{b, c, 1.0, lo, true};
-        if (!add_forced(a)) {
-          constraint(b, c, v, lo, hi);
-          if (std::abs(v - lo) > opt.feasibility_tol * (1.0 + std::abs(lo)))
-            return GiOutcome::terminal_unreachable;
-        }
+        const double scale = 1.0 + std::abs(lo) + std::abs(blk[gi_joint[b]].hi[c]);
+        if (std::abs(v - lo) > 1e3 * opt.feasibility_tol * scale)
+          return GiOutcome::terminal_unreachable;
       }
     }
     // 2. warm start: previous active inequalities, then drop those with negative multipliers
@@ -839,19 +874,11 @@ JerkQpStatus JerkQpSolver::Impl::solve(const JerkQpProblem& p, JerkQpSolution& o
   warm_fixed = p.u0_fixed;
   warm_coupled = is_coupled;
 
+  // g_s(block) = E ∘ 2 T̂ᵀ e with e = Q̂ (F̂ − ĝ) stacked over knots (free response F̂ at z = 0)
   auto gradient_block = [&](int b, int j) {
-    // free response F̂ (inputs zero except fixed u0), e_k = Q̂ (F̂_k − ĝ) done per joint/coupled
-    // outside; here: g_s(block) = E ∘ 2 T̂ᵀ e, where e is stored in lam (hat units) rows 3j+c.
-    const double* e = e_of(b);
-    for (int a = 0; a < nv; ++a) {
-      double s = 0.0;
-      for (int k = std::max(1, a + off); k <= horizon; ++k) {
-        const int row = 3 * (k - 1);
-        s += that(row, off + a) * lam(3 * j, k - 1) + that(row + 1, off + a) * lam(3 * j + 1, k - 1) +
-             that(row + 2, off + a) * lam(3 * j + 2, k - 1);
-      }
-      g(b * nv + a) = 2.0 * s * e[a];
-    }
+    auto gb = g.segment(b * nv, nv);
+    gb.noalias() = that.block(0, off, 3 * horizon, nv).transpose() * evec.col(j).head(3 * horizon);
+    gb.array() *= 2.0 * gi_f->e.segment(b * nv, nv).array();
   };
   // free response in hat units into xh (z = 0)
   auto free_response = [&](int j) {
@@ -871,7 +898,7 @@ JerkQpStatus JerkQpSolver::Impl::solve(const JerkQpProblem& p, JerkQpSolution& o
   };
   double hp[5] = {1.0, 1.0 / h, 1.0 / (h * h), 1.0 / (h * h * h), 1.0 / (h * h * h * h)};
   for (int j = 0; j < n; ++j) free_response(j);
-  // lam(3j+c, k-1) = (Q̂ (F̂_k − ĝ))_c  (scratch use of lam, hat units)
+  // evec(3(k-1)+c, j) = (Q̂ (F̂_k − ĝ))_c  (hat units)
   for (int k = 1; k <= horizon; ++k) {
     for (int j = 0; j < n; ++j) {
       for (int c = 0; c < 3; ++c) {
@@ -883,7 +910,7 @@ JerkQpStatus JerkQpSolver::Impl::solve(const JerkQpProblem& p, JerkQpSolution& o
             for (int c2 = 0; c2 < 3; ++c2)
               s += (*q_full)(c * n + j, c2 * n + l) * hp[c + c2] * xh(3 * l + c2, k);
         }
-        lam(3 * j + c, k - 1) = s;
+        evec(3 * (k - 1) + c, j) = s;
       }
     }
   }
