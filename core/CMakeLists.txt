@@ -36,3 +36,7 @@ install(TARGETS recede_core EXPORT recedeTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/recede DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
 install(FILES "${CMAKE_CURRENT_BINARY_DIR}/include/recede/version.hpp" DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/recede)
+
+if(RECEDE_BUILD_TESTS)
+  add_subdirectory(test)
+endif()

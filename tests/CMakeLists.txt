@@ -1,1 +1,26 @@
-# tests added below
+# Cross-cutting tests: the CLI end to end, bad inputs with expected exit codes and messages.
+set(RECEDE_CLI "$<TARGET_FILE:recede>")
+
+# End to end: the default pipeline succeeds and its metrics say so.
+add_test(NAME cli.default_pipeline
+  COMMAND ${CMAKE_COMMAND} -DRECEDE=${RECEDE_CLI} -DCONFIG=${PROJECT_SOURCE_DIR}/configs/default.yaml
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/out_default -P ${CMAKE_CURRENT_SOURCE_DIR}/integration/run_and_check.cmake)
+
+# Every shipped config validates (configs/ is the user-facing surface: keep it loadable).
+file(GLOB_RECURSE RECEDE_SHIPPED_CONFIGS CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/configs/*.yaml")
+foreach(cfg IN LISTS RECEDE_SHIPPED_CONFIGS)
+  file(READ "${cfg}" head LIMIT 400)
+  if(head MATCHES "(^|\n)task:" OR head MATCHES "(^|\n)extends:")
+    file(RELATIVE_PATH rel "${PROJECT_SOURCE_DIR}/configs" "${cfg}")
+    add_test(NAME cli.validate.${rel} COMMAND recede validate "${cfg}")
+  endif()
+endforeach()
+
+# Bad inputs: each case is a config (or CLI arguments) with the exit code and a message regex.
+include(${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs/cases.cmake)
+
+foreach(dir IN ITEMS conformance broken_plugins sdk)
+  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt")
+    add_subdirectory(${dir})
+  endif()
+endforeach()

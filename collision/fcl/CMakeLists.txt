@@ -5,3 +5,11 @@ target_link_libraries(recede_fcl_backend PUBLIC recede_core PRIVATE fcl recede_m
 set_target_properties(recede_fcl_backend PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 recede_add_plugin(NAME fcl SOURCES fcl_plugin.cpp LIBRARIES recede_fcl_backend)
+
+if(RECEDE_BUILD_TESTS)
+  add_executable(recede_fcl_test test/fcl_backend_test.cpp)
+  target_link_libraries(recede_fcl_test PRIVATE recede_fcl_backend GTest::gtest_main recede_warnings)
+  target_compile_definitions(recede_fcl_test PRIVATE
+    RECEDE_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared" RECEDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  gtest_discover_tests(recede_fcl_test DISCOVERY_TIMEOUT 60)
+endif()

@@ -196,8 +196,8 @@ std::filesystem::path ConfigNode::as_path() const {
   if (p.empty()) fail("expected a path, got an empty string");
   if (p.is_absolute()) return p;
   if (!mark_.file.empty() && mark_.file.front() != '<')
-    return (std::filesystem::path(mark_.file).parent_path() / p).lexically_normal();
-  return (std::filesystem::current_path() / p).lexically_normal();
+    return std::filesystem::absolute(std::filesystem::path(mark_.file).parent_path() / p).lexically_normal();
+  return std::filesystem::absolute(p).lexically_normal();
 }
 
 void ConfigNode::merge_from(const ConfigNode& other) {
@@ -316,7 +316,9 @@ std::string closest_match(std::string_view word, const std::vector<std::string>&
       }
       std::swap(prev, cur);
     }
-    const std::size_t d = prev[c.size()];
+    std::size_t d = prev[c.size()];
+    // A word that is a prefix of a candidate ("resolution" -> "resolution_rad") is a close match.
+    if (word.size() >= 3 && c.size() > word.size() && c.compare(0, word.size(), word) == 0) d = std::min<std::size_t>(d, 1);
     if (d < best_d) {
       best_d = d;
       best = c;

@@ -1,3 +1,4 @@
+#include <charconv>
 #include <cmath>
 #include <recede/params.hpp>
 #include <sstream>
@@ -20,11 +21,10 @@ const char* to_string(ParamType type) noexcept {
 }
 
 namespace {
-std::string num(double v) {
-  std::ostringstream os;
-  os.precision(17);
-  os << v;
-  return os.str();
+std::string num(double v) {  // shortest text that reads back to the same double
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
 }
 }  // namespace
 

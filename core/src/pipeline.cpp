@@ -289,6 +289,19 @@ RunOutcome run_pipeline(const ConfigNode& config, const RunOptions& options) {
   record_params("controller", s.controller, Kind::kController);
   record_params("simulator", s.simulator, Kind::kSimulator);
   resolved.set("seed", ConfigNode::make_scalar(std::to_string(s.seed), {}, ""));
+  {  // absolute paths, so the resolved config runs from anywhere
+    ConfigNode r = config.at("robot");
+    for (const char* key : {"urdf", "limits", "srdf"})
+      if (const ConfigNode* v = r.find(key)) r.set(key, ConfigNode::make_scalar(v->as_path().string(), {}, ""));
+    auto absolute_list = [](const ConfigNode& list) {
+      ConfigNode out = ConfigNode::make_sequence({}, "");
+      for (const auto& e : list.elements()) out.push_back(ConfigNode::make_scalar(e.as_path().string(), {}, ""));
+      return out;
+    };
+    if (const ConfigNode* v = r.find("package_paths")) r.set("package_paths", absolute_list(*v));
+    resolved.set("robot", std::move(r));
+    if (const ConfigNode* v = config.find("plugin_paths")) resolved.set("plugin_paths", absolute_list(*v));
+  }
 
   auto checker = registry.create<CollisionChecker>(Kind::kCollision, s.collision.plugin, s.collision.params, context);
   auto planner = registry.create<Planner>(Kind::kPlanner, s.planner.plugin, s.planner.params, context);
@@ -332,10 +345,18 @@ RunOutcome run_pipeline(const ConfigNode& config, const RunOptions& options) {
   };
 
   // Start and goal must be collision-free (checked by the validator's independent checker too).
-  if (validator_checker->in_collision(s.start) || checker->in_collision(s.start))
-    return finish(false, "the start configuration is in collision");
-  if (validator_checker->in_collision(s.goal) || checker->in_collision(s.goal))
-    return finish(false, "the goal configuration is in collision");
+  auto colliding_pair = [&](CollisionChecker& c, const JointVector& q) {
+    const DistanceResult d = c.distance(q);
+    return " (" + c.body_name(d.body_a) + " and " + c.body_name(d.body_b) + ")";
+  };
+  if (validator_checker->in_collision(s.start))
+    return finish(false, "the start configuration is in collision" + colliding_pair(*validator_checker, s.start));
+  if (checker->in_collision(s.start))
+    return finish(false, "the start configuration is in collision" + colliding_pair(*checker, s.start));
+  if (validator_checker->in_collision(s.goal))
+    return finish(false, "the goal configuration is in collision" + colliding_pair(*validator_checker, s.goal));
+  if (checker->in_collision(s.goal))
+    return finish(false, "the goal configuration is in collision" + colliding_pair(*checker, s.goal));
 
   // 1. Plan.
   PlanningProblem problem{s.start, s.goal, checker.get(), &robot.limits(), s.seed};

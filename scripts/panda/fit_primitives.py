@@ -5,21 +5,25 @@ Pure Python (no numpy). Input: the reference collision meshes of the MotionBench
 (/work/shared/panda_reference/meshes/collision/*.obj, read only) placed in their link frames with the
 reference URDF's <collision><origin> (only panda_rightfinger has one: rpy 0 0 pi).
 
-Method, per link:
-  * points = mesh vertices + surface samples on every triangle (grid, ~SAMPLE_SPACING apart), so that
-    the union covers the triangles too, not only the vertices (a triangle whose corners lie in two
-    different primitives could otherwise poke out in between);
-  * a part (point subset) is covered by the cheapest (smallest-volume) of
-      - capsule along d in {x, y, z, principal axis}: the axis line passes through the centre of the
-        minimal enclosing circle (Welzl) of the points projected on the plane normal to d; the radius
-        is swept from that circle's radius upwards and, for each radius, the shortest segment that
-        still covers every point is computed exactly; the smallest-volume (radius, segment) wins;
-      - cylinder along the same d (enclosing-circle radius, min/max extent);
-      - axis-aligned box (in the link frame);
-    then MARGIN is added (radius / half-extents), so every point is at least MARGIN inside;
-  * recursive binary split of a part by an axis-aligned plane (3 axes x 19 quantile thresholds) when
-    the two halves' primitives together are < SPLIT_GAIN of the part's volume (at most MAX_PRIMS per
-    link). The search runs on vertices only; the final primitives are fitted to vertices + samples.
+Method, per link (primitives: capsules = URDF cylinder + two spheres, spheres, and flat-ended
+cylinders; the fixed base panda_link0 is one vertical cylinder whose bottom sits on the mounting plane):
+  * points = mesh vertices + surface samples on every triangle (barycentric grid ~SAMPLE_SPACING
+    apart), so that the union covers the triangles, not only the vertices;
+  * capsule fit of a point set along a direction d: the axis passes through the centre of the
+    minimal enclosing circle (Welzl) of the points projected on the plane normal to d; the radius is
+    swept from that circle's radius upwards and for each radius the shortest segment still covering
+    every point is computed exactly; the smallest-volume (radius, segment) wins; MARGIN is then added
+    to the radius, so every point is at least MARGIN inside;
+  * housings: 2-3 capsules along hand-chosen directions (SPECS: the link's joint axis and the next
+    joint's axis), clustered on the vertices (Lloyd-like: assign each vertex to the capsule it is
+    deepest in, refit, keep the smallest total volume); each cluster then gets the smaller of a
+    capsule and a flat cylinder along that direction (the housings end in flat faces, where a
+    capsule's end cap would overshoot by up to its radius);
+  * fillets: the coarse meshes have large triangles spanning the two housings whose interior lies
+    up to 50 mm outside the housing capsules although all their corners are inside. The samples that
+    are not yet MARGIN deep inside get an extra capsule or cylinder (best of EXTRA_DIRS and their
+    principal axis),
+    up to MAX_EXTRA times, until every sample is covered.
 Output: scripts/panda/fitted_primitives.json (link frame; capsule = segment a-b + radius) and a table:
 max uncovered distance (max over points of the signed distance to the nearest primitive surface,
 negative = inside) for vertices and for surface samples, union volume of the primitives (2.5 mm grid),
@@ -38,7 +42,10 @@ import pandakin as pk  # noqa: E402
 MARGIN = 0.003          # [m] every mesh point at least this far inside its primitive
 SAMPLE_SPACING = 0.004  # [m] surface sample spacing
 GRID = 0.0025           # [m] grid for union volume / inertia
-ALLOWED = ("capsule",)  # primitive kinds the fit may use (capsules keep the SRDF analysis exact)
+MAX_EXTRA = 3           # extra (fillet) capsules per link
+_S2 = 1.0 / math.sqrt(2.0)
+EXTRA_DIRS = [(1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0), (_S2, _S2, 0.0), (_S2, -_S2, 0.0),
+              (_S2, 0.0, _S2), (_S2, 0.0, -_S2), (0.0, _S2, _S2), (0.0, _S2, -_S2)]
 OUT_JSON = os.path.join(pk.HERE, "fitted_primitives.json")
 
 LINKS = ["panda_link0", "panda_link1", "panda_link2", "panda_link3", "panda_link4", "panda_link5",
@@ -166,14 +173,6 @@ def fit_axis(P, d):
     cylinder = {"type": "cylinder", "center": centre, "axis": d, "radius": Rc,
                 "length": tmax - tmin, "volume": math.pi * Rc * Rc * (tmax - tmin)}
     return capsule, cylinder
-
-
-def fit_box(P):
-    lo = [min(p[i] for p in P) - MARGIN for i in range(3)]
-    hi = [max(p[i] for p in P) + MARGIN for i in range(3)]
-    size = [hi[i] - lo[i] for i in range(3)]
-    return {"type": "box", "center": tuple(0.5 * (lo[i] + hi[i]) for i in range(3)), "size": size,
-            "volume": size[0] * size[1] * size[2]}
 
 
 def fit_capsule_dir(P, d):
@@ -351,13 +350,23 @@ def main():
         if spec == "cylinder_z_flat_bottom":
             prims = [fit_link0(allpts)]
         else:
-            # clustering on the vertices, then every surface sample joins the capsule it is deepest
-            # in and each capsule is refitted (same direction) to its vertices + samples
+            # 1) capsules along the hand-chosen directions, clustered on the vertices (tight joint
+            #    housings); 2) the mesh surface between housings (large fillet triangles whose
+            #    interior lies outside both housing capsules) is covered greedily: capsules fitted to
+            #    the samples that are not yet MARGIN deep inside, best of EXTRA_DIRS (+ their
+            #    principal axis), up to MAX_EXTRA times.
             _, caps, assign = cluster_fit(Vu, spec)
-            groups = [[p for p, a in zip(Vu, assign) if a == k] for k in range(len(caps))]
-            for p in S:
-                groups[min(range(len(caps)), key=lambda k: signed_dist(caps[k], p))].append(p)
-            prims = [fit_capsule_dir(g, normalize(spec[k][0])) for k, g in enumerate(groups)]
+            prims = []
+            for k, c in enumerate(caps):  # flat-ended housings: a cylinder if it is smaller
+                Q = [p for p, a in zip(Vu, assign) if a == k]
+                prims.append(min(fit_axis(Q, normalize(spec[k][0])), key=lambda c: c["volume"]))
+            for _ in range(MAX_EXTRA):
+                unc = [p for p in S if min(signed_dist(c, p) for c in prims) > -MARGIN + 1e-9]
+                if not unc:
+                    break
+                dirs = list(EXTRA_DIRS) + ([principal_axis(unc)] if len(unc) > 4 else [])
+                cands = [c for d in dirs for c in fit_axis(unc, d)]
+                prims.append(min(cands, key=lambda c: c["volume"]))
         for p in prims:
             if p["type"] == "capsule" and math.dist(p["a"], p["b"]) < 1e-4:
                 c = tuple(0.5 * (p["a"][i] + p["b"][i]) for i in range(3))

@@ -3,3 +3,9 @@ target_include_directories(recede_kinematic_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DI
 target_link_libraries(recede_kinematic_sim PUBLIC recede_core PRIVATE recede_warnings)
 set_target_properties(recede_kinematic_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)
 recede_add_plugin(NAME kinematic SOURCES kinematic_plugin.cpp LIBRARIES recede_kinematic_sim)
+
+if(RECEDE_BUILD_TESTS)
+  add_executable(recede_kinematic_test test/kinematic_test.cpp)
+  target_link_libraries(recede_kinematic_test PRIVATE recede_kinematic_sim GTest::gtest_main recede_warnings)
+  gtest_discover_tests(recede_kinematic_test)
+endif()

@@ -1,0 +1,144 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <recede/robot_model.hpp>
+#include <recede/scene.hpp>
+
+#include "fcl_backend.hpp"
+
+namespace recede::collision {
+namespace {
+
+JointVector q1(double v) {
+  JointVector q(1);
+  q[0] = v;
+  return q;
+}
+
+Obstacle box(const std::string& name, Eigen::Vector3d center, Eigen::Vector3d size) {
+  Obstacle o;
+  o.name = name;
+  o.shape.type = ShapeType::kBox;
+  o.shape.size = size;
+  o.X_WO.p = center;
+  return o;
+}
+
+// A 0.2 m cube sliding along x (prismatic joint), against a 0.2 m cube centred at x = 1.
+TEST(Fcl, TwoBoxesHandComputed) {
+  const RobotModel robot = RobotModel::from_urdf_string(
+      "<robot name='slider'><link name='base'/>"
+      "<link name='cube'><collision><geometry><box size='0.2 0.2 0.2'/></geometry></collision></link>"
+      "<joint name='x' type='prismatic'><parent link='base'/><child link='cube'/><axis xyz='1 0 0'/>"
+      "<limit lower='-2' upper='2' velocity='1' effort='1'/></joint></robot>",
+      "<slider>");
+  const Scene scene({box("wall", {1.0, 0, 0}, {0.2, 0.2, 0.2})});
+  FclChecker c(robot, scene, {});
+  EXPECT_FALSE(c.in_collision(q1(0.0)));
+  EXPECT_FALSE(c.in_collision(q1(0.79)));  // faces 0.01 m apart
+  EXPECT_TRUE(c.in_collision(q1(0.81)));
+  EXPECT_TRUE(c.in_collision(q1(1.0)));
+  EXPECT_FALSE(c.in_collision(q1(1.21)));
+  EXPECT_NEAR(c.distance(q1(0.5)).distance_m, 0.3, 1e-6);
+  EXPECT_EQ(c.body_name(c.distance(q1(0.5)).body_b), "obstacle:wall");
+  EXPECT_LT(c.distance(q1(0.95)).distance_m, 0.0);
+  // Motion check: the sweep through the wall collides although both ends are free.
+  EXPECT_FALSE(c.motion_valid(q1(0.0), q1(1.5), 0.01));
+  EXPECT_TRUE(c.motion_valid(q1(-1.0), q1(0.7), 0.01));
+  // Padding: 0.05 m inflation makes 0.79 collide.
+  FclOptions padded;
+  padded.padding_m = 0.05;
+  EXPECT_TRUE(FclChecker(robot, scene, padded).in_collision(q1(0.79)));
+  // A clone answers the same.
+  auto clone = c.clone();
+  EXPECT_TRUE(clone->in_collision(q1(0.9)));
+  EXPECT_FALSE(clone->in_collision(q1(0.5)));
+}
+
+// A 1 m bar rotating about z touches a sphere (r = 0.1) centred on the y axis at 0.8 m.
+TEST(Fcl, LinkTouchingABox) {
+  const RobotModel robot = RobotModel::from_urdf_string(
+      "<robot name='bar'><link name='base'/>"
+      "<link name='bar'><collision><origin xyz='0.5 0 0'/><geometry><box size='1 0.1 0.1'/></geometry></collision></link>"
+      "<joint name='z' type='revolute'><parent link='base'/><child link='bar'/><axis xyz='0 0 1'/>"
+      "<limit lower='-3.14' upper='3.14' velocity='1' effort='1'/></joint></robot>",
+      "<bar>");
+  Obstacle ball;
+  ball.name = "ball";
+  ball.shape.type = ShapeType::kSphere;
+  ball.shape.radius = 0.1;
+  ball.X_WO.p = {0, 0.8, 0};
+  FclChecker c(robot, Scene({ball}), {});
+  EXPECT_FALSE(c.in_collision(q1(0.0)));
+  EXPECT_TRUE(c.in_collision(q1(M_PI / 2)));
+  EXPECT_NEAR(c.distance(q1(0.0)).distance_m, 0.65, 1e-6);
+  // The bar's edge at angle t is at distance 0.8 sin(pi/2 - t) ... find the touching angle by
+  // bisection on the hand-derived condition: the sphere centre's distance to the bar's long side
+  // (0.8 cos t - 0.05) equals the radius 0.1 -> cos t = 0.15 / 0.8.
+  const double touch = std::acos(0.15 / 0.8);
+  EXPECT_FALSE(c.in_collision(q1(touch - 0.01)));
+  EXPECT_TRUE(c.in_collision(q1(touch + 0.01)));
+}
+
+// Link 3 folds back over link 1 (not adjacent) -> self-collision, unless the pair is allowed.
+TEST(Fcl, SelfCollisionPairs) {
+  const std::string urdf =
+      "<robot name='fold'><link name='l1'><collision><origin xyz='0.5 0 0'/><geometry><box size='1 0.1 0.1'/>"
+      "</geometry></collision></link>"
+      "<link name='l2'><collision><origin xyz='0.25 0 0'/><geometry><box size='0.5 0.1 0.1'/></geometry></collision></link>"
+      "<link name='l3'><collision><origin xyz='0.5 0 0'/><geometry><box size='1 0.1 0.1'/></geometry></collision></link>"
+      "<joint name='j2' type='revolute'><origin xyz='1 0 0'/><parent link='l1'/><child link='l2'/><axis xyz='0 0 1'/>"
+      "<limit lower='-3.2' upper='3.2' velocity='1' effort='1'/></joint>"
+      "<joint name='j3' type='revolute'><origin xyz='0.5 0 0'/><parent link='l2'/><child link='l3'/><axis xyz='0 0 1'/>"
+      "<limit lower='-3.2' upper='3.2' velocity='1' effort='1'/></joint></robot>";
+  const RobotModel robot = RobotModel::from_urdf_string(urdf, "<fold>");
+  FclChecker c(robot, Scene(), {});
+  EXPECT_EQ(c.num_self_pairs(), 1);  // only l1-l3: the other pairs are adjacent
+  JointVector q(2);
+  q << 0.0, 0.0;
+  EXPECT_FALSE(c.in_collision(q));
+  q << M_PI, 0.0;  // l2 back along l1 (adjacent: allowed), l3 continues over l1
+  EXPECT_TRUE(c.in_collision(q));
+  q << M_PI / 2, M_PI / 2;  // l3 parallel to l1, 0.5 m away
+  EXPECT_FALSE(c.in_collision(q));
+  EXPECT_NEAR(c.distance(q).distance_m, 0.4, 1e-6);
+  FclOptions no_self;
+  no_self.self_collision = false;
+  q << M_PI, 0.0;
+  EXPECT_FALSE(FclChecker(robot, Scene(), no_self).in_collision(q));
+}
+
+TEST(Fcl, PandaPrimitivesAgainstABox) {
+  RobotLoadOptions o;
+  o.urdf = std::string(RECEDE_SOURCE_DIR) + "/configs/robots/panda/panda.urdf";
+  o.limits = std::string(RECEDE_SOURCE_DIR) + "/configs/robots/panda/limits.yaml";
+  o.srdf = std::string(RECEDE_SOURCE_DIR) + "/configs/robots/panda/panda.srdf";
+  const RobotModel robot = RobotModel::load(o);
+  JointVector ready(7);
+  ready << 0, -0.785, 0, -2.356, 0, 1.571, 0.785;
+  EXPECT_FALSE(FclChecker(robot, Scene(), {}).in_collision(ready)) << "ready pose must be self-collision free";
+  std::vector<Pose> X(static_cast<std::size_t>(robot.num_links()));
+  robot.forward_kinematics(ready, X);
+  const Eigen::Vector3d hand = X[static_cast<std::size_t>(robot.link_index("panda_hand"))].p;
+  EXPECT_TRUE(FclChecker(robot, Scene({box("at_hand", hand, {0.05, 0.05, 0.05})}), {}).in_collision(ready));
+  EXPECT_FALSE(FclChecker(robot, Scene({box("far", {2, 2, 2}, {0.1, 0.1, 0.1})}), {}).in_collision(ready));
+}
+
+TEST(Fcl, ReferencePandaMeshes) {
+  RobotLoadOptions o;
+  o.urdf = std::string(RECEDE_SHARED_DIR) + "/panda_reference/panda.urdf";
+  o.limits = std::string(RECEDE_SOURCE_DIR) + "/configs/robots/panda/limits.yaml";
+  o.package_paths = {std::string(RECEDE_SHARED_DIR) + "/panda_reference"};
+  const RobotModel robot = RobotModel::load(o);
+  FclChecker c(robot, Scene({box("shelf", {0.8, 0, 0.2}, {0.6, 1.0, 0.1})}), {});
+  JointVector ready(7);
+  ready << 0, -0.785, 0, -2.356, 0, 1.571, 0.785;
+  EXPECT_FALSE(c.in_collision(ready));
+  JointVector down = ready;
+  down[1] = 1.7;  // shoulder pitched forward, arm stretched into the shelf
+  down[3] = -0.1;
+  EXPECT_TRUE(c.in_collision(down));
+}
+
+}  // namespace
+}  // namespace recede::collision

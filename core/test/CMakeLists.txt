@@ -1,0 +1,7 @@
+add_executable(recede_core_test config_test.cpp robot_model_test.cpp registry_test.cpp)
+target_link_libraries(recede_core_test PRIVATE recede_core GTest::gtest_main recede_warnings)
+target_compile_definitions(recede_core_test PRIVATE
+  RECEDE_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared"
+  RECEDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  RECEDE_BUILD_PLUGIN_DIR="${RECEDE_BUILD_PLUGIN_DIR}")
+gtest_discover_tests(recede_core_test DISCOVERY_TIMEOUT 60)

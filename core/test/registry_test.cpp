@@ -1,0 +1,129 @@
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <recede/collision.hpp>
+#include <recede/config.hpp>
+#include <recede/context.hpp>
+#include <recede/controller.hpp>
+#include <recede/planner.hpp>
+#include <recede/registry.hpp>
+#include <recede/robot_model.hpp>
+#include <recede/scene.hpp>
+
+namespace recede {
+namespace {
+
+const std::string kShared = RECEDE_SHARED_DIR;
+
+class TestContext final : public Context {
+ public:
+  TestContext()
+      : robot_(RobotModel::from_urdf_string(
+            "<robot name='r'><link name='a'/><link name='b'/><joint name='j' type='revolute'>"
+            "<parent link='a'/><child link='b'/><axis xyz='0 0 1'/><limit lower='-1' upper='1' velocity='1' effort='1'/>"
+            "</joint></robot>",
+            "<test>")) {}
+  const RobotModel& robot() const override { return robot_; }
+  const Scene& scene() const override { return scene_; }
+  std::uint64_t seed() const override { return 1; }
+  Logger& logger() override { return logger_; }
+  PluginPtr<Planner> make_planner(std::string_view n, const ConfigNode& p) override {
+    return Registry::instance().create<Planner>(Kind::kPlanner, n, p, *this);
+  }
+  PluginPtr<Controller> make_controller(std::string_view n, const ConfigNode& p) override {
+    return Registry::instance().create<Controller>(Kind::kController, n, p, *this);
+  }
+  PluginPtr<CollisionChecker> make_collision(std::string_view n, const ConfigNode& p) override {
+    return Registry::instance().create<CollisionChecker>(Kind::kCollision, n, p, *this);
+  }
+
+ private:
+  struct NullLogger final : Logger {
+    void log(LogLevel, std::string_view) override {}
+  };
+  RobotModel robot_;
+  Scene scene_;
+  NullLogger logger_;
+};
+
+TEST(Registry, DiscoversBuildTreePlugins) {
+  Registry& r = Registry::instance();
+  r.scan();
+  const auto all = r.list();
+  auto has = [&](Kind k, const std::string& name) {
+    return std::any_of(all.begin(), all.end(), [&](const PluginRecord& p) { return p.kind == k && p.name == name; });
+  };
+  EXPECT_TRUE(has(Kind::kPlanner, "direct"));
+  EXPECT_TRUE(has(Kind::kCollision, "fcl"));
+  EXPECT_TRUE(has(Kind::kSimulator, "kinematic"));
+  EXPECT_TRUE(has(Kind::kController, "scurve"));
+  EXPECT_TRUE(has(Kind::kScene, "scene_file"));
+  for (const auto& p : all) {
+    EXPECT_FALSE(p.version.empty()) << p.name;
+    EXPECT_FALSE(p.description.empty()) << p.name;
+    EXPECT_EQ(p.library.parent_path(), std::filesystem::path(RECEDE_BUILD_PLUGIN_DIR)) << p.name;
+  }
+  const std::size_t before = all.size();
+  r.scan();  // re-scanning adds nothing and reports no duplicates
+  EXPECT_EQ(r.list().size(), before);
+}
+
+TEST(Registry, UnknownNameListsAvailableAndClosest) {
+  Registry::instance().scan();
+  try {
+    (void)Registry::instance().find(Kind::kPlanner, "dirct");
+    FAIL();
+  } catch (const PluginError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("unknown planner 'dirct'"), std::string::npos) << m;
+    EXPECT_NE(m.find("available: "), std::string::npos) << m;
+    EXPECT_NE(m.find("direct"), std::string::npos) << m;
+    EXPECT_NE(m.find("did you mean 'direct'"), std::string::npos) << m;
+    EXPECT_EQ(e.exit_code(), ExitCode::kPlugin);
+  }
+}
+
+TEST(Registry, CreatesWithValidatedParamsAndKeepsLibraryAlive) {
+  Registry::instance().scan();
+  TestContext ctx;
+  const ConfigNode params = parse_yaml("resolution_rad: 0.02\n", "p.yaml");
+  PluginPtr<Planner> p = Registry::instance().create<Planner>(Kind::kPlanner, "direct", params, ctx);
+  ASSERT_TRUE(p);
+  EXPECT_EQ(p.name(), "direct");
+  EXPECT_TRUE(p.library());
+  const ConfigNode bad = parse_yaml("resolution: 0.02\n", "bad.yaml");
+  try {
+    (void)Registry::instance().create<Planner>(Kind::kPlanner, "direct", bad, ctx);
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("did you mean 'resolution_rad'"), std::string::npos) << e.what();
+  }
+  // The object keeps working after the registry forgets its libraries.
+  Registry::instance().reset();
+  PlanningProblem problem;
+  EXPECT_THROW((void)p->plan(problem, Termination(1.0)), std::invalid_argument);
+  p = PluginPtr<Planner>();
+  Registry::instance().scan();
+}
+
+TEST(Registry, RefusesFilesThatAreNotPluginLibraries) {
+  const std::string dir = ::testing::TempDir();
+  std::ofstream(dir + "/fake.so") << "not an ELF file";
+  try {
+    (void)Registry::instance().load_library(dir + "/fake.so");
+    FAIL();
+  } catch (const PluginError& e) {
+    EXPECT_NE(std::string(e.what()).find("fake.so"), std::string::npos) << e.what();
+  }
+  // A real shared library without recede plugins.
+  try {
+    (void)Registry::instance().load_library("/usr/lib/x86_64-linux-gnu/libyaml-cpp.so.0.7");
+    FAIL();
+  } catch (const PluginError& e) {
+    EXPECT_NE(std::string(e.what()).find("exports no recede plugins"), std::string::npos) << e.what();
+  }
+  EXPECT_THROW((void)Registry::instance().load_library("/nonexistent/lib.so"), PluginError);
+}
+
+}  // namespace
+}  // namespace recede

@@ -1,0 +1,33 @@
+# Bad input must give a clear message naming what and where, and a distinct exit code:
+# 2 usage/config, 3 plugin, 4 task failed. Never a crash or a hang.
+set(BAD ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs)
+set(DEFAULT ${PROJECT_SOURCE_DIR}/configs/default.yaml)
+function(recede_bad_input name exit_code regex)
+  string(REPLACE ";" " " args "${ARGN}")
+  add_test(NAME bad_input.${name}
+    COMMAND ${CMAKE_COMMAND} "-DRECEDE=$<TARGET_FILE:recede>" "-DARGS=${args}" -DEXIT=${exit_code}
+            "-DREGEX=${regex}" -P ${BAD}/check_cli.cmake)
+endfunction()
+
+recede_bad_input(missing_config 2 "nope\\.yaml.*cannot open file" run ${BAD}/nope.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/bad)
+recede_bad_input(malformed_yaml 2 "malformed\\.yaml:[0-9]+:[0-9]+: malformed YAML" validate ${BAD}/malformed.yaml)
+recede_bad_input(unknown_top_key 2 "unknown_key\\.yaml:[0-9]+:[0-9]+: key 'controler'.*did you mean 'controller'" validate ${BAD}/unknown_key.yaml)
+recede_bad_input(unknown_plugin 3 "unknown planner 'drect'.*available: .*direct.*did you mean 'direct'" validate ${DEFAULT} --set planner.plugin=drect)
+recede_bad_input(param_out_of_range 2 "<command line --set.*key 'planner.params.resolution_rad'.*out of range" validate ${DEFAULT} --set planner.params.resolution_rad=5)
+recede_bad_input(param_wrong_type 2 "param_type\\.yaml:[0-9]+:[0-9]+: key 'controller.params.time_scale'.*parameter 'time_scale'.*expected a finite number" validate ${BAD}/param_type.yaml)
+recede_bad_input(param_unknown 2 "key 'collision.params.pading_m'.*did you mean 'padding_m'" validate ${DEFAULT} --set collision.params.pading_m=0.1)
+recede_bad_input(set_without_value 2 "--set expects KEY=VALUE" validate ${DEFAULT} --set planner.plugin)
+recede_bad_input(missing_urdf 2 "key 'robot.urdf'.*does not exist" validate ${DEFAULT} --set robot.urdf=missing.urdf)
+recede_bad_input(urdf_does_not_parse 2 "broken\\.urdf.*(does not parse|not well-formed)" validate ${DEFAULT} --set robot.urdf=${BAD}/broken.urdf)
+recede_bad_input(limits_joint_count 2 "limits_6\\.yaml:[0-9]+:[0-9]+.*6 joints but the robot has 7" validate ${DEFAULT} --set robot.limits=${BAD}/limits_6.yaml)
+recede_bad_input(goal_nan 2 "key 'task.goal\\[2\\]'.*finite number" validate ${DEFAULT} "--set" "task.goal=[0,0,.nan,-1,0,1,0]")
+recede_bad_input(goal_outside_limits 2 "key 'task.goal'.*outside the joint limits: joint 1 = 3\\.5" validate ${DEFAULT} "--set" "task.goal=[3.5,0,0,-1,0,1,0]")
+recede_bad_input(goal_wrong_size 2 "task.goal has 3 values but the robot has 7 joints" validate ${DEFAULT} "--set" "task.goal=[0,0,0]")
+recede_bad_input(unknown_named_state 2 "task.start 'redy' is not a named state" validate ${DEFAULT} --set task.start=redy)
+recede_bad_input(start_in_collision 4 "FAILED: the start configuration is in collision" run ${BAD}/start_in_collision.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/bad_start --quiet)
+recede_bad_input(direct_blocked 4 "planner 'direct' returned infeasible" run ${BAD}/blocked.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/bad_blocked --quiet)
+recede_bad_input(scene_unknown_type 2 "bad_scene\\.yaml:[0-9]+:[0-9]+: key 'obstacles\\[0\\]\\.type'.*unknown obstacle type 'bx'.*did you mean 'box'" validate ${DEFAULT} --set scene.params.file=${BAD}/bad_scene.yaml)
+recede_bad_input(scene_negative_size 2 "bad_scene_size\\.yaml:[0-9]+:[0-9]+.*positive" validate ${DEFAULT} --set scene.params.file=${BAD}/bad_scene_size.yaml)
+recede_bad_input(unknown_subcommand 2 "" frobnicate)
+recede_bad_input(plugin_info_unknown 3 "no plugin named 'fclx'.*did you mean 'fcl'" plugins fclx)
+recede_bad_input(bad_schema_version 2 "unsupported config schema 7" validate ${DEFAULT} --set schema=7)

@@ -1,0 +1,11 @@
+# Runs RECEDE with ARGS (a ;-list), expects exit code EXIT and output (stdout+stderr) matching REGEX.
+separate_arguments(arg_list UNIX_COMMAND "${ARGS}")
+execute_process(COMMAND "${RECEDE}" ${arg_list} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err TIMEOUT 120)
+set(all "${out}${err}")
+if(NOT rc EQUAL EXIT)
+  message(FATAL_ERROR "expected exit code ${EXIT}, got ${rc}\n--- output ---\n${all}")
+endif()
+if(NOT all MATCHES "${REGEX}")
+  message(FATAL_ERROR "output does not match '${REGEX}'\n--- output ---\n${all}")
+endif()
+message(STATUS "exit ${rc} as expected: ${all}")

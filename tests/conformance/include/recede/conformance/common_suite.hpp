@@ -1,0 +1,204 @@
+#pragma once
+// Cases for every kind: metadata, ABI, parameter schema, default construction, refusal of invalid
+// parameters, construct/destroy without memory growth. (Determinism is per kind: see the kind
+// suites.)
+#include <malloc.h>
+#include <unistd.h>
+
+#include <fstream>
+#include <regex>
+#include <set>
+
+#include <recede/conformance/harness.hpp>
+
+namespace recede::conformance {
+
+/// Resident set size of this process [MB] (Linux /proc/self/statm).
+inline double resident_mb() {
+  std::ifstream in("/proc/self/statm");
+  long pages = 0, resident = 0;
+  in >> pages >> resident;
+  return static_cast<double>(resident) * static_cast<double>(sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
+}
+
+/// Parameters for constructing the subject: a scene plugin gets a reference scene file.
+inline ConfigNode subject_params(Harness& h) {
+  std::filesystem::path file;
+  if (h.subject().kind == Kind::kScene) {
+    file = h.scratch("boxes.yaml");
+    write_scene_file(reference_scene(SceneId::kBoxes), file);
+  }
+  return h.default_params(file);
+}
+
+namespace detail {
+template <class T>
+bool make_typed(Harness& h, const ConfigNode& params, const Scene& scene) {
+  PluginPtr<T> p = h.make<T>(params, scene);
+  return static_cast<bool>(p);
+}
+}  // namespace detail
+
+/// Creates and destroys the subject through its kind's interface; false if no object came back.
+inline bool construct_once(Harness& h, const ConfigNode& params, const Scene& scene = {}) {
+  switch (h.subject().kind) {
+    case Kind::kPlanner: return detail::make_typed<Planner>(h, params, scene);
+    case Kind::kController: return detail::make_typed<Controller>(h, params, scene);
+    case Kind::kCollision: return detail::make_typed<CollisionChecker>(h, params, scene);
+    case Kind::kScene: return detail::make_typed<SceneSource>(h, params, scene);
+    case Kind::kSimulator: return detail::make_typed<Simulator>(h, params, scene);
+  }
+  return false;
+}
+
+inline CaseResult case_metadata(Harness& h) {
+  const PluginRecord& r = h.subject();
+  std::string problems;
+  auto problem = [&](const std::string& p) { problems += (problems.empty() ? "" : "; ") + p; };
+  if (!std::regex_match(r.name, std::regex("[a-z][a-z0-9_]*(\\.[a-z0-9_]+)*")))
+    problem("name '" + r.name + "' is not lower_snake_case (dots allowed for families)");
+  if (!std::regex_match(r.version, std::regex("(0|[1-9][0-9]*)\\.(0|[1-9][0-9]*)\\.(0|[1-9][0-9]*)"
+                                               "(-[0-9A-Za-z.-]+)?(\\+[0-9A-Za-z.-]+)?")))
+    problem("version '" + r.version + "' is not a semantic version MAJOR.MINOR.PATCH");
+  if (r.description.empty()) problem("empty description");
+  if (!r.capabilities.empty() && !std::regex_match(r.capabilities, std::regex("[a-z0-9_]+( *, *[a-z0-9_]+)*")))
+    problem("capabilities '" + r.capabilities + "' is not a comma-separated list of lower_snake_case flags");
+  ParamSchema schema;
+  try {
+    schema = r.descriptor->schema();
+  } catch (const std::exception& e) {
+    return fail(std::string("schema() threw: ") + e.what());
+  }
+  std::set<std::string> names;
+  for (const auto& s : schema.specs()) {
+    const std::string where = "parameter '" + s.name + "'";
+    if (s.name.empty()) {
+      problem("a parameter has no name");
+      continue;
+    }
+    if (!names.insert(s.name).second) problem(where + " declared twice");
+    if (!std::regex_match(s.name, std::regex("[a-z][a-z0-9_]*"))) problem(where + ": name is not lower_snake_case");
+    if (s.doc.empty()) problem(where + ": no doc line");
+    if (!(s.min <= s.max)) problem(where + ": min > max");
+    if (s.type == ParamType::kChoice && s.choices.empty()) problem(where + ": a choice without choices");
+    if (s.required || s.type == ParamType::kNode) continue;
+    // The default must be parseable and within range: validate it on its own.
+    ParamSchema one;
+    one.add(s);
+    ConfigNode m = ConfigNode::make_map({"<default>", 0, 0}, "");
+    try {
+      if (!s.default_value.empty() || s.type != ParamType::kString)
+        m.set(s.name, parse_yaml(s.default_value, "<default of " + s.name + ">"));
+      (void)validate_params(one, m, r.name);
+    } catch (const std::exception& e) {
+      problem(where + ": default '" + s.default_value + "' is invalid: " + e.what());
+    }
+  }
+  if (!problems.empty()) return fail(problems);
+  return pass(std::to_string(schema.specs().size()) + " parameters, version " + r.version);
+}
+
+inline CaseResult case_abi(Harness& h) {
+  const Descriptor* d = h.subject().descriptor;
+  if (d->abi_version != kAbiVersion)
+    return fail("ABI mismatch: plugin " + std::to_string(d->abi_version) + ", core " + std::to_string(kAbiVersion));
+  if (d->descriptor_size != sizeof(Descriptor) || d->layout != layout_tag())
+    return fail("layout mismatch (descriptor size or layout tag)");
+  return pass("ABI " + std::to_string(d->abi_version));
+}
+
+inline CaseResult case_default_construct(Harness& h) {
+  const ConfigNode params = subject_params(h);
+  if (!construct_once(h, params)) return fail("the factory returned no object");
+  return pass();
+}
+
+/// One invalid value per parameter: wrong type, out of range (each finite bound), plus an
+/// unknown key. Each must be refused with a recede::Error whose message names the parameter.
+inline CaseResult case_invalid_params(Harness& h) {
+  const ConfigNode base = subject_params(h);
+  struct Bad {
+    std::string key, yaml, what;
+  };
+  std::vector<Bad> bad;
+  auto num = [](double v) {
+    char b[64];
+    std::snprintf(b, sizeof b, "%.17g", v);
+    return std::string(b);
+  };
+  for (const auto& s : h.schema().specs()) {
+    switch (s.type) {
+      case ParamType::kBool: bad.push_back({s.name, "not_a_bool", "wrong type"}); break;
+      case ParamType::kInt:
+        bad.push_back({s.name, "not_a_number", "wrong type"});
+        bad.push_back({s.name, "1.5", "not an integer"});
+        break;
+      case ParamType::kReal: bad.push_back({s.name, "not_a_number", "wrong type"}); break;
+      case ParamType::kRealVector: bad.push_back({s.name, "{a: 1}", "wrong type"}); break;
+      case ParamType::kChoice: bad.push_back({s.name, "no_such_choice_xyz", "not a choice"}); break;
+      case ParamType::kString:
+      case ParamType::kPath: bad.push_back({s.name, "[1, 2]", "wrong type"}); break;
+      case ParamType::kNode: bad.push_back({s.name, "[1, 2]", "wrong type"}); break;
+    }
+    const bool numeric = s.type == ParamType::kReal || s.type == ParamType::kInt;
+    const bool vec = s.type == ParamType::kRealVector;
+    const int n = s.length > 0 ? s.length : 1;
+    auto value = [&](double v) {
+      if (!vec) return num(v);
+      std::string y = "[";
+      for (int i = 0; i < n; ++i) y += (i ? ", " : "") + num(v);
+      return y + "]";
+    };
+    if (numeric || vec) {
+      const double span = std::isfinite(s.max - s.min) ? std::max(1.0, s.max - s.min) : 1.0;
+      if (std::isfinite(s.min)) {
+        double v = s.min - 0.5 * span;
+        if (s.type == ParamType::kInt) v = std::floor(s.min) - 1;
+        bad.push_back({s.name, value(v), "below its minimum"});
+      }
+      if (std::isfinite(s.max)) {
+        double v = s.max + 0.5 * span;
+        if (s.type == ParamType::kInt) v = std::ceil(s.max) + 1;
+        bad.push_back({s.name, value(v), "above its maximum"});
+      }
+    }
+  }
+  bad.push_back({"no_such_parameter_xyz", "1", "unknown key"});
+  int refused = 0;
+  for (const auto& b : bad) {
+    ConfigNode p = base;
+    p.set(b.key, parse_yaml(b.yaml, "<conformance " + b.key + ">"));
+    try {
+      const bool made = construct_once(h, p);
+      return fail("parameter '" + b.key + "' = " + b.yaml + " (" + b.what + ") was accepted" +
+                  (made ? "" : " (no object, no error)"));
+    } catch (const Error& e) {
+      if (std::string(e.what()).find(b.key) == std::string::npos)
+        return fail("parameter '" + b.key + "' = " + b.yaml + " (" + b.what +
+                    ") was refused, but the message does not name it: " + e.what());
+      ++refused;
+    } catch (const std::exception& e) {
+      return fail("parameter '" + b.key + "' = " + b.yaml + " (" + b.what +
+                  ") threw a non-recede exception: " + e.what());
+    }
+  }
+  return pass(std::to_string(refused) + " invalid values refused with the parameter named");
+}
+
+inline CaseResult case_lifecycle_memory(Harness& h) {
+  const ConfigNode params = subject_params(h);
+  const Scene scene = reference_scene(SceneId::kBoxes);
+  for (int i = 0; i < 5; ++i) construct_once(h, params, scene);  // warm-up (caches, first-use allocations)
+  malloc_trim(0);
+  const double before = resident_mb();
+  for (int i = 0; i < 100; ++i)
+    if (!construct_once(h, params, scene)) return fail("the factory returned no object");
+  malloc_trim(0);
+  const double growth = resident_mb() - before;
+  char msg[128];
+  std::snprintf(msg, sizeof msg, "RSS growth after 100 construct/destroy: %.2f MB (limit %.1f MB)", growth,
+                h.options().rss_growth_limit_mb);
+  return growth > h.options().rss_growth_limit_mb ? fail(msg) : pass(msg);
+}
+
+}  // namespace recede::conformance
