@@ -248,7 +248,13 @@ nlohmann::json json_number(double v) { return std::isfinite(v) ? nlohmann::json(
 
 void validate_pipeline_config(const ConfigNode& config) {
   Setup s = read_setup(config, nullptr);
-  if (s.scene_from_plugin) check_stage(s.scene_stage, Kind::kScene);
+  if (s.scene_from_plugin) {  // scene data is input too: load it (nothing runs)
+    StderrLogger logger(true);
+    RunContext context(*s.robot, s.scene, s.seed, logger);
+    auto source =
+        Registry::instance().create<SceneSource>(Kind::kScene, s.scene_stage.plugin, s.scene_stage.params, context);
+    (void)source->load();
+  }
   check_stage(s.collision, Kind::kCollision);
   check_stage(s.planner, Kind::kPlanner);
   check_stage(s.controller, Kind::kController);

@@ -1,2 +1,2 @@
 obstacles:
-  - {name: wall, type: box, size: [1.0, 0.05, 1.0], position: [0.6, 0.0, 0.5], orientation_xyzw: [0, 0, 0, 1]}
+  - {name: wall, type: box, size: [0.8, 0.05, 1.2], position: [0.75, 0.0, 0.5], orientation_xyzw: [0, 0, 0, 1]}
