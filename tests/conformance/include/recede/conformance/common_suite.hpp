@@ -2,12 +2,11 @@
 // Cases for every kind: metadata, ABI, parameter schema, default construction, refusal of invalid
 // parameters, construct/destroy without memory growth. (Determinism is per kind: see the kind
 // suites.)
-#include <malloc.h>
-#include <unistd.h>
-
 #include <fstream>
+#include <malloc.h>
 #include <regex>
 #include <set>
+#include <unistd.h>
 
 #include <recede/conformance/harness.hpp>
 
@@ -18,7 +17,8 @@ inline double resident_mb() {
   std::ifstream in("/proc/self/statm");
   long pages = 0, resident = 0;
   in >> pages >> resident;
-  return static_cast<double>(resident) * static_cast<double>(sysconf(_SC_PAGESIZE)) / (1024.0 * 1024.0);
+  return static_cast<double>(resident) * static_cast<double>(sysconf(_SC_PAGESIZE)) /
+         (1024.0 * 1024.0);
 }
 
 /// Parameters for constructing the subject: a scene plugin gets a reference scene file.
@@ -42,11 +42,16 @@ bool make_typed(Harness& h, const ConfigNode& params, const Scene& scene) {
 /// Creates and destroys the subject through its kind's interface; false if no object came back.
 inline bool construct_once(Harness& h, const ConfigNode& params, const Scene& scene = {}) {
   switch (h.subject().kind) {
-    case Kind::kPlanner: return detail::make_typed<Planner>(h, params, scene);
-    case Kind::kController: return detail::make_typed<Controller>(h, params, scene);
-    case Kind::kCollision: return detail::make_typed<CollisionChecker>(h, params, scene);
-    case Kind::kScene: return detail::make_typed<SceneSource>(h, params, scene);
-    case Kind::kSimulator: return detail::make_typed<Simulator>(h, params, scene);
+    case Kind::kPlanner:
+      return detail::make_typed<Planner>(h, params, scene);
+    case Kind::kController:
+      return detail::make_typed<Controller>(h, params, scene);
+    case Kind::kCollision:
+      return detail::make_typed<CollisionChecker>(h, params, scene);
+    case Kind::kScene:
+      return detail::make_typed<SceneSource>(h, params, scene);
+    case Kind::kSimulator:
+      return detail::make_typed<Simulator>(h, params, scene);
   }
   return false;
 }
@@ -58,11 +63,13 @@ inline CaseResult case_metadata(Harness& h) {
   if (!std::regex_match(r.name, std::regex("[a-z][a-z0-9_]*(\\.[a-z0-9_]+)*")))
     problem("name '" + r.name + "' is not lower_snake_case (dots allowed for families)");
   if (!std::regex_match(r.version, std::regex("(0|[1-9][0-9]*)\\.(0|[1-9][0-9]*)\\.(0|[1-9][0-9]*)"
-                                               "(-[0-9A-Za-z.-]+)?(\\+[0-9A-Za-z.-]+)?")))
+                                              "(-[0-9A-Za-z.-]+)?(\\+[0-9A-Za-z.-]+)?")))
     problem("version '" + r.version + "' is not a semantic version MAJOR.MINOR.PATCH");
   if (r.description.empty()) problem("empty description");
-  if (!r.capabilities.empty() && !std::regex_match(r.capabilities, std::regex("[a-z0-9_]+( *, *[a-z0-9_]+)*")))
-    problem("capabilities '" + r.capabilities + "' is not a comma-separated list of lower_snake_case flags");
+  if (!r.capabilities.empty() &&
+      !std::regex_match(r.capabilities, std::regex("[a-z0-9_]+( *, *[a-z0-9_]+)*")))
+    problem("capabilities '" + r.capabilities +
+            "' is not a comma-separated list of lower_snake_case flags");
   ParamSchema schema;
   try {
     schema = r.descriptor->schema();
@@ -77,10 +84,12 @@ inline CaseResult case_metadata(Harness& h) {
       continue;
     }
     if (!names.insert(s.name).second) problem(where + " declared twice");
-    if (!std::regex_match(s.name, std::regex("[a-z][a-z0-9_]*"))) problem(where + ": name is not lower_snake_case");
+    if (!std::regex_match(s.name, std::regex("[a-z][a-z0-9_]*")))
+      problem(where + ": name is not lower_snake_case");
     if (s.doc.empty()) problem(where + ": no doc line");
     if (!(s.min <= s.max)) problem(where + ": min > max");
-    if (s.type == ParamType::kChoice && s.choices.empty()) problem(where + ": a choice without choices");
+    if (s.type == ParamType::kChoice && s.choices.empty())
+      problem(where + ": a choice without choices");
     if (s.required || s.type == ParamType::kNode) continue;
     // The default must be parseable and within range: validate it on its own.
     ParamSchema one;
@@ -101,7 +110,8 @@ inline CaseResult case_metadata(Harness& h) {
 inline CaseResult case_abi(Harness& h) {
   const Descriptor* d = h.subject().descriptor;
   if (d->abi_version != kAbiVersion)
-    return fail("ABI mismatch: plugin " + std::to_string(d->abi_version) + ", core " + std::to_string(kAbiVersion));
+    return fail("ABI mismatch: plugin " + std::to_string(d->abi_version) + ", core " +
+                std::to_string(kAbiVersion));
   if (d->descriptor_size != sizeof(Descriptor) || d->layout != layout_tag())
     return fail("layout mismatch (descriptor size or layout tag)");
   return pass("ABI " + std::to_string(d->abi_version));
@@ -126,19 +136,32 @@ inline CaseResult case_invalid_params(Harness& h) {
     std::snprintf(b, sizeof b, "%.17g", v);
     return std::string(b);
   };
-  for (const auto& s : h.schema().specs()) {
+  const ParamSchema sch = h.schema();
+  for (const auto& s : sch.specs()) {
     switch (s.type) {
-      case ParamType::kBool: bad.push_back({s.name, "not_a_bool", "wrong type"}); break;
+      case ParamType::kBool:
+        bad.push_back({s.name, "not_a_bool", "wrong type"});
+        break;
       case ParamType::kInt:
         bad.push_back({s.name, "not_a_number", "wrong type"});
         bad.push_back({s.name, "1.5", "not an integer"});
         break;
-      case ParamType::kReal: bad.push_back({s.name, "not_a_number", "wrong type"}); break;
-      case ParamType::kRealVector: bad.push_back({s.name, "{a: 1}", "wrong type"}); break;
-      case ParamType::kChoice: bad.push_back({s.name, "no_such_choice_xyz", "not a choice"}); break;
+      case ParamType::kReal:
+        bad.push_back({s.name, "not_a_number", "wrong type"});
+        break;
+      case ParamType::kRealVector:
+        bad.push_back({s.name, "{a: 1}", "wrong type"});
+        break;
+      case ParamType::kChoice:
+        bad.push_back({s.name, "no_such_choice_xyz", "not a choice"});
+        break;
       case ParamType::kString:
-      case ParamType::kPath: bad.push_back({s.name, "[1, 2]", "wrong type"}); break;
-      case ParamType::kNode: bad.push_back({s.name, "[1, 2]", "wrong type"}); break;
+      case ParamType::kPath:
+        bad.push_back({s.name, "[1, 2]", "wrong type"});
+        break;
+      case ParamType::kNode:
+        bad.push_back({s.name, "[1, 2]", "wrong type"});
+        break;
     }
     const bool numeric = s.type == ParamType::kReal || s.type == ParamType::kInt;
     const bool vec = s.type == ParamType::kRealVector;
@@ -188,7 +211,8 @@ inline CaseResult case_invalid_params(Harness& h) {
 inline CaseResult case_lifecycle_memory(Harness& h) {
   const ConfigNode params = subject_params(h);
   const Scene scene = reference_scene(SceneId::kBoxes);
-  for (int i = 0; i < 5; ++i) construct_once(h, params, scene);  // warm-up (caches, first-use allocations)
+  for (int i = 0; i < 5; ++i)
+    construct_once(h, params, scene);  // warm-up (caches, first-use allocations)
   malloc_trim(0);
   const double before = resident_mb();
   for (int i = 0; i < 100; ++i)
@@ -196,8 +220,8 @@ inline CaseResult case_lifecycle_memory(Harness& h) {
   malloc_trim(0);
   const double growth = resident_mb() - before;
   char msg[128];
-  std::snprintf(msg, sizeof msg, "RSS growth after 100 construct/destroy: %.2f MB (limit %.1f MB)", growth,
-                h.options().rss_growth_limit_mb);
+  std::snprintf(msg, sizeof msg, "RSS growth after 100 construct/destroy: %.2f MB (limit %.1f MB)",
+                growth, h.options().rss_growth_limit_mb);
   return growth > h.options().rss_growth_limit_mb ? fail(msg) : pass(msg);
 }
 

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include <Eigen/Geometry>
+
 #include <recede/collision.hpp>
 #include <recede/config.hpp>
 #include <recede/context.hpp>
@@ -53,11 +54,11 @@ struct CaseEnd {
 struct SuiteOptions {
   int configurations_per_scene = 2000;  ///< collision agreement
   int distance_configurations = 200;
-  double fine_resolution_rad = 0.001;   ///< independent edge check of planner paths
-  double planner_time_limit_s = 2.0;    ///< for the reference problems
-  double time_limit_rel_slack = 0.10;   ///< respects its time limit within 10 % ...
+  double fine_resolution_rad = 0.001;    ///< independent edge check of planner paths
+  double planner_time_limit_s = 2.0;     ///< for the reference problems
+  double time_limit_rel_slack = 0.10;    ///< respects its time limit within 10 % ...
   double time_limit_abs_slack_s = 0.05;  ///< ... plus this
-  double rss_growth_limit_mb = 8.0;     ///< construct/destroy 100 times
+  double rss_growth_limit_mb = 8.0;      ///< construct/destroy 100 times
   std::uint64_t seed = 7;
   /// Values for parameters without a default (key -> YAML text), from `--set`.
   std::map<std::string, std::string> set_params;
@@ -75,7 +76,8 @@ inline RobotLoadOptions robot_files(const std::filesystem::path& dir) {
   std::sort(entries.begin(), entries.end());
   for (const auto& p : entries) {
     const std::string n = p.filename().string();
-    if (o.urdf.empty() && p.extension() == ".urdf" && n.find("spher") == std::string::npos) o.urdf = p;
+    if (o.urdf.empty() && p.extension() == ".urdf" && n.find("spher") == std::string::npos)
+      o.urdf = p;
     if (o.srdf.empty() && p.extension() == ".srdf") o.srdf = p;
   }
   if (fs::exists(dir / "limits.yaml")) o.limits = dir / "limits.yaml";
@@ -183,7 +185,8 @@ inline Scene reference_scene(SceneId id) {
       s.add(box("shelf_left", V(0.4, 0.02, 1.2), V(x0, 0.45, 0.6)));
       s.add(box("shelf_right", V(0.4, 0.02, 1.2), V(x0, -0.45, 0.6)));
       for (int k = 0; k < 4; ++k)
-        s.add(box("shelf_board" + std::to_string(k), V(0.4, 0.9, 0.02), V(x0, 0.0, 0.1 + 0.33 * k)));
+        s.add(
+            box("shelf_board" + std::to_string(k), V(0.4, 0.9, 0.02), V(x0, 0.0, 0.1 + 0.33 * k)));
       s.add(cylinder("bottle0", 0.03, 0.2, V(x0 - 0.1, 0.2, 0.21)));
       s.add(cylinder("bottle1", 0.03, 0.2, V(x0 - 0.05, -0.15, 0.54)));
       s.add(box("carton0", V(0.1, 0.15, 0.12), V(x0 - 0.08, -0.25, 0.17)));
@@ -205,9 +208,9 @@ inline Scene reference_scene(SceneId id) {
       // (-y side) and one at the goal's elbow (+y side): the elbow cannot get from one window
       // to the other without passing through an obstacle, so no path exists.
       const V shoulder(0.0, 0.0, 0.333);
-      const double r = 0.3266, cube = 0.09;
+      const double r = 0.3266, cube = 0.09, kWindow = 0.25;
       int k = 0;
-      for (double el = -0.35; el <= 1.5708; el += 0.2) {
+      for (double el = -0.55; el <= 1.5708 + 1e-9; el += 0.2) {
         const double ring = r * std::cos(el);
         const int n = std::max(1, static_cast<int>(std::ceil(2 * M_PI * ring / (cube * 0.8))));
         for (int i = 0; i < n; ++i) {
@@ -215,7 +218,7 @@ inline Scene reference_scene(SceneId id) {
           const V p = shoulder + V(ring * std::cos(az), ring * std::sin(az), r * std::sin(el));
           const V win_a = shoulder + r * V(0.0, -1.0, 0.0).normalized();
           const V win_b = shoulder + r * V(0.0, 1.0, 0.0).normalized();
-          if ((p - win_a).norm() < 0.17 || (p - win_b).norm() < 0.17) continue;
+          if ((p - win_a).norm() < kWindow || (p - win_b).norm() < kWindow) continue;
           s.add(box("cage" + std::to_string(k++), V(cube, cube, cube), p));
         }
       }
@@ -234,12 +237,14 @@ inline void write_scene_file(const Scene& scene, const std::filesystem::path& fi
     const Eigen::Quaterniond q(o.X_WO.R);
     out << "  - {name: " << o.name << ", type: " << to_string(o.shape.type);
     if (o.shape.type == ShapeType::kBox)
-      out << ", size: [" << o.shape.size.x() << ", " << o.shape.size.y() << ", " << o.shape.size.z() << "]";
+      out << ", size: [" << o.shape.size.x() << ", " << o.shape.size.y() << ", " << o.shape.size.z()
+          << "]";
     if (o.shape.type != ShapeType::kBox) out << ", radius: " << o.shape.radius;
     if (o.shape.type == ShapeType::kCylinder || o.shape.type == ShapeType::kCapsule)
       out << ", length: " << o.shape.length;
     out << ", position: [" << o.X_WO.p.x() << ", " << o.X_WO.p.y() << ", " << o.X_WO.p.z() << "]"
-        << ", orientation_xyzw: [" << q.x() << ", " << q.y() << ", " << q.z() << ", " << q.w() << "]}\n";
+        << ", orientation_xyzw: [" << q.x() << ", " << q.y() << ", " << q.z() << ", " << q.w()
+        << "]}\n";
   }
 }
 
@@ -262,16 +267,18 @@ class Harness final {
   /// SKIP when a required parameter has no value.
   ConfigNode default_params(const std::filesystem::path& scene_file = {}) const {
     ConfigNode m = ConfigNode::make_map({"<conformance>", 0, 0}, "params");
-    for (const auto& spec : schema().specs()) {
+    const ParamSchema sch = schema();
+    for (const auto& spec : sch.specs()) {
       auto it = options_.set_params.find(spec.name);
       if (it != options_.set_params.end()) {
         ConfigNode v = parse_yaml(it->second, "<--set " + spec.name + ">");
         m.set(spec.name, v);
       } else if (spec.required && spec.type == ParamType::kPath && !scene_file.empty()) {
-        m.set(spec.name, ConfigNode::make_scalar(scene_file.string(), {"<conformance>", 0, 0}, spec.name));
+        m.set(spec.name,
+              ConfigNode::make_scalar(scene_file.string(), {"<conformance>", 0, 0}, spec.name));
       } else if (spec.required) {
-        throw CaseEnd{skip("required parameter '" + spec.name + "' has no default: pass --set " + spec.name +
-                           "=VALUE")};
+        throw CaseEnd{skip("required parameter '" + spec.name + "' has no default: pass --set " +
+                           spec.name + "=VALUE")};
       }
     }
     return m;
@@ -283,8 +290,8 @@ class Harness final {
     return make_named<T>(subject_.kind, subject_.name, params, scene, seed);
   }
   template <class T>
-  PluginPtr<T> make_named(Kind kind, const std::string& name, const ConfigNode& params, const Scene& scene,
-                          std::uint64_t seed) {
+  PluginPtr<T> make_named(Kind kind, const std::string& name, const ConfigNode& params,
+                          const Scene& scene, std::uint64_t seed) {
     contexts_.push_back(std::make_unique<TestContext>(robot_, scene, seed));
     return Registry::instance().create<T>(kind, name, params, *contexts_.back());
   }
@@ -296,11 +303,13 @@ class Harness final {
 
   /// An independent FCL checker (the reference; default parameters, self-collision on).
   PluginPtr<CollisionChecker> reference_checker(const Scene& scene) {
-    return make_named<CollisionChecker>(Kind::kCollision, "fcl", ConfigNode::make_map({}, "params"), scene, 1);
+    return make_named<CollisionChecker>(Kind::kCollision, "fcl", ConfigNode::make_map({}, "params"),
+                                        scene, 1);
   }
   /// The reference kinematic simulator.
   PluginPtr<Simulator> reference_simulator() {
-    return make_named<Simulator>(Kind::kSimulator, "kinematic", ConfigNode::make_map({}, "params"), Scene{}, 1);
+    return make_named<Simulator>(Kind::kSimulator, "kinematic", ConfigNode::make_map({}, "params"),
+                                 Scene{}, 1);
   }
 
   /// Uniformly random configurations within the limits.
@@ -311,7 +320,8 @@ class Harness final {
     for (int k = 0; k < count; ++k) {
       JointVector q(dof());
       for (int i = 0; i < dof(); ++i)
-        q[i] = std::uniform_real_distribution<double>(limits().lower()[i], limits().upper()[i])(rng);
+        q[i] =
+            std::uniform_real_distribution<double>(limits().lower()[i], limits().upper()[i])(rng);
       out.push_back(q);
     }
     return out;

@@ -1,0 +1,129 @@
+#pragma once
+// Collision cases: agreement with the reference `fcl` backend on random configurations in each
+// reference scene. A configuration FCL finds in collision that the plugin calls free is a FAIL
+// (missed collision: a safety defect); the reverse (conservative) is counted, not failed.
+// Distance sign, concurrent queries ("thread_safe" only) and clone() independence.
+#include <atomic>
+#include <thread>
+
+#include <recede/conformance/common_suite.hpp>
+
+namespace recede::conformance {
+
+inline CaseResult collision_agreement(Harness& h, SceneId id) {
+  const Scene scene = reference_scene(id);
+  auto reference = h.reference_checker(scene);
+  auto subject = h.make<CollisionChecker>(h.default_params(), scene);
+  const auto qs =
+      h.random_configurations(h.options().configurations_per_scene, 1000 + static_cast<int>(id));
+  int missed = 0, conservative = 0, colliding = 0;
+  std::string first_missed;
+  for (const auto& q : qs) {
+    const bool ref = reference->in_collision(q);
+    const bool got = subject->in_collision(q);
+    colliding += ref ? 1 : 0;
+    if (ref && !got) {
+      if (missed++ == 0) first_missed = str(q);
+    }
+    if (!ref && got) ++conservative;
+  }
+  const std::string counts = std::to_string(qs.size()) + " configurations, " +
+                             std::to_string(colliding) + " in collision (fcl), " +
+                             std::to_string(conservative) + " conservative";
+  if (missed > 0)
+    return fail("missed " + std::to_string(missed) + " collisions in scene '" + to_string(id) +
+                "' (" + counts + "); first at " + first_missed);
+  return pass(counts);
+}
+inline CaseResult case_collision_empty(Harness& h) {
+  return collision_agreement(h, SceneId::kEmpty);
+}
+inline CaseResult case_collision_boxes(Harness& h) {
+  return collision_agreement(h, SceneId::kBoxes);
+}
+inline CaseResult case_collision_shelf(Harness& h) {
+  return collision_agreement(h, SceneId::kShelf);
+}
+
+/// distance() <= 0 where the plugin reports a collision, >= 0 where it reports free; and <= 0
+/// where the reference reports a collision.
+inline CaseResult case_collision_distance_sign(Harness& h) {
+  if (!h.subject().has_capability("distance")) return skip("no 'distance' capability");
+  const Scene scene = reference_scene(SceneId::kBoxes);
+  auto reference = h.reference_checker(scene);
+  auto subject = h.make<CollisionChecker>(h.default_params(), scene);
+  const auto qs = h.random_configurations(h.options().distance_configurations, 77);
+  for (const auto& q : qs) {
+    const bool got = subject->in_collision(q);
+    const double d = subject->distance(q).distance_m;
+    if (std::isnan(d)) return fail("distance is NaN at " + str(q));
+    if (got && d > 1e-6)
+      return fail("in collision but distance " + std::to_string(d) + " m at " + str(q));
+    if (!got && d < -1e-9)
+      return fail("free but distance " + std::to_string(d) + " m at " + str(q));
+    if (reference->in_collision(q) && d > 1e-6)
+      return fail("fcl finds a collision but the distance is " + std::to_string(d) + " m at " +
+                  str(q));
+  }
+  return pass(std::to_string(qs.size()) + " configurations");
+}
+
+/// Concurrent in_collision() calls on one object from 4 threads agree with a serial run.
+inline CaseResult case_collision_thread_safe(Harness& h) {
+  if (!h.subject().has_capability("thread_safe"))
+    return skip("no 'thread_safe' capability (clone per thread)");
+  const Scene scene = reference_scene(SceneId::kShelf);
+  auto subject = h.make<CollisionChecker>(h.default_params(), scene);
+  const auto qs = h.random_configurations(800, 99);
+  std::vector<char> serial(qs.size()), parallel(qs.size());
+  for (std::size_t i = 0; i < qs.size(); ++i) serial[i] = subject->in_collision(qs[i]);
+  std::vector<std::thread> threads;
+  std::atomic<int> errors{0};
+  for (int t = 0; t < 4; ++t)
+    threads.emplace_back([&, t] {
+      try {
+        for (std::size_t i = static_cast<std::size_t>(t); i < qs.size() * 4; i += 4) {
+          const std::size_t k = i % qs.size();
+          const char v = subject->in_collision(qs[k]);
+          if (v != serial[k]) ++errors;
+        }
+      } catch (...) {
+        ++errors;
+      }
+    });
+  for (auto& th : threads) th.join();
+  if (errors > 0)
+    return fail(std::to_string(errors.load()) + " concurrent answers differ from the serial ones");
+  return pass("4 threads x " + std::to_string(qs.size()) + " queries agree");
+}
+
+/// clone() gives an independent checker that agrees with the original (and outlives it).
+inline CaseResult case_collision_clone(Harness& h) {
+  const Scene scene = reference_scene(SceneId::kBoxes);
+  auto subject = h.make<CollisionChecker>(h.default_params(), scene);
+  std::unique_ptr<CollisionChecker> raw = subject->clone();
+  if (!raw) return fail("clone() returned null");
+  PluginPtr<CollisionChecker> copy = subject.adopt(std::move(raw));
+  const auto qs = h.random_configurations(500, 123);
+  std::vector<char> original(qs.size());
+  for (std::size_t i = 0; i < qs.size(); ++i) original[i] = subject->in_collision(qs[i]);
+  subject = PluginPtr<CollisionChecker>();  // the clone must not depend on the original
+  for (std::size_t i = 0; i < qs.size(); ++i)
+    if (copy->in_collision(qs[i]) != original[i]) return fail("clone disagrees at " + str(qs[i]));
+  return pass("clone agrees on " + std::to_string(qs.size()) +
+              " configurations after the original is gone");
+}
+
+/// Same configurations twice on two instances: same answers.
+inline CaseResult case_collision_determinism(Harness& h) {
+  const Scene scene = reference_scene(SceneId::kShelf);
+  auto a = h.make<CollisionChecker>(h.default_params(), scene, 5);
+  auto b = h.make<CollisionChecker>(h.default_params(), scene, 5);
+  const auto qs = h.random_configurations(500, 321);
+  for (const auto& q : qs)
+    if (a->in_collision(q) != b->in_collision(q) || a->in_collision(q) != b->in_collision(q))
+      return fail("different answers at " + str(q));
+  return pass();
+}
+
+}  // namespace recede::conformance
