@@ -7,6 +7,7 @@
 #include <recede/version.hpp>
 
 #include "commands.hpp"
+#include "conformance.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"recede: plugin-based MPC motion framework for robot arms"};
@@ -33,6 +34,20 @@ int main(int argc, char** argv) {
   plugins->add_option("name", plugin_name, "plugin name");
   plugins->add_option("--plugin-path", plugin_paths, "extra plugin folder (searched first)");
 
+  recede::cli::ConformanceArgs conf;
+  auto* conformance = app.add_subcommand("conformance", "run the conformance suite against plugins");
+  conformance->add_option("target", conf.target, "plugin library (.so) or plugin name");
+  conformance->add_option("--kind", conf.kind, "only plugins of this kind");
+  conformance->add_option("--junit", conf.junit, "write JUnit XML here");
+  conformance->add_option("--filter", conf.filter, "glob on case names, e.g. 'planner.*'");
+  conformance->add_option("--timeout-s", conf.timeout_s, "time limit per case [s] (default 30)");
+  conformance->add_option("--robot", conf.robot_dir, "reference robot folder (URDF, limits.yaml, SRDF)");
+  conformance->add_option("--plugin-path", conf.plugin_paths, "extra plugin folder (searched first)");
+  conformance->add_option("--set", conf.set_params, "NAME=VALUE for a parameter without a default");
+  conformance->add_flag("--all-builtin", conf.all_builtin, "every plugin that `recede plugins` lists");
+  conformance->add_flag("--list", conf.list, "list the applicable cases only");
+  conformance->add_flag("--verbose", conf.verbose, "keep the plugins' output");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -43,6 +58,7 @@ int main(int argc, char** argv) {
     if (*run) return recede::cli::run(run_args);
     if (*validate) return recede::cli::validate(validate_config, validate_overrides);
     if (*plugins) return recede::cli::plugins(plugin_name, plugin_paths);
+    if (*conformance) return recede::cli::conformance(conf);
   } catch (const recede::Error& e) {
     std::cerr << "recede: error: " << e.what() << "\n";
     return static_cast<int>(e.exit_code());
