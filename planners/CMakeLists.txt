@@ -1,1 +1,5 @@
 add_subdirectory(direct)
+add_subdirectory(common)
+add_subdirectory(rrt)
+add_subdirectory(ompl)
+add_subdirectory(best_of_k)

@@ -1,0 +1,217 @@
+#include "path_tools.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include <recede/collision.hpp>
+#include <recede/joint_limits.hpp>
+
+namespace recede::planners {
+
+std::uint64_t mix_seed(std::uint64_t problem_seed, std::uint64_t offset) noexcept {
+  std::uint64_t z = problem_seed + 0x9E3779B97F4A7C15ULL * (offset + 1);
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBULL;
+  return z ^ (z >> 31);
+}
+
+double path_length(const Path& path) {
+  double length = 0.0;
+  for (std::size_t i = 1; i < path.size(); ++i) length += (path[i] - path[i - 1]).norm();
+  return length;
+}
+
+void add_postprocess_params(ParamSchema& schema, int default_shortcut_iterations,
+                            bool default_simplify) {
+  schema.integer("shortcut_iterations", default_shortcut_iterations, 0, 1e7,
+                 "random shortcut attempts on the found path (seeded, motion-checked; 0 = none)");
+  schema.boolean("simplify", default_simplify,
+                 "remove redundant waypoints (collinear, or skippable by a valid straight edge)");
+  schema.real("final_check_resolution_rad", 0.001, "rad", 1e-5, 0.1,
+              "every edge of the returned path is re-checked at the finer of this and "
+              "resolution_rad");
+}
+
+PostProcessOptions read_postprocess_params(const Params& params, double resolution_rad) {
+  PostProcessOptions o;
+  o.shortcut_iterations = static_cast<int>(params.get_int("shortcut_iterations"));
+  o.simplify = params.get_bool("simplify");
+  o.resolution_rad = resolution_rad;
+  o.final_check_resolution_rad = params.get_real("final_check_resolution_rad");
+  return o;
+}
+
+int remove_collinear(Path& path, double tol) {
+  if (path.size() < 2) return 0;
+  const std::size_t before = path.size();
+  Path distinct;  // consecutive duplicates dropped; the exact endpoints kept
+  distinct.reserve(path.size());
+  distinct.push_back(path.front());
+  for (std::size_t i = 1; i + 1 < path.size(); ++i)
+    if ((path[i] - distinct.back()).norm() > tol) distinct.push_back(path[i]);
+  if (distinct.size() > 1 && (path.back() - distinct.back()).norm() <= tol) distinct.pop_back();
+  distinct.push_back(path.back());
+  Path out;
+  out.reserve(distinct.size());
+  out.push_back(distinct.front());
+  for (std::size_t i = 1; i + 1 < distinct.size(); ++i) {
+    const JointVector& a = out.back();
+    const JointVector& b = distinct[i];
+    const JointVector ac = distinct[i + 1] - a;
+    const double len2 = ac.squaredNorm();
+    if (len2 > 0.0) {
+      const double t = (b - a).dot(ac) / len2;
+      if (t > 0.0 && t < 1.0 && (a + t * ac - b).norm() <= tol) continue;  // on the segment
+    }
+    out.push_back(b);
+  }
+  out.push_back(distinct.back());
+  path = std::move(out);
+  return static_cast<int>(before - path.size());
+}
+
+int remove_redundant(Path& path, CollisionChecker& checker, double resolution_rad,
+                     const Termination* termination) {
+  if (path.size() < 3) return 0;
+  const std::size_t before = path.size();
+  Path out;
+  out.reserve(path.size());
+  out.push_back(path.front());
+  for (std::size_t i = 1; i + 1 < path.size(); ++i) {
+    const bool stop = termination != nullptr && termination->expired();
+    if (!stop && checker.motion_valid(out.back(), path[i + 1], resolution_rad)) continue;
+    out.push_back(path[i]);
+  }
+  out.push_back(path.back());
+  path = std::move(out);
+  return static_cast<int>(before - path.size());
+}
+
+namespace {
+
+/// The point at arc length s along the path, and the index of the edge it lies on.
+JointVector point_at(const Path& path, const std::vector<double>& cumulative, double s,
+                     std::size_t& edge) {
+  auto it = std::upper_bound(cumulative.begin(), cumulative.end(), s);
+  std::size_t i = static_cast<std::size_t>(std::max<std::ptrdiff_t>(it - cumulative.begin(), 1));
+  i = std::min(i, path.size() - 1);
+  edge = i - 1;  // between path[i-1] and path[i]
+  const double len = cumulative[i] - cumulative[i - 1];
+  const double t = len > 0.0 ? std::clamp((s - cumulative[i - 1]) / len, 0.0, 1.0) : 0.0;
+  return path[i - 1] + t * (path[i] - path[i - 1]);
+}
+
+}  // namespace
+
+int shortcut(Path& path, CollisionChecker& checker, double resolution_rad, int iterations,
+             std::mt19937_64& rng, const Termination* termination) {
+  int accepted = 0;
+  std::vector<double> cumulative;
+  for (int it = 0; it < iterations && path.size() >= 3; ++it) {
+    if (termination != nullptr && termination->expired()) break;
+    cumulative.assign(path.size(), 0.0);
+    for (std::size_t i = 1; i < path.size(); ++i)
+      cumulative[i] = cumulative[i - 1] + (path[i] - path[i - 1]).norm();
+    const double total = cumulative.back();
+    if (!(total > 0.0)) break;
+    std::uniform_real_distribution<double> u(0.0, total);
+    double s0 = u(rng), s1 = u(rng);
+    if (s0 > s1) std::swap(s0, s1);
+    std::size_t e0 = 0, e1 = 0;
+    const JointVector a = point_at(path, cumulative, s0, e0);
+    const JointVector b = point_at(path, cumulative, s1, e1);
+    if (e0 == e1) continue;  // same edge: already straight
+    // The replacement must be shorter than the stretch it replaces (by more than rounding).
+    if ((b - a).norm() >= (s1 - s0) - 1e-9) continue;
+    if (!checker.motion_valid(a, b, resolution_rad)) continue;
+    Path out;
+    out.reserve(path.size());
+    out.insert(out.end(), path.begin(), path.begin() + static_cast<std::ptrdiff_t>(e0) + 1);
+    if ((a - out.back()).norm() > 1e-12) out.push_back(a);
+    if ((b - path[e1 + 1]).norm() > 1e-12) out.push_back(b);
+    out.insert(out.end(), path.begin() + static_cast<std::ptrdiff_t>(e1) + 1, path.end());
+    path = std::move(out);
+    ++accepted;
+  }
+  return accepted;
+}
+
+bool path_valid(const Path& path, CollisionChecker& checker, double resolution_rad, int* bad_edge) {
+  if (path.size() == 1) {
+    const bool ok = !checker.in_collision(path.front());
+    if (!ok && bad_edge != nullptr) *bad_edge = 0;
+    return ok;
+  }
+  for (std::size_t i = 1; i < path.size(); ++i) {
+    if (!checker.motion_valid(path[i - 1], path[i], resolution_rad)) {
+      if (bad_edge != nullptr) *bad_edge = static_cast<int>(i - 1);
+      return false;
+    }
+  }
+  return true;
+}
+
+bool postprocess(Path& path, CollisionChecker& checker, const PostProcessOptions& options,
+                 std::mt19937_64& rng, const Termination* termination,
+                 std::map<std::string, double>* stats) {
+  const Path original = path;
+  const double length_before = path_length(path);
+  int removed = remove_collinear(path);
+  if (options.simplify)
+    removed += remove_redundant(path, checker, options.resolution_rad, termination);
+  int shortcuts = 0;
+  if (options.shortcut_iterations > 0) {
+    shortcuts = shortcut(path, checker, options.resolution_rad, options.shortcut_iterations, rng,
+                         termination);
+    if (options.simplify)
+      removed += remove_redundant(path, checker, options.resolution_rad, termination);
+    removed += remove_collinear(path);
+  }
+  const double fine = std::min(options.resolution_rad, options.final_check_resolution_rad);
+  bool ok = path_valid(path, checker, fine);
+  bool reverted = false;
+  if (!ok && path != original) {
+    path = original;
+    reverted = true;
+    ok = path_valid(path, checker, fine);
+  }
+  if (stats != nullptr) {
+    (*stats)["path_length_raw_rad"] = length_before;
+    (*stats)["path_length_rad"] = path_length(path);
+    (*stats)["waypoints_removed"] = removed;
+    (*stats)["shortcuts_accepted"] = shortcuts;
+    (*stats)["final_check_resolution_rad"] = fine;
+    (*stats)["final_check_reverted"] = reverted ? 1.0 : 0.0;
+  }
+  return ok;
+}
+
+std::optional<PlanResult> check_endpoints(const PlanningProblem& problem, const char* planner) {
+  if (problem.checker == nullptr || problem.limits == nullptr)
+    throw std::invalid_argument(std::string(planner) + ": the problem needs a checker and limits");
+  const int dof = problem.limits->dof();
+  if (problem.start.size() != dof || problem.goal.size() != dof)
+    throw std::invalid_argument(std::string(planner) +
+                                ": start/goal size differs from the limits' " +
+                                std::to_string(dof) + " joints");
+  PlanResult r;
+  if (!problem.limits->contains(problem.start)) {
+    r.status = PlanStatus::kInvalidStart;
+    r.message = "start outside the joint limits";
+  } else if (problem.checker->in_collision(problem.start)) {
+    r.status = PlanStatus::kInvalidStart;
+    r.message = "start in collision";
+  } else if (!problem.limits->contains(problem.goal)) {
+    r.status = PlanStatus::kInvalidGoal;
+    r.message = "goal outside the joint limits";
+  } else if (problem.checker->in_collision(problem.goal)) {
+    r.status = PlanStatus::kInvalidGoal;
+    r.message = "goal in collision";
+  } else {
+    return std::nullopt;
+  }
+  return r;
+}
+
+}  // namespace recede::planners

@@ -1,0 +1,74 @@
+#pragma once
+// Shared planner utilities: seeding, endpoint checks, path post-processing (shortcutting and
+// redundant-waypoint removal, both with the collision backend's motion check) and the final
+// fine-resolution re-check every planner applies before returning a path.
+// Units: joint positions [rad]; resolutions are the largest per-joint step between checked
+// samples [rad] (CollisionChecker::motion_valid semantics). Threading: functions use only their
+// arguments; pass one checker per thread.
+#include <cstdint>
+#include <optional>
+#include <random>
+#include <string>
+
+#include <recede/params.hpp>
+#include <recede/planner.hpp>
+#include <recede/types.hpp>
+
+namespace recede::planners {
+
+/// splitmix64-style mix of the problem's seed and a plugin `seed` offset (deterministic).
+std::uint64_t mix_seed(std::uint64_t problem_seed, std::uint64_t offset) noexcept;
+
+/// Euclidean joint-space length of a path [rad].
+double path_length(const Path& path);
+
+/// Post-processing options, read from the common parameters (see add_postprocess_params).
+struct PostProcessOptions {
+  int shortcut_iterations = 100;  ///< random shortcut attempts (0 = none)
+  bool simplify = true;           ///< remove redundant waypoints (collinear or skippable)
+  double resolution_rad = 0.005;  ///< motion-check resolution of new edges [rad]
+  /// Resolution of the final re-check of every edge of the returned path [rad]; the finer of
+  /// this and resolution_rad is used.
+  double final_check_resolution_rad = 0.001;
+};
+
+/// Adds `shortcut_iterations`, `simplify` and `final_check_resolution_rad` to a schema (the
+/// planner declares `resolution_rad` itself).
+void add_postprocess_params(ParamSchema& schema, int default_shortcut_iterations = 100,
+                            bool default_simplify = true);
+PostProcessOptions read_postprocess_params(const Params& params, double resolution_rad);
+
+/// Drops consecutive duplicates and exactly collinear interior waypoints (no collision checks:
+/// the swept set is unchanged). Returns the number of waypoints removed.
+int remove_collinear(Path& path, double tol = 1e-9);
+
+/// Greedy single pass: drops waypoint i when the edge from the last kept waypoint to i+1 passes
+/// the motion check. Endpoints are kept. Returns the number removed.
+int remove_redundant(Path& path, CollisionChecker& checker, double resolution_rad,
+                     const Termination* termination = nullptr);
+
+/// Random shortcutting: `iterations` times picks two random points along the path (by arc
+/// length, possibly inside edges) and replaces the stretch between them with a straight edge
+/// when it passes the motion check. Endpoints are kept. Returns the number of accepted shortcuts.
+int shortcut(Path& path, CollisionChecker& checker, double resolution_rad, int iterations,
+             std::mt19937_64& rng, const Termination* termination = nullptr);
+
+/// True when every edge passes checker.motion_valid at resolution_rad. On failure *bad_edge (if
+/// given) receives the index of the first failing edge.
+bool path_valid(const Path& path, CollisionChecker& checker, double resolution_rad,
+                int* bad_edge = nullptr);
+
+/// Applies the options to a valid path: simplify, shortcut, simplify again, then re-checks every
+/// edge at the finest resolution. If the processed path fails the final check the input path is
+/// re-checked and returned instead; if that fails too, returns false (path unchanged). The
+/// termination only stops the optional steps; the final check always runs.
+bool postprocess(Path& path, CollisionChecker& checker, const PostProcessOptions& options,
+                 std::mt19937_64& rng, const Termination* termination,
+                 std::map<std::string, double>* stats = nullptr);
+
+/// Checks start and goal (size, limits, collision). Returns a filled result with kInvalidStart
+/// or kInvalidGoal when one is bad, nullopt when both are fine. Throws std::invalid_argument on
+/// misuse (no checker or limits, wrong sizes).
+std::optional<PlanResult> check_endpoints(const PlanningProblem& problem, const char* planner);
+
+}  // namespace recede::planners

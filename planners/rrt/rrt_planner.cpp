@@ -1,0 +1,259 @@
+// planner: rrt — RRT (Kuffner & LaValle) with goal bias, or RRT-Connect with `bidirectional`.
+// Uniform sampling inside the joint limits, nearest neighbour by a bucket k-d tree (linear scan
+// for the first nodes), fixed Euclidean step, every node and edge motion-checked by the collision
+// backend at `resolution_rad`. Seeded from PlanningProblem::seed mixed with the `seed` parameter:
+// the same problem and parameters give the same path. Single-threaded.
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <string>
+
+#include <recede/collision.hpp>
+#include <recede/context.hpp>
+#include <recede/planner.hpp>
+#include <recede/plugin_export.hpp>
+
+#include "kd_tree.hpp"
+#include "path_tools.hpp"
+
+namespace recede::planners {
+namespace {
+
+struct RrtOptions {
+  double step_size_rad = 0.3;
+  double goal_bias = 0.05;
+  double goal_tolerance_rad = 0.3;
+  double resolution_rad = 0.005;
+  bool bidirectional = false;
+  std::uint64_t seed = 0;
+  std::int64_t max_nodes = 1000000;
+  PostProcessOptions post;
+};
+
+/// One search tree: points in a k-d tree, parent indices beside them.
+struct Tree {
+  KdTree nn;
+  std::vector<int> parent;
+  int add(const JointVector& q, int parent_index) {
+    parent.push_back(parent_index);
+    return nn.add(q);
+  }
+  /// Root-to-node waypoints.
+  Path branch(int node) const {
+    Path out;
+    for (int i = node; i >= 0; i = parent[static_cast<std::size_t>(i)]) out.push_back(nn.point(i));
+    std::reverse(out.begin(), out.end());
+    return out;
+  }
+};
+
+enum class Extend { kTrapped, kAdvanced, kReached };
+
+class RrtPlanner final : public Planner {
+ public:
+  explicit RrtPlanner(RrtOptions options) : o_(std::move(options)) {}
+
+  PlanResult plan(const PlanningProblem& problem, const Termination& term) override {
+    const std::uint64_t checks0 = problem.checker != nullptr ? problem.checker->checks() : 0;
+    PlanResult r;
+    if (auto bad = check_endpoints(problem, "rrt")) {
+      r = std::move(*bad);
+    } else {
+      r = o_.bidirectional ? plan_connect(problem, term) : plan_single(problem, term);
+    }
+    r.planning_time_s = term.elapsed_s();
+    r.collision_checks = problem.checker->checks() - checks0;
+    return r;
+  }
+
+ private:
+  struct Run {
+    const PlanningProblem& problem;
+    const Termination& term;
+    std::mt19937_64 rng;
+    std::uniform_real_distribution<double> unit{0.0, 1.0};
+    JointVector sample;
+    std::int64_t nodes = 0;
+  };
+
+  void sample_uniform(Run& run) const {
+    const JointVector& lo = run.problem.limits->lower();
+    const JointVector& hi = run.problem.limits->upper();
+    run.sample.resize(lo.size());
+    for (int i = 0; i < lo.size(); ++i) run.sample[i] = lo[i] + (hi[i] - lo[i]) * run.unit(run.rng);
+  }
+
+  /// One step of `tree` towards q; `added` receives the new node's index.
+  Extend extend(Run& run, Tree& tree, const JointVector& q, int& added) const {
+    const int near = tree.nn.nearest(q);
+    const JointVector& q_near = tree.nn.point(near);
+    const double d = (q - q_near).norm();
+    if (d <= 1e-12) {
+      added = near;
+      return Extend::kReached;
+    }
+    const bool reach = d <= o_.step_size_rad;
+    const JointVector q_new =
+        reach ? JointVector(q) : JointVector(q_near + (q - q_near) * (o_.step_size_rad / d));
+    if (!run.problem.checker->motion_valid(q_near, q_new, o_.resolution_rad))
+      return Extend::kTrapped;
+    added = tree.add(q_new, near);
+    ++run.nodes;
+    return reach ? Extend::kReached : Extend::kAdvanced;
+  }
+
+  PlanResult finish(Run& run, Path path, PlanResult r) const {
+    std::mt19937_64 post_rng(mix_seed(run.problem.seed, o_.seed ^ 0x5eedULL));
+    r.stats["nodes"] = static_cast<double>(run.nodes);
+    const bool ok = postprocess(path, *run.problem.checker, o_.post, post_rng, &run.term, &r.stats);
+    if (!ok) {
+      r.status = PlanStatus::kInfeasible;
+      r.message = "the found path failed the final fine-resolution re-check";
+      return r;
+    }
+    path.front() = run.problem.start;  // bit-exact endpoints
+    path.back() = run.problem.goal;
+    r.path = std::move(path);
+    r.status = PlanStatus::kSolved;
+    return r;
+  }
+
+  PlanResult out_of_budget(const Run& run, PlanResult r) const {
+    r.stats["nodes"] = static_cast<double>(run.nodes);
+    if (run.nodes >= o_.max_nodes) {
+      r.status = PlanStatus::kInfeasible;
+      r.message = "no path within max_nodes = " + std::to_string(o_.max_nodes);
+    } else {
+      r.status = PlanStatus::kTimeout;
+      r.message =
+          "no path within the time limit (" + std::to_string(run.term.time_limit_s()) + " s)";
+    }
+    return r;
+  }
+
+  PlanResult plan_single(const PlanningProblem& problem, const Termination& term) const {
+    Run run{problem, term, std::mt19937_64(mix_seed(problem.seed, o_.seed)), {}, {}, 0};
+    PlanResult r;
+    Tree tree;
+    tree.add(problem.start, -1);
+    const JointVector& goal = problem.goal;
+    auto try_goal = [&](int node) -> bool {
+      const JointVector& q = tree.nn.point(node);
+      const double d = (goal - q).norm();
+      if (d > o_.goal_tolerance_rad) return false;
+      return d == 0.0 || problem.checker->motion_valid(q, goal, o_.resolution_rad);
+    };
+    if (try_goal(0)) {
+      Path path = tree.branch(0);
+      if ((goal - problem.start).norm() > 0.0) path.push_back(goal);
+      return finish(run, std::move(path), std::move(r));
+    }
+    std::int64_t iterations = 0;
+    while (!term.expired() && run.nodes < o_.max_nodes) {
+      ++iterations;
+      const bool to_goal = run.unit(run.rng) < o_.goal_bias;
+      if (!to_goal) sample_uniform(run);
+      int added = -1;
+      if (extend(run, tree, to_goal ? goal : run.sample, added) == Extend::kTrapped) continue;
+      if (try_goal(added)) {
+        Path path = tree.branch(added);
+        if ((goal - tree.nn.point(added)).norm() > 0.0) path.push_back(goal);
+        r.stats["iterations"] = static_cast<double>(iterations);
+        return finish(run, std::move(path), std::move(r));
+      }
+    }
+    r.stats["iterations"] = static_cast<double>(iterations);
+    return out_of_budget(run, std::move(r));
+  }
+
+  PlanResult plan_connect(const PlanningProblem& problem, const Termination& term) const {
+    Run run{problem, term, std::mt19937_64(mix_seed(problem.seed, o_.seed)), {}, {}, 0};
+    PlanResult r;
+    Tree trees[2];
+    trees[0].add(problem.start, -1);
+    trees[1].add(problem.goal, -1);
+    // The direct edge first (cheap, and the common case in free space).
+    if (problem.checker->motion_valid(problem.start, problem.goal, o_.resolution_rad)) {
+      r.stats["iterations"] = 0;
+      return finish(run, Path{problem.start, problem.goal}, std::move(r));
+    }
+    std::int64_t iterations = 0;
+    int a = 0;
+    while (!term.expired() && run.nodes < o_.max_nodes) {
+      ++iterations;
+      sample_uniform(run);
+      int added_a = -1;
+      if (extend(run, trees[a], run.sample, added_a) != Extend::kTrapped) {
+        const JointVector target = trees[a].nn.point(added_a);
+        const int b = 1 - a;
+        int added_b = -1;
+        Extend e = Extend::kAdvanced;
+        while (e == Extend::kAdvanced && run.nodes < o_.max_nodes)
+          e = extend(run, trees[b], target, added_b);
+        if (e == Extend::kReached) {
+          Path from_a = trees[a].branch(added_a);
+          Path from_b = trees[b].branch(added_b);  // root of b ... target
+          from_b.pop_back();                       // == target, already the end of from_a
+          std::reverse(from_b.begin(), from_b.end());
+          from_a.insert(from_a.end(), from_b.begin(), from_b.end());
+          if (a == 1) std::reverse(from_a.begin(), from_a.end());
+          r.stats["iterations"] = static_cast<double>(iterations);
+          r.stats["start_tree_nodes"] = trees[0].nn.size();
+          r.stats["goal_tree_nodes"] = trees[1].nn.size();
+          return finish(run, std::move(from_a), std::move(r));
+        }
+      }
+      a = 1 - a;
+    }
+    r.stats["iterations"] = static_cast<double>(iterations);
+    return out_of_budget(run, std::move(r));
+  }
+
+  RrtOptions o_;
+};
+
+ParamSchema schema() {
+  ParamSchema s;
+  s.real("step_size_rad", 0.3, "rad", 1e-4, 100.0,
+         "largest Euclidean joint-space distance a new node is placed from its parent");
+  s.real("goal_bias", 0.05, "", 0.0, 1.0,
+         "probability of sampling the goal instead of a uniform sample (single-tree RRT only)");
+  s.real("goal_tolerance_rad", 0.3, "rad", 0.0, 100.0,
+         "a node this close (Euclidean) to the goal is connected to it if the edge is valid");
+  s.real("resolution_rad", 0.005, "rad", 1e-5, 0.1,
+         "motion-check resolution: largest per-joint step between checked samples (the validator "
+         "uses 0.005)");
+  s.boolean("bidirectional", false, "RRT-Connect: grow trees from start and goal and connect them");
+  s.integer("seed", 0, 0, 9007199254740992.0,
+            "offset mixed with the problem's seed (the run seed); same seeds give the same path");
+  s.integer("max_nodes", 1000000, 2, 1e9, "node budget; exhausted = infeasible");
+  add_postprocess_params(s);
+  return s;
+}
+
+std::unique_ptr<PluginObject> create(const Params& p, Context&) {
+  RrtOptions o;
+  o.step_size_rad = p.get_real("step_size_rad");
+  o.goal_bias = p.get_real("goal_bias");
+  o.goal_tolerance_rad = p.get_real("goal_tolerance_rad");
+  o.resolution_rad = p.get_real("resolution_rad");
+  o.bidirectional = p.get_bool("bidirectional");
+  o.seed = static_cast<std::uint64_t>(p.get_int("seed"));
+  o.max_nodes = p.get_int("max_nodes");
+  o.post = read_postprocess_params(p, o.resolution_rad);
+  return std::make_unique<RrtPlanner>(std::move(o));
+}
+
+}  // namespace
+}  // namespace recede::planners
+
+RECEDE_PLUGIN(
+    rrt, (recede::PluginInfo{
+             .kind = recede::Kind::kPlanner,
+             .name = "rrt",
+             .version = "1.0.0",
+             .description =
+                 "RRT with goal bias, or RRT-Connect (bidirectional); k-d tree nearest neighbour",
+             .capabilities = "deterministic,seeded",
+             .schema = &recede::planners::schema,
+             .create = &recede::planners::create}))

@@ -1,0 +1,137 @@
+// planner: rrt — through the registry, with the real fcl backend.
+#include <gtest/gtest.h>
+
+#include <recede/error.hpp>
+#include <recede/registry.hpp>
+
+#include "planner_test_support.hpp"
+
+namespace recede::planners {
+namespace {
+
+using testing::q;
+
+struct Case {
+  const char* name;
+  const char* params;
+};
+void PrintTo(const Case& c, std::ostream* os) { *os << c.name; }
+
+class RrtTest : public ::testing::TestWithParam<Case> {
+ protected:
+  void SetUp() override { testing::scan_plugins(); }
+  PluginPtr<Planner> make(testing::TestContext& ctx, const std::string& extra = "") {
+    std::string text = GetParam().params;
+    if (!extra.empty()) text += (text.empty() ? "" : "\n") + extra;
+    return ctx.make_planner("rrt", testing::yaml(text));
+  }
+};
+
+TEST_P(RrtTest, FreeSpace) {
+  auto s = testing::make_setup(testing::planar_arm(), Scene());
+  testing::TestContext ctx(s.robot, s.scene);
+  auto planner = make(ctx);
+  const auto problem = s.problem(q({-1, 0.5, 0.2}), q({1.5, -0.5, 1.0}));
+  const PlanResult r = planner->plan(problem, Termination(5.0));
+  testing::expect_solution(r, problem, s.robot, s.scene);
+  if (std::string(GetParam().name) != "raw") EXPECT_EQ(r.path.size(), 2u);  // shortcut to one edge
+  EXPECT_GT(r.collision_checks, 0u);
+}
+
+TEST_P(RrtTest, Wall) {
+  auto s = testing::make_setup(testing::planar_arm(), testing::wall_scene());
+  testing::TestContext ctx(s.robot, s.scene);
+  auto planner = make(ctx);
+  const auto problem = s.problem(q({1.2, 0, 0}), q({-1.2, 0, 0}));
+  ASSERT_FALSE(s.checker->motion_valid(problem.start, problem.goal, 0.005));
+  const PlanResult r = planner->plan(problem, Termination(10.0));
+  testing::expect_solution(r, problem, s.robot, s.scene);
+  EXPECT_GE(r.path.size(), 3u);
+}
+
+TEST_P(RrtTest, NarrowPassage) {
+  auto s = testing::make_setup(testing::planar_arm(), testing::narrow_scene());
+  testing::TestContext ctx(s.robot, s.scene);
+  auto planner = make(ctx);
+  const auto problem = s.problem(q({0, 0, 0}), q({1.2, 0, 0}));
+  const PlanResult r = planner->plan(problem, Termination(20.0));
+  testing::expect_solution(r, problem, s.robot, s.scene);
+}
+
+TEST_P(RrtTest, InvalidStartAndGoal) {
+  auto s = testing::make_setup(testing::planar_arm(), testing::wall_scene());
+  testing::TestContext ctx(s.robot, s.scene);
+  auto planner = make(ctx);
+  const JointVector free = q({1.2, 0, 0});
+  const JointVector in_wall = q({0, 0, 0});
+  EXPECT_EQ(planner->plan(s.problem(in_wall, free), Termination(1.0)).status,
+            PlanStatus::kInvalidStart);
+  EXPECT_EQ(planner->plan(s.problem(free, in_wall), Termination(1.0)).status,
+            PlanStatus::kInvalidGoal);
+  EXPECT_EQ(planner->plan(s.problem(free, q({3.2, 0, 0})), Termination(1.0)).status,
+            PlanStatus::kInvalidGoal);
+  EXPECT_EQ(planner->plan(s.problem(q({0, -3.0, 0}), free), Termination(1.0)).status,
+            PlanStatus::kInvalidStart);
+}
+
+TEST_P(RrtTest, SealedGoalTimesOut) {
+  auto s = testing::make_setup(testing::planar_arm(), testing::sealed_scene());
+  testing::TestContext ctx(s.robot, s.scene);
+  auto planner = make(ctx);
+  const auto problem = s.problem(q({0, 0, 0}), q({2.5, 0, 0}));
+  ASSERT_FALSE(s.checker->in_collision(problem.goal));
+  const PlanResult r = planner->plan(problem, Termination(0.5));
+  EXPECT_EQ(r.status, PlanStatus::kTimeout) << r.message;
+  EXPECT_TRUE(r.path.empty());
+  EXPECT_GE(r.planning_time_s, 0.5);
+}
+
+TEST_P(RrtTest, DeterministicForTheSameSeed) {
+  auto s = testing::make_setup(testing::planar_arm(), testing::wall_scene());
+  testing::TestContext ctx(s.robot, s.scene);
+  auto a = make(ctx);
+  auto b = make(ctx);
+  const auto problem = s.problem(q({1.2, 0, 0}), q({-1.2, 0, 0}), 42);
+  const PlanResult ra = a->plan(problem, Termination(10.0));
+  const PlanResult rb = b->plan(problem, Termination(10.0));
+  const PlanResult ra2 = a->plan(problem, Termination(10.0));
+  ASSERT_EQ(ra.status, PlanStatus::kSolved);
+  EXPECT_EQ(ra.path, rb.path);
+  EXPECT_EQ(ra.path, ra2.path);
+  auto c = make(ctx, "seed: 5");
+  const PlanResult rc = c->plan(problem, Termination(10.0));
+  ASSERT_EQ(rc.status, PlanStatus::kSolved);
+  EXPECT_NE(ra.path, rc.path) << "a different seed offset should give a different path";
+}
+
+INSTANTIATE_TEST_SUITE_P(Variants, RrtTest,
+                         ::testing::Values(Case{"rrt", ""}, Case{"connect", "bidirectional: true"},
+                                           Case{"raw", "shortcut_iterations: 0\nsimplify: false"}),
+                         [](const auto& info) { return std::string(info.param.name); });
+
+TEST(Rrt, PandaAroundAWall) {
+  if (!testing::panda_available()) GTEST_SKIP() << "no /work/shared/panda_reference";
+  testing::scan_plugins();
+  auto s = testing::make_setup(testing::panda(), testing::panda_wall_scene());
+  testing::TestContext ctx(s.robot, s.scene);
+  const auto problem =
+      s.problem(q({-1.2, 0.3, 0, -1.8, 0, 2.0, 0.785}), q({1.2, 0.3, 0, -1.8, 0, 2.0, 0.785}));
+  for (const char* params : {"bidirectional: true", "bidirectional: false"}) {
+    auto planner = ctx.make_planner("rrt", testing::yaml(params));
+    const PlanResult r = planner->plan(problem, Termination(20.0));
+    SCOPED_TRACE(params);
+    testing::expect_solution(r, problem, s.robot, s.scene);
+  }
+}
+
+TEST(Rrt, BadParametersAreConfigErrors) {
+  testing::scan_plugins();
+  const RobotModel robot = testing::planar_arm();
+  const Scene scene;
+  testing::TestContext ctx(robot, scene);
+  EXPECT_THROW(ctx.make_planner("rrt", testing::yaml("goal_bias: 2")), ConfigError);
+  EXPECT_THROW(ctx.make_planner("rrt", testing::yaml("step_size: 0.1")), ConfigError);
+}
+
+}  // namespace
+}  // namespace recede::planners
