@@ -209,26 +209,32 @@ DistanceResult FclChecker::distance(const JointVector& q) {
   DistanceResult best;
   best.distance_m = std::numeric_limits<double>::infinity();
   const int nr = static_cast<int>(m.robot_geoms.size());
-  auto consider = [&](fcl::CollisionObjectd& a, fcl::CollisionObjectd& b, int ia, int ib) {
+  // Bounding spheres give a lower bound on every pair's distance: skip pairs that cannot beat
+  // the best so far (exact result, far fewer narrow-phase calls).
+  auto consider = [&](fcl::CollisionObjectd& a, fcl::CollisionObjectd& b, int ia, int ib, double lower_bound) {
+    if (lower_bound >= best.distance_m) return;
     s.distance_result.clear();
     double d = fcl::distance(&a, &b, s.distance_request, s.distance_result);
-    if (d < 0) {
-      // Penetrating: FCL's signed distance for primitives; for BVHs it may only say "in
-      // collision" (-1): report a negative sentinel of at least the collision.
-      s.result.clear();
-      d = std::min(d, 0.0);
-    }
+    if (d < 0) d = std::min(d, 0.0);  // BVH pairs may only report "in collision" (-1)
     if (d < best.distance_m) {
       best.distance_m = d;
       best.body_a = ia;
       best.body_b = ib;
     }
   };
-  for (int i = 0; i < nr; ++i)
-    for (std::size_t o = 0; o < m.obstacles.size(); ++o)
-      consider(s.robot_objects[static_cast<std::size_t>(i)], s.obstacle_objects[o], i, nr + static_cast<int>(o));
-  for (const auto& [a, b] : m.self_pairs)
-    consider(s.robot_objects[static_cast<std::size_t>(a)], s.robot_objects[static_cast<std::size_t>(b)], a, b);
+  for (int i = 0; i < nr; ++i) {
+    const double ri = m.robot_geoms[static_cast<std::size_t>(i)].radius;
+    for (std::size_t o = 0; o < m.obstacles.size(); ++o) {
+      const auto& ob = m.obstacles[o];
+      const double lb = (s.centers[static_cast<std::size_t>(i)] - ob.center).norm() - ri - ob.radius;
+      consider(s.robot_objects[static_cast<std::size_t>(i)], s.obstacle_objects[o], i, nr + static_cast<int>(o), lb);
+    }
+  }
+  for (const auto& [a, b] : m.self_pairs) {
+    const auto ua = static_cast<std::size_t>(a), ub = static_cast<std::size_t>(b);
+    const double lb = (s.centers[ua] - s.centers[ub]).norm() - m.robot_geoms[ua].radius - m.robot_geoms[ub].radius;
+    consider(s.robot_objects[ua], s.robot_objects[ub], a, b, lb);
+  }
   return best;
 }
 
