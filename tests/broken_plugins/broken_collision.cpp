@@ -1,0 +1,55 @@
+// Deliberately broken collision backends:
+//   broken_blind     never reports a collision (a missed collision is a safety defect)
+//   broken_segfault  dereferences a null pointer in in_collision()
+#include <recede/collision.hpp>
+#include <recede/plugin_export.hpp>
+
+namespace {
+
+class Blind final : public recede::CollisionChecker {
+ public:
+  bool in_collision(const recede::JointVector&) override { return false; }
+  recede::DistanceResult distance(const recede::JointVector&) override { return {1.0, -1, -1}; }
+  std::unique_ptr<recede::CollisionChecker> clone() const override {
+    return std::make_unique<Blind>();
+  }
+  std::string body_name(int) const override { return "?"; }
+};
+
+class Segfault final : public recede::CollisionChecker {
+ public:
+  bool in_collision(const recede::JointVector& q) override {
+    volatile int* null = nullptr;
+    *null = static_cast<int>(q.size());  // SIGSEGV, deliberately
+    return false;
+  }
+  recede::DistanceResult distance(const recede::JointVector&) override { return {1.0, -1, -1}; }
+  std::unique_ptr<recede::CollisionChecker> clone() const override {
+    return std::make_unique<Segfault>();
+  }
+  std::string body_name(int) const override { return "?"; }
+};
+
+recede::ParamSchema no_params() { return {}; }
+std::unique_ptr<recede::PluginObject> make_blind(const recede::Params&, recede::Context&) {
+  return std::make_unique<Blind>();
+}
+std::unique_ptr<recede::PluginObject> make_segfault(const recede::Params&, recede::Context&) {
+  return std::make_unique<Segfault>();
+}
+
+}  // namespace
+
+RECEDE_PLUGIN(broken_blind, (recede::PluginInfo{.kind = recede::Kind::kCollision,
+                                                .name = "broken_blind",
+                                                .version = "0.0.1",
+                                                .description = "BROKEN: never reports a collision",
+                                                .schema = &no_params,
+                                                .create = &make_blind}))
+RECEDE_PLUGIN(broken_segfault,
+              (recede::PluginInfo{.kind = recede::Kind::kCollision,
+                                  .name = "broken_segfault",
+                                  .version = "0.0.1",
+                                  .description = "BROKEN: segfaults in in_collision()",
+                                  .schema = &no_params,
+                                  .create = &make_segfault}))
