@@ -1,9 +1,11 @@
 // Core hot paths: forward kinematics of the Panda, and the fcl backend's in_collision for the
 // Panda (primitive model) against a 10-box scene. Median over repetitions:
-//   build/bench/recede_core_bench --benchmark_repetitions=10 --benchmark_report_aggregates_only=true
+//   build/bench/recede_core_bench --benchmark_repetitions=10
+//   --benchmark_report_aggregates_only=true
+#include <random>
+
 #include <benchmark/benchmark.h>
 
-#include <random>
 #include <recede/robot_model.hpp>
 #include <recede/scene.hpp>
 
@@ -25,7 +27,8 @@ std::vector<recede::JointVector> configurations(const recede::RobotModel& m, int
   for (int k = 0; k < count; ++k) {
     recede::JointVector q(m.dof());
     for (int i = 0; i < m.dof(); ++i)
-      q[i] = std::uniform_real_distribution<double>(m.limits().lower()[i], m.limits().upper()[i])(rng);
+      q[i] =
+          std::uniform_real_distribution<double>(m.limits().lower()[i], m.limits().upper()[i])(rng);
     out.push_back(q);
   }
   return out;

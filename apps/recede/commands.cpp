@@ -2,11 +2,12 @@
 
 #include <iomanip>
 #include <iostream>
+#include <sstream>
+
 #include <recede/config.hpp>
 #include <recede/pipeline.hpp>
 #include <recede/registry.hpp>
 #include <recede/version.hpp>
-#include <sstream>
 
 namespace recede::cli {
 
@@ -18,7 +19,8 @@ int run(const RunArgs& args) {
   options.quiet = args.quiet;
   const RunOutcome outcome = run_pipeline(config, options);
   std::cout << (outcome.success ? "success" : "FAILED") << ": " << outcome.message << "\n";
-  std::cout << "results in " << args.out_dir << "/ (metrics.json, trajectory.csv, config.resolved.yaml)\n";
+  std::cout << "results in " << args.out_dir
+            << "/ (metrics.json, trajectory.csv, config.resolved.yaml)\n";
   return static_cast<int>(outcome.exit_code);
 }
 
@@ -36,7 +38,8 @@ std::string range_text(const ParamSpec& s) {
     for (const auto& c : s.choices) out += (out.empty() ? "" : "|") + c;
     return out;
   }
-  if (s.type != ParamType::kReal && s.type != ParamType::kInt && s.type != ParamType::kRealVector) return "";
+  if (s.type != ParamType::kReal && s.type != ParamType::kInt && s.type != ParamType::kRealVector)
+    return "";
   std::ostringstream os;
   os << "[" << s.min << ", " << s.max << "]";
   return os.str();
@@ -49,30 +52,36 @@ int plugins(const std::string& name, const std::vector<std::string>& paths) {
   registry.scan(extra);
   const std::vector<PluginRecord> all = registry.list();
   if (name.empty()) {
-    std::cout << std::left << std::setw(11) << "KIND" << std::setw(22) << "NAME" << std::setw(9) << "VERSION"
-              << std::setw(46) << "LIBRARY" << "DESCRIPTION\n";
+    std::cout << std::left << std::setw(11) << "KIND" << std::setw(22) << "NAME" << std::setw(9)
+              << "VERSION" << std::setw(46) << "LIBRARY"
+              << "DESCRIPTION\n";
     for (const auto& r : all)
-      std::cout << std::left << std::setw(11) << to_string(r.kind) << std::setw(22) << r.name << std::setw(9)
-                << r.version << std::setw(46) << r.library.string() << " " << r.description << "\n";
-    std::cout << all.size() << " plugins (recede " << RECEDE_VERSION_STRING << ", plugin ABI " << RECEDE_ABI_VERSION
-              << ")\n";
+      std::cout << std::left << std::setw(11) << to_string(r.kind) << std::setw(22) << r.name
+                << std::setw(9) << r.version << std::setw(46) << r.library.string() << " "
+                << r.description << "\n";
+    std::cout << all.size() << " plugins (recede " << RECEDE_VERSION_STRING << ", plugin ABI "
+              << RECEDE_ABI_VERSION << ")\n";
     return 0;
   }
   int shown = 0;
   for (const auto& r : all) {
     if (r.name != name) continue;
     ++shown;
-    std::cout << to_string(r.kind) << " '" << r.name << "' " << r.version << " — " << r.description << "\n"
+    std::cout << to_string(r.kind) << " '" << r.name << "' " << r.version << " — " << r.description
+              << "\n"
               << "  library: " << r.library.string() << "\n"
               << "  capabilities: " << (r.capabilities.empty() ? "(none)" : r.capabilities) << "\n"
               << "  parameters:\n";
     const ParamSchema schema = registry.schema(r.kind, r.name);
     if (schema.specs().empty()) std::cout << "    (none)\n";
     for (const auto& s : schema.specs()) {
-      std::cout << "    " << std::left << std::setw(24) << s.name << std::setw(8) << to_string(s.type)
-                << " default " << std::setw(12) << (s.required ? "(required)" : s.default_value.empty() ? "\"\"" : s.default_value)
-                << " unit " << std::setw(8) << (s.unit.empty() ? "-" : s.unit) << " range " << std::setw(22)
-                << range_text(s) << " " << s.doc << "\n";
+      std::cout << "    " << std::left << std::setw(24) << s.name << std::setw(8)
+                << to_string(s.type) << " default " << std::setw(12)
+                << (s.required                ? "(required)"
+                    : s.default_value.empty() ? "\"\""
+                                              : s.default_value)
+                << " unit " << std::setw(8) << (s.unit.empty() ? "-" : s.unit) << " range "
+                << std::setw(22) << range_text(s) << " " << s.doc << "\n";
     }
   }
   if (shown == 0) {

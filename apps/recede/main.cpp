@@ -1,8 +1,9 @@
 // recede — the command-line front end. Exit codes: 0 success, 2 invalid usage or config,
 // 3 plugin load error, 4 the task failed.
+#include <iostream>
+
 #include <CLI/CLI.hpp>
 
-#include <iostream>
 #include <recede/error.hpp>
 #include <recede/version.hpp>
 
@@ -17,34 +18,42 @@ int main(int argc, char** argv) {
   recede::cli::RunArgs run_args;
   auto* run = app.add_subcommand("run", "plan, control and simulate a pipeline config");
   run->add_option("config", run_args.config, "pipeline YAML")->required();
-  run->add_option("--out", run_args.out_dir, "output folder (metrics.json, trajectory.csv, config.resolved.yaml)");
-  run->add_option("--set", run_args.overrides, "override a config value: KEY.PATH=VALUE (repeatable)");
+  run->add_option("--out", run_args.out_dir,
+                  "output folder (metrics.json, trajectory.csv, config.resolved.yaml)");
+  run->add_option("--set", run_args.overrides,
+                  "override a config value: KEY.PATH=VALUE (repeatable)");
   run->add_option("--seed", run_args.seed, "random seed (overrides the config's seed)");
   run->add_flag("--quiet", run_args.quiet, "warnings and errors only");
 
   std::string validate_config;
   std::vector<std::string> validate_overrides;
-  auto* validate = app.add_subcommand("validate", "check a config and every plugin parameter without running");
+  auto* validate =
+      app.add_subcommand("validate", "check a config and every plugin parameter without running");
   validate->add_option("config", validate_config, "pipeline YAML")->required();
   validate->add_option("--set", validate_overrides, "override a config value: KEY.PATH=VALUE");
 
   std::string plugin_name;
   std::vector<std::string> plugin_paths;
-  auto* plugins = app.add_subcommand("plugins", "list plugins, or show one plugin's parameter schema");
+  auto* plugins =
+      app.add_subcommand("plugins", "list plugins, or show one plugin's parameter schema");
   plugins->add_option("name", plugin_name, "plugin name");
   plugins->add_option("--plugin-path", plugin_paths, "extra plugin folder (searched first)");
 
   recede::cli::ConformanceArgs conf;
-  auto* conformance = app.add_subcommand("conformance", "run the conformance suite against plugins");
+  auto* conformance =
+      app.add_subcommand("conformance", "run the conformance suite against plugins");
   conformance->add_option("target", conf.target, "plugin library (.so) or plugin name");
   conformance->add_option("--kind", conf.kind, "only plugins of this kind");
   conformance->add_option("--junit", conf.junit, "write JUnit XML here");
   conformance->add_option("--filter", conf.filter, "glob on case names, e.g. 'planner.*'");
   conformance->add_option("--timeout-s", conf.timeout_s, "time limit per case [s] (default 30)");
-  conformance->add_option("--robot", conf.robot_dir, "reference robot folder (URDF, limits.yaml, SRDF)");
-  conformance->add_option("--plugin-path", conf.plugin_paths, "extra plugin folder (searched first)");
+  conformance->add_option("--robot", conf.robot_dir,
+                          "reference robot folder (URDF, limits.yaml, SRDF)");
+  conformance->add_option("--plugin-path", conf.plugin_paths,
+                          "extra plugin folder (searched first)");
   conformance->add_option("--set", conf.set_params, "NAME=VALUE for a parameter without a default");
-  conformance->add_flag("--all-builtin", conf.all_builtin, "every plugin that `recede plugins` lists");
+  conformance->add_flag("--all-builtin", conf.all_builtin,
+                        "every plugin that `recede plugins` lists");
   conformance->add_flag("--list", conf.list, "list the applicable cases only");
   conformance->add_flag("--verbose", conf.verbose, "keep the plugins' output");
 

@@ -1,9 +1,10 @@
 // The only FCL include of the fcl backend.
 #include "fcl_backend.hpp"
 
+#include <algorithm>
+
 #include <fcl/fcl.h>
 
-#include <algorithm>
 #include <recede/collision/mesh.hpp>
 #include <recede/error.hpp>
 
@@ -18,10 +19,12 @@ Geometry make_geometry(const Shape& shape, double padding, const std::string& wh
     case ShapeType::kBox:
       return std::make_shared<fcl::Boxd>(shape.size.x() + 2 * padding, shape.size.y() + 2 * padding,
                                          shape.size.z() + 2 * padding);
-    case ShapeType::kSphere: return std::make_shared<fcl::Sphered>(shape.radius + padding);
+    case ShapeType::kSphere:
+      return std::make_shared<fcl::Sphered>(shape.radius + padding);
     case ShapeType::kCylinder:
       return std::make_shared<fcl::Cylinderd>(shape.radius + padding, shape.length + 2 * padding);
-    case ShapeType::kCapsule: return std::make_shared<fcl::Capsuled>(shape.radius + padding, shape.length);
+    case ShapeType::kCapsule:
+      return std::make_shared<fcl::Capsuled>(shape.radius + padding, shape.length);
     case ShapeType::kMesh: {
       const TriangleMesh mesh = load_mesh(shape.file, shape.scale);
       auto bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
@@ -35,25 +38,32 @@ Geometry make_geometry(const Shape& shape, double padding, const std::string& wh
       bvh->endModel();
       return bvh;
     }
-    case ShapeType::kOctree: break;
+    case ShapeType::kOctree:
+      break;
   }
-  throw ConfigError(what + ": shape type '" + to_string(shape.type) + "' is not supported by the fcl backend",
-                    {shape.file, 0, 0});
+  throw ConfigError(
+      what + ": shape type '" + to_string(shape.type) + "' is not supported by the fcl backend",
+      {shape.file, 0, 0});
 }
 
 /// Radius of a sphere about the shape's frame origin that contains it [m].
 double bounding_radius(const Shape& s, double padding) {
   switch (s.type) {
-    case ShapeType::kBox: return 0.5 * s.size.norm() + std::sqrt(3.0) * padding;
-    case ShapeType::kSphere: return s.radius + padding;
-    case ShapeType::kCylinder: return std::hypot(s.radius + padding, 0.5 * s.length + padding);
-    case ShapeType::kCapsule: return 0.5 * s.length + s.radius + padding;
+    case ShapeType::kBox:
+      return 0.5 * s.size.norm() + std::sqrt(3.0) * padding;
+    case ShapeType::kSphere:
+      return s.radius + padding;
+    case ShapeType::kCylinder:
+      return std::hypot(s.radius + padding, 0.5 * s.length + padding);
+    case ShapeType::kCapsule:
+      return 0.5 * s.length + s.radius + padding;
     case ShapeType::kMesh: {
       double r = 0;
       for (const auto& v : load_mesh(s.file, s.scale).vertices) r = std::max(r, v.norm());
       return r + padding;
     }
-    case ShapeType::kOctree: break;
+    case ShapeType::kOctree:
+      break;
   }
   return std::numeric_limits<double>::infinity();
 }
@@ -116,20 +126,23 @@ FclChecker::FclChecker(const RobotModel& robot, const Scene& scene, const FclOpt
   const RobotModel& r = model->robot;
   for (int l = 0; l < r.num_links(); ++l) {
     for (const auto& g : r.links()[static_cast<std::size_t>(l)].collision) {
-      const std::string what = "link '" + r.links()[static_cast<std::size_t>(l)].name + "' geometry '" + g.name + "'";
+      const std::string what =
+          "link '" + r.links()[static_cast<std::size_t>(l)].name + "' geometry '" + g.name + "'";
       if (g.shape.type == ShapeType::kMesh && !options.use_meshes)
-        throw ConfigError(what + " is a mesh and use_meshes is false", {r.urdf_path().string(), 0, 0});
+        throw ConfigError(what + " is a mesh and use_meshes is false",
+                          {r.urdf_path().string(), 0, 0});
       if (g.shape.type == ShapeType::kMesh && !std::filesystem::exists(g.shape.file))
-        throw ConfigError(what + ": mesh '" + g.shape.file +
-                              "' not found (set robot.package_paths or RECEDE_PACKAGE_PATH)",
-                          {r.urdf_path().string(), r.links()[static_cast<std::size_t>(l)].urdf_line, 0});
+        throw ConfigError(
+            what + ": mesh '" + g.shape.file +
+                "' not found (set robot.package_paths or RECEDE_PACKAGE_PATH)",
+            {r.urdf_path().string(), r.links()[static_cast<std::size_t>(l)].urdf_line, 0});
       model->robot_geoms.push_back({l, make_geometry(g.shape, options.padding_m, what), g.X_LG,
                                     bounding_radius(g.shape, options.padding_m), g.name});
     }
   }
   for (const auto& o : scene.obstacles()) {
-    Model::ObstacleGeom og{make_geometry(o.shape, 0.0, "obstacle '" + o.name + "'"), to_fcl(o.X_WO), o.X_WO.p,
-                           bounding_radius(o.shape, 0.0), o.name};
+    Model::ObstacleGeom og{make_geometry(o.shape, 0.0, "obstacle '" + o.name + "'"), to_fcl(o.X_WO),
+                           o.X_WO.p, bounding_radius(o.shape, 0.0), o.name};
     model->obstacles.push_back(std::move(og));
   }
   if (options.self_collision) {
@@ -153,7 +166,9 @@ std::unique_ptr<CollisionChecker> FclChecker::clone() const {
   return std::unique_ptr<CollisionChecker>(new FclChecker(model_));  // private constructor
 }
 
-int FclChecker::num_robot_geometries() const { return static_cast<int>(model_->robot_geoms.size()); }
+int FclChecker::num_robot_geometries() const {
+  return static_cast<int>(model_->robot_geoms.size());
+}
 int FclChecker::num_self_pairs() const { return static_cast<int>(model_->self_pairs.size()); }
 
 std::string FclChecker::body_name(int body) const {
@@ -168,7 +183,8 @@ std::string FclChecker::body_name(int body) const {
 }
 
 namespace {
-void place(const std::vector<Pose>& X_WL, const auto& g, fcl::CollisionObjectd& obj, Eigen::Vector3d& center) {
+void place(const std::vector<Pose>& X_WL, const auto& g, fcl::CollisionObjectd& obj,
+           Eigen::Vector3d& center) {
   const Pose X_WG = X_WL[static_cast<std::size_t>(g.link)] * g.X_LG;
   obj.setTransform(X_WG.R, X_WG.p);
   center = X_WG.p;
@@ -180,22 +196,27 @@ bool FclChecker::in_collision(const JointVector& q) {
   const Model& m = *model_;
   Scratch& s = *scratch_;
   m.robot.forward_kinematics(q, s.X_WL);
-  for (std::size_t i = 0; i < m.robot_geoms.size(); ++i) place(s.X_WL, m.robot_geoms[i], s.robot_objects[i], s.centers[i]);
+  for (std::size_t i = 0; i < m.robot_geoms.size(); ++i)
+    place(s.X_WL, m.robot_geoms[i], s.robot_objects[i], s.centers[i]);
   for (std::size_t i = 0; i < m.robot_geoms.size(); ++i) {
     const double ri = m.robot_geoms[i].radius;
     for (std::size_t o = 0; o < m.obstacles.size(); ++o) {
       const auto& ob = m.obstacles[o];
       if ((s.centers[i] - ob.center).squaredNorm() > (ri + ob.radius) * (ri + ob.radius)) continue;
       s.result.clear();
-      if (fcl::collide(&s.robot_objects[i], &s.obstacle_objects[o], s.request, s.result) > 0) return true;
+      if (fcl::collide(&s.robot_objects[i], &s.obstacle_objects[o], s.request, s.result) > 0)
+        return true;
     }
   }
   for (const auto& [a, b] : m.self_pairs) {
-    const double r = m.robot_geoms[static_cast<std::size_t>(a)].radius + m.robot_geoms[static_cast<std::size_t>(b)].radius;
-    if ((s.centers[static_cast<std::size_t>(a)] - s.centers[static_cast<std::size_t>(b)]).squaredNorm() > r * r) continue;
+    const double r = m.robot_geoms[static_cast<std::size_t>(a)].radius +
+                     m.robot_geoms[static_cast<std::size_t>(b)].radius;
+    if ((s.centers[static_cast<std::size_t>(a)] - s.centers[static_cast<std::size_t>(b)])
+            .squaredNorm() > r * r)
+      continue;
     s.result.clear();
-    if (fcl::collide(&s.robot_objects[static_cast<std::size_t>(a)], &s.robot_objects[static_cast<std::size_t>(b)],
-                     s.request, s.result) > 0)
+    if (fcl::collide(&s.robot_objects[static_cast<std::size_t>(a)],
+                     &s.robot_objects[static_cast<std::size_t>(b)], s.request, s.result) > 0)
       return true;
   }
   return false;
@@ -205,13 +226,15 @@ DistanceResult FclChecker::distance(const JointVector& q) {
   const Model& m = *model_;
   Scratch& s = *scratch_;
   m.robot.forward_kinematics(q, s.X_WL);
-  for (std::size_t i = 0; i < m.robot_geoms.size(); ++i) place(s.X_WL, m.robot_geoms[i], s.robot_objects[i], s.centers[i]);
+  for (std::size_t i = 0; i < m.robot_geoms.size(); ++i)
+    place(s.X_WL, m.robot_geoms[i], s.robot_objects[i], s.centers[i]);
   DistanceResult best;
   best.distance_m = std::numeric_limits<double>::infinity();
   const int nr = static_cast<int>(m.robot_geoms.size());
   // Bounding spheres give a lower bound on every pair's distance: skip pairs that cannot beat
   // the best so far (exact result, far fewer narrow-phase calls).
-  auto consider = [&](fcl::CollisionObjectd& a, fcl::CollisionObjectd& b, int ia, int ib, double lower_bound) {
+  auto consider = [&](fcl::CollisionObjectd& a, fcl::CollisionObjectd& b, int ia, int ib,
+                      double lower_bound) {
     if (lower_bound >= best.distance_m) return;
     s.distance_result.clear();
     double d = fcl::distance(&a, &b, s.distance_request, s.distance_result);
@@ -226,13 +249,16 @@ DistanceResult FclChecker::distance(const JointVector& q) {
     const double ri = m.robot_geoms[static_cast<std::size_t>(i)].radius;
     for (std::size_t o = 0; o < m.obstacles.size(); ++o) {
       const auto& ob = m.obstacles[o];
-      const double lb = (s.centers[static_cast<std::size_t>(i)] - ob.center).norm() - ri - ob.radius;
-      consider(s.robot_objects[static_cast<std::size_t>(i)], s.obstacle_objects[o], i, nr + static_cast<int>(o), lb);
+      const double lb =
+          (s.centers[static_cast<std::size_t>(i)] - ob.center).norm() - ri - ob.radius;
+      consider(s.robot_objects[static_cast<std::size_t>(i)], s.obstacle_objects[o], i,
+               nr + static_cast<int>(o), lb);
     }
   }
   for (const auto& [a, b] : m.self_pairs) {
     const auto ua = static_cast<std::size_t>(a), ub = static_cast<std::size_t>(b);
-    const double lb = (s.centers[ua] - s.centers[ub]).norm() - m.robot_geoms[ua].radius - m.robot_geoms[ub].radius;
+    const double lb = (s.centers[ua] - s.centers[ub]).norm() - m.robot_geoms[ua].radius -
+                      m.robot_geoms[ub].radius;
     consider(s.robot_objects[ua], s.robot_objects[ub], a, b, lb);
   }
   return best;

@@ -24,10 +24,12 @@ std::unique_ptr<recede::PluginObject> create(const recede::Params& p, recede::Co
 
 }  // namespace
 
-RECEDE_PLUGIN(fcl, (recede::PluginInfo{.kind = recede::Kind::kCollision,
-                                       .name = "fcl",
-                                       .version = "1.0.0",
-                                       .description = "FCL 0.7: primitives and meshes, robot-vs-scene and self-collision",
-                                       .capabilities = "distance,self_collision,meshes",
-                                       .schema = &schema,
-                                       .create = &create}))
+RECEDE_PLUGIN(
+    fcl, (recede::PluginInfo{
+             .kind = recede::Kind::kCollision,
+             .name = "fcl",
+             .version = "1.0.0",
+             .description = "FCL 0.7: primitives and meshes, robot-vs-scene and self-collision",
+             .capabilities = "distance,self_collision,meshes",
+             .schema = &schema,
+             .create = &create}))

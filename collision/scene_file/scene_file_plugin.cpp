@@ -15,22 +15,25 @@ class SceneFile final : public recede::SceneSource {
 
 recede::ParamSchema schema() {
   recede::ParamSchema s;
-  s.path("file", "", "scene YAML: {obstacles: [{type, size|radius|length, position, orientation_xyzw}]}", true);
+  s.path("file", "",
+         "scene YAML: {obstacles: [{type, size|radius|length, position, orientation_xyzw}]}", true);
   return s;
 }
 
 std::unique_ptr<recede::PluginObject> create(const recede::Params& p, recede::Context&) {
   const std::filesystem::path file = p.get_path("file");
-  if (!std::filesystem::exists(file)) p.fail("file", "scene file '" + file.string() + "' does not exist");
+  if (!std::filesystem::exists(file))
+    p.fail("file", "scene file '" + file.string() + "' does not exist");
   return std::make_unique<SceneFile>(file);
 }
 
 }  // namespace
 
-RECEDE_PLUGIN(scene_file, (recede::PluginInfo{.kind = recede::Kind::kScene,
-                                              .name = "scene_file",
-                                              .version = "1.0.0",
-                                              .description = "obstacles from a recede scene YAML file",
-                                              .capabilities = "",
-                                              .schema = &schema,
-                                              .create = &create}))
+RECEDE_PLUGIN(scene_file,
+              (recede::PluginInfo{.kind = recede::Kind::kScene,
+                                  .name = "scene_file",
+                                  .version = "1.0.0",
+                                  .description = "obstacles from a recede scene YAML file",
+                                  .capabilities = "",
+                                  .schema = &schema,
+                                  .create = &create}))

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+
 #include <recede/error.hpp>
 #include <recede/triple_integrator.hpp>
 
@@ -42,14 +43,16 @@ void SCurveController::start(const ControlTask& task) {
   if (!(task.control_period_s > 0)) throw TaskError("scurve: control period must be > 0");
   const JointLimits& L = *task.limits;
   const int n = L.dof();
-  if (task.start.q.size() != n) throw TaskError("scurve: the start state has the wrong number of joints");
+  if (task.start.q.size() != n)
+    throw TaskError("scurve: the start state has the wrong number of joints");
   if (task.start.qd.cwiseAbs().maxCoeff() > 1e-9 || task.start.qdd.cwiseAbs().maxCoeff() > 1e-9)
     throw TaskError("scurve: starts only from rest (use an MPC controller for moving starts)");
   if ((task.path.front() - task.start.q).cwiseAbs().maxCoeff() > 1e-9)
     throw TaskError("scurve: the path does not begin at the start state");
   for (std::size_t i = 0; i < task.path.size(); ++i)
     if (task.path[i].size() != n || !task.path[i].allFinite() || !L.contains(task.path[i], 1e-9))
-      throw TaskError("scurve: waypoint " + std::to_string(i) + " is outside the joint limits or malformed");
+      throw TaskError("scurve: waypoint " + std::to_string(i) +
+                      " is outside the joint limits or malformed");
   dt_ = task.control_period_s;
   blocks_.clear();
   long step = 0;
@@ -83,7 +86,8 @@ void SCurveController::start(const ControlTask& task) {
   cursor_ = 0;
   predicted_ = task.start;
   predicted_step_ = 0;
-  message_ = "planned " + std::to_string(duration_s_) + " s over " + std::to_string(task.path.size() - 1) + " segments";
+  message_ = "planned " + std::to_string(duration_s_) + " s over " +
+             std::to_string(task.path.size() - 1) + " segments";
 }
 
 ControlStatus SCurveController::step(double t_s, const JointState& state, Command& out) noexcept {
@@ -97,7 +101,8 @@ ControlStatus SCurveController::step(double t_s, const JointState& state, Comman
     out.qdd_ref.setZero(predicted_.q.size());
     return ControlStatus::kFinished;
   }
-  while (cursor_ + 1 < blocks_.size() && k >= blocks_[cursor_].first_step + blocks_[cursor_].steps) ++cursor_;
+  while (cursor_ + 1 < blocks_.size() && k >= blocks_[cursor_].first_step + blocks_[cursor_].steps)
+    ++cursor_;
   while (cursor_ > 0 && k < blocks_[cursor_].first_step) --cursor_;
   const JointVector& jerk = blocks_[cursor_].jerk;
   out.jerk_begin = jerk;

@@ -8,7 +8,8 @@ namespace {
 recede::ParamSchema schema() {
   recede::ParamSchema s;
   s.real("time_scale", 1.0, "", 0.01, 1.0,
-         "fraction of the velocity limit used (acceleration scales with its square, jerk with its cube)");
+         "fraction of the velocity limit used (acceleration scales with its square, jerk with its "
+         "cube)");
   return s;
 }
 
@@ -18,10 +19,12 @@ std::unique_ptr<recede::PluginObject> create(const recede::Params& p, recede::Co
 
 }  // namespace
 
-RECEDE_PLUGIN(scurve, (recede::PluginInfo{.kind = recede::Kind::kController,
-                                          .name = "scurve",
-                                          .version = "1.0.0",
-                                          .description = "jerk-limited S-curve along each path segment, rest to rest",
-                                          .capabilities = "deterministic,path_tracking",
-                                          .schema = &schema,
-                                          .create = &create}))
+RECEDE_PLUGIN(scurve,
+              (recede::PluginInfo{
+                  .kind = recede::Kind::kController,
+                  .name = "scurve",
+                  .version = "1.0.0",
+                  .description = "jerk-limited S-curve along each path segment, rest to rest",
+                  .capabilities = "deterministic,path_tracking",
+                  .schema = &schema,
+                  .create = &create}))

@@ -3,9 +3,10 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
-#include <recede/config.hpp>
 #include <sstream>
 #include <utility>
+
+#include <recede/config.hpp>
 
 namespace recede {
 
@@ -38,15 +39,21 @@ ConfigNode ConfigNode::make_null(SourceMark mark, std::string path) {
   return n;
 }
 
-void ConfigNode::fail(const std::string& message) const { throw ConfigError(message, mark_, path_); }
+void ConfigNode::fail(const std::string& message) const {
+  throw ConfigError(message, mark_, path_);
+}
 
 namespace {
 const char* type_name(ConfigNode::Type t) {
   switch (t) {
-    case ConfigNode::Type::kNull: return "null";
-    case ConfigNode::Type::kScalar: return "a scalar";
-    case ConfigNode::Type::kSequence: return "a sequence";
-    case ConfigNode::Type::kMap: return "a map";
+    case ConfigNode::Type::kNull:
+      return "null";
+    case ConfigNode::Type::kScalar:
+      return "a scalar";
+    case ConfigNode::Type::kSequence:
+      return "a sequence";
+    case ConfigNode::Type::kMap:
+      return "a map";
   }
   return "?";
 }
@@ -69,7 +76,8 @@ ConfigNode* ConfigNode::find(std::string_view key) {
 }
 
 const ConfigNode& ConfigNode::at(std::string_view key) const {
-  if (type_ != Type::kMap) fail("expected a map containing '" + std::string(key) + "', got " + type_name(type_));
+  if (type_ != Type::kMap)
+    fail("expected a map containing '" + std::string(key) + "', got " + type_name(type_));
   const ConfigNode* n = find(key);
   if (n == nullptr)
     throw ConfigError("missing required key '" + std::string(key) + "'", mark_,
@@ -78,7 +86,8 @@ const ConfigNode& ConfigNode::at(std::string_view key) const {
 }
 
 const std::vector<std::pair<std::string, ConfigNode>>& ConfigNode::items() const {
-  if (type_ != Type::kMap && type_ != Type::kNull) fail(std::string("expected a map, got ") + type_name(type_));
+  if (type_ != Type::kMap && type_ != Type::kNull)
+    fail(std::string("expected a map, got ") + type_name(type_));
   return items_;
 }
 
@@ -97,15 +106,18 @@ ConfigNode& ConfigNode::set(const std::string& key, ConfigNode value) {
 }
 
 bool ConfigNode::erase(std::string_view key) {
-  auto it = std::find_if(items_.begin(), items_.end(), [&](const auto& kv) { return kv.first == key; });
+  auto it =
+      std::find_if(items_.begin(), items_.end(), [&](const auto& kv) { return kv.first == key; });
   if (it == items_.end()) return false;
   items_.erase(it);
   return true;
 }
 
-void ConfigNode::require_keys_in(const std::vector<std::string>& allowed, std::string_view what) const {
+void ConfigNode::require_keys_in(const std::vector<std::string>& allowed,
+                                 std::string_view what) const {
   if (type_ == Type::kNull) return;
-  if (type_ != Type::kMap) fail(std::string("expected a map for ") + std::string(what) + ", got " + type_name(type_));
+  if (type_ != Type::kMap)
+    fail(std::string("expected a map for ") + std::string(what) + ", got " + type_name(type_));
   for (const auto& [k, v] : items_) {
     if (std::find(allowed.begin(), allowed.end(), k) != allowed.end()) continue;
     std::string msg = "unknown key '" + k + "' in " + std::string(what);
@@ -177,7 +189,8 @@ bool ConfigNode::as_bool() const {
 }
 
 std::vector<double> ConfigNode::as_double_vector() const {
-  if (type_ != Type::kSequence) fail(std::string("expected a sequence of numbers, got ") + type_name(type_));
+  if (type_ != Type::kSequence)
+    fail(std::string("expected a sequence of numbers, got ") + type_name(type_));
   std::vector<double> v;
   v.reserve(elements_.size());
   for (const auto& e : elements_) v.push_back(e.as_double());
@@ -185,7 +198,8 @@ std::vector<double> ConfigNode::as_double_vector() const {
 }
 
 std::vector<std::string> ConfigNode::as_string_vector() const {
-  if (type_ != Type::kSequence) fail(std::string("expected a sequence of strings, got ") + type_name(type_));
+  if (type_ != Type::kSequence)
+    fail(std::string("expected a sequence of strings, got ") + type_name(type_));
   std::vector<std::string> v;
   for (const auto& e : elements_) v.push_back(e.scalar());
   return v;
@@ -196,7 +210,8 @@ std::filesystem::path ConfigNode::as_path() const {
   if (p.empty()) fail("expected a path, got an empty string");
   if (p.is_absolute()) return p;
   if (!mark_.file.empty() && mark_.file.front() != '<')
-    return std::filesystem::absolute(std::filesystem::path(mark_.file).parent_path() / p).lexically_normal();
+    return std::filesystem::absolute(std::filesystem::path(mark_.file).parent_path() / p)
+        .lexically_normal();
   return std::filesystem::absolute(p).lexically_normal();
 }
 
@@ -235,7 +250,8 @@ bool needs_quotes(const std::string& s) {
   if (s.empty()) return true;
   static const std::string special = ":#{}[],&*!|>'\"%@`";
   if (s.find_first_of(special) != std::string::npos) return true;
-  if (std::isspace(static_cast<unsigned char>(s.front())) || std::isspace(static_cast<unsigned char>(s.back())))
+  if (std::isspace(static_cast<unsigned char>(s.front())) ||
+      std::isspace(static_cast<unsigned char>(s.back())))
     return true;
   if (s == "null" || s == "~") return true;
   return false;
@@ -311,14 +327,16 @@ std::string closest_match(std::string_view word, const std::vector<std::string>&
     for (std::size_t i = 1; i <= word.size(); ++i) {
       cur[0] = i;
       for (std::size_t j = 1; j <= c.size(); ++j) {
-        const std::size_t sub = prev[j - 1] + (std::tolower(word[i - 1]) == std::tolower(c[j - 1]) ? 0 : 1);
+        const std::size_t sub =
+            prev[j - 1] + (std::tolower(word[i - 1]) == std::tolower(c[j - 1]) ? 0 : 1);
         cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, sub});
       }
       std::swap(prev, cur);
     }
     std::size_t d = prev[c.size()];
     // A word that is a prefix of a candidate ("resolution" -> "resolution_rad") is a close match.
-    if (word.size() >= 3 && c.size() > word.size() && c.compare(0, word.size(), word) == 0) d = std::min<std::size_t>(d, 1);
+    if (word.size() >= 3 && c.size() > word.size() && c.compare(0, word.size(), word) == 0)
+      d = std::min<std::size_t>(d, 1);
     if (d < best_d) {
       best_d = d;
       best = c;

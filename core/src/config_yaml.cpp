@@ -1,10 +1,11 @@
 // The only yaml-cpp include in recede: YAML text -> ConfigNode with positions.
-#include <yaml-cpp/yaml.h>
-
 #include <fstream>
-#include <recede/config.hpp>
 #include <set>
 #include <sstream>
+
+#include <yaml-cpp/yaml.h>
+
+#include <recede/config.hpp>
 
 namespace recede {
 
@@ -26,7 +27,8 @@ class YamlBuilder {
       case YAML::NodeType::Sequence: {
         ConfigNode n = ConfigNode::make_sequence(mark, path);
         std::size_t i = 0;
-        for (const auto& e : y) n.elements_.push_back(build(e, path + "[" + std::to_string(i++) + "]"));
+        for (const auto& e : y)
+          n.elements_.push_back(build(e, path + "[" + std::to_string(i++) + "]"));
         return n;
       }
       case YAML::NodeType::Map: {
@@ -34,7 +36,8 @@ class YamlBuilder {
         for (const auto& kv : y) {
           if (!kv.first.IsScalar()) {
             const YAML::Mark km = kv.first.Mark();
-            throw ConfigError("map keys must be scalars", {origin_, km.line + 1, km.column + 1}, path);
+            throw ConfigError("map keys must be scalars", {origin_, km.line + 1, km.column + 1},
+                              path);
           }
           const std::string key = kv.first.Scalar();
           const std::string child = path.empty() ? key : path + "." + key;
@@ -63,9 +66,8 @@ ConfigNode parse_yaml(const std::string& text, const std::string& origin) {
   try {
     y = YAML::Load(text);
   } catch (const YAML::Exception& e) {
-    throw ConfigError("malformed YAML: " + e.msg,
-                      {origin, e.mark.line >= 0 ? e.mark.line + 1 : 0,
-                       e.mark.column >= 0 ? e.mark.column + 1 : 0});
+    throw ConfigError("malformed YAML: " + e.msg, {origin, e.mark.line >= 0 ? e.mark.line + 1 : 0,
+                                                   e.mark.column >= 0 ? e.mark.column + 1 : 0});
   }
   return YamlBuilder(origin).build(y, "");
 }
@@ -82,7 +84,8 @@ namespace {
 
 ConfigNode load_with_extends(const std::filesystem::path& file, std::set<std::string>& stack) {
   const std::string key = std::filesystem::weakly_canonical(file).string();
-  if (stack.count(key)) throw ConfigError("circular 'extends:' chain", {file.string(), 0, 0}, "extends");
+  if (stack.count(key))
+    throw ConfigError("circular 'extends:' chain", {file.string(), 0, 0}, "extends");
   stack.insert(key);
   ConfigNode doc = load_yaml_file(file);
   if (doc.is_null()) doc = ConfigNode::make_map({file.string(), 1, 1}, "");
@@ -97,7 +100,8 @@ ConfigNode load_with_extends(const std::filesystem::path& file, std::set<std::st
     }
     for (const ConfigNode* b : bases) {
       const std::filesystem::path base = b->as_path();
-      if (!std::filesystem::exists(base)) b->fail("extended file '" + base.string() + "' does not exist");
+      if (!std::filesystem::exists(base))
+        b->fail("extended file '" + base.string() + "' does not exist");
       result.merge_from(load_with_extends(base, stack));
     }
     doc.erase("extends");
@@ -109,21 +113,24 @@ ConfigNode load_with_extends(const std::filesystem::path& file, std::set<std::st
 
 }  // namespace
 
-ConfigNode load_config(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
+ConfigNode load_config(const std::filesystem::path& file,
+                       const std::vector<std::string>& overrides) {
   std::set<std::string> stack;
   ConfigNode root = load_with_extends(file, stack);
   for (const std::string& ov : overrides) {
     const auto eq = ov.find('=');
     const std::string origin = "<command line --set " + ov + ">";
     if (eq == std::string::npos || eq == 0)
-      throw ConfigError("--set expects KEY=VALUE (e.g. planner.params.max_time_s=2.0)", {origin, 0, 0});
+      throw ConfigError("--set expects KEY=VALUE (e.g. planner.params.max_time_s=2.0)",
+                        {origin, 0, 0});
     const std::string keypath = ov.substr(0, eq);
     ConfigNode value = parse_yaml(ov.substr(eq + 1), origin);
     ConfigNode* node = &root;
     std::size_t start = 0;
     while (true) {
       const auto dot = keypath.find('.', start);
-      const std::string part = keypath.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+      const std::string part =
+          keypath.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
       if (part.empty()) throw ConfigError("empty key in '" + keypath + "'", {origin, 0, 0});
       if (dot == std::string::npos) {
         node->set(part, std::move(value));
@@ -132,7 +139,8 @@ ConfigNode load_config(const std::filesystem::path& file, const std::vector<std:
       const ConfigNode* child = node->find(part);
       if (child == nullptr || !child->is_map()) {
         if (child != nullptr && !child->is_null())
-          throw ConfigError("cannot set '" + keypath + "': '" + part + "' is not a map", child->mark(), child->path());
+          throw ConfigError("cannot set '" + keypath + "': '" + part + "' is not a map",
+                            child->mark(), child->path());
         node->set(part, ConfigNode::make_map({origin, 0, 0}, ""));
       }
       node = node->find(part);

@@ -22,7 +22,8 @@ std::string plugin_message(const std::string& message, const std::string& plugin
                            const std::string& library) {
   std::string s;
   if (!plugin.empty()) s += "plugin '" + plugin + "'";
-  if (!library.empty()) s += (s.empty() ? "library " : " (library ") + library + (plugin.empty() ? "" : ")");
+  if (!library.empty())
+    s += (s.empty() ? "library " : " (library ") + library + (plugin.empty() ? "" : ")");
   if (!s.empty()) s += ": ";
   return s + message;
 }

@@ -1,17 +1,24 @@
 #include <cmath>
-#include <recede/geometry.hpp>
 #include <stdexcept>
+
+#include <recede/geometry.hpp>
 
 namespace recede {
 
 const char* to_string(ShapeType type) noexcept {
   switch (type) {
-    case ShapeType::kBox: return "box";
-    case ShapeType::kCylinder: return "cylinder";
-    case ShapeType::kSphere: return "sphere";
-    case ShapeType::kCapsule: return "capsule";
-    case ShapeType::kMesh: return "mesh";
-    case ShapeType::kOctree: return "octree";
+    case ShapeType::kBox:
+      return "box";
+    case ShapeType::kCylinder:
+      return "cylinder";
+    case ShapeType::kSphere:
+      return "sphere";
+    case ShapeType::kCapsule:
+      return "capsule";
+    case ShapeType::kMesh:
+      return "mesh";
+    case ShapeType::kOctree:
+      return "octree";
   }
   return "?";
 }
@@ -24,12 +31,14 @@ void Shape::check() const {
         throw std::invalid_argument("box size must be three positive finite lengths [m]");
       break;
     case ShapeType::kSphere:
-      if (!positive(radius)) throw std::invalid_argument("sphere radius must be positive and finite [m]");
+      if (!positive(radius))
+        throw std::invalid_argument("sphere radius must be positive and finite [m]");
       break;
     case ShapeType::kCylinder:
     case ShapeType::kCapsule:
       if (!positive(radius) || !positive(length))
-        throw std::invalid_argument(std::string(to_string(type)) + " radius and length must be positive and finite [m]");
+        throw std::invalid_argument(std::string(to_string(type)) +
+                                    " radius and length must be positive and finite [m]");
       break;
     case ShapeType::kMesh:
     case ShapeType::kOctree:
@@ -40,9 +49,11 @@ void Shape::check() const {
   }
 }
 
-Pose Pose::from_position_quaternion(const Eigen::Vector3d& p, double qx, double qy, double qz, double qw) {
+Pose Pose::from_position_quaternion(const Eigen::Vector3d& p, double qx, double qy, double qz,
+                                    double qw) {
   const double n = std::sqrt(qx * qx + qy * qy + qz * qz + qw * qw);
-  if (!(n > 1e-12) || !std::isfinite(n)) throw std::invalid_argument("quaternion must be non-zero and finite");
+  if (!(n > 1e-12) || !std::isfinite(n))
+    throw std::invalid_argument("quaternion must be non-zero and finite");
   qx /= n, qy /= n, qz /= n, qw /= n;
   Pose X;
   X.p = p;

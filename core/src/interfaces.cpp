@@ -1,5 +1,8 @@
 // Out-of-line destructors (key functions: the interfaces' type information lives in the core, so
 // dynamic_cast works across plugin libraries) and enum names.
+#include <cmath>
+#include <stdexcept>
+
 #include <recede/collision.hpp>
 #include <recede/context.hpp>
 #include <recede/controller.hpp>
@@ -7,8 +10,6 @@
 #include <recede/plugin.hpp>
 #include <recede/scene_source.hpp>
 #include <recede/simulator.hpp>
-#include <cmath>
-#include <stdexcept>
 
 namespace recede {
 
@@ -23,17 +24,23 @@ Context::~Context() = default;
 
 const char* to_string(Kind kind) noexcept {
   switch (kind) {
-    case Kind::kPlanner: return "planner";
-    case Kind::kController: return "controller";
-    case Kind::kCollision: return "collision";
-    case Kind::kScene: return "scene";
-    case Kind::kSimulator: return "simulator";
+    case Kind::kPlanner:
+      return "planner";
+    case Kind::kController:
+      return "controller";
+    case Kind::kCollision:
+      return "collision";
+    case Kind::kScene:
+      return "scene";
+    case Kind::kSimulator:
+      return "simulator";
   }
   return "?";
 }
 
 Kind kind_from_string(std::string_view text) {
-  for (Kind k : {Kind::kPlanner, Kind::kController, Kind::kCollision, Kind::kScene, Kind::kSimulator})
+  for (Kind k :
+       {Kind::kPlanner, Kind::kController, Kind::kCollision, Kind::kScene, Kind::kSimulator})
     if (text == to_string(k)) return k;
   throw std::invalid_argument("unknown plugin kind '" + std::string(text) +
                               "' (planner, controller, collision, scene, simulator)");
@@ -41,21 +48,30 @@ Kind kind_from_string(std::string_view text) {
 
 const char* to_string(PlanStatus status) noexcept {
   switch (status) {
-    case PlanStatus::kSolved: return "solved";
-    case PlanStatus::kApproximate: return "approximate";
-    case PlanStatus::kTimeout: return "timeout";
-    case PlanStatus::kInvalidStart: return "invalid_start";
-    case PlanStatus::kInvalidGoal: return "invalid_goal";
-    case PlanStatus::kInfeasible: return "infeasible";
+    case PlanStatus::kSolved:
+      return "solved";
+    case PlanStatus::kApproximate:
+      return "approximate";
+    case PlanStatus::kTimeout:
+      return "timeout";
+    case PlanStatus::kInvalidStart:
+      return "invalid_start";
+    case PlanStatus::kInvalidGoal:
+      return "invalid_goal";
+    case PlanStatus::kInfeasible:
+      return "infeasible";
   }
   return "?";
 }
 
 const char* to_string(ControlStatus status) noexcept {
   switch (status) {
-    case ControlStatus::kRunning: return "running";
-    case ControlStatus::kFinished: return "finished";
-    case ControlStatus::kFailed: return "failed";
+    case ControlStatus::kRunning:
+      return "running";
+    case ControlStatus::kFinished:
+      return "finished";
+    case ControlStatus::kFailed:
+      return "failed";
   }
   return "?";
 }
@@ -72,7 +88,8 @@ std::mt19937_64 Context::make_rng(std::string_view stream) const {
 
 bool motion_valid_discrete(CollisionChecker& checker, const JointVector& q0, const JointVector& q1,
                            double resolution_rad) {
-  if (!(resolution_rad > 0.0)) throw std::invalid_argument("motion_valid: resolution_rad must be > 0");
+  if (!(resolution_rad > 0.0))
+    throw std::invalid_argument("motion_valid: resolution_rad must be > 0");
   if (checker.in_collision(q0) || checker.in_collision(q1)) return false;
   const double span = (q1 - q0).cwiseAbs().maxCoeff();
   const auto segments = static_cast<long>(std::ceil(span / resolution_rad));
@@ -91,7 +108,8 @@ bool motion_valid_discrete(CollisionChecker& checker, const JointVector& q0, con
   return true;
 }
 
-bool CollisionChecker::motion_valid(const JointVector& q0, const JointVector& q1, double resolution_rad) {
+bool CollisionChecker::motion_valid(const JointVector& q0, const JointVector& q1,
+                                    double resolution_rad) {
   return motion_valid_discrete(*this, q0, q1, resolution_rad);
 }
 

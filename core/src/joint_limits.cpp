@@ -1,13 +1,14 @@
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
+
 #include <recede/config.hpp>
 #include <recede/joint_limits.hpp>
-#include <stdexcept>
 
 namespace recede {
 
-JointLimits::JointLimits(JointVector lower, JointVector upper, JointVector velocity, JointVector acceleration,
-                         JointVector jerk, JointVector effort)
+JointLimits::JointLimits(JointVector lower, JointVector upper, JointVector velocity,
+                         JointVector acceleration, JointVector jerk, JointVector effort)
     : lower_(std::move(lower)),
       upper_(std::move(upper)),
       velocity_(std::move(velocity)),
@@ -17,20 +18,25 @@ JointLimits::JointLimits(JointVector lower, JointVector upper, JointVector veloc
   const auto n = lower_.size();
   if (upper_.size() != n || velocity_.size() != n || acceleration_.size() != n || jerk_.size() != n)
     throw std::invalid_argument("joint limits: every limit vector needs one entry per joint");
-  if (effort_.size() == 0) effort_ = JointVector::Constant(n, std::numeric_limits<double>::infinity());
-  if (effort_.size() != n) throw std::invalid_argument("joint limits: effort needs one entry per joint");
+  if (effort_.size() == 0)
+    effort_ = JointVector::Constant(n, std::numeric_limits<double>::infinity());
+  if (effort_.size() != n)
+    throw std::invalid_argument("joint limits: effort needs one entry per joint");
   for (Eigen::Index i = 0; i < n; ++i) {
     if (!std::isfinite(lower_[i]) || !std::isfinite(upper_[i]) || !(lower_[i] < upper_[i]))
-      throw std::invalid_argument("joint limits: joint " + std::to_string(i) + " needs finite lower < upper");
+      throw std::invalid_argument("joint limits: joint " + std::to_string(i) +
+                                  " needs finite lower < upper");
     for (const JointVector* v : {&velocity_, &acceleration_, &jerk_})
       if (!std::isfinite((*v)[i]) || !((*v)[i] > 0))
-        throw std::invalid_argument("joint limits: joint " + std::to_string(i) +
-                                    " velocity/acceleration/jerk limits must be positive and finite");
+        throw std::invalid_argument(
+            "joint limits: joint " + std::to_string(i) +
+            " velocity/acceleration/jerk limits must be positive and finite");
     if (!(effort_[i] > 0)) throw std::invalid_argument("joint limits: effort must be positive");
   }
 }
 
-JointLimits JointLimits::from_config(const ConfigNode& node, const std::vector<std::string>& joints) {
+JointLimits JointLimits::from_config(const ConfigNode& node,
+                                     const std::vector<std::string>& joints) {
   const ConfigNode& table = node.at("joints");
   if (!table.is_map()) table.fail("expected a map from joint name to limits");
   const int n = static_cast<int>(joints.size());
@@ -43,18 +49,22 @@ JointLimits JointLimits::from_config(const ConfigNode& node, const std::vector<s
   JointVector lo(n), up(n), v(n), a(n), j(n), e(n);
   for (int i = 0; i < n; ++i) {
     const ConfigNode* entry = table.find(joints[static_cast<std::size_t>(i)]);
-    if (entry == nullptr) table.fail("no limits for joint '" + joints[static_cast<std::size_t>(i)] + "'");
-    entry->require_keys_in({"lower", "upper", "velocity", "acceleration", "jerk", "torque", "torque_rate"},
-                           "joint limits");
+    if (entry == nullptr)
+      table.fail("no limits for joint '" + joints[static_cast<std::size_t>(i)] + "'");
+    entry->require_keys_in(
+        {"lower", "upper", "velocity", "acceleration", "jerk", "torque", "torque_rate"},
+        "joint limits");
     lo[i] = entry->at("lower").as_double();
     up[i] = entry->at("upper").as_double();
     v[i] = entry->at("velocity").as_double();
     a[i] = entry->at("acceleration").as_double();
     j[i] = entry->at("jerk").as_double();
-    e[i] = entry->has("torque") ? entry->at("torque").as_double() : std::numeric_limits<double>::infinity();
+    e[i] = entry->has("torque") ? entry->at("torque").as_double()
+                                : std::numeric_limits<double>::infinity();
     if (!(lo[i] < up[i])) entry->fail("lower must be below upper");
     for (const char* k : {"velocity", "acceleration", "jerk"})
-      if (!(entry->at(k).as_double() > 0)) entry->at(k).fail(std::string(k) + " limit must be positive");
+      if (!(entry->at(k).as_double() > 0))
+        entry->at(k).fail(std::string(k) + " limit must be positive");
   }
   return JointLimits(lo, up, v, a, j, e);
 }

@@ -1,21 +1,30 @@
 #include <charconv>
 #include <cmath>
-#include <recede/params.hpp>
 #include <sstream>
 #include <stdexcept>
+
+#include <recede/params.hpp>
 
 namespace recede {
 
 const char* to_string(ParamType type) noexcept {
   switch (type) {
-    case ParamType::kBool: return "bool";
-    case ParamType::kInt: return "int";
-    case ParamType::kReal: return "real";
-    case ParamType::kString: return "string";
-    case ParamType::kPath: return "path";
-    case ParamType::kRealVector: return "real[]";
-    case ParamType::kChoice: return "choice";
-    case ParamType::kNode: return "map";
+    case ParamType::kBool:
+      return "bool";
+    case ParamType::kInt:
+      return "int";
+    case ParamType::kReal:
+      return "real";
+    case ParamType::kString:
+      return "string";
+    case ParamType::kPath:
+      return "path";
+    case ParamType::kRealVector:
+      return "real[]";
+    case ParamType::kChoice:
+      return "choice";
+    case ParamType::kNode:
+      return "map";
   }
   return "?";
 }
@@ -29,22 +38,26 @@ std::string num(double v) {  // shortest text that reads back to the same double
 }  // namespace
 
 ParamSchema& ParamSchema::add(ParamSpec spec) {
-  if (find(spec.name) != nullptr) throw std::logic_error("parameter '" + spec.name + "' declared twice");
+  if (find(spec.name) != nullptr)
+    throw std::logic_error("parameter '" + spec.name + "' declared twice");
   specs_.push_back(std::move(spec));
   return *this;
 }
-ParamSchema& ParamSchema::real(std::string name, double def, std::string unit, double min, double max,
-                               std::string doc) {
-  ParamSpec s{std::move(name), ParamType::kReal, num(def), std::move(unit), min, max, {}, std::move(doc)};
+ParamSchema& ParamSchema::real(std::string name, double def, std::string unit, double min,
+                               double max, std::string doc) {
+  ParamSpec s{std::move(name), ParamType::kReal, num(def), std::move(unit), min, max, {},
+              std::move(doc)};
   return add(std::move(s));
 }
 ParamSchema& ParamSchema::integer(std::string name, std::int64_t def, double min, double max,
                                   std::string doc) {
-  ParamSpec s{std::move(name), ParamType::kInt, std::to_string(def), "", min, max, {}, std::move(doc)};
+  ParamSpec s{std::move(name), ParamType::kInt, std::to_string(def), "", min, max, {},
+              std::move(doc)};
   return add(std::move(s));
 }
 ParamSchema& ParamSchema::boolean(std::string name, bool def, std::string doc) {
-  ParamSpec s{std::move(name), ParamType::kBool, def ? "true" : "false", "", 0, 0, {}, std::move(doc)};
+  ParamSpec s{std::move(name), ParamType::kBool, def ? "true" : "false", "", 0, 0, {},
+              std::move(doc)};
   s.min = -std::numeric_limits<double>::infinity();
   s.max = std::numeric_limits<double>::infinity();
   return add(std::move(s));
@@ -66,8 +79,8 @@ ParamSchema& ParamSchema::path(std::string name, std::string def, std::string do
   s.required = required;
   return add(std::move(s));
 }
-ParamSchema& ParamSchema::choice(std::string name, std::string def, std::vector<std::string> choices,
-                                 std::string doc) {
+ParamSchema& ParamSchema::choice(std::string name, std::string def,
+                                 std::vector<std::string> choices, std::string doc) {
   ParamSpec s;
   s.name = std::move(name);
   s.type = ParamType::kChoice;
@@ -76,10 +89,11 @@ ParamSchema& ParamSchema::choice(std::string name, std::string def, std::vector<
   s.doc = std::move(doc);
   return add(std::move(s));
 }
-ParamSchema& ParamSchema::reals(std::string name, std::string def_yaml, std::string unit, double min,
-                                double max, std::string doc, int length) {
-  ParamSpec s{std::move(name), ParamType::kRealVector, std::move(def_yaml), std::move(unit), min, max, {},
-              std::move(doc)};
+ParamSchema& ParamSchema::reals(std::string name, std::string def_yaml, std::string unit,
+                                double min, double max, std::string doc, int length) {
+  ParamSpec s{
+      std::move(name), ParamType::kRealVector, std::move(def_yaml), std::move(unit), min, max, {},
+      std::move(doc)};
   s.length = length;
   return add(std::move(s));
 }
@@ -101,7 +115,8 @@ const ParamSpec* ParamSchema::find(std::string_view name) const {
 const Params::Entry& Params::entry(std::string_view name) const {
   auto it = values_.find(name);
   if (it == values_.end())
-    throw std::logic_error("plugin '" + plugin_ + "' read undeclared parameter '" + std::string(name) + "'");
+    throw std::logic_error("plugin '" + plugin_ + "' read undeclared parameter '" +
+                           std::string(name) + "'");
   return it->second;
 }
 
@@ -109,12 +124,15 @@ namespace {
 template <class T>
 const T& get_as(const ParamValue& v, std::string_view name, const std::string& plugin) {
   if (const T* p = std::get_if<T>(&v)) return *p;
-  throw std::logic_error("plugin '" + plugin + "' read parameter '" + std::string(name) + "' with the wrong type");
+  throw std::logic_error("plugin '" + plugin + "' read parameter '" + std::string(name) +
+                         "' with the wrong type");
 }
 }  // namespace
 
 bool Params::get_bool(std::string_view n) const { return get_as<bool>(entry(n).value, n, plugin_); }
-std::int64_t Params::get_int(std::string_view n) const { return get_as<std::int64_t>(entry(n).value, n, plugin_); }
+std::int64_t Params::get_int(std::string_view n) const {
+  return get_as<std::int64_t>(entry(n).value, n, plugin_);
+}
 double Params::get_real(std::string_view n) const {
   const ParamValue& v = entry(n).value;
   if (const auto* i = std::get_if<std::int64_t>(&v)) return static_cast<double>(*i);
@@ -127,12 +145,15 @@ std::filesystem::path Params::get_path(std::string_view n) const { return get_st
 const std::vector<double>& Params::get_reals(std::string_view n) const {
   return get_as<std::vector<double>>(entry(n).value, n, plugin_);
 }
-const ConfigNode& Params::get_node(std::string_view n) const { return get_as<ConfigNode>(entry(n).value, n, plugin_); }
+const ConfigNode& Params::get_node(std::string_view n) const {
+  return get_as<ConfigNode>(entry(n).value, n, plugin_);
+}
 bool Params::was_set(std::string_view n) const { return entry(n).set; }
 const SourceMark& Params::mark(std::string_view n) const { return entry(n).mark; }
 void Params::fail(std::string_view n, const std::string& message) const {
   const Entry& e = entry(n);
-  throw ConfigError("plugin '" + plugin_ + "', parameter '" + std::string(n) + "': " + message, e.mark, e.path);
+  throw ConfigError("plugin '" + plugin_ + "', parameter '" + std::string(n) + "': " + message,
+                    e.mark, e.path);
 }
 
 ConfigNode Params::to_node() const {
@@ -167,8 +188,9 @@ namespace {
 
 void check_range(const ParamSpec& s, double v, const ConfigNode& at, const std::string& plugin) {
   if (v < s.min || v > s.max) {
-    at.fail("plugin '" + plugin + "', parameter '" + s.name + "': value " + num(v) + " is out of range [" +
-            num(s.min) + ", " + num(s.max) + "]" + (s.unit.empty() ? "" : " " + s.unit));
+    at.fail("plugin '" + plugin + "', parameter '" + s.name + "': value " + num(v) +
+            " is out of range [" + num(s.min) + ", " + num(s.max) + "]" +
+            (s.unit.empty() ? "" : " " + s.unit));
   }
 }
 
@@ -176,7 +198,8 @@ ParamValue convert(const ParamSpec& s, const ConfigNode& n, const std::string& p
   const std::string where = "plugin '" + plugin + "', parameter '" + s.name + "': ";
   try {
     switch (s.type) {
-      case ParamType::kBool: return n.as_bool();
+      case ParamType::kBool:
+        return n.as_bool();
       case ParamType::kInt: {
         const std::int64_t v = n.as_int();
         check_range(s, static_cast<double>(v), n, plugin);
@@ -187,8 +210,10 @@ ParamValue convert(const ParamSpec& s, const ConfigNode& n, const std::string& p
         check_range(s, v, n, plugin);
         return v;
       }
-      case ParamType::kString: return n.scalar();
-      case ParamType::kPath: return n.as_path().string();
+      case ParamType::kString:
+        return n.scalar();
+      case ParamType::kPath:
+        return n.as_path().string();
       case ParamType::kChoice: {
         const std::string v = n.scalar();
         for (const auto& c : s.choices)
@@ -196,12 +221,14 @@ ParamValue convert(const ParamSpec& s, const ConfigNode& n, const std::string& p
         std::string list;
         for (const auto& c : s.choices) list += (list.empty() ? "" : ", ") + c;
         const std::string guess = closest_match(v, s.choices);
-        n.fail(where + "'" + v + "' is not one of: " + list + (guess.empty() ? "" : "; did you mean '" + guess + "'?"));
+        n.fail(where + "'" + v + "' is not one of: " + list +
+               (guess.empty() ? "" : "; did you mean '" + guess + "'?"));
       }
       case ParamType::kRealVector: {
         std::vector<double> v = n.as_double_vector();
         if (s.length > 0 && static_cast<int>(v.size()) != s.length)
-          n.fail(where + "expected " + std::to_string(s.length) + " numbers, got " + std::to_string(v.size()));
+          n.fail(where + "expected " + std::to_string(s.length) + " numbers, got " +
+                 std::to_string(v.size()));
         for (double x : v) check_range(s, x, n, plugin);
         return v;
       }
@@ -219,7 +246,8 @@ ParamValue convert(const ParamSpec& s, const ConfigNode& n, const std::string& p
 
 }  // namespace
 
-Params validate_params(const ParamSchema& schema, const ConfigNode& params, std::string_view plugin_name) {
+Params validate_params(const ParamSchema& schema, const ConfigNode& params,
+                       std::string_view plugin_name) {
   Params out;
   out.plugin_ = std::string(plugin_name);
   if (!params.is_null() && !params.is_map())
@@ -244,17 +272,18 @@ Params validate_params(const ParamSchema& schema, const ConfigNode& params, std:
       e.set = true;
     } else {
       if (s.required) {
-        throw ConfigError("plugin '" + out.plugin_ + "' requires parameter '" + s.name + "' (" + s.doc + ")",
-                          params.mark(), params.path().empty() ? s.name : params.path() + "." + s.name);
+        throw ConfigError(
+            "plugin '" + out.plugin_ + "' requires parameter '" + s.name + "' (" + s.doc + ")",
+            params.mark(), params.path().empty() ? s.name : params.path() + "." + s.name);
       }
       const std::string origin = "<default of " + out.plugin_ + "." + s.name + ">";
-      ConfigNode def = s.default_value.empty() && s.type != ParamType::kString
-                           ? ConfigNode()
-                           : (s.type == ParamType::kString || s.type == ParamType::kPath)
-                                 ? ConfigNode::make_scalar(s.default_value, {origin, 0, 0}, s.name)
-                                 : parse_yaml(s.default_value, origin);
+      ConfigNode def = s.default_value.empty() && s.type != ParamType::kString ? ConfigNode()
+                       : (s.type == ParamType::kString || s.type == ParamType::kPath)
+                           ? ConfigNode::make_scalar(s.default_value, {origin, 0, 0}, s.name)
+                           : parse_yaml(s.default_value, origin);
       if (def.is_null() && s.type != ParamType::kNode) {
-        e.value = s.type == ParamType::kPath ? ParamValue(std::string()) : ParamValue(std::string());
+        e.value =
+            s.type == ParamType::kPath ? ParamValue(std::string()) : ParamValue(std::string());
       } else if (s.type == ParamType::kPath) {
         e.value = s.default_value;  // defaults are taken as given (relative to the current folder)
       } else {

@@ -1,11 +1,12 @@
 // The pipeline runner behind `recede run` and `recede validate`.
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <fstream>
 #include <iostream>
+
+#include <nlohmann/json.hpp>
+
 #include <recede/collision.hpp>
 #include <recede/context.hpp>
 #include <recede/controller.hpp>
@@ -25,9 +26,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::vector<std::string> kTopKeys = {"schema",   "name",       "description", "seed",      "plugin_paths",
-                                           "robot",    "scene",      "task",        "planner",   "controller",
-                                           "collision", "simulator", "execution",   "validation"};
+const std::vector<std::string> kTopKeys = {
+    "schema", "name",    "description", "seed",      "plugin_paths", "robot",     "scene",
+    "task",   "planner", "controller",  "collision", "simulator",    "execution", "validation"};
 
 class StderrLogger final : public Logger {
  public:
@@ -58,7 +59,8 @@ class RunContext final : public Context {
   PluginPtr<Controller> make_controller(std::string_view name, const ConfigNode& params) override {
     return Registry::instance().create<Controller>(Kind::kController, name, params, *this);
   }
-  PluginPtr<CollisionChecker> make_collision(std::string_view name, const ConfigNode& params) override {
+  PluginPtr<CollisionChecker> make_collision(std::string_view name,
+                                             const ConfigNode& params) override {
     return Registry::instance().create<CollisionChecker>(Kind::kCollision, name, params, *this);
   }
 
@@ -75,7 +77,8 @@ struct Stage {
   const ConfigNode* node = nullptr;
 };
 
-Stage read_stage(const ConfigNode& config, const std::string& key, const std::string& default_plugin,
+Stage read_stage(const ConfigNode& config, const std::string& key,
+                 const std::string& default_plugin,
                  const std::vector<std::string>& extra_keys = {}) {
   Stage s;
   s.node = config.find(key);
@@ -114,7 +117,8 @@ JointVector read_configuration(const ConfigNode& n, const RobotModel& robot, con
     for (int i = 0; i < robot.dof(); ++i)
       if (q[i] < robot.limits().lower()[i] - 1e-9 || q[i] > robot.limits().upper()[i] + 1e-9)
         detail += " joint " + std::to_string(i + 1) + " = " + std::to_string(q[i]) + " not in [" +
-                  std::to_string(robot.limits().lower()[i]) + ", " + std::to_string(robot.limits().upper()[i]) + "];";
+                  std::to_string(robot.limits().lower()[i]) + ", " +
+                  std::to_string(robot.limits().upper()[i]) + "];";
     n.fail(std::string(what) + " is outside the joint limits:" + detail);
   }
   return q;
@@ -142,7 +146,8 @@ Setup read_setup(const ConfigNode& config, const RunOptions* options) {
   config.require_keys_in(kTopKeys, "the pipeline config");
   Setup s;
   if (const ConfigNode* v = config.find("schema"))
-    if (v->as_int() != 1) v->fail("unsupported config schema " + v->scalar() + " (this recede reads schema 1)");
+    if (v->as_int() != 1)
+      v->fail("unsupported config schema " + v->scalar() + " (this recede reads schema 1)");
   s.seed = config.has("seed") ? static_cast<std::uint64_t>(config.at("seed").as_int()) : 1;
   if (options != nullptr && options->seed) s.seed = *options->seed;
 
@@ -155,7 +160,8 @@ Setup read_setup(const ConfigNode& config, const RunOptions* options) {
   r.require_keys_in({"urdf", "limits", "srdf", "package_paths"}, "'robot'");
   RobotLoadOptions ro;
   ro.urdf = r.at("urdf").as_path();
-  if (!fs::exists(ro.urdf)) r.at("urdf").fail("URDF file '" + ro.urdf.string() + "' does not exist");
+  if (!fs::exists(ro.urdf))
+    r.at("urdf").fail("URDF file '" + ro.urdf.string() + "' does not exist");
   if (const ConfigNode* l = r.find("limits")) {
     ro.limits = l->as_path();
     if (!fs::exists(ro.limits)) l->fail("limits file '" + ro.limits.string() + "' does not exist");
@@ -195,7 +201,8 @@ Setup read_setup(const ConfigNode& config, const RunOptions* options) {
   s.simulator = read_stage(config, "simulator", "kinematic");
 
   if (const ConfigNode* e = config.find("execution")) {
-    e->require_keys_in({"control_period_s", "max_duration_s", "goal_tolerance_rad", "goal_velocity_tolerance_rad_s"},
+    e->require_keys_in({"control_period_s", "max_duration_s", "goal_tolerance_rad",
+                        "goal_velocity_tolerance_rad_s"},
                        "'execution'");
     auto positive = [&](const char* key, double& out) {
       if (const ConfigNode* v = e->find(key)) {
@@ -209,7 +216,8 @@ Setup read_setup(const ConfigNode& config, const RunOptions* options) {
     positive("goal_velocity_tolerance_rad_s", s.goal_velocity_tolerance);
   }
   s.validation_collision.plugin = "fcl";
-  s.validation_collision.params = ConfigNode::make_map(config.mark(), "validation.collision.params");
+  s.validation_collision.params =
+      ConfigNode::make_map(config.mark(), "validation.collision.params");
   if (const ConfigNode* v = config.find("validation")) {
     v->require_keys_in({"collision", "resolution_rad", "clearance_stride"}, "'validation'");
     if (const ConfigNode* c = v->find("collision")) {
@@ -238,11 +246,14 @@ void check_stage(const Stage& st, Kind kind) {
 double percentile(std::vector<double> v, double p) {
   if (v.empty()) return 0.0;
   std::sort(v.begin(), v.end());
-  const auto idx = static_cast<std::size_t>(std::min<double>(v.size() - 1, std::ceil(p * v.size()) - 1));
+  const auto idx =
+      static_cast<std::size_t>(std::min<double>(v.size() - 1, std::ceil(p * v.size()) - 1));
   return v[std::max<std::size_t>(idx, 0)];
 }
 
-nlohmann::json json_number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+nlohmann::json json_number(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
 
 }  // namespace
 
@@ -251,8 +262,8 @@ void validate_pipeline_config(const ConfigNode& config) {
   if (s.scene_from_plugin) {  // scene data is input too: load it (nothing runs)
     StderrLogger logger(true);
     RunContext context(*s.robot, s.scene, s.seed, logger);
-    auto source =
-        Registry::instance().create<SceneSource>(Kind::kScene, s.scene_stage.plugin, s.scene_stage.params, context);
+    auto source = Registry::instance().create<SceneSource>(Kind::kScene, s.scene_stage.plugin,
+                                                           s.scene_stage.params, context);
     (void)source->load();
   }
   check_stage(s.collision, Kind::kCollision);
@@ -285,7 +296,8 @@ RunOutcome run_pipeline(const ConfigNode& config, const RunOptions& options) {
   };
 
   if (s.scene_from_plugin) {
-    auto source = registry.create<SceneSource>(Kind::kScene, s.scene_stage.plugin, s.scene_stage.params, context);
+    auto source = registry.create<SceneSource>(Kind::kScene, s.scene_stage.plugin,
+                                               s.scene_stage.params, context);
     s.scene = source->load();
     record_params("scene", s.scene_stage, Kind::kScene);
   }
@@ -298,23 +310,30 @@ RunOutcome run_pipeline(const ConfigNode& config, const RunOptions& options) {
   {  // absolute paths, so the resolved config runs from anywhere
     ConfigNode r = config.at("robot");
     for (const char* key : {"urdf", "limits", "srdf"})
-      if (const ConfigNode* v = r.find(key)) r.set(key, ConfigNode::make_scalar(v->as_path().string(), {}, ""));
+      if (const ConfigNode* v = r.find(key))
+        r.set(key, ConfigNode::make_scalar(v->as_path().string(), {}, ""));
     auto absolute_list = [](const ConfigNode& list) {
       ConfigNode out = ConfigNode::make_sequence({}, "");
-      for (const auto& e : list.elements()) out.push_back(ConfigNode::make_scalar(e.as_path().string(), {}, ""));
+      for (const auto& e : list.elements())
+        out.push_back(ConfigNode::make_scalar(e.as_path().string(), {}, ""));
       return out;
     };
     if (const ConfigNode* v = r.find("package_paths")) r.set("package_paths", absolute_list(*v));
     resolved.set("robot", std::move(r));
-    if (const ConfigNode* v = config.find("plugin_paths")) resolved.set("plugin_paths", absolute_list(*v));
+    if (const ConfigNode* v = config.find("plugin_paths"))
+      resolved.set("plugin_paths", absolute_list(*v));
   }
 
-  auto checker = registry.create<CollisionChecker>(Kind::kCollision, s.collision.plugin, s.collision.params, context);
-  auto planner = registry.create<Planner>(Kind::kPlanner, s.planner.plugin, s.planner.params, context);
-  auto controller = registry.create<Controller>(Kind::kController, s.controller.plugin, s.controller.params, context);
-  auto simulator = registry.create<Simulator>(Kind::kSimulator, s.simulator.plugin, s.simulator.params, context);
-  auto validator_checker = registry.create<CollisionChecker>(Kind::kCollision, s.validation_collision.plugin,
-                                                             s.validation_collision.params, context);
+  auto checker = registry.create<CollisionChecker>(Kind::kCollision, s.collision.plugin,
+                                                   s.collision.params, context);
+  auto planner =
+      registry.create<Planner>(Kind::kPlanner, s.planner.plugin, s.planner.params, context);
+  auto controller = registry.create<Controller>(Kind::kController, s.controller.plugin,
+                                                s.controller.params, context);
+  auto simulator =
+      registry.create<Simulator>(Kind::kSimulator, s.simulator.plugin, s.simulator.params, context);
+  auto validator_checker = registry.create<CollisionChecker>(
+      Kind::kCollision, s.validation_collision.plugin, s.validation_collision.params, context);
 
   nlohmann::json m;
   m["success"] = false;
@@ -356,13 +375,17 @@ RunOutcome run_pipeline(const ConfigNode& config, const RunOptions& options) {
     return " (" + c.body_name(d.body_a) + " and " + c.body_name(d.body_b) + ")";
   };
   if (validator_checker->in_collision(s.start))
-    return finish(false, "the start configuration is in collision" + colliding_pair(*validator_checker, s.start));
+    return finish(false, "the start configuration is in collision" +
+                             colliding_pair(*validator_checker, s.start));
   if (checker->in_collision(s.start))
-    return finish(false, "the start configuration is in collision" + colliding_pair(*checker, s.start));
+    return finish(false,
+                  "the start configuration is in collision" + colliding_pair(*checker, s.start));
   if (validator_checker->in_collision(s.goal))
-    return finish(false, "the goal configuration is in collision" + colliding_pair(*validator_checker, s.goal));
+    return finish(false, "the goal configuration is in collision" +
+                             colliding_pair(*validator_checker, s.goal));
   if (checker->in_collision(s.goal))
-    return finish(false, "the goal configuration is in collision" + colliding_pair(*checker, s.goal));
+    return finish(false,
+                  "the goal configuration is in collision" + colliding_pair(*checker, s.goal));
 
   // 1. Plan.
   PlanningProblem problem{s.start, s.goal, checker.get(), &robot.limits(), s.seed};
@@ -376,14 +399,17 @@ RunOutcome run_pipeline(const ConfigNode& config, const RunOptions& options) {
                {"message", plan.message}};
   for (const auto& [k, v] : plan.stats) m["plan"]["stats"][k] = json_number(v);
   if (plan.status != PlanStatus::kSolved)
-    return finish(false, std::string("planner '") + s.planner.plugin + "' returned " + to_string(plan.status) +
+    return finish(false, std::string("planner '") + s.planner.plugin + "' returned " +
+                             to_string(plan.status) +
                              (plan.message.empty() ? "" : ": " + plan.message));
   if (plan.path.size() < 2 || (plan.path.front() - s.start).cwiseAbs().maxCoeff() > 1e-9 ||
       (plan.path.back() - s.goal).cwiseAbs().maxCoeff() > 1e-9)
-    return finish(false, "planner '" + s.planner.plugin + "' returned a path that does not start at the start and "
-                         "end at the goal");
+    return finish(false, "planner '" + s.planner.plugin +
+                             "' returned a path that does not start at the start and "
+                             "end at the goal");
   double path_length = 0;
-  for (std::size_t i = 1; i < plan.path.size(); ++i) path_length += (plan.path[i] - plan.path[i - 1]).norm();
+  for (std::size_t i = 1; i < plan.path.size(); ++i)
+    path_length += (plan.path[i] - plan.path[i - 1]).norm();
   m["plan"]["path_length_rad"] = path_length;
 
   // 2. Control + simulate.
@@ -393,12 +419,14 @@ RunOutcome run_pipeline(const ConfigNode& config, const RunOptions& options) {
     controller->start(task);
   } catch (const TaskError& e) {
     m["controller_time_s"] = std::chrono::duration<double>(Clock::now() - t_ctrl0).count();
-    return finish(false, std::string("controller '") + s.controller.plugin + "' refused the task: " + e.what());
+    return finish(false, std::string("controller '") + s.controller.plugin +
+                             "' refused the task: " + e.what());
   }
   double controller_time = std::chrono::duration<double>(Clock::now() - t_ctrl0).count();
   simulator->reset(task.start, 0.0);
   const int n = robot.dof();
-  Command cmd{JointVector::Zero(n), JointVector::Zero(n), s.start, JointVector::Zero(n), JointVector::Zero(n)};
+  Command cmd{JointVector::Zero(n), JointVector::Zero(n), s.start, JointVector::Zero(n),
+              JointVector::Zero(n)};
   std::vector<double> step_times;
   const auto max_steps = static_cast<long>(std::ceil(s.max_duration_s / s.control_period_s));
   step_times.reserve(static_cast<std::size_t>(std::min<long>(max_steps, 1000000)));
@@ -418,7 +446,8 @@ RunOutcome run_pipeline(const ConfigNode& config, const RunOptions& options) {
   }
   if (status == ControlStatus::kRunning && k == max_steps) {
     const JointState& x = simulator->state();
-    trajectory.push_back({static_cast<double>(k) * s.control_period_s, x.q, x.qd, x.qdd, JointVector::Zero(n)});
+    trajectory.push_back(
+        {static_cast<double>(k) * s.control_period_s, x.q, x.qd, x.qdd, JointVector::Zero(n)});
   }
   if (!trajectory.empty()) trajectory.back().jerk.setZero();
   const JointState& xf = simulator->state();
@@ -436,7 +465,11 @@ RunOutcome run_pipeline(const ConfigNode& config, const RunOptions& options) {
                      {"step_time_max_s", percentile(step_times, 1.0)}};
   nlohmann::json events = nlohmann::json::array();
   for (const auto& e : simulator->events())
-    events.push_back({{"t_s", e.t_s}, {"kind", e.kind}, {"joint", e.joint}, {"value", e.value}, {"limit", e.limit}});
+    events.push_back({{"t_s", e.t_s},
+                      {"kind", e.kind},
+                      {"joint", e.joint},
+                      {"value", e.value},
+                      {"limit", e.limit}});
   m["simulator_events"] = events;
 
   // 3. Independent validation of what was executed.
@@ -444,7 +477,8 @@ RunOutcome run_pipeline(const ConfigNode& config, const RunOptions& options) {
   vo.resolution_rad = s.validation_resolution_rad;
   vo.clearance_stride = s.clearance_stride;
   const auto t_val = Clock::now();
-  const ValidationReport report = validate_trajectory(trajectory, robot.limits(), *validator_checker, vo);
+  const ValidationReport report =
+      validate_trajectory(trajectory, robot.limits(), *validator_checker, vo);
   m["validation"] = {{"plugin", s.validation_collision.plugin},
                      {"resolution_rad", vo.resolution_rad},
                      {"configurations_checked", report.configurations_checked},
@@ -456,14 +490,18 @@ RunOutcome run_pipeline(const ConfigNode& config, const RunOptions& options) {
   m["min_clearance_m"] = json_number(report.min_clearance_m);
 
   if (status == ControlStatus::kFailed)
-    return finish(false, "controller '" + s.controller.plugin + "' failed: " + controller->message());
+    return finish(false,
+                  "controller '" + s.controller.plugin + "' failed: " + controller->message());
   if (status == ControlStatus::kRunning)
-    return finish(false, "the goal was not reached within max_duration_s = " + std::to_string(s.max_duration_s));
+    return finish(false, "the goal was not reached within max_duration_s = " +
+                             std::to_string(s.max_duration_s));
   if (final_error > s.goal_tolerance_rad || final_speed > s.goal_velocity_tolerance)
-    return finish(false, "not converged: final error " + std::to_string(final_error) + " rad, speed " +
-                             std::to_string(final_speed) + " rad/s");
-  if (!report.collision_free) return finish(false, "the executed trajectory collides: " + report.first_violation);
-  if (!report.within_limits) return finish(false, "the executed trajectory violates limits: " + report.first_violation);
+    return finish(false, "not converged: final error " + std::to_string(final_error) +
+                             " rad, speed " + std::to_string(final_speed) + " rad/s");
+  if (!report.collision_free)
+    return finish(false, "the executed trajectory collides: " + report.first_violation);
+  if (!report.within_limits)
+    return finish(false, "the executed trajectory violates limits: " + report.first_violation);
   return finish(true, "goal reached");
 }
 

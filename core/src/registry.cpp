@@ -1,14 +1,15 @@
 // The only Boost.DLL include in recede: discovery, ABI checks and creation of plugins.
+#include <algorithm>
+#include <cstdlib>
+#include <set>
+#include <sstream>
+
 #include <boost/dll/library_info.hpp>
 #include <boost/dll/runtime_symbol_info.hpp>
 #include <boost/dll/shared_library.hpp>
 
-#include <algorithm>
-#include <cstdlib>
 #include <recede/config.hpp>
 #include <recede/registry.hpp>
-#include <set>
-#include <sstream>
 
 #ifndef RECEDE_BUILD_CORE_DIR
 #define RECEDE_BUILD_CORE_DIR ""
@@ -52,7 +53,8 @@ std::vector<fs::path> Registry::default_search_path() {
     std::size_t start = 0;
     while (start <= s.size()) {
       const auto colon = s.find(':', start);
-      const std::string part = s.substr(start, colon == std::string::npos ? std::string::npos : colon - start);
+      const std::string part =
+          s.substr(start, colon == std::string::npos ? std::string::npos : colon - start);
       if (!part.empty()) out.emplace_back(part);
       if (colon == std::string::npos) break;
       start = colon + 1;
@@ -81,7 +83,8 @@ std::string describe_paths(const std::vector<fs::path>& paths) {
 }
 }  // namespace
 
-void Registry::add_library(const fs::path& path, bool explicit_request, std::vector<PluginRecord>* added) {
+void Registry::add_library(const fs::path& path, bool explicit_request,
+                           std::vector<PluginRecord>* added) {
   std::error_code ec;
   const fs::path canonical = fs::weakly_canonical(path, ec);
   for (const auto& lib : libraries_) {
@@ -96,11 +99,13 @@ void Registry::add_library(const fs::path& path, bool explicit_request, std::vec
     throw PluginError("not a file (or it does not exist)", "", path.string());
   std::vector<std::string> symbols;
   try {
-    boost::dll::library_info info(boost::dll::fs::path(canonical.string()), /*throw_if_not_native=*/true);
+    boost::dll::library_info info(boost::dll::fs::path(canonical.string()),
+                                  /*throw_if_not_native=*/true);
     for (auto& s : info.symbols("boostdll"))
       if (s.rfind(kPrefix, 0) == 0) symbols.push_back(s);
   } catch (const std::exception& e) {
-    throw PluginError(std::string("not a loadable shared library: ") + e.what(), "", canonical.string());
+    throw PluginError(std::string("not a loadable shared library: ") + e.what(), "",
+                      canonical.string());
   }
   if (symbols.empty()) {
     if (explicit_request)
@@ -123,18 +128,20 @@ void Registry::add_library(const fs::path& path, bool explicit_request, std::vec
     try {
       d = lib->handle.get_alias<DescriptorFn>(sym)();
     } catch (const std::exception& e) {
-      throw PluginError("cannot read descriptor '" + sym + "': " + e.what(), "", canonical.string());
+      throw PluginError("cannot read descriptor '" + sym + "': " + e.what(), "",
+                        canonical.string());
     }
     const std::string id = sym.substr(std::string(kPrefix).size());
     if (d == nullptr) throw PluginError("descriptor '" + sym + "' is null", id, canonical.string());
     if (d->abi_version != kAbiVersion)
       throw PluginError("ABI mismatch: the plugin was built against recede ABI " +
-                            std::to_string(d->abi_version) + ", this core has ABI " + std::to_string(kAbiVersion) +
-                            "; rebuild the plugin against this SDK",
+                            std::to_string(d->abi_version) + ", this core has ABI " +
+                            std::to_string(kAbiVersion) + "; rebuild the plugin against this SDK",
                         id, canonical.string());
     if (d->descriptor_size != sizeof(Descriptor) || d->layout != layout_tag())
-      throw PluginError("layout mismatch (descriptor size " + std::to_string(d->descriptor_size) + " vs " +
-                            std::to_string(sizeof(Descriptor)) + ", layout tag differs: built with another compiler "
+      throw PluginError("layout mismatch (descriptor size " + std::to_string(d->descriptor_size) +
+                            " vs " + std::to_string(sizeof(Descriptor)) +
+                            ", layout tag differs: built with another compiler "
                             "or standard library?); rebuild the plugin against this SDK",
                         id, canonical.string());
     const int kind = static_cast<int>(d->kind);
@@ -142,9 +149,10 @@ void Registry::add_library(const fs::path& path, bool explicit_request, std::vec
       throw PluginError("invalid kind value " + std::to_string(kind), id, canonical.string());
     if (d->name == nullptr || *d->name == '\0' || d->create == nullptr || d->schema == nullptr ||
         d->version == nullptr || d->description == nullptr || d->capabilities == nullptr)
-      throw PluginError("incomplete descriptor (name, version, description, capabilities, schema and create "
-                        "are all required)",
-                        id, canonical.string());
+      throw PluginError(
+          "incomplete descriptor (name, version, description, capabilities, schema and create "
+          "are all required)",
+          id, canonical.string());
     PluginRecord r;
     r.kind = d->kind;
     r.name = d->name;
@@ -156,8 +164,9 @@ void Registry::add_library(const fs::path& path, bool explicit_request, std::vec
     r.descriptor = d;
     for (const auto& other : records_) {
       if (other.kind == r.kind && other.name == r.name)
-        throw PluginError(std::string("duplicate ") + to_string(r.kind) + " plugin '" + r.name + "': exported by " +
-                              other.library.string() + " and by " + canonical.string(),
+        throw PluginError(std::string("duplicate ") + to_string(r.kind) + " plugin '" + r.name +
+                              "': exported by " + other.library.string() + " and by " +
+                              canonical.string(),
                           r.name, canonical.string());
     }
     for (const auto& other : found) {
@@ -187,7 +196,8 @@ void Registry::scan(const std::vector<fs::path>& extra_paths) {
     if (!seen.insert(key).second) continue;
     std::vector<fs::path> files;
     for (const auto& entry : fs::directory_iterator(folder, ec))
-      if (entry.is_regular_file(ec) && entry.path().extension() == ".so") files.push_back(entry.path());
+      if (entry.is_regular_file(ec) && entry.path().extension() == ".so")
+        files.push_back(entry.path());
     std::sort(files.begin(), files.end());
     for (const auto& f : files) add_library(f, false, nullptr);
   }
@@ -221,7 +231,8 @@ const PluginRecord& Registry::find(Kind kind, std::string_view name) const {
   for (const auto& r : records_)
     if (r.kind == kind && r.name == name) return r;
   const std::vector<std::string> available = names(kind);
-  std::string msg = std::string("unknown ") + to_string(kind) + " '" + std::string(name) + "'; available: ";
+  std::string msg =
+      std::string("unknown ") + to_string(kind) + " '" + std::string(name) + "'; available: ";
   std::string list;
   for (const auto& n : available) list += (list.empty() ? "" : ", ") + n;
   msg += list.empty() ? "(none)" : list;
@@ -240,8 +251,9 @@ ParamSchema Registry::schema(Kind kind, std::string_view name) const {
   }
 }
 
-std::unique_ptr<PluginObject> Registry::create_object(const PluginRecord& record, const ConfigNode& params,
-                                                      Context& context, std::shared_ptr<const void>& library) {
+std::unique_ptr<PluginObject> Registry::create_object(const PluginRecord& record,
+                                                      const ConfigNode& params, Context& context,
+                                                      std::shared_ptr<const void>& library) {
   {
     std::lock_guard<std::recursive_mutex> lock(mutex_);
     for (const auto& lib : libraries_) {
@@ -260,17 +272,20 @@ std::unique_ptr<PluginObject> Registry::create_object(const PluginRecord& record
   } catch (const TaskError&) {
     throw;
   } catch (const std::exception& e) {
-    throw PluginError(std::string("construction failed: ") + e.what(), record.name, record.library.string());
+    throw PluginError(std::string("construction failed: ") + e.what(), record.name,
+                      record.library.string());
   } catch (...) {
-    throw PluginError("construction failed with a non-standard exception", record.name, record.library.string());
+    throw PluginError("construction failed with a non-standard exception", record.name,
+                      record.library.string());
   }
-  if (!object) throw PluginError("factory returned no object", record.name, record.library.string());
+  if (!object)
+    throw PluginError("factory returned no object", record.name, record.library.string());
   return object;
 }
 
 void throw_wrong_interface(const PluginRecord& record) {
-  throw PluginError(std::string("the created object does not implement the ") + to_string(record.kind) +
-                        " interface",
+  throw PluginError(std::string("the created object does not implement the ") +
+                        to_string(record.kind) + " interface",
                     record.name, record.library.string());
 }
 

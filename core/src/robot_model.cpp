@@ -1,6 +1,7 @@
 // Forward kinematics and model queries (no urdfdom here: see urdf_loader.cpp).
 #include <algorithm>
 #include <cmath>
+
 #include <recede/assert.hpp>
 #include <recede/robot_model.hpp>
 
@@ -19,8 +20,8 @@ bool RobotModel::collision_allowed(int a, int b) const {
 
 void RobotModel::set_limits(JointLimits limits) {
   if (limits.dof() != dof())
-    throw std::invalid_argument("limits for " + std::to_string(limits.dof()) + " joints, robot has " +
-                                std::to_string(dof()));
+    throw std::invalid_argument("limits for " + std::to_string(limits.dof()) +
+                                " joints, robot has " + std::to_string(dof()));
   limits_ = std::move(limits);
 }
 
@@ -36,12 +37,13 @@ inline void axis_rotation(const Eigen::Vector3d& a, double angle, Eigen::Matrix3
   const double t = 1.0 - c;
   const double x = a.x(), y = a.y(), z = a.z();
   R << t * x * x + c, t * x * y - s * z, t * x * z + s * y,  //
-      t * x * y + s * z, t * y * y + c, t * y * z - s * x,     //
+      t * x * y + s * z, t * y * y + c, t * y * z - s * x,   //
       t * x * z - s * y, t * y * z + s * x, t * z * z + c;
 }
 }  // namespace
 
-void RobotModel::forward_kinematics_prefix(const JointVector& q, int last_link, std::span<Pose> X_WL) const {
+void RobotModel::forward_kinematics_prefix(const JointVector& q, int last_link,
+                                           std::span<Pose> X_WL) const {
   RECEDE_ASSERT(q.size() == dof());
   RECEDE_ASSERT(static_cast<int>(X_WL.size()) >= last_link + 1);
   Eigen::Matrix3d R_J;

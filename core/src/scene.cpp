@@ -1,6 +1,7 @@
+#include <stdexcept>
+
 #include <recede/config.hpp>
 #include <recede/scene.hpp>
-#include <stdexcept>
 
 namespace recede {
 
@@ -21,8 +22,8 @@ std::vector<Obstacle> parse_obstacles(const ConfigNode& sequence) {
   if (!sequence.is_sequence()) sequence.fail("obstacles must be a sequence");
   for (const ConfigNode& o : sequence.elements()) {
     if (!o.is_map()) o.fail("each obstacle must be a map");
-    o.require_keys_in({"name", "type", "size", "radius", "length", "position", "orientation_xyzw", "mesh", "file",
-                       "scale", "source_aabb", "note"},
+    o.require_keys_in({"name", "type", "size", "radius", "length", "position", "orientation_xyzw",
+                       "mesh", "file", "scale", "source_aabb", "note"},
                       "an obstacle");
     Obstacle ob;
     ob.name = o.has("name") ? o.at("name").scalar() : "obstacle_" + std::to_string(out.size());
@@ -43,7 +44,8 @@ std::vector<Obstacle> parse_obstacles(const ConfigNode& sequence) {
       ob.shape.file = (o.has("mesh") ? o.at("mesh") : o.at("file")).as_path().string();
       if (o.has("scale")) ob.shape.scale = vec3(o.at("scale"));
     } else {
-      const std::string guess = closest_match(type, {"box", "sphere", "cylinder", "capsule", "mesh"});
+      const std::string guess =
+          closest_match(type, {"box", "sphere", "cylinder", "capsule", "mesh"});
       t.fail("unknown obstacle type '" + type + "' (box, sphere, cylinder, capsule, mesh)" +
              (guess.empty() ? "" : "; did you mean '" + guess + "'?"));
     }
@@ -72,10 +74,12 @@ std::vector<Obstacle> parse_obstacles(const ConfigNode& sequence) {
 Scene load_scene_file(const std::filesystem::path& file) {
   const ConfigNode doc = load_yaml_file(file);
   if (!doc.is_map()) doc.fail("a scene file must be a map with 'obstacles:'");
-  doc.require_keys_in({"schema", "frame", "obstacles", "name", "description", "source", "start", "goal", "tasks"},
-                      "a scene file");
+  doc.require_keys_in(
+      {"schema", "frame", "obstacles", "name", "description", "source", "start", "goal", "tasks"},
+      "a scene file");
   if (const ConfigNode* f = doc.find("frame"))
-    if (f->scalar() != "base" && f->scalar() != "world") f->fail("frame must be 'base' (the robot base frame)");
+    if (f->scalar() != "base" && f->scalar() != "world")
+      f->fail("frame must be 'base' (the robot base frame)");
   return Scene(parse_obstacles(doc.at("obstacles")));
 }
 

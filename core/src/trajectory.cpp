@@ -1,8 +1,9 @@
 #include <cstdio>
 #include <fstream>
+#include <sstream>
+
 #include <recede/error.hpp>
 #include <recede/trajectory.hpp>
-#include <sstream>
 
 namespace recede {
 
@@ -36,7 +37,8 @@ Trajectory read_trajectory_csv(const std::filesystem::path& file, int dof) {
   while (std::getline(in, line)) {
     ++lineno;
     if (lineno == 1) {
-      if (line.rfind("t,", 0) != 0) throw ConfigError("expected a header row starting with 't,'", {file.string(), 1, 1});
+      if (line.rfind("t,", 0) != 0)
+        throw ConfigError("expected a header row starting with 't,'", {file.string(), 1, 1});
       continue;
     }
     if (line.empty()) continue;
@@ -53,8 +55,9 @@ Trajectory read_trajectory_csv(const std::filesystem::path& file, int dof) {
       col += static_cast<int>(cell.size()) + 1;
     }
     if (static_cast<int>(v.size()) != 1 + 4 * dof)
-      throw ConfigError("expected " + std::to_string(1 + 4 * dof) + " columns, got " + std::to_string(v.size()),
-                        {file.string(), lineno, 1});
+      throw ConfigError(
+          "expected " + std::to_string(1 + 4 * dof) + " columns, got " + std::to_string(v.size()),
+          {file.string(), lineno, 1});
     TrajectorySample s;
     s.t_s = v[0];
     s.q = Eigen::Map<const Eigen::VectorXd>(v.data() + 1, dof);

@@ -1,8 +1,9 @@
 #include <algorithm>
 #include <cmath>
+#include <sstream>
+
 #include <recede/collision.hpp>
 #include <recede/validator.hpp>
-#include <sstream>
 
 namespace recede {
 
@@ -22,19 +23,21 @@ double limit_violation(const TrajectorySample& x, const JointLimits& limits, std
     const double range = limits.upper()[j] - limits.lower()[j];
     consider((x.q[j] - limits.upper()[j]) / range, "position", j, x.q[j], limits.upper()[j]);
     consider((limits.lower()[j] - x.q[j]) / range, "position", j, x.q[j], limits.lower()[j]);
-    consider((std::abs(x.qd[j]) - limits.velocity()[j]) / limits.velocity()[j], "velocity", j, x.qd[j],
-             limits.velocity()[j]);
-    consider((std::abs(x.qdd[j]) - limits.acceleration()[j]) / limits.acceleration()[j], "acceleration", j,
-             x.qdd[j], limits.acceleration()[j]);
+    consider((std::abs(x.qd[j]) - limits.velocity()[j]) / limits.velocity()[j], "velocity", j,
+             x.qd[j], limits.velocity()[j]);
+    consider((std::abs(x.qdd[j]) - limits.acceleration()[j]) / limits.acceleration()[j],
+             "acceleration", j, x.qdd[j], limits.acceleration()[j]);
     if (x.jerk.size() == limits.dof())
-      consider((std::abs(x.jerk[j]) - limits.jerk()[j]) / limits.jerk()[j], "jerk", j, x.jerk[j], limits.jerk()[j]);
+      consider((std::abs(x.jerk[j]) - limits.jerk()[j]) / limits.jerk()[j], "jerk", j, x.jerk[j],
+               limits.jerk()[j]);
   }
   return worst;
 }
 
 ValidationReport validate_trajectory(const Trajectory& trajectory, const JointLimits& limits,
                                      CollisionChecker& checker, const ValidationOptions& options) {
-  if (!(options.resolution_rad > 0)) throw std::invalid_argument("validation resolution must be > 0");
+  if (!(options.resolution_rad > 0))
+    throw std::invalid_argument("validation resolution must be > 0");
   ValidationReport r;
   r.min_clearance_m = std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < trajectory.size(); ++k) {
@@ -45,13 +48,16 @@ ValidationReport validate_trajectory(const Trajectory& trajectory, const JointLi
     if (v > options.limit_tolerance_rel && r.within_limits) {
       r.within_limits = false;
       r.first_limit_violation_t_s = s.t_s;
-      if (r.first_violation.empty()) r.first_violation = "t=" + std::to_string(s.t_s) + " s: " + what;
+      if (r.first_violation.empty())
+        r.first_violation = "t=" + std::to_string(s.t_s) + " s: " + what;
     }
     // Collision: this sample, and interpolated configurations up to the next one.
-    const int sub = k + 1 < trajectory.size()
-                        ? std::max(1, static_cast<int>(std::ceil((trajectory[k + 1].q - s.q).cwiseAbs().maxCoeff() /
-                                                                 options.resolution_rad)))
-                        : 1;
+    const int sub =
+        k + 1 < trajectory.size()
+            ? std::max(
+                  1, static_cast<int>(std::ceil((trajectory[k + 1].q - s.q).cwiseAbs().maxCoeff() /
+                                                options.resolution_rad)))
+            : 1;
     for (int i = 0; i < sub; ++i) {
       const double a = static_cast<double>(i) / sub;
       const JointVector q = i == 0 ? s.q : JointVector(s.q + a * (trajectory[k + 1].q - s.q));
@@ -59,15 +65,17 @@ ValidationReport validate_trajectory(const Trajectory& trajectory, const JointLi
       if (checker.in_collision(q)) {
         if (r.collision_free) {
           r.collision_free = false;
-          const double t = s.t_s + a * (k + 1 < trajectory.size() ? trajectory[k + 1].t_s - s.t_s : 0.0);
+          const double t =
+              s.t_s + a * (k + 1 < trajectory.size() ? trajectory[k + 1].t_s - s.t_s : 0.0);
           r.first_collision_t_s = t;
           r.first_violation = "collision at t=" + std::to_string(t) + " s";
         }
         r.min_clearance_m = std::min(r.min_clearance_m, 0.0);
       }
     }
-    if (options.compute_clearance && (k % static_cast<std::size_t>(std::max(1, options.clearance_stride)) == 0 ||
-                                      k + 1 == trajectory.size())) {
+    if (options.compute_clearance &&
+        (k % static_cast<std::size_t>(std::max(1, options.clearance_stride)) == 0 ||
+         k + 1 == trajectory.size())) {
       r.min_clearance_m = std::min(r.min_clearance_m, checker.distance(s.q).distance_m);
     }
   }

@@ -1,7 +1,8 @@
-#include <gtest/gtest.h>
-
 #include <filesystem>
 #include <fstream>
+
+#include <gtest/gtest.h>
+
 #include <recede/config.hpp>
 #include <recede/params.hpp>
 
@@ -11,7 +12,8 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path temp_dir() {
-  const fs::path d = fs::temp_directory_path() / ("recede_config_test_" + std::to_string(::getpid()));
+  const fs::path d =
+      fs::temp_directory_path() / ("recede_config_test_" + std::to_string(::getpid()));
   fs::create_directories(d);
   return d;
 }
@@ -68,7 +70,9 @@ TEST(Config, MissingFile) {
 
 TEST(Config, UnknownKeySuggestsClosest) {
   const ConfigNode n = parse_yaml("planner: {}\ncontroler: {}\n", "k.yaml");
-  const std::string e = error_of([&] { n.require_keys_in({"planner", "controller"}, "the config"); });
+  const std::string e = error_of([&] {
+    n.require_keys_in({"planner", "controller"}, "the config");
+  });
   EXPECT_NE(e.find("k.yaml:2:"), std::string::npos) << e;
   EXPECT_NE(e.find("did you mean 'controller'"), std::string::npos) << e;
 }
@@ -76,7 +80,8 @@ TEST(Config, UnknownKeySuggestsClosest) {
 TEST(Config, ExtendsOverridesAndRelativePaths) {
   const fs::path d = temp_dir();
   fs::create_directories(d / "base");
-  write(d / "base" / "base.yaml", "robot:\n  urdf: robot.urdf\nplanner:\n  plugin: direct\n  params: {a: 1, b: 2}\n");
+  write(d / "base" / "base.yaml",
+        "robot:\n  urdf: robot.urdf\nplanner:\n  plugin: direct\n  params: {a: 1, b: 2}\n");
   write(d / "top.yaml", "extends: base/base.yaml\nplanner:\n  params: {b: 3}\n");
   const ConfigNode c = load_config(d / "top.yaml", {"planner.params.a=7", "new.key=[1, 2]"});
   EXPECT_EQ(c.at("planner").at("plugin").scalar(), "direct");
@@ -87,8 +92,10 @@ TEST(Config, ExtendsOverridesAndRelativePaths) {
   EXPECT_EQ(c.at("robot").at("urdf").as_path(), (d / "base" / "robot.urdf").lexically_normal());
   EXPECT_EQ(c.at("planner").at("params").at("b").path(), "planner.params.b");
   write(d / "loop.yaml", "extends: loop.yaml\n");
-  EXPECT_NE(error_of([&] { (void)load_config(d / "loop.yaml"); }).find("circular"), std::string::npos);
-  EXPECT_NE(error_of([&] { (void)load_config(d / "top.yaml", {"novalue"}); }).find("KEY=VALUE"), std::string::npos);
+  EXPECT_NE(error_of([&] { (void)load_config(d / "loop.yaml"); }).find("circular"),
+            std::string::npos);
+  EXPECT_NE(error_of([&] { (void)load_config(d / "top.yaml", {"novalue"}); }).find("KEY=VALUE"),
+            std::string::npos);
   fs::remove_all(d);
 }
 
@@ -126,7 +133,8 @@ TEST(Params, DefaultsAndValues) {
 
 TEST(Params, EveryErrorNamesPluginParameterAndPosition) {
   auto err = [](const std::string& yaml) {
-    return error_of([&] { (void)validate_params(test_schema(), parse_yaml(yaml, "p.yaml"), "demo"); });
+    return error_of(
+        [&] { (void)validate_params(test_schema(), parse_yaml(yaml, "p.yaml"), "demo"); });
   };
   const std::string unknown = err("file: f\nmax_tme_s: 2\n");
   EXPECT_NE(unknown.find("p.yaml:2:1"), std::string::npos) << unknown;

@@ -1,6 +1,7 @@
+#include <fstream>
+
 #include <gtest/gtest.h>
 
-#include <fstream>
 #include <recede/collision.hpp>
 #include <recede/config.hpp>
 #include <recede/context.hpp>
@@ -20,7 +21,8 @@ class TestContext final : public Context {
   TestContext()
       : robot_(RobotModel::from_urdf_string(
             "<robot name='r'><link name='a'/><link name='b'/><joint name='j' type='revolute'>"
-            "<parent link='a'/><child link='b'/><axis xyz='0 0 1'/><limit lower='-1' upper='1' velocity='1' effort='1'/>"
+            "<parent link='a'/><child link='b'/><axis xyz='0 0 1'/><limit lower='-1' upper='1' "
+            "velocity='1' effort='1'/>"
             "</joint></robot>",
             "<test>")) {}
   const RobotModel& robot() const override { return robot_; }
@@ -51,7 +53,8 @@ TEST(Registry, DiscoversBuildTreePlugins) {
   r.scan();
   const auto all = r.list();
   auto has = [&](Kind k, const std::string& name) {
-    return std::any_of(all.begin(), all.end(), [&](const PluginRecord& p) { return p.kind == k && p.name == name; });
+    return std::any_of(all.begin(), all.end(),
+                       [&](const PluginRecord& p) { return p.kind == k && p.name == name; });
   };
   EXPECT_TRUE(has(Kind::kPlanner, "direct"));
   EXPECT_TRUE(has(Kind::kCollision, "fcl"));
@@ -87,7 +90,8 @@ TEST(Registry, CreatesWithValidatedParamsAndKeepsLibraryAlive) {
   Registry::instance().scan();
   TestContext ctx;
   const ConfigNode params = parse_yaml("resolution_rad: 0.02\n", "p.yaml");
-  PluginPtr<Planner> p = Registry::instance().create<Planner>(Kind::kPlanner, "direct", params, ctx);
+  PluginPtr<Planner> p =
+      Registry::instance().create<Planner>(Kind::kPlanner, "direct", params, ctx);
   ASSERT_TRUE(p);
   EXPECT_EQ(p.name(), "direct");
   EXPECT_TRUE(p.library());
@@ -96,7 +100,8 @@ TEST(Registry, CreatesWithValidatedParamsAndKeepsLibraryAlive) {
     (void)Registry::instance().create<Planner>(Kind::kPlanner, "direct", bad, ctx);
     FAIL();
   } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("did you mean 'resolution_rad'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("did you mean 'resolution_rad'"), std::string::npos)
+        << e.what();
   }
   // The object keeps working after the registry forgets its libraries.
   Registry::instance().reset();
@@ -120,7 +125,8 @@ TEST(Registry, RefusesFilesThatAreNotPluginLibraries) {
     (void)Registry::instance().load_library("/usr/lib/x86_64-linux-gnu/libyaml-cpp.so.0.7");
     FAIL();
   } catch (const PluginError& e) {
-    EXPECT_NE(std::string(e.what()).find("exports no recede plugins"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("exports no recede plugins"), std::string::npos)
+        << e.what();
   }
   EXPECT_THROW((void)Registry::instance().load_library("/nonexistent/lib.so"), PluginError);
 }

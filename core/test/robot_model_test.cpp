@@ -1,11 +1,12 @@
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <fstream>
 #include <random>
+#include <sstream>
+
+#include <gtest/gtest.h>
+
 #include <recede/error.hpp>
 #include <recede/robot_model.hpp>
-#include <sstream>
 
 namespace recede {
 namespace {
@@ -56,7 +57,8 @@ std::vector<Pose> panda_dh(const JointVector& q) {
 
 JointVector random_q(const JointLimits& L, std::mt19937_64& rng) {
   JointVector q(L.dof());
-  for (int i = 0; i < L.dof(); ++i) q[i] = std::uniform_real_distribution<double>(L.lower()[i], L.upper()[i])(rng);
+  for (int i = 0; i < L.dof(); ++i)
+    q[i] = std::uniform_real_distribution<double>(L.lower()[i], L.upper()[i])(rng);
   return q;
 }
 
@@ -83,8 +85,12 @@ TEST(RobotModel, ReferenceFkMatchesIndependentDh) {
     for (int i = 0; i < 8; ++i) {
       const int li = m.link_index("panda_link" + std::to_string(i + 1));
       ASSERT_GE(li, 0);
-      worst = std::max(worst, (X[static_cast<std::size_t>(li)].p - dh[static_cast<std::size_t>(i)].p).norm());
-      worst = std::max(worst, (X[static_cast<std::size_t>(li)].R - dh[static_cast<std::size_t>(i)].R).cwiseAbs().maxCoeff());
+      worst = std::max(
+          worst, (X[static_cast<std::size_t>(li)].p - dh[static_cast<std::size_t>(i)].p).norm());
+      worst =
+          std::max(worst, (X[static_cast<std::size_t>(li)].R - dh[static_cast<std::size_t>(i)].R)
+                              .cwiseAbs()
+                              .maxCoeff());
     }
   }
   EXPECT_LT(worst, 1e-9);
@@ -95,7 +101,8 @@ TEST(RobotModel, ProjectPandaMatchesReferenceAt1000Configurations) {
   const RobotModel ref = reference_panda();
   ASSERT_EQ(ours.dof(), 7);
   std::mt19937_64 rng(11);
-  std::vector<Pose> Xo(static_cast<std::size_t>(ours.num_links())), Xr(static_cast<std::size_t>(ref.num_links()));
+  std::vector<Pose> Xo(static_cast<std::size_t>(ours.num_links())),
+      Xr(static_cast<std::size_t>(ref.num_links()));
   double worst = 0;
   int compared = 0;
   for (int trial = 0; trial < 1000; ++trial) {
@@ -106,7 +113,8 @@ TEST(RobotModel, ProjectPandaMatchesReferenceAt1000Configurations) {
       const int j = ours.link_index(ref.links()[static_cast<std::size_t>(i)].name);
       if (j < 0) continue;
       ++compared;
-      worst = std::max(worst, (Xo[static_cast<std::size_t>(j)].p - Xr[static_cast<std::size_t>(i)].p).norm());
+      worst = std::max(
+          worst, (Xo[static_cast<std::size_t>(j)].p - Xr[static_cast<std::size_t>(i)].p).norm());
     }
   }
   EXPECT_GE(compared, 1000 * 9);  // link0..8 at least
@@ -125,7 +133,9 @@ TEST(RobotModel, ProjectPandaLimitsAndSrdf) {
 }
 
 TEST(RobotModel, BadInputsAreErrorsWithPositions) {
-  EXPECT_THROW((void)RobotModel::from_urdf_string("<robot name='x'><link name='a'/>", "broken.urdf"), ConfigError);
+  EXPECT_THROW(
+      (void)RobotModel::from_urdf_string("<robot name='x'><link name='a'/>", "broken.urdf"),
+      ConfigError);
   try {
     (void)RobotModel::from_urdf_string("<robot name='x'><link name='a'/></robot>", "nojoints.urdf");
     FAIL();
@@ -134,7 +144,8 @@ TEST(RobotModel, BadInputsAreErrorsWithPositions) {
   }
   // A limits file with the wrong joint count.
   const std::string dir = ::testing::TempDir();
-  std::ofstream(dir + "/lim.yaml") << "joints:\n  panda_joint1: {lower: -1, upper: 1, velocity: 1, acceleration: 1, jerk: 1}\n";
+  std::ofstream(dir + "/lim.yaml")
+      << "joints:\n  panda_joint1: {lower: -1, upper: 1, velocity: 1, acceleration: 1, jerk: 1}\n";
   RobotLoadOptions o;
   o.urdf = kShared + "/panda_reference/panda.urdf";
   o.limits = dir + "/lim.yaml";
@@ -142,7 +153,8 @@ TEST(RobotModel, BadInputsAreErrorsWithPositions) {
     (void)RobotModel::load(o);
     FAIL();
   } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("the robot has 7 actuated joints"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("the robot has 7 actuated joints"), std::string::npos)
+        << e.what();
     EXPECT_NE(std::string(e.what()).find("lim.yaml:2"), std::string::npos) << e.what();
   }
 }

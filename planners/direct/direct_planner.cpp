@@ -8,7 +8,8 @@ namespace {
 class DirectPlanner final : public recede::Planner {
  public:
   explicit DirectPlanner(double resolution_rad) : resolution_rad_(resolution_rad) {}
-  recede::PlanResult plan(const recede::PlanningProblem& problem, const recede::Termination& term) override {
+  recede::PlanResult plan(const recede::PlanningProblem& problem,
+                          const recede::Termination& term) override {
     recede::PlanResult r;
     if (problem.checker == nullptr || problem.limits == nullptr)
       throw std::invalid_argument("direct: the problem needs a checker and limits");
@@ -25,7 +26,8 @@ class DirectPlanner final : public recede::Planner {
     if (!problem.limits->contains(problem.goal) || problem.checker->in_collision(problem.goal))
       return done(recede::PlanStatus::kInvalidGoal, "goal outside the limits or in collision");
     if (!problem.checker->motion_valid(problem.start, problem.goal, resolution_rad_))
-      return done(recede::PlanStatus::kInfeasible, "the straight segment from start to goal collides");
+      return done(recede::PlanStatus::kInfeasible,
+                  "the straight segment from start to goal collides");
     r.path = {problem.start, problem.goal};
     return done(recede::PlanStatus::kSolved, "straight segment");
   }
@@ -36,7 +38,8 @@ class DirectPlanner final : public recede::Planner {
 
 recede::ParamSchema schema() {
   recede::ParamSchema s;
-  s.real("resolution_rad", 0.01, "rad", 1e-5, 0.5, "largest joint step between motion-check samples");
+  s.real("resolution_rad", 0.01, "rad", 1e-5, 0.5,
+         "largest joint step between motion-check samples");
   return s;
 }
 
@@ -46,10 +49,11 @@ std::unique_ptr<recede::PluginObject> create(const recede::Params& p, recede::Co
 
 }  // namespace
 
-RECEDE_PLUGIN(direct, (recede::PluginInfo{.kind = recede::Kind::kPlanner,
-                                          .name = "direct",
-                                          .version = "1.0.0",
-                                          .description = "straight joint-space segment, if collision-free",
-                                          .capabilities = "deterministic",
-                                          .schema = &schema,
-                                          .create = &create}))
+RECEDE_PLUGIN(direct,
+              (recede::PluginInfo{.kind = recede::Kind::kPlanner,
+                                  .name = "direct",
+                                  .version = "1.0.0",
+                                  .description = "straight joint-space segment, if collision-free",
+                                  .capabilities = "deterministic",
+                                  .schema = &schema,
+                                  .create = &create}))

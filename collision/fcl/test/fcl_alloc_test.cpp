@@ -3,11 +3,12 @@
 // temporary support objects with `new` for every primitive pair it tests (about 20 per Panda query
 // near obstacles, measured); so the counted queries here are ones every pair of which the backend's
 // bounding-sphere cull settles, which exercises FK, placement, culling and the motion-check loop.
-#include <gtest/gtest.h>
-
 #include <atomic>
 #include <cstdlib>
 #include <new>
+
+#include <gtest/gtest.h>
+
 #include <recede/robot_model.hpp>
 #include <recede/scene.hpp>
 

@@ -1,10 +1,11 @@
-#include <gtest/gtest.h>
+#include "fcl_backend.hpp"
 
 #include <cmath>
+
+#include <gtest/gtest.h>
+
 #include <recede/robot_model.hpp>
 #include <recede/scene.hpp>
-
-#include "fcl_backend.hpp"
 
 namespace recede::collision {
 namespace {
@@ -28,8 +29,10 @@ Obstacle box(const std::string& name, Eigen::Vector3d center, Eigen::Vector3d si
 TEST(Fcl, TwoBoxesHandComputed) {
   const RobotModel robot = RobotModel::from_urdf_string(
       "<robot name='slider'><link name='base'/>"
-      "<link name='cube'><collision><geometry><box size='0.2 0.2 0.2'/></geometry></collision></link>"
-      "<joint name='x' type='prismatic'><parent link='base'/><child link='cube'/><axis xyz='1 0 0'/>"
+      "<link name='cube'><collision><geometry><box size='0.2 0.2 "
+      "0.2'/></geometry></collision></link>"
+      "<joint name='x' type='prismatic'><parent link='base'/><child link='cube'/><axis xyz='1 0 "
+      "0'/>"
       "<limit lower='-2' upper='2' velocity='1' effort='1'/></joint></robot>",
       "<slider>");
   const Scene scene({box("wall", {1.0, 0, 0}, {0.2, 0.2, 0.2})});
@@ -59,7 +62,8 @@ TEST(Fcl, TwoBoxesHandComputed) {
 TEST(Fcl, LinkTouchingABox) {
   const RobotModel robot = RobotModel::from_urdf_string(
       "<robot name='bar'><link name='base'/>"
-      "<link name='bar'><collision><origin xyz='0.5 0 0'/><geometry><box size='1 0.1 0.1'/></geometry></collision></link>"
+      "<link name='bar'><collision><origin xyz='0.5 0 0'/><geometry><box size='1 0.1 "
+      "0.1'/></geometry></collision></link>"
       "<joint name='z' type='revolute'><parent link='base'/><child link='bar'/><axis xyz='0 0 1'/>"
       "<limit lower='-3.14' upper='3.14' velocity='1' effort='1'/></joint></robot>",
       "<bar>");
@@ -83,13 +87,18 @@ TEST(Fcl, LinkTouchingABox) {
 // Link 3 folds back over link 1 (not adjacent) -> self-collision, unless the pair is allowed.
 TEST(Fcl, SelfCollisionPairs) {
   const std::string urdf =
-      "<robot name='fold'><link name='l1'><collision><origin xyz='0.5 0 0'/><geometry><box size='1 0.1 0.1'/>"
+      "<robot name='fold'><link name='l1'><collision><origin xyz='0.5 0 0'/><geometry><box size='1 "
+      "0.1 0.1'/>"
       "</geometry></collision></link>"
-      "<link name='l2'><collision><origin xyz='0.25 0 0'/><geometry><box size='0.5 0.1 0.1'/></geometry></collision></link>"
-      "<link name='l3'><collision><origin xyz='0.5 0 0'/><geometry><box size='1 0.1 0.1'/></geometry></collision></link>"
-      "<joint name='j2' type='revolute'><origin xyz='1 0 0'/><parent link='l1'/><child link='l2'/><axis xyz='0 0 1'/>"
+      "<link name='l2'><collision><origin xyz='0.25 0 0'/><geometry><box size='0.5 0.1 "
+      "0.1'/></geometry></collision></link>"
+      "<link name='l3'><collision><origin xyz='0.5 0 0'/><geometry><box size='1 0.1 "
+      "0.1'/></geometry></collision></link>"
+      "<joint name='j2' type='revolute'><origin xyz='1 0 0'/><parent link='l1'/><child "
+      "link='l2'/><axis xyz='0 0 1'/>"
       "<limit lower='-3.2' upper='3.2' velocity='1' effort='1'/></joint>"
-      "<joint name='j3' type='revolute'><origin xyz='0.5 0 0'/><parent link='l2'/><child link='l3'/><axis xyz='0 0 1'/>"
+      "<joint name='j3' type='revolute'><origin xyz='0.5 0 0'/><parent link='l2'/><child "
+      "link='l3'/><axis xyz='0 0 1'/>"
       "<limit lower='-3.2' upper='3.2' velocity='1' effort='1'/></joint></robot>";
   const RobotModel robot = RobotModel::from_urdf_string(urdf, "<fold>");
   FclChecker c(robot, Scene(), {});
@@ -116,12 +125,15 @@ TEST(Fcl, PandaPrimitivesAgainstABox) {
   const RobotModel robot = RobotModel::load(o);
   JointVector ready(7);
   ready << 0, -0.785, 0, -2.356, 0, 1.571, 0.785;
-  EXPECT_FALSE(FclChecker(robot, Scene(), {}).in_collision(ready)) << "ready pose must be self-collision free";
+  EXPECT_FALSE(FclChecker(robot, Scene(), {}).in_collision(ready))
+      << "ready pose must be self-collision free";
   std::vector<Pose> X(static_cast<std::size_t>(robot.num_links()));
   robot.forward_kinematics(ready, X);
   const Eigen::Vector3d hand = X[static_cast<std::size_t>(robot.link_index("panda_hand"))].p;
-  EXPECT_TRUE(FclChecker(robot, Scene({box("at_hand", hand, {0.05, 0.05, 0.05})}), {}).in_collision(ready));
-  EXPECT_FALSE(FclChecker(robot, Scene({box("far", {2, 2, 2}, {0.1, 0.1, 0.1})}), {}).in_collision(ready));
+  EXPECT_TRUE(
+      FclChecker(robot, Scene({box("at_hand", hand, {0.05, 0.05, 0.05})}), {}).in_collision(ready));
+  EXPECT_FALSE(
+      FclChecker(robot, Scene({box("far", {2, 2, 2}, {0.1, 0.1, 0.1})}), {}).in_collision(ready));
 }
 
 TEST(Fcl, ReferencePandaMeshes) {

@@ -1,9 +1,10 @@
-#include <gtest/gtest.h>
+#include "scurve.hpp"
 
 #include <random>
-#include <recede/triple_integrator.hpp>
 
-#include "scurve.hpp"
+#include <gtest/gtest.h>
+
+#include <recede/triple_integrator.hpp>
 
 namespace recede::control {
 namespace {
@@ -19,7 +20,8 @@ JointLimits panda_limits() {
 }
 
 TEST(SCurve, UnitProfileTimesReachExactDistance) {
-  for (auto [v, a, j] : {std::tuple{1.0, 1.0, 1.0}, {10.0, 1.0, 100.0}, {0.1, 5.0, 50.0}, {5.0, 5.0, 1.0}}) {
+  for (auto [v, a, j] :
+       {std::tuple{1.0, 1.0, 1.0}, {10.0, 1.0, 100.0}, {0.1, 5.0, 50.0}, {5.0, 5.0, 1.0}}) {
     const SCurveTimes t = scurve_times(v, a, j);
     const double J = 1.0 / (t.tj * (t.tj + t.ta) * (2 * t.tj + t.ta + t.tv));
     EXPECT_LE(J, j * (1 + 1e-9));
@@ -41,7 +43,8 @@ TEST(SCurve, FollowsPathsWithinLimitsAndArrivesExactly) {
     task.control_period_s = 1e-3;
     for (int w = 0; w < 4; ++w) {
       JointVector q(7);
-      for (int i = 0; i < 7; ++i) q[i] = std::uniform_real_distribution<double>(L.lower()[i], L.upper()[i])(rng);
+      for (int i = 0; i < 7; ++i)
+        q[i] = std::uniform_real_distribution<double>(L.lower()[i], L.upper()[i])(rng);
       task.path.push_back(q);
     }
     task.start = JointState::at_rest(task.path.front());

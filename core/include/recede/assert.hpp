@@ -5,12 +5,12 @@
 #include <stdexcept>
 #include <string>
 
-#define RECEDE_DEMAND(cond, msg)                                                          \
-  do {                                                                                    \
-    if (!(cond)) {                                                                        \
-      throw std::logic_error(std::string(__FILE__) + ":" + std::to_string(__LINE__) +     \
-                             ": requirement '" #cond "' failed: " + std::string(msg));    \
-    }                                                                                     \
+#define RECEDE_DEMAND(cond, msg)                                                       \
+  do {                                                                                 \
+    if (!(cond)) {                                                                     \
+      throw std::logic_error(std::string(__FILE__) + ":" + std::to_string(__LINE__) +  \
+                             ": requirement '" #cond "' failed: " + std::string(msg)); \
+    }                                                                                  \
   } while (false)
 
 #define RECEDE_ASSERT(cond) assert(cond)

@@ -11,8 +11,8 @@
 namespace recede {
 
 struct RunOptions {
-  std::filesystem::path out_dir;          ///< created if missing; empty = write nothing
-  std::optional<std::uint64_t> seed;      ///< overrides the config's seed
+  std::filesystem::path out_dir;      ///< created if missing; empty = write nothing
+  std::optional<std::uint64_t> seed;  ///< overrides the config's seed
   bool quiet = false;
 };
 

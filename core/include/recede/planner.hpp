@@ -40,8 +40,8 @@ class Termination final {
 };
 
 struct PlanningProblem {
-  JointVector start;  ///< rad
-  JointVector goal;   ///< rad
+  JointVector start;                    ///< rad
+  JointVector goal;                     ///< rad
   CollisionChecker* checker = nullptr;  ///< not owned; the planner may clone it for threads
   const JointLimits* limits = nullptr;  ///< not owned
   std::uint64_t seed = 0;

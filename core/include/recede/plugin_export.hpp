@@ -11,11 +11,11 @@
 
 #include <recede/plugin.hpp>
 
-#define RECEDE_PLUGIN(ID, INFO)                                            \
-  namespace recede_plugin_detail_##ID {                                    \
-  const ::recede::Descriptor* descriptor() {                               \
-    static const ::recede::Descriptor d = ::recede::make_descriptor(INFO); \
-    return &d;                                                             \
-  }                                                                        \
-  }                                                                        \
+#define RECEDE_PLUGIN(ID, INFO)                                              \
+  namespace recede_plugin_detail_##ID {                                      \
+    const ::recede::Descriptor* descriptor() {                               \
+      static const ::recede::Descriptor d = ::recede::make_descriptor(INFO); \
+      return &d;                                                             \
+    }                                                                        \
+  }                                                                          \
   BOOST_DLL_ALIAS(recede_plugin_detail_##ID::descriptor, recede_plugin_##ID)

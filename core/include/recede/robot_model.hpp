@@ -24,7 +24,7 @@ struct CollisionGeometry {
 
 struct Inertial {
   double mass_kg = 0.0;
-  Eigen::Vector3d com_L = Eigen::Vector3d::Zero();       ///< centre of mass in the link frame [m]
+  Eigen::Vector3d com_L = Eigen::Vector3d::Zero();        ///< centre of mass in the link frame [m]
   Eigen::Matrix3d inertia_com = Eigen::Matrix3d::Zero();  ///< about the CoM, link axes [kg m^2]
   bool present = false;
 };

@@ -5,7 +5,8 @@
 
 namespace recede {
 
-inline void integrate_linear_jerk(JointState& x, const JointVector& j0, const JointVector& j1, double dt_s) {
+inline void integrate_linear_jerk(JointState& x, const JointVector& j0, const JointVector& j1,
+                                  double dt_s) {
   const double dt = dt_s, dt2 = dt * dt, dt3 = dt2 * dt;
   for (Eigen::Index i = 0; i < x.q.size(); ++i) {
     const double a = x.qdd[i], v = x.qd[i], dj = j1[i] - j0[i];

@@ -1,11 +1,13 @@
 #pragma once
 // Basic value types shared by every recede interface. SI units: metres, radians, seconds.
-#include <Eigen/Core>
 #include <vector>
+
+#include <Eigen/Core>
 
 namespace recede {
 
-/// Largest number of actuated joints recede supports (bounded sizes keep hot paths allocation-free).
+/// Largest number of actuated joints recede supports (bounded sizes keep hot paths
+/// allocation-free).
 inline constexpr int kMaxDof = 16;
 
 /// A joint-space vector (rad, rad/s, ...), at most kMaxDof entries, never heap-allocated.

@@ -22,7 +22,7 @@ struct ValidationOptions {
 struct ValidationReport {
   bool collision_free = true;
   bool within_limits = true;
-  double min_clearance_m = 0.0;  ///< +inf when nothing can be hit (no obstacles, no pairs)
+  double min_clearance_m = 0.0;      ///< +inf when nothing can be hit (no obstacles, no pairs)
   double max_limit_violation = 0.0;  ///< relative (0 = within)
   std::optional<double> first_collision_t_s;
   std::optional<double> first_limit_violation_t_s;

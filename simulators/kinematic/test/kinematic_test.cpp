@@ -1,8 +1,8 @@
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <random>
 #include <set>
+
+#include <gtest/gtest.h>
 
 #include "kinematic_simulator.hpp"
 
@@ -10,8 +10,9 @@ namespace recede::sim {
 namespace {
 
 JointLimits wide(int n) {
-  return JointLimits(JointVector::Constant(n, -100), JointVector::Constant(n, 100), JointVector::Constant(n, 100),
-                     JointVector::Constant(n, 1000), JointVector::Constant(n, 1e6));
+  return JointLimits(JointVector::Constant(n, -100), JointVector::Constant(n, 100),
+                     JointVector::Constant(n, 100), JointVector::Constant(n, 1000),
+                     JointVector::Constant(n, 1e6));
 }
 
 // Jerk j(t) = c0 + c1 t is linear, so a first-order-hold step reproduces it exactly and the
@@ -35,7 +36,8 @@ TEST(Kinematic, MatchesClosedFormTripleIntegrator) {
   }
   const double T = 2.0;
   for (int i = 0; i < n; ++i) {
-    const double q = x0.q[i] + x0.qd[i] * T + x0.qdd[i] * T * T / 2 + c0[i] * std::pow(T, 3) / 6 + c1[i] * std::pow(T, 4) / 24;
+    const double q = x0.q[i] + x0.qd[i] * T + x0.qdd[i] * T * T / 2 + c0[i] * std::pow(T, 3) / 6 +
+                     c1[i] * std::pow(T, 4) / 24;
     const double v = x0.qd[i] + x0.qdd[i] * T + c0[i] * T * T / 2 + c1[i] * std::pow(T, 3) / 6;
     const double a = x0.qdd[i] + c0[i] * T + c1[i] * T * T / 2;
     EXPECT_NEAR(sim.state().q[i], q, 1e-10);
@@ -56,8 +58,9 @@ TEST(Kinematic, ZeroCommandFromRestStaysAtRest) {
 }
 
 TEST(Kinematic, ReportsLimitViolations) {
-  JointLimits L(JointVector::Constant(1, -1), JointVector::Constant(1, 1), JointVector::Constant(1, 0.5),
-                JointVector::Constant(1, 2.0), JointVector::Constant(1, 10.0));
+  JointLimits L(JointVector::Constant(1, -1), JointVector::Constant(1, 1),
+                JointVector::Constant(1, 0.5), JointVector::Constant(1, 2.0),
+                JointVector::Constant(1, 10.0));
   KinematicSimulator sim(L, 1e-9);
   sim.reset(JointState::at_rest(JointVector::Zero(1)), 0.0);
   Command c{JointVector::Constant(1, 20.0), JointVector::Constant(1, 20.0), {}, {}, {}};
