@@ -72,7 +72,7 @@ int remove_collinear(Path& path, double tol) {
 }
 
 int remove_redundant(Path& path, CollisionChecker& checker, double resolution_rad,
-                     const Termination* termination) {
+                     const Termination* termination, double confirm_resolution_rad) {
   if (path.size() < 3) return 0;
   const std::size_t before = path.size();
   Path out;
@@ -80,7 +80,10 @@ int remove_redundant(Path& path, CollisionChecker& checker, double resolution_ra
   out.push_back(path.front());
   for (std::size_t i = 1; i + 1 < path.size(); ++i) {
     const bool stop = termination != nullptr && termination->expired();
-    if (!stop && checker.motion_valid(out.back(), path[i + 1], resolution_rad)) continue;
+    if (!stop && checker.motion_valid(out.back(), path[i + 1], resolution_rad) &&
+        (confirm_resolution_rad <= 0.0 || confirm_resolution_rad >= resolution_rad ||
+         checker.motion_valid(out.back(), path[i + 1], confirm_resolution_rad)))
+      continue;
     out.push_back(path[i]);
   }
   out.push_back(path.back());
@@ -105,7 +108,7 @@ JointVector point_at(const Path& path, const std::vector<double>& cumulative, do
 }  // namespace
 
 int shortcut(Path& path, CollisionChecker& checker, double resolution_rad, int iterations,
-             std::mt19937_64& rng, const Termination* termination) {
+             std::mt19937_64& rng, const Termination* termination, double confirm_resolution_rad) {
   int accepted = 0;
   std::vector<double> cumulative;
   for (int it = 0; it < iterations && path.size() >= 3; ++it) {
@@ -125,6 +128,9 @@ int shortcut(Path& path, CollisionChecker& checker, double resolution_rad, int i
     // The replacement must be shorter than the stretch it replaces (by more than rounding).
     if ((b - a).norm() >= (s1 - s0) - 1e-9) continue;
     if (!checker.motion_valid(a, b, resolution_rad)) continue;
+    if (confirm_resolution_rad > 0.0 && confirm_resolution_rad < resolution_rad &&
+        !checker.motion_valid(a, b, confirm_resolution_rad))
+      continue;
     Path out;
     out.reserve(path.size());
     out.insert(out.end(), path.begin(), path.begin() + static_cast<std::ptrdiff_t>(e0) + 1);
@@ -157,18 +163,18 @@ bool postprocess(Path& path, CollisionChecker& checker, const PostProcessOptions
                  std::map<std::string, double>* stats) {
   const Path original = path;
   const double length_before = path_length(path);
+  const double fine = std::min(options.resolution_rad, options.final_check_resolution_rad);
   int removed = remove_collinear(path);
   if (options.simplify)
-    removed += remove_redundant(path, checker, options.resolution_rad, termination);
+    removed += remove_redundant(path, checker, options.resolution_rad, termination, fine);
   int shortcuts = 0;
   if (options.shortcut_iterations > 0) {
     shortcuts = shortcut(path, checker, options.resolution_rad, options.shortcut_iterations, rng,
-                         termination);
+                         termination, fine);
     if (options.simplify)
-      removed += remove_redundant(path, checker, options.resolution_rad, termination);
+      removed += remove_redundant(path, checker, options.resolution_rad, termination, fine);
     removed += remove_collinear(path);
   }
-  const double fine = std::min(options.resolution_rad, options.final_check_resolution_rad);
   bool ok = path_valid(path, checker, fine);
   bool reverted = false;
   if (!ok && path != original) {

@@ -44,14 +44,19 @@ int remove_collinear(Path& path, double tol = 1e-9);
 
 /// Greedy single pass: drops waypoint i when the edge from the last kept waypoint to i+1 passes
 /// the motion check. Endpoints are kept. Returns the number removed.
+/// `confirm_resolution_rad` > 0: an accepted removal is confirmed at that (finer) resolution
+/// too, so the result passes a final check at it.
 int remove_redundant(Path& path, CollisionChecker& checker, double resolution_rad,
-                     const Termination* termination = nullptr);
+                     const Termination* termination = nullptr, double confirm_resolution_rad = 0.0);
 
 /// Random shortcutting: `iterations` times picks two random points along the path (by arc
 /// length, possibly inside edges) and replaces the stretch between them with a straight edge
 /// when it passes the motion check. Endpoints are kept. Returns the number of accepted shortcuts.
+/// `confirm_resolution_rad` as for remove_redundant (optimised edges tend to graze obstacles
+/// between coarse samples; the confirmation keeps them out of the result).
 int shortcut(Path& path, CollisionChecker& checker, double resolution_rad, int iterations,
-             std::mt19937_64& rng, const Termination* termination = nullptr);
+             std::mt19937_64& rng, const Termination* termination = nullptr,
+             double confirm_resolution_rad = 0.0);
 
 /// True when every edge passes checker.motion_valid at resolution_rad. On failure *bad_edge (if
 /// given) receives the index of the first failing edge.

@@ -1,0 +1,146 @@
+// planner: ompl.* — through the registry, with the real fcl backend.
+#include <algorithm>
+
+#include <gtest/gtest.h>
+
+#include <recede/error.hpp>
+#include <recede/registry.hpp>
+
+#include "planner_test_support.hpp"
+
+namespace recede::planners {
+namespace {
+
+using testing::q;
+
+const std::vector<std::string> kExpected = {
+    "RRT",       "RRTConnect", "RRTstar",    "InformedRRTstar",
+    "SORRTstar", "RRTsharp",   "RRTXstatic", "LazyRRT",
+    "LBTRRT",    "LazyLBTRRT", "TRRT",       "BiTRRT",
+    "pRRT",      "BITstar",    "ABITstar",   "AITstar",
+    "PRM",       "PRMstar",    "LazyPRM",    "LazyPRMstar",
+    "SPARS",     "SPARStwo",   "KPIECE1",    "BKPIECE1",
+    "LBKPIECE1", "EST",        "BiEST",      "ProjEST",
+    "SBL",       "pSBL",       "STRIDE",     "PDST",
+    "FMT",       "BFMT",       "SST",        "RLRT",
+    "BiRLRT",    "CForest"};
+
+TEST(Ompl, RegistryListsEveryPlanner) {
+  testing::scan_plugins();
+  const auto names = Registry::instance().names(Kind::kPlanner);
+  for (const auto& n : kExpected)
+    EXPECT_NE(std::find(names.begin(), names.end(), "ompl." + n), names.end()) << n;
+}
+
+TEST(Ompl, SchemaComesFromOmplParamSet) {
+  testing::scan_plugins();
+  const ParamSchema s = Registry::instance().schema(Kind::kPlanner, "ompl.RRTConnect");
+  const ParamSpec* range = s.find("range");
+  ASSERT_NE(range, nullptr);
+  EXPECT_EQ(range->type, ParamType::kReal);
+  EXPECT_EQ(range->min, 0.0);
+  EXPECT_GT(range->max, 0.0);
+  ASSERT_NE(s.find("intermediate_states"), nullptr);
+  EXPECT_EQ(s.find("intermediate_states")->type, ParamType::kBool);
+  for (const char* common : {"simplify", "resolution_rad", "seed", "stop_at_first_solution"})
+    EXPECT_NE(s.find(common), nullptr) << common;
+  const ParamSchema b = Registry::instance().schema(Kind::kPlanner, "ompl.BITstar");
+  ASSERT_NE(b.find("samples_per_batch"), nullptr);
+  EXPECT_EQ(b.find("samples_per_batch")->type, ParamType::kInt);
+  EXPECT_EQ(b.find("samples_per_batch")->default_value, "100");
+  ASSERT_NE(b.find("rewire_factor"), nullptr);
+  EXPECT_EQ(b.find("rewire_factor")->min, 1.0);
+  EXPECT_EQ(b.find("rewire_factor")->max, 3.0);
+}
+
+TEST(Ompl, BadParameterValueIsAConfigError) {
+  testing::scan_plugins();
+  const RobotModel robot = testing::planar_arm();
+  const Scene scene;
+  testing::TestContext ctx(robot, scene);
+  EXPECT_THROW(ctx.make_planner("ompl.RRTConnect", testing::yaml("range: -1")), ConfigError);
+  EXPECT_THROW(ctx.make_planner("ompl.RRTConnect", testing::yaml("rnage: 1")), ConfigError);
+  EXPECT_NO_THROW(ctx.make_planner("ompl.RRTConnect", testing::yaml("range: 0.5")));
+}
+
+class OmplWall : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(OmplWall, SolvesTheWallProblem) {
+  testing::scan_plugins();
+  auto s = testing::make_setup(testing::planar_arm(), testing::wall_scene());
+  testing::TestContext ctx(s.robot, s.scene);
+  auto planner =
+      ctx.make_planner("ompl." + GetParam(), testing::yaml("stop_at_first_solution: true"));
+  const auto problem = s.problem(q({1.2, 0, 0}), q({-1.2, 0, 0}));
+  const PlanResult r = planner->plan(problem, Termination(20.0));
+  testing::expect_solution(r, problem, s.robot, s.scene);
+}
+
+INSTANTIATE_TEST_SUITE_P(Planners, OmplWall,
+                         ::testing::Values("RRTConnect", "BITstar", "PRM", "KPIECE1", "RRT",
+                                           "RRTstar", "EST", "SBL", "LBKPIECE1", "pRRT"));
+
+TEST(Ompl, InvalidEndpointsAndSealedGoal) {
+  testing::scan_plugins();
+  auto s = testing::make_setup(testing::planar_arm(), testing::sealed_scene());
+  testing::TestContext ctx(s.robot, s.scene);
+  auto planner = ctx.make_planner("ompl.RRTConnect", testing::yaml(""));
+  EXPECT_EQ(planner->plan(s.problem(q({0, 0, 0}), q({3.1, 0, 0})), Termination(1.0)).status,
+            PlanStatus::kInvalidGoal);
+  EXPECT_EQ(planner->plan(s.problem(q({-0.4, 0, 0}), q({0, 0, 0})), Termination(1.0)).status,
+            PlanStatus::kSolved);
+  const PlanResult r = planner->plan(s.problem(q({0, 0, 0}), q({2.5, 0, 0})), Termination(0.5));
+  EXPECT_EQ(r.status, PlanStatus::kTimeout) << r.message;
+  EXPECT_TRUE(r.path.empty());
+}
+
+TEST(Ompl, DeterministicForTheSameSeed) {
+  testing::scan_plugins();
+  auto s = testing::make_setup(testing::planar_arm(), testing::wall_scene());
+  testing::TestContext ctx(s.robot, s.scene);
+  const auto problem = s.problem(q({1.2, 0, 0}), q({-1.2, 0, 0}), 11);
+  for (const char* name : {"ompl.RRTConnect", "ompl.KPIECE1"}) {
+    auto a = ctx.make_planner(name, testing::yaml(""));
+    const PlanResult r1 = a->plan(problem, Termination(10.0));
+    const PlanResult r2 = a->plan(problem, Termination(10.0));
+    ASSERT_EQ(r1.status, PlanStatus::kSolved) << name;
+    EXPECT_EQ(r1.path, r2.path) << name;
+  }
+}
+
+TEST(Ompl, PandaAroundAWall) {
+  if (!testing::panda_available()) GTEST_SKIP() << "no /work/shared/panda_reference";
+  testing::scan_plugins();
+  auto s = testing::make_setup(testing::panda(), testing::panda_wall_scene());
+  testing::TestContext ctx(s.robot, s.scene);
+  const auto problem =
+      s.problem(q({-1.2, 0.3, 0, -1.8, 0, 2.0, 0.785}), q({1.2, 0.3, 0, -1.8, 0, 2.0, 0.785}));
+  auto planner = ctx.make_planner("ompl.RRTConnect", testing::yaml(""));
+  const PlanResult r = planner->plan(problem, Termination(20.0));
+  testing::expect_solution(r, problem, s.robot, s.scene);
+}
+
+}  // namespace
+}  // namespace recede::planners
+
+namespace recede::planners {
+namespace {
+
+// Every exported planner on the wall problem, 2 s each: solved paths must be valid, others must
+// fail with a status. Long (about a minute): run with --gtest_also_run_disabled_tests.
+TEST(Ompl, DISABLED_AllPlannersSmoke) {
+  testing::scan_plugins();
+  auto s = testing::make_setup(testing::planar_arm(), testing::wall_scene());
+  testing::TestContext ctx(s.robot, s.scene);
+  const auto problem = s.problem(q({1.2, 0, 0}), q({-1.2, 0, 0}));
+  for (const auto& n : kExpected) {
+    auto planner = ctx.make_planner("ompl." + n, testing::yaml("stop_at_first_solution: true"));
+    const PlanResult r = planner->plan(problem, Termination(2.0));
+    std::printf("%-16s %-10s %7.3f s  %zu waypoints  %s\n", n.c_str(), to_string(r.status),
+                r.planning_time_s, r.path.size(), r.message.c_str());
+    if (r.status == PlanStatus::kSolved) testing::expect_solution(r, problem, s.robot, s.scene);
+  }
+}
+
+}  // namespace
+}  // namespace recede::planners
