@@ -30,8 +30,9 @@ function(_expect_test name)
   set_tests_properties(broken.${name} PROPERTIES ENVIRONMENT "RECEDE_PLUGIN_PATH=" LABELS conformance TIMEOUT 120)
 endfunction()
 
-_expect_test(through_obstacle 1 "planner\\.wall +FAIL .*collides" "planner\\.free +FAIL"
-  -- ${_recede} conformance ${_planners} --kind planner --filter "planner.[fw]*")
+_expect_test(through_obstacle 1 "planner\\.wall +FAIL .*collides" "planner\\.narrow_passage +FAIL .*collides"
+  "planner\\.start_in_collision +FAIL"
+  -- ${_recede} conformance broken_through_obstacle --plugin-path ${_broken_dir}/planners --filter "planner.*")
 _expect_test(hang 1 "planner\\.free +FAIL .*timeout"
   -- ${_recede} conformance broken_hang --plugin-path ${_broken_dir}/planners --filter planner.free --timeout-s 2)
 _expect_test(bad_schema 1 "common\\.metadata +FAIL .*step_rad.*default '5' is invalid.*out of range"
