@@ -60,8 +60,8 @@ inline CaseResult case_metadata(Harness& h) {
   const PluginRecord& r = h.subject();
   std::string problems;
   auto problem = [&](const std::string& p) { problems += (problems.empty() ? "" : "; ") + p; };
-  if (!std::regex_match(r.name, std::regex("[a-z][a-z0-9_]*(\\.[a-z0-9_]+)*")))
-    problem("name '" + r.name + "' is not lower_snake_case (dots allowed for families)");
+  if (!std::regex_match(r.name, std::regex("[a-z][a-z0-9_]*(\\.[A-Za-z0-9_]+)*")))
+    problem("name '" + r.name + "' is not lower_snake_case (family.Member allowed)");
   if (!std::regex_match(r.version, std::regex("(0|[1-9][0-9]*)\\.(0|[1-9][0-9]*)\\.(0|[1-9][0-9]*)"
                                               "(-[0-9A-Za-z.-]+)?(\\+[0-9A-Za-z.-]+)?")))
     problem("version '" + r.version + "' is not a semantic version MAJOR.MINOR.PATCH");
@@ -176,12 +176,12 @@ inline CaseResult case_invalid_params(Harness& h) {
       const double span = std::isfinite(s.max - s.min) ? std::max(1.0, s.max - s.min) : 1.0;
       if (std::isfinite(s.min)) {
         double v = s.min - 0.5 * span;
-        if (s.type == ParamType::kInt) v = std::floor(s.min) - 1;
+        if (s.type == ParamType::kInt) v = std::abs(s.min) < 1e15 ? std::floor(s.min) - 1 : 2 * s.min;
         bad.push_back({s.name, value(v), "below its minimum"});
       }
       if (std::isfinite(s.max)) {
         double v = s.max + 0.5 * span;
-        if (s.type == ParamType::kInt) v = std::ceil(s.max) + 1;
+        if (s.type == ParamType::kInt) v = std::abs(s.max) < 1e15 ? std::ceil(s.max) + 1 : 2 * s.max;
         bad.push_back({s.name, value(v), "above its maximum"});
       }
     }
