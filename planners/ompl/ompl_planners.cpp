@@ -50,7 +50,6 @@
 #include <ompl/geometric/planners/rrt/BiTRRT.h>
 #include <ompl/geometric/planners/rrt/InformedRRTstar.h>
 #include <ompl/geometric/planners/rrt/LBTRRT.h>
-#include <ompl/geometric/planners/rrt/LazyLBTRRT.h>
 #include <ompl/geometric/planners/rrt/LazyRRT.h>
 #include <ompl/geometric/planners/rrt/RRT.h>
 #include <ompl/geometric/planners/rrt/RRTConnect.h>
@@ -87,7 +86,6 @@
   X(RRTXstatic, "seeded,optimizing,anytime")      \
   X(LazyRRT, "seeded")                            \
   X(LBTRRT, "seeded,optimizing,anytime")          \
-  X(LazyLBTRRT, "seeded,optimizing,anytime")      \
   X(TRRT, "seeded")                               \
   X(BiTRRT, "seeded")                             \
   X(pRRT, "threads")                              \
@@ -326,7 +324,7 @@ void ompl_params(Allocator alloc, std::vector<ParamSpec>* specs, std::vector<Omp
         } catch (const std::exception&) {
           numeric = false;
         }
-        if (!numeric) {
+        if (!numeric || !std::isfinite(v)) {  // e.g. TRRT cost_threshold = inf: passed as text
           op.type = ParamType::kString;
           spec.default_value = value;
         } else {

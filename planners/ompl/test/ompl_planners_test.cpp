@@ -14,16 +14,16 @@ namespace {
 using testing::q;
 
 const std::vector<std::string> kExpected = {
-    "RRT",       "RRTConnect", "RRTstar",    "InformedRRTstar",
-    "SORRTstar", "RRTsharp",   "RRTXstatic", "LazyRRT",
-    "LBTRRT",    "LazyLBTRRT", "TRRT",       "BiTRRT",
-    "pRRT",      "BITstar",    "ABITstar",   "AITstar",
-    "PRM",       "PRMstar",    "LazyPRM",    "LazyPRMstar",
-    "SPARS",     "SPARStwo",   "KPIECE1",    "BKPIECE1",
-    "LBKPIECE1", "EST",        "BiEST",      "ProjEST",
-    "SBL",       "pSBL",       "STRIDE",     "PDST",
-    "FMT",       "BFMT",       "SST",        "RLRT",
-    "BiRLRT",    "CForest"};
+    "RRT",       "RRTConnect", "RRTstar",     "InformedRRTstar",
+    "SORRTstar", "RRTsharp",   "RRTXstatic",  "LazyRRT",
+    "LBTRRT",    "TRRT",       "BiTRRT",      "pRRT",
+    "BITstar",   "ABITstar",   "AITstar",     "PRM",
+    "PRMstar",   "LazyPRM",    "LazyPRMstar", "SPARS",
+    "SPARStwo",  "KPIECE1",    "BKPIECE1",    "LBKPIECE1",
+    "EST",       "BiEST",      "ProjEST",     "SBL",
+    "pSBL",      "STRIDE",     "PDST",        "FMT",
+    "BFMT",      "SST",        "RLRT",        "BiRLRT",
+    "CForest"};
 
 TEST(Ompl, RegistryListsEveryPlanner) {
   testing::scan_plugins();
