@@ -1,0 +1,73 @@
+#include "simbody_params.hpp"
+
+#include <string>
+
+namespace recede::sim {
+
+ParamSchema simbody_schema() {
+  ParamSchema s;
+  s.choice("command_mode", "position_velocity_acceleration",
+           {"passive", "position", "position_velocity", "position_velocity_acceleration", "torque"},
+           "joint-level controller: passive (no torque), position (PD on q_ref + gravity), "
+           "position_velocity (PD on q_ref, qd_ref + gravity), position_velocity_acceleration "
+           "(inverse dynamics of qdd_ref + PD); torque is not supported by the Command interface");
+  // Panda defaults: libfranka's joint impedance example stiffness; damping near critical for the
+  // model's joint inertia and well inside the 1 kHz zero-order-hold bound Kd dt / M < 2 of the
+  // light distal joints, which have no motor inertia here (docs/simbody.md).
+  s.reals("kp_nm_per_rad", "[600, 600, 600, 600, 250, 150, 50]", "N m/rad", 0.0, 1e6,
+          "proportional gain per joint (1 entry = all joints)");
+  s.reals("kd_nm_s_per_rad", "[50, 50, 50, 40, 6, 5, 2]", "N m s/rad", 0.0, 1e5,
+          "derivative gain per joint (1 entry = all joints)");
+  s.reals("damping_nm_s_per_rad", "[0]", "N m s/rad", 0.0, 1e5,
+          "viscous joint damping (friction) per joint, not compensated by the controller");
+  s.reals("gravity_m_per_s2", "[0, 0, -9.81]", "m/s^2", -1e3, 1e3, "gravity in the base frame", 3);
+  s.real("torque_rate_limit_nm_per_s", 1000.0, "N m/s", 0.0, 1e9,
+         "bound on the change of joint torque per second (Franka: 1000); 0 = none");
+  s.choice("integrator", "rk3", integrator_names(),
+           "Simbody integrator (error-controlled except explicit_euler)");
+  s.real("accuracy", 1e-6, "", 1e-12, 1e-1, "relative accuracy of error-controlled integrators");
+  s.real("max_step_s", 0.0, "s", 0.0, 1.0,
+         "largest internal integration step; 0 = the control period (explicit_euler: 1e-4)");
+  s.real("limit_tolerance_rel", 1e-9, "", 0.0, 0.1,
+         "relative tolerance before a limit violation is reported");
+  s.real("divergence_speed_factor", 10.0, "", 1.0, 1e6,
+         "a joint speed above this multiple of its velocity limit stops the simulation");
+  return s;
+}
+
+SimbodyOptions simbody_options(const Params& p, const RobotModel& robot) {
+  SimbodyOptions o;
+  const std::string& mode = p.get_string("command_mode");
+  if (mode == "torque")
+    p.fail("command_mode",
+           "'torque' is not supported by this Command interface: recede::Command carries jerk and "
+           "q/qd/qdd references but no joint torque; use position_velocity_acceleration for "
+           "computed-torque control");
+  o.mode = *command_mode_from_string(mode);
+  const int n = robot.dof();
+  auto vec = [&](const char* name, bool used) {
+    const std::vector<double>& v = p.get_reals(name);
+    if (used && v.size() != 1 && static_cast<int>(v.size()) != n)
+      p.fail(name, "needs " + std::to_string(n) + " entries (one per joint of robot '" +
+                       robot.name() + "') or 1, got " + std::to_string(v.size()));
+    JointVector out = v.size() == 1 ? JointVector::Constant(n, v[0]) : JointVector::Zero(n);
+    if (static_cast<int>(v.size()) == n)
+      for (int i = 0; i < n; ++i) out[i] = v[static_cast<std::size_t>(i)];
+    return out;
+  };
+  const bool gains = o.mode != CommandMode::kPassive;
+  o.kp = vec("kp_nm_per_rad", gains);
+  o.kd = vec("kd_nm_s_per_rad", gains);
+  o.damping = vec("damping_nm_s_per_rad", true);
+  const auto& g = p.get_reals("gravity_m_per_s2");
+  o.gravity_W = Eigen::Vector3d(g[0], g[1], g[2]);
+  o.torque_rate_limit_nm_per_s = p.get_real("torque_rate_limit_nm_per_s");
+  o.integrator = p.get_string("integrator");
+  o.accuracy = p.get_real("accuracy");
+  o.max_step_s = p.get_real("max_step_s");
+  o.limit_tolerance_rel = p.get_real("limit_tolerance_rel");
+  o.divergence_speed_factor = p.get_real("divergence_speed_factor");
+  return o;
+}
+
+}  // namespace recede::sim
