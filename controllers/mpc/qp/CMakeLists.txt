@@ -21,6 +21,7 @@ add_executable(recede_qp_test
   test/solver_agreement_test.cpp
   test/qp_io_test.cpp
   test/alloc_test.cpp
+  test/x_ref_test.cpp
 )
 target_link_libraries(recede_qp_test PRIVATE recede_qp GTest::gtest GTest::gtest_main)
 if(TARGET recede_warnings)

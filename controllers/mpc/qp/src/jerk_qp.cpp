@@ -754,6 +754,9 @@ JerkQpStatus JerkQpSolver::Impl::validate(const JerkQpProblem& p, JerkQpSolution
       p.qd_max.size() != n || p.qdd_max.size() != n || p.jerk_max.size() != n ||
       (p.u0_fixed && p.u0.size() != n))
     return fail(out, S::invalid_input, "vector size mismatch");
+  if (p.x_ref.size() != 0 && (p.x_ref.rows() != n3 || p.x_ref.cols() != p.horizon))
+    return fail(out, S::invalid_input, "x_ref must be 3n x N (or empty)");
+  if (p.x_ref.size() != 0 && !all_finite(p.x_ref)) return fail(out, S::invalid_input, "non-finite input");
   if (!p.x0.allFinite() || !p.x_goal.allFinite() || !p.q_min.allFinite() ||
       !p.q_max.allFinite() || !p.qd_max.allFinite() || !p.qdd_max.allFinite() ||
       !p.jerk_max.allFinite() || (p.u0_fixed && !p.u0.allFinite()) ||
@@ -880,7 +883,8 @@ JerkQpStatus JerkQpSolver::Impl::solve(const JerkQpProblem& p, JerkQpSolution& o
     gb.noalias() = that.block(0, off, 3 * horizon, nv).transpose() * evec.col(j).head(3 * horizon);
     gb.array() *= 2.0 * gi_f->e.segment(b * nv, nv).array();
   };
-  // free response in hat units into xh (z = 0)
+  const bool has_ref = p.x_ref.size() != 0;
+  // free response in hat units into xh (z = 0), minus the knot's reference
   auto free_response = [&](int j) {
     const BlockData& bd = blk[j];
     double x[3] = {bd.x0[0], bd.x0[1], bd.x0[2]};
@@ -892,7 +896,7 @@ JerkQpStatus JerkQpSolver::Impl::solve(const JerkQpProblem& p, JerkQpSolution& o
       u = 0.0;
       for (int c = 0; c < 3; ++c) {
         x[c] = y[c];
-        xh(3 * j + c, k + 1) = y[c] - bd.goal[c];
+        xh(3 * j + c, k + 1) = y[c] - (has_ref ? sc[c] * p.x_ref(c * n + j, k) : bd.goal[c]);
       }
     }
   };
@@ -1032,8 +1036,13 @@ void JerkQpSolver::Impl::finish(const JerkQpProblem& p, JerkQpSolution& out) {
   }
   out.terminal_residual = term;
   out.primal_residual = std::max(viol, term);
+  const bool has_ref = p.x_ref.size() != 0;
   for (int k = 1; k <= horizon; ++k) {
-    v3n = out.x.col(k) - p.x_goal;
+    if (has_ref) {
+      v3n = out.x.col(k) - p.x_ref.col(k - 1);
+    } else {
+      v3n = out.x.col(k) - p.x_goal;
+    }
     apply_q(v3n, w3n);
     cost += v3n.dot(w3n);
   }
@@ -1043,7 +1052,11 @@ void JerkQpSolver::Impl::finish(const JerkQpProblem& p, JerkQpSolution& out) {
   // KKT of the uncondensed problem: λ from the state rows, residual on the input rows.
   // λ_{N-1} = −2Q(x_N − g) − ν ; λ_{k-1} = Φᵀλ_k − 2Q(x_k − g) − μ_k.
   for (int k = horizon; k >= 1; --k) {
-    v3n = out.x.col(k) - p.x_goal;
+    if (has_ref) {
+      v3n = out.x.col(k) - p.x_ref.col(k - 1);
+    } else {
+      v3n = out.x.col(k) - p.x_goal;
+    }
     apply_q(v3n, w3n);
     for (int i = 0; i < 3 * n; ++i) lam(i, k - 1) = -2.0 * w3n(i) - mu_x(i, k);
     if (k < horizon) {

@@ -58,6 +58,8 @@ bool build_jerk_qp_standard_form(const JerkQpProblem& pr, JerkQpStandardForm& ou
   auto xi = [&](int k, int r) { return out.state_index(k, r); };
   auto ui = [&](int k, int j) { return out.input_index(k, j); };
 
+  if (pr.x_ref.size() != 0 && (pr.x_ref.rows() != n3 || pr.x_ref.cols() != nh)) return false;
+  out.cost_offset = 0.0;
   std::vector<Trip> pt;
   Eigen::VectorXd q = Eigen::VectorXd::Zero(nvar);
   for (int k = 1; k <= nh; ++k) {
@@ -65,13 +67,15 @@ bool build_jerk_qp_standard_form(const JerkQpProblem& pr, JerkQpStandardForm& ou
       for (int b = a; b < n3; ++b)
         if (qh(a, b) != 0.0) pt.emplace_back(xi(k, a), xi(k, b), 2.0 * qh(a, b));
     }
-    q.segment(xi(k, 0), n3) = -2.0 * qh * ghat;
+    const Eigen::VectorXd rhat =
+        pr.x_ref.size() != 0 ? Eigen::VectorXd(sc.cwiseProduct(pr.x_ref.col(k - 1))) : ghat;
+    q.segment(xi(k, 0), n3) = -2.0 * qh * rhat;
+    out.cost_offset += rhat.dot(qh * rhat);
   }
   for (int k = 0; k <= nh; ++k)
     for (int a = 0; a < n; ++a)
       for (int b = a; b < n; ++b)
         if (rh(a, b) != 0.0) pt.emplace_back(ui(k, a), ui(k, b), 2.0 * rh(a, b));
-  out.cost_offset = nh * ghat.dot(qh * ghat);
 
   const int m = n3 * nh + n3 + n3 * (nh - 1) + n * (nh + 1);
   std::vector<Trip> at;

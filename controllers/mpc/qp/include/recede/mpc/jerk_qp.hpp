@@ -8,8 +8,9 @@
 //   state x (3n) is derivative-major: [q(0..n-1) rad; q̇(0..n-1) rad/s; q̈(0..n-1) rad/s²]
 //   inputs u_0..u_N (jerk, rad/s³): u_k is the jerk at knot k, interpolated linearly in between.
 // Decision variables: u_0..u_N (u_0 fixed to u0 when u0_fixed), states x_1..x_N eliminated.
-// Cost: Σ_{k=1..N} (x_k − x_goal)ᵀ Q (x_k − x_goal) + Σ_{k=0..N} u_kᵀ R u_k  (u_N is penalised by
-// the same R; a fixed u_0 contributes a constant). Hard constraints: FOH dynamics, x_N = x_goal,
+// Cost: Σ_{k=1..N} (x_k − r_k)ᵀ Q (x_k − r_k) + Σ_{k=0..N} u_kᵀ R u_k  (u_N is penalised by
+// the same R; a fixed u_0 contributes a constant); r_k = x_goal, or x_ref.col(k-1) when given.
+// Hard constraints: FOH dynamics, x_N = x_goal,
 // q_min ≤ q_k ≤ q_max, |q̇_k| ≤ qd_max, |q̈_k| ≤ qdd_max for k = 1..N, |u_k| ≤ jerk_max for all k.
 
 #include <memory>
@@ -45,6 +46,10 @@ struct JerkQpProblem {
   Eigen::MatrixXd r_weight;  ///< n x 1, 1 x n or n x n
   bool u0_fixed = false;     ///< fix u_0 = u0 (jerk continuity across re-solves)
   Eigen::VectorXd u0;        ///< [rad/s³] (n), used when u0_fixed
+  /// Optional time-varying cost reference: 3n x N, column k-1 is the reference of knot k
+  /// (k = 1..N), same layout as x. Empty (0 x 0): the cost tracks x_goal at every knot. The
+  /// terminal equality is always x_N = x_goal.
+  Eigen::MatrixXd x_ref;
 };
 
 struct JerkQpOptions {
