@@ -31,7 +31,7 @@ void run(benchmark::State& st, CommandMode mode, const char* integrator) {
   o.mode = mode;
   o.integrator = integrator;
   o.kp = (JointVector(7) << 600, 600, 600, 600, 250, 150, 50).finished();  // plugin defaults
-  o.kd = (JointVector(7) << 50, 50, 50, 40, 6, 5, 2).finished();
+  o.kd = (JointVector(7) << 15, 50, 15, 40, 6, 5, 2).finished();
   recede::sim::SimbodySimulator sim(panda(), o);
   JointVector q0(7), amp(7);
   q0 << 0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785;

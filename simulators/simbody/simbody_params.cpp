@@ -11,12 +11,13 @@ ParamSchema simbody_schema() {
            "joint-level controller: passive (no torque), position (PD on q_ref + gravity), "
            "position_velocity (PD on q_ref, qd_ref + gravity), position_velocity_acceleration "
            "(inverse dynamics of qdd_ref + PD); torque is not supported by the Command interface");
-  // Panda defaults: libfranka's joint impedance example stiffness; damping near critical for the
-  // model's joint inertia and well inside the 1 kHz zero-order-hold bound Kd dt / M < 2 of the
-  // light distal joints, which have no motor inertia here (docs/simbody.md).
+  // Panda defaults: libfranka's joint impedance example stiffness; damping near critical where the
+  // 1 kHz zero-order-hold bound (Kd dt / M < 2, M without motor inertia) allows it: the light
+  // distal joints, and joints 1 + 3, whose anti-phase mode has M ~ 0.02 kg m^2 when q2 ~ 0
+  // (docs/simbody.md).
   s.reals("kp_nm_per_rad", "[600, 600, 600, 600, 250, 150, 50]", "N m/rad", 0.0, 1e6,
           "proportional gain per joint (1 entry = all joints)");
-  s.reals("kd_nm_s_per_rad", "[50, 50, 50, 40, 6, 5, 2]", "N m s/rad", 0.0, 1e5,
+  s.reals("kd_nm_s_per_rad", "[15, 50, 15, 40, 6, 5, 2]", "N m s/rad", 0.0, 1e5,
           "derivative gain per joint (1 entry = all joints)");
   s.reals("damping_nm_s_per_rad", "[0]", "N m s/rad", 0.0, 1e5,
           "viscous joint damping (friction) per joint, not compensated by the controller");
