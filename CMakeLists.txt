@@ -45,9 +45,6 @@ include(RecedePlugin)
 
 # ------------------------------------------------------------------ the project
 add_subdirectory(core)
-if(EXISTS "${PROJECT_SOURCE_DIR}/controllers/mpc/qp/CMakeLists.txt")
-  add_subdirectory(controllers/mpc/qp)
-endif()
 add_subdirectory(collision)
 add_subdirectory(planners)
 add_subdirectory(controllers)
