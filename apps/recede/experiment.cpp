@@ -1,0 +1,290 @@
+#include "experiment.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <random>
+#include <sstream>
+#include <thread>
+#include <vector>
+
+#include <recede/collision.hpp>
+#include <recede/config.hpp>
+#include <recede/context.hpp>
+#include <recede/controller.hpp>
+#include <recede/error.hpp>
+#include <recede/planner.hpp>
+#include <recede/registry.hpp>
+#include <recede/robot_model.hpp>
+#include <recede/scene.hpp>
+#include <recede/simulator.hpp>
+
+namespace recede::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+class QuietLogger final : public Logger {
+ public:
+  void log(LogLevel level, std::string_view message) override {
+    if (level >= LogLevel::kWarning) std::cerr << "[recede] " << message << "\n";
+  }
+};
+
+class ExperimentContext final : public Context {
+ public:
+  ExperimentContext(const RobotModel& robot, std::uint64_t seed) : robot_(robot), seed_(seed) {}
+  const RobotModel& robot() const override { return robot_; }
+  const Scene& scene() const override { return scene_; }
+  std::uint64_t seed() const override { return seed_; }
+  Logger& logger() override { return logger_; }
+  PluginPtr<Planner> make_planner(std::string_view name, const ConfigNode& params) override {
+    return Registry::instance().create<Planner>(Kind::kPlanner, name, params, *this);
+  }
+  PluginPtr<Controller> make_controller(std::string_view name, const ConfigNode& params) override {
+    return Registry::instance().create<Controller>(Kind::kController, name, params, *this);
+  }
+  PluginPtr<CollisionChecker> make_collision(std::string_view name,
+                                             const ConfigNode& params) override {
+    return Registry::instance().create<CollisionChecker>(Kind::kCollision, name, params, *this);
+  }
+
+ private:
+  const RobotModel& robot_;
+  Scene scene_;
+  std::uint64_t seed_;
+  QuietLogger logger_;
+};
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  if (p <= 0.0) return v.front();
+  const auto i = static_cast<std::size_t>(std::ceil(p * static_cast<double>(v.size())) - 1);
+  return v[std::min(v.size() - 1, i)];
+}
+
+std::string json_num(double v) {
+  if (!std::isfinite(v)) return "null";
+  char b[64];
+  std::snprintf(b, sizeof b, "%.9g", v);
+  return b;
+}
+
+std::string json_str(const std::string& s) {
+  std::string o = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') o += '\\';
+    if (c == '\n') {
+      o += "\\n";
+      continue;
+    }
+    o += c;
+  }
+  return o + "\"";
+}
+
+struct Stage {
+  std::string plugin;
+  ConfigNode params;
+};
+
+Stage read_stage(const ConfigNode& config, const char* key, const char* default_plugin) {
+  Stage s{default_plugin, ConfigNode::make_map(config.mark(), std::string(key) + ".params")};
+  if (const ConfigNode* n = config.find(key)) {
+    n->require_keys_in({"plugin", "params"}, key);
+    if (const ConfigNode* p = n->find("plugin")) s.plugin = p->scalar();
+    if (const ConfigNode* p = n->find("params")) s.params = *p;
+  }
+  return s;
+}
+
+double param_or(const Stage& s, const char* key, double def) {
+  const ConfigNode* n = s.params.is_map() ? s.params.find(key) : nullptr;
+  return n != nullptr ? n->as_double() : def;
+}
+
+}  // namespace
+
+int experiment(const ExperimentArgs& args) {
+  if (args.kind != "p2p")
+    throw Error("experiment: unknown kind '" + args.kind + "' (available: p2p)");
+  const ConfigNode config = load_config(args.config);
+  config.require_keys_in(
+      {"schema", "name", "seed", "robot", "experiment", "controller", "simulator", "plugin_paths"},
+      "experiment config");
+  const ConfigNode& r = config.at("robot");
+  r.require_keys_in({"urdf", "limits", "srdf"}, "'robot'");
+  RobotLoadOptions ro;
+  ro.urdf = r.at("urdf").as_path();
+  if (const ConfigNode* v = r.find("limits")) ro.limits = v->as_path();
+  if (const ConfigNode* v = r.find("srdf")) ro.srdf = v->as_path();
+  const RobotModel robot = RobotModel::load(ro);
+  const JointLimits& L = robot.limits();
+  const int n = robot.dof();
+
+  const ConfigNode& e = config.at("experiment");
+  e.require_keys_in({"pairs", "control_period_s", "max_duration_s", "tolerance"}, "'experiment'");
+  const int pairs = args.pairs > 0 ? args.pairs : static_cast<int>(e.at("pairs").as_int());
+  if (pairs <= 0) e.at("pairs").fail("must be > 0");
+  const double dt = e.find("control_period_s") ? e.at("control_period_s").as_double() : 1e-3;
+  const double max_s = e.find("max_duration_s") ? e.at("max_duration_s").as_double() : 60.0;
+  if (!(dt > 0)) e.at("control_period_s").fail("must be > 0");
+  double tol_q = 1e-3, tol_qd = 1e-3, tol_qdd = 1e-2;
+  if (const ConfigNode* t = e.find("tolerance")) {
+    t->require_keys_in({"position_rad", "velocity_rad_s", "acceleration_rad_s2"},
+                       "'experiment.tolerance'");
+    if (const ConfigNode* v = t->find("position_rad")) tol_q = v->as_double();
+    if (const ConfigNode* v = t->find("velocity_rad_s")) tol_qd = v->as_double();
+    if (const ConfigNode* v = t->find("acceleration_rad_s2")) tol_qdd = v->as_double();
+  }
+  const std::uint64_t seed =
+      args.seed
+          ? *args.seed
+          : (config.find("seed") ? static_cast<std::uint64_t>(config.at("seed").as_int()) : 1);
+  const Stage cs = read_stage(config, "controller", "mpc.point_to_point");
+  const Stage ss = read_stage(config, "simulator", "kinematic");
+
+  Registry& registry = Registry::instance();
+  std::vector<fs::path> extra;
+  if (const ConfigNode* p = config.find("plugin_paths"))
+    for (const auto& el : p->elements()) extra.push_back(el.as_path());
+  registry.scan(extra);
+  ExperimentContext context(robot, seed);
+  auto controller = registry.create<Controller>(Kind::kController, cs.plugin, cs.params, context);
+  auto simulator = registry.create<Simulator>(Kind::kSimulator, ss.plugin, ss.params, context);
+
+  // The re-solve schedule (to separate solve steps from play-out steps in the timing); mirrors
+  // the MPC controllers' parameters recalc_period_s, final_solve_below_s and horizon.
+  const long stride = std::max<long>(1, std::lround(param_or(cs, "recalc_period_s", 0.01) / dt));
+  const long horizon = std::lround(param_or(cs, "horizon", 20));
+  const double below = param_or(cs, "final_solve_below_s", 0.05);
+
+  fs::create_directories(args.out_dir);
+  std::ofstream csv(fs::path(args.out_dir) / "trials.csv");
+  csv << "trial,status,converged,final_time_s,lower_bound_s,error_q_rad,error_qd_rad_s,error_qdd_"
+         "rad_s2,"
+         "max_violation,sim_events,solve_steps,solve_median_s,solve_max_s,start_time_s,message\n";
+  std::mt19937_64 rng(seed);
+  std::vector<double> solve_times, step_times, final_times;
+  int converged = 0, refused = 0;
+  double worst_violation = 0.0;
+  long sim_events = 0;
+  const auto t_all = Clock::now();
+  for (int trial = 0; trial < pairs; ++trial) {
+    JointVector a(n), b(n);
+    for (int i = 0; i < n; ++i)
+      a[i] = std::uniform_real_distribution<double>(L.lower()[i], L.upper()[i])(rng);
+    for (int i = 0; i < n; ++i)
+      b[i] = std::uniform_real_distribution<double>(L.lower()[i], L.upper()[i])(rng);
+    ControlTask task{JointState::at_rest(a), Path{a, b}, &L, dt};
+    std::string message;
+    const auto t0 = Clock::now();
+    bool started = true;
+    try {
+      controller->start(task);
+    } catch (const TaskError& ex) {
+      started = false;
+      message = ex.what();
+    }
+    const double start_time = std::chrono::duration<double>(Clock::now() - t0).count();
+    double tf = std::nan(""), err_q = std::nan(""), err_qd = std::nan(""), err_qdd = std::nan("");
+    double violation = 0.0, lb = std::nan("");
+    std::vector<double> trial_solves;
+    ControlStatus status = ControlStatus::kFailed;
+    long events = 0;
+    if (started) {
+      tf = controller->planned_duration_s().value_or(std::nan(""));
+      const long k_final = std::lround(tf / dt);
+      long m = std::max<long>(
+          1, std::min<long>(static_cast<long>(
+                                std::floor(std::max(below, horizon * dt) / (horizon * dt) + 1e-9)),
+                            k_final / std::max<long>(1, horizon)));
+      const long k_last = k_final - horizon * m;
+      simulator->reset(task.start, 0.0);
+      Command cmd{JointVector::Zero(n), JointVector::Zero(n), a, JointVector::Zero(n),
+                  JointVector::Zero(n)};
+      const long k_max = std::lround(max_s / dt);
+      status = ControlStatus::kRunning;
+      for (long k = 0; k < k_max; ++k) {
+        const JointState& x = simulator->state();
+        const auto s0 = Clock::now();
+        status = controller->step(static_cast<double>(k) * dt, x, cmd);
+        const double st = std::chrono::duration<double>(Clock::now() - s0).count();
+        step_times.push_back(st);
+        if ((k % stride == 0 && k < k_last) || k == k_last) trial_solves.push_back(st);
+        if (status != ControlStatus::kRunning) break;
+        for (int i = 0; i < n; ++i)
+          violation = std::max({violation, std::abs(cmd.jerk_begin[i]) / L.jerk()[i] - 1.0,
+                                std::abs(cmd.jerk_end[i]) / L.jerk()[i] - 1.0});
+        simulator->step(cmd, dt);
+        violation = std::max(violation, L.worst_violation(simulator->state()));
+      }
+      const JointState& xf = simulator->state();
+      err_q = (xf.q - b).cwiseAbs().maxCoeff();
+      err_qd = xf.qd.cwiseAbs().maxCoeff();
+      err_qdd = xf.qdd.cwiseAbs().maxCoeff();
+      events = static_cast<long>(simulator->events().size());
+      message = controller->message();
+      const std::string key = "lower bound ";
+      if (auto pos = message.find(key); pos != std::string::npos)
+        lb = std::atof(message.c_str() + pos + key.size());
+    } else {
+      ++refused;
+    }
+    const bool ok = started && status == ControlStatus::kFinished && err_q <= tol_q &&
+                    err_qd <= tol_qd && err_qdd <= tol_qdd && violation <= 1e-9 && events == 0;
+    converged += ok ? 1 : 0;
+    worst_violation = std::max(worst_violation, violation);
+    sim_events += events;
+    if (started) final_times.push_back(tf);
+    solve_times.insert(solve_times.end(), trial_solves.begin(), trial_solves.end());
+    std::string msg = message;
+    std::replace(msg.begin(), msg.end(), ',', ';');
+    std::replace(msg.begin(), msg.end(), '\n', ' ');
+    csv << trial << "," << (started ? to_string(status) : "refused") << "," << (ok ? 1 : 0) << ","
+        << json_num(tf) << "," << json_num(lb) << "," << json_num(err_q) << "," << json_num(err_qd)
+        << "," << json_num(err_qdd) << "," << json_num(violation) << "," << events << ","
+        << trial_solves.size() << "," << json_num(percentile(trial_solves, 0.5)) << ","
+        << json_num(percentile(trial_solves, 1.0)) << "," << json_num(start_time) << ",\"" << msg
+        << "\"\n";
+  }
+  const double wall = std::chrono::duration<double>(Clock::now() - t_all).count();
+  std::ostringstream js;
+  js << "{\n  \"experiment\": \"p2p\",\n  \"config\": " << json_str(args.config)
+     << ",\n  \"seed\": " << seed << ",\n  \"pairs\": " << pairs
+     << ",\n  \"converged\": " << converged << ",\n  \"refused\": " << refused
+     << ",\n  \"controller\": " << json_str(cs.plugin)
+     << ",\n  \"simulator\": " << json_str(ss.plugin)
+     << ",\n  \"tolerance\": {\"position_rad\": " << json_num(tol_q)
+     << ", \"velocity_rad_s\": " << json_num(tol_qd)
+     << ", \"acceleration_rad_s2\": " << json_num(tol_qdd)
+     << "},\n  \"max_limit_violation\": " << json_num(worst_violation)
+     << ",\n  \"simulator_events\": " << sim_events
+     << ",\n  \"solve_step_time_s\": {\"count\": " << solve_times.size()
+     << ", \"median\": " << json_num(percentile(solve_times, 0.5))
+     << ", \"p99\": " << json_num(percentile(solve_times, 0.99))
+     << ", \"max\": " << json_num(percentile(solve_times, 1.0))
+     << "},\n  \"step_time_s\": {\"count\": " << step_times.size()
+     << ", \"median\": " << json_num(percentile(step_times, 0.5))
+     << ", \"p99\": " << json_num(percentile(step_times, 0.99))
+     << ", \"max\": " << json_num(percentile(step_times, 1.0))
+     << "},\n  \"final_time_s\": {\"min\": " << json_num(percentile(final_times, 0.0))
+     << ", \"median\": " << json_num(percentile(final_times, 0.5))
+     << ", \"max\": " << json_num(percentile(final_times, 1.0))
+     << "},\n  \"wall_time_s\": " << json_num(wall)
+     << ",\n  \"hardware_threads\": " << std::thread::hardware_concurrency() << "\n}\n";
+  std::ofstream(fs::path(args.out_dir) / "summary.json") << js.str();
+  std::cout << js.str();
+  std::cout << "results in " << args.out_dir << "/ (trials.csv, summary.json)\n";
+  const bool all = converged == pairs && worst_violation <= 1e-9 && sim_events == 0;
+  if (!all) std::cout << "FAILED: " << converged << " of " << pairs << " converged\n";
+  return all ? 0 : static_cast<int>(ExitCode::kTaskFailed);
+}
+
+}  // namespace recede::cli
