@@ -1,12 +1,7 @@
-add_executable(recede main.cpp commands.cpp conformance.cpp experiment.cpp validate_trajectory.cpp)
+add_executable(recede main.cpp commands.cpp conformance.cpp experiment.cpp)
 target_link_libraries(recede PRIVATE recede_core CLI11::CLI11 recede_warnings)
 # `recede conformance`: the suite headers and the source tree's Panda as the default reference robot.
 target_include_directories(recede PRIVATE "${PROJECT_SOURCE_DIR}/tests/conformance/include")
 target_compile_definitions(recede PRIVATE RECEDE_SOURCE_ROBOT_DIR="${PROJECT_SOURCE_DIR}/configs/robots/panda")
 set_target_properties(recede PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
 install(TARGETS recede RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-# `recede spherize` (collision/spheres): covering sphere models.
-target_sources(recede PRIVATE spherize.cpp)
-target_link_libraries(recede PRIVATE recede_spheres_model)
-# `recede bench` (MotionBenchMaker problem folders).
-target_sources(recede PRIVATE bench.cpp)

@@ -7,11 +7,8 @@
 #include <recede/error.hpp>
 #include <recede/version.hpp>
 
-#include "bench.hpp"
 #include "commands.hpp"
 #include "conformance.hpp"
-#include "spherize.hpp"
-#include "validate_trajectory.hpp"
 #include "experiment.hpp"
 
 int main(int argc, char** argv) {
@@ -69,52 +66,6 @@ int main(int argc, char** argv) {
   experiment->add_option("--pairs", exp.pairs, "number of start/goal pairs (overrides the config)");
   experiment->add_option("--seed", exp.seed, "random seed (overrides the config)");
 
-  recede::cli::ValidateTrajectoryArgs vt;
-  auto* validate_traj = app.add_subcommand(
-      "validate-trajectory",
-      "re-check a trajectory CSV with a fresh fcl checker: collisions, clearance, limits "
-      "(exit 0 valid, 4 violation, 2 bad input)");
-  validate_traj->add_option("config", vt.config, "pipeline YAML (robot, scene)")->required();
-  validate_traj->add_option("trajectory", vt.trajectory, "trajectory CSV")->required();
-  validate_traj->add_option("--set", vt.overrides, "override a config value: KEY.PATH=VALUE");
-  validate_traj->add_option("--resolution-rad", vt.resolution_rad,
-                            "max joint step between checks [rad]");
-  validate_traj->add_option("--clearance-stride", vt.clearance_stride,
-                            "distance every Nth sample (default 1)");
-
-  recede::cli::SpherizeArgs sph;
-  auto* spherize = app.add_subcommand("spherize", "covering sphere model of a URDF's collision geometry");
-  spherize->add_option("urdf", sph.urdf, "robot URDF")->required();
-  spherize->add_option("--spheres", sph.spheres, "total sphere budget (default 64)");
-  spherize->add_option("--limits", sph.limits, "limits.yaml (optional)");
-  spherize->add_option("--package-path", sph.package_paths, "root for package:// meshes");
-  spherize->add_option("--element-size-m", sph.element_size_m, "surface element size [m]");
-  spherize->add_option("--out", sph.out, "output YAML")->required();
-
-  recede::cli::BenchArgs bench_args;
-  auto* bench = app.add_subcommand(
-      "bench", "run a planner on every MotionBenchMaker problem of a folder, validate each path");
-  bench->add_option("problems", bench_args.problems_dir, "folder of MBM problem YAML files")
-      ->required();
-  bench->add_option("--planner", bench_args.planner, "planner plugin")->required();
-  bench->add_option("--planner-params", bench_args.planner_params, "YAML file or inline map");
-  bench->add_option("--collision", bench_args.collision, "planner's collision plugin (fcl)");
-  bench->add_option("--collision-params", bench_args.collision_params, "YAML file or inline map");
-  bench->add_option("--runs", bench_args.runs, "runs per problem, seeds SEED..SEED+R-1");
-  bench->add_option("--time-limit", bench_args.time_limit_s, "planning time limit per run [s]");
-  bench->add_option("--seed", bench_args.seed, "first seed (default 1)");
-  bench->add_option("--out", bench_args.out_dir, "output folder (runs.csv, summary.csv/json)")
-      ->required();
-  bench->add_option("--robot-urdf", bench_args.robot_urdf, "reference robot URDF");
-  bench->add_option("--robot-srdf", bench_args.robot_srdf, "reference robot SRDF");
-  bench->add_option("--robot-limits", bench_args.robot_limits, "limits.yaml");
-  bench->add_option("--package-path", bench_args.package_paths, "root for package:// meshes");
-  bench->add_option("--limit-tolerance-rad", bench_args.limit_tolerance_rad,
-                    "start/goal tolerance on position limits [rad] (1e-4)");
-  bench->add_option("--validate-resolution-rad", bench_args.validate_resolution_rad,
-                    "validator edge resolution [rad] (<= 0.005)");
-  bench->add_option("--plugin-path", bench_args.plugin_paths, "extra plugin folder");
-
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -126,9 +77,6 @@ int main(int argc, char** argv) {
     if (*validate) return recede::cli::validate(validate_config, validate_overrides);
     if (*plugins) return recede::cli::plugins(plugin_name, plugin_paths);
     if (*conformance) return recede::cli::conformance(conf);
-    if (*bench) return recede::cli::bench(bench_args);
-    if (*spherize) return recede::cli::spherize(sph);
-    if (*validate_traj) return recede::cli::validate_trajectory(vt);
     if (*experiment) return recede::cli::experiment(exp);
   } catch (const recede::Error& e) {
     std::cerr << "recede: error: " << e.what() << "\n";
