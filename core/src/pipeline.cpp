@@ -135,6 +135,7 @@ struct Setup {
   double max_duration_s = 60.0;
   double goal_tolerance_rad = 1e-3;
   double goal_velocity_tolerance = 1e-3;
+  double settle_time_s = 2.0;  ///< after the controller finishes, hold the goal this long at most
   double validation_resolution_rad = 0.005;
   int clearance_stride = 10;
   Stage scene_stage, collision, planner, controller, simulator, validation_collision;
@@ -202,7 +203,7 @@ Setup read_setup(const ConfigNode& config, const RunOptions* options) {
 
   if (const ConfigNode* e = config.find("execution")) {
     e->require_keys_in({"control_period_s", "max_duration_s", "goal_tolerance_rad",
-                        "goal_velocity_tolerance_rad_s"},
+                        "goal_velocity_tolerance_rad_s", "settle_time_s"},
                        "'execution'");
     auto positive = [&](const char* key, double& out) {
       if (const ConfigNode* v = e->find(key)) {
@@ -214,6 +215,10 @@ Setup read_setup(const ConfigNode& config, const RunOptions* options) {
     positive("max_duration_s", s.max_duration_s);
     positive("goal_tolerance_rad", s.goal_tolerance_rad);
     positive("goal_velocity_tolerance_rad_s", s.goal_velocity_tolerance);
+    if (const ConfigNode* v = e->find("settle_time_s")) {
+      s.settle_time_s = v->as_double();
+      if (!(s.settle_time_s >= 0)) v->fail("settle_time_s must be >= 0");
+    }
   }
   s.validation_collision.plugin = "fcl";
   s.validation_collision.params =
@@ -444,6 +449,26 @@ RunOutcome run_pipeline(const ConfigNode& config, const RunOptions& options) {
     if (status != ControlStatus::kRunning) break;
     simulator->step(cmd, s.control_period_s);
   }
+  // A dynamic simulator may still be moving when the controller is done: hold the goal (zero
+  // jerk, goal references at rest) until the arm settles within tolerance or settle_time_s passes.
+  long settle_steps = 0;
+  if (status == ControlStatus::kFinished) {
+    const Command hold{JointVector::Zero(n), JointVector::Zero(n), s.goal, JointVector::Zero(n),
+                       JointVector::Zero(n)};
+    const auto max_settle = static_cast<long>(std::ceil(s.settle_time_s / s.control_period_s));
+    auto settled = [&] {
+      const JointState& x = simulator->state();
+      return (x.q - s.goal).cwiseAbs().maxCoeff() <= s.goal_tolerance_rad &&
+             x.qd.cwiseAbs().maxCoeff() <= s.goal_velocity_tolerance;
+    };
+    while (!settled() && settle_steps < max_settle) {
+      simulator->step(hold, s.control_period_s);
+      ++settle_steps;
+      const JointState& x = simulator->state();
+      trajectory.push_back({static_cast<double>(k + settle_steps) * s.control_period_s, x.q, x.qd,
+                            x.qdd, simulator->applied_jerk()});
+    }
+  }
   if (status == ControlStatus::kRunning && k == max_steps) {
     const JointState& x = simulator->state();
     trajectory.push_back(
@@ -457,6 +482,7 @@ RunOutcome run_pipeline(const ConfigNode& config, const RunOptions& options) {
   m["execution_time_s"] = trajectory.empty() ? 0.0 : trajectory.back().t_s;
   m["final_error_rad"] = final_error;
   m["final_speed_rad_s"] = final_speed;
+  m["settle_time_s"] = static_cast<double>(settle_steps) * s.control_period_s;
   m["controller"] = {{"status", to_string(status)},
                      {"message", controller->message()},
                      {"steps", step_times.size()},
