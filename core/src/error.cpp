@@ -1,12 +1,13 @@
 #include <recede/error.hpp>
+#include <string_view>
 
 namespace recede {
 
 std::string SourceMark::str() const {
-  std::string s = file.empty() ? std::string("<unknown>") : file;
+  std::string s(file.empty() ? std::string_view("<unknown>") : std::string_view(file));
   if (line > 0) {
-    s += ":" + std::to_string(line);
-    if (column > 0) s += ":" + std::to_string(column);
+    s.append(":").append(std::to_string(line));
+    if (column > 0) s.append(":").append(std::to_string(column));
   }
   return s;
 }
