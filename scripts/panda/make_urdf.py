@@ -131,7 +131,7 @@ def inertial_xml(link, mass, com, I, note):
     return [f"    <!-- {note} -->",
             "    <inertial>",
             f'      <origin xyz="{" ".join(g(v) for v in com)}" rpy="0 0 0"/>',
-            f'      <mass value="{mass:.6g}"/>',
+            f'      <mass value="{mass:.10g}"/>',
             f'      <inertia ixx="{e(Is[0][0])}" ixy="{e(Is[0][1])}" ixz="{e(Is[0][2])}" iyy="{e(Is[1][1])}"'
             f' iyz="{e(Is[1][2])}" izz="{e(Is[2][2])}"/>',
             "    </inertial>"]
@@ -154,11 +154,12 @@ HEADER = """<?xml version="1.0"?>
   * Joint limits: current Franka limits (Franka Control Interface documentation, robot and
     interface specifications): position, velocity 2.175 rad/s (j1-4) / 2.61 rad/s (j5-7), torque
     87 N*m (j1-4) / 12 N*m (j5-7). Acceleration, jerk, torque rate: limits.yaml.
-  * Collision: primitives fitted by scripts/panda/fit_primitives.py so that they cover the
-    MotionBenchMaker/VAMP collision meshes (franka_description meshes) with a 3 mm margin: every
-    mesh vertex and every surface sample (4 mm grid on every triangle) lies at least 3 mm inside
-    (panda_link0: cylinder whose bottom is the mounting plane z = 0, no margin below it).
-    URDF has no capsule: a capsule is one <collision> cylinder + two spheres, named
+  * Collision: primitives (flat-ended cylinders, capsules, spheres) fitted by
+    scripts/panda/fit_primitives.py so that they cover the MotionBenchMaker/VAMP collision meshes
+    (franka_description meshes) with a 3 mm margin: every mesh vertex and every surface sample
+    (4 mm grid on every triangle) lies at least 3 mm inside (panda_link0: cylinder whose bottom is
+    the mounting plane z = 0, no margin below it). Names: <link>_cylinderK for a flat cylinder;
+    URDF has no capsule, so a capsule is one cylinder + two spheres named
     <link>_capsuleK_cylinder / _sphere_a / _sphere_b; a lone sphere is <link>_sphereK.
   * Inertial: masses of panda_link1..7 from C. Gaz, M. Cognetti, A. Oliva, P. Robuffo Giordano,
     A. De Luca, "Dynamic Identification of the Franka Emika Panda Robot With Retrieval of Feasible
@@ -182,7 +183,7 @@ def main():
     vsum = sum(vol[l] for l in hand_links)
     masses = dict(MASS_GAZ)
     for l in hand_links:
-        masses[l] = HAND_TOTAL * vol[l] / vsum
+        masses[l] = round(HAND_TOTAL * vol[l] / vsum, 4)
     out = [HEADER]
 
     def link_block(name):

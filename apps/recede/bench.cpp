@@ -1,0 +1,554 @@
+// `recede bench`: a planner over a folder of MotionBenchMaker problems, with an independent
+// validator. The MBM problem reader is a minimal one written here (collision/mbm's reader had not
+// landed when this was written): `family`, `index`, `start`, `goal`, `obstacles` (recede's scene
+// obstacle format: box size = full side lengths, cylinders along local z, mesh paths relative to
+// the MBM root folder).
+#include "bench.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <iostream>
+#include <map>
+#include <optional>
+#include <sstream>
+#include <unistd.h>
+
+#include <recede/collision.hpp>
+#include <recede/config.hpp>
+#include <recede/context.hpp>
+#include <recede/controller.hpp>
+#include <recede/planner.hpp>
+#include <recede/registry.hpp>
+#include <recede/robot_model.hpp>
+#include <recede/scene.hpp>
+
+#ifndef RECEDE_SOURCE_ROBOT_DIR
+#define RECEDE_SOURCE_ROBOT_DIR ""
+#endif
+
+namespace recede::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct BenchProblem {
+  fs::path file;
+  std::string family;
+  std::string name;  ///< file stem, e.g. box_0001
+  JointVector start, goal;
+  Scene scene;
+};
+
+/// Warnings and errors only; plugins' info lines would drown the progress output.
+class QuietLogger final : public Logger {
+ public:
+  void log(LogLevel level, std::string_view message) override {
+    if (level < LogLevel::kWarning) return;
+    std::cerr << "[recede " << (level == LogLevel::kWarning ? "warning" : "error") << "] "
+              << message << "\n";
+  }
+};
+
+class BenchContext final : public Context {
+ public:
+  BenchContext(const RobotModel& robot, const Scene& scene, std::uint64_t seed, Logger& logger)
+      : robot_(robot), scene_(scene), seed_(seed), logger_(logger) {}
+  const RobotModel& robot() const override { return robot_; }
+  const Scene& scene() const override { return scene_; }
+  std::uint64_t seed() const override { return seed_; }
+  Logger& logger() override { return logger_; }
+  PluginPtr<Planner> make_planner(std::string_view name, const ConfigNode& params) override {
+    return Registry::instance().create<Planner>(Kind::kPlanner, name, params, *this);
+  }
+  PluginPtr<Controller> make_controller(std::string_view name, const ConfigNode& params) override {
+    return Registry::instance().create<Controller>(Kind::kController, name, params, *this);
+  }
+  PluginPtr<CollisionChecker> make_collision(std::string_view name,
+                                             const ConfigNode& params) override {
+    return Registry::instance().create<CollisionChecker>(Kind::kCollision, name, params, *this);
+  }
+
+ private:
+  const RobotModel& robot_;
+  const Scene& scene_;
+  std::uint64_t seed_;
+  Logger& logger_;
+};
+
+[[noreturn]] void usage_error(const std::string& message) {
+  throw Error("bench: " + message, ExitCode::kUsage);
+}
+
+/// "" -> empty map; an existing file -> its YAML; else the text as inline YAML. Must be a map.
+ConfigNode params_arg(const std::string& text, const std::string& option) {
+  if (text.empty()) return ConfigNode::make_map({option, 0, 0}, "params");
+  ConfigNode node;
+  std::error_code ec;
+  if (fs::is_regular_file(text, ec)) {
+    node = load_yaml_file(text);
+  } else {
+    node = parse_yaml(text, option);
+  }
+  if (node.is_null()) return ConfigNode::make_map({option, 0, 0}, "params");
+  if (!node.is_map()) node.fail(option + " must be a YAML map (a file or inline {key: value})");
+  return node;
+}
+
+JointVector joint_vector(const ConfigNode& n, int dof, const char* what) {
+  const std::vector<double> v = n.as_double_vector();
+  if (static_cast<int>(v.size()) != dof)
+    n.fail(std::string(what) + " has " + std::to_string(v.size()) + " values, the robot has " +
+           std::to_string(dof) + " joints");
+  JointVector q(dof);
+  for (int i = 0; i < dof; ++i) q[i] = v[static_cast<std::size_t>(i)];
+  return q;
+}
+
+/// A mesh path relative to the MBM root: tried against the problem's folder and each parent.
+std::string resolve_mesh(const std::string& raw, const fs::path& problem_file) {
+  if (fs::path(raw).is_absolute()) return raw;
+  for (fs::path dir = problem_file.parent_path(); !dir.empty(); dir = dir.parent_path()) {
+    const fs::path candidate = dir / raw;
+    std::error_code ec;
+    if (fs::is_regular_file(candidate, ec)) return candidate.lexically_normal().string();
+    if (dir == dir.parent_path()) break;
+  }
+  return raw;  // parse_obstacles / the backend report it as missing
+}
+
+/// nullopt when the YAML file is not an MBM problem (no family/start/goal).
+std::optional<BenchProblem> read_problem(const fs::path& file, int dof) {
+  const ConfigNode doc = load_yaml_file(file);
+  if (!doc.is_map() || !doc.has("start") || !doc.has("goal") || !doc.has("family"))
+    return std::nullopt;
+  BenchProblem p;
+  p.file = file;
+  p.family = doc.at("family").scalar();
+  p.name = file.stem().string();
+  p.start = joint_vector(doc.at("start"), dof, "start");
+  p.goal = joint_vector(doc.at("goal"), dof, "goal");
+  if (const ConfigNode* obs = doc.find("obstacles"); obs != nullptr && !obs->is_null()) {
+    if (!obs->is_sequence()) obs->fail("'obstacles' must be a sequence");
+    ConfigNode fixed = ConfigNode::make_sequence(obs->mark(), obs->path());
+    for (ConfigNode o : obs->elements()) {
+      if (const ConfigNode* mesh = o.find("mesh"); mesh != nullptr && mesh->is_scalar())
+        o.set("mesh", ConfigNode::make_scalar(resolve_mesh(mesh->scalar(), file), mesh->mark(),
+                                              mesh->path()));
+      fixed.push_back(std::move(o));
+    }
+    p.scene = Scene(parse_obstacles(fixed));
+  }
+  return p;
+}
+
+fs::path default_reference_urdf(const fs::path& problems_dir) {
+  for (fs::path dir = fs::absolute(problems_dir).lexically_normal(); !dir.empty();
+       dir = dir.parent_path()) {
+    const fs::path candidate = dir / "panda_reference" / "panda.urdf";
+    std::error_code ec;
+    if (fs::is_regular_file(candidate, ec)) return candidate;
+    if (dir == dir.parent_path()) break;
+  }
+  return {};
+}
+
+/// "inside", "on_limit" (within tol of a bound or on it), or "outside" (beyond tol), plus detail.
+std::string limit_class(const JointVector& q, const JointLimits& lim, double tol,
+                        std::string& detail) {
+  std::string cls = "inside";
+  for (int i = 0; i < q.size(); ++i) {
+    const double below = lim.lower()[i] - q[i];
+    const double above = q[i] - lim.upper()[i];
+    const double beyond = std::max(below, above);
+    if (beyond > tol) {
+      cls = "outside";
+      detail += "joint " + std::to_string(i + 1) + "=" + std::to_string(q[i]) + " outside;";
+    } else if (beyond > -1e-9) {
+      if (cls == "inside") cls = "on_limit";
+      detail += "joint " + std::to_string(i + 1) + "=" + std::to_string(q[i]) + " on limit;";
+    }
+  }
+  return cls;
+}
+
+struct Verdict {
+  bool ok = false;
+  std::string note;
+};
+
+/// The independent check of a returned path: endpoints, limits, and every edge sampled so that no
+/// joint moves more than resolution_rad between in_collision calls (endpoints included).
+Verdict validate_path(const Path& path, const JointVector& start, const JointVector& goal,
+                      const JointLimits& limits, double tol_rad, CollisionChecker& checker,
+                      double resolution_rad) {
+  if (path.empty()) return {false, "empty path"};
+  if (path.size() == 1 && (start - goal).cwiseAbs().maxCoeff() > 1e-9)
+    return {false, "one waypoint but start != goal"};
+  if ((path.front() - start).cwiseAbs().maxCoeff() > 1e-9)
+    return {false, "path does not begin at start"};
+  if ((path.back() - goal).cwiseAbs().maxCoeff() > 1e-9)
+    return {false, "path does not end at goal"};
+  for (std::size_t i = 0; i < path.size(); ++i) {
+    if (path[i].size() != start.size() || !path[i].allFinite())
+      return {false, "waypoint " + std::to_string(i) + " malformed"};
+    if (!limits.contains(path[i], tol_rad))
+      return {false, "waypoint " + std::to_string(i) + " outside joint limits"};
+  }
+  if (path.size() == 1 && checker.in_collision(path.front()))
+    return {false, "start == goal in collision"};
+  for (std::size_t e = 0; e + 1 < path.size(); ++e) {
+    const JointVector& a = path[e];
+    const JointVector& b = path[e + 1];
+    const double span = (b - a).cwiseAbs().maxCoeff();
+    const int n = std::max(1, static_cast<int>(std::ceil(span / resolution_rad)));
+    for (int k = 0; k <= n; ++k) {
+      if (e > 0 && k == 0) continue;  // checked as the previous edge's end
+      const JointVector q = a + (b - a) * (static_cast<double>(k) / n);
+      if (checker.in_collision(q)) {
+        std::ostringstream os;
+        os << "collision on edge " << e << " at fraction " << std::setprecision(4)
+           << static_cast<double>(k) / n;
+        return {false, os.str()};
+      }
+    }
+  }
+  return {true, ""};
+}
+
+struct RunRow {
+  std::string family, problem, planner_status, validator_ok, validator_note, endpoint_limits;
+  int run = 0;
+  std::uint64_t seed = 0;
+  bool solved = false;
+  double planning_time_s = 0.0;
+  double path_length_rad = 0.0;
+  std::size_t waypoints = 0;
+  std::uint64_t collision_checks = 0;
+};
+
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char c : s) out += (c == '"') ? std::string("\"\"") : std::string(1, c);
+  return out + "\"";
+}
+
+std::string json_string(const std::string& s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    if (c == '\n') {
+      out += "\\n";
+      continue;
+    }
+    out += c;
+  }
+  return out + "\"";
+}
+
+std::string num(double v) {
+  if (!std::isfinite(v)) return "";
+  std::ostringstream os;
+  os << std::setprecision(6) << v;
+  return os.str();
+}
+
+std::string json_num(double v) { return std::isfinite(v) ? num(v) : "null"; }
+
+double quantile(std::vector<double> v, double q) {  // nearest rank; NaN when empty
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  if (q == 0.5) {
+    const std::size_t n = v.size();
+    return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+  }
+  const auto rank = static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size())));
+  return v[std::clamp<std::size_t>(rank, 1, v.size()) - 1];
+}
+
+struct FamilySummary {
+  std::string family;
+  int problems = 0, runs = 0, solved = 0, planner_solved = 0, validator_rejected = 0;
+  int on_limit_problems = 0, outside_limit_problems = 0, invalid_endpoint_problems = 0;
+  std::vector<double> solved_times, all_times;
+  std::vector<std::string> outside_limit_names, invalid_endpoint_names;
+};
+
+}  // namespace
+
+int bench(const BenchArgs& args) {
+  // ---- arguments (all checked before anything runs) ----
+  if (args.runs < 1)
+    usage_error("--runs must be at least 1 (got " + std::to_string(args.runs) + ")");
+  if (!(args.time_limit_s > 0.0) || !std::isfinite(args.time_limit_s))
+    usage_error("--time-limit must be a positive number of seconds (got " + num(args.time_limit_s) +
+                ")");
+  if (!(args.validate_resolution_rad > 0.0) || args.validate_resolution_rad > 0.005)
+    usage_error("--validate-resolution-rad must be in (0, 0.005]");
+  if (!(args.limit_tolerance_rad >= 0.0) || args.limit_tolerance_rad > 0.1)
+    usage_error("--limit-tolerance-rad must be in [0, 0.1]");
+  if (args.out_dir.empty()) usage_error("--out DIR is required");
+  std::error_code ec;
+  if (!fs::is_directory(args.problems_dir, ec))
+    usage_error("problem folder '" + args.problems_dir + "' is not a directory");
+
+  // ---- reference robot ----
+  RobotLoadOptions ro;
+  ro.urdf = args.robot_urdf.empty() ? default_reference_urdf(args.problems_dir)
+                                    : fs::path(args.robot_urdf);
+  if (ro.urdf.empty())
+    usage_error(
+        "no reference robot: give --robot-urdf (no panda_reference/panda.urdf found next "
+        "to '" +
+        args.problems_dir + "' or its parents)");
+  if (!args.robot_srdf.empty()) {
+    ro.srdf = args.robot_srdf;
+  } else if (fs::is_regular_file(ro.urdf.parent_path() / "panda.srdf", ec)) {
+    ro.srdf = ro.urdf.parent_path() / "panda.srdf";
+  }
+  ro.limits = args.robot_limits.empty() ? fs::path(RECEDE_SOURCE_ROBOT_DIR) / "limits.yaml"
+                                        : fs::path(args.robot_limits);
+  for (const auto& p : args.package_paths) ro.package_paths.emplace_back(p);
+  ro.package_paths.push_back(ro.urdf.parent_path());
+  const RobotModel robot = RobotModel::load(ro);
+  const JointLimits& limits = robot.limits();
+  const double tol = args.limit_tolerance_rad;
+  // The planner's limits: position bounds widened by the tolerance (MBM goals lie ON limits).
+  const JointLimits planner_limits((limits.lower().array() - tol).matrix(),
+                                   (limits.upper().array() + tol).matrix(), limits.velocity(),
+                                   limits.acceleration(), limits.jerk(), limits.effort());
+
+  // ---- problems ----
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::recursive_directory_iterator(args.problems_dir)) {
+    if (!entry.is_regular_file()) continue;
+    const std::string ext = entry.path().extension().string();
+    if (ext == ".yaml" || ext == ".yml") files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  std::vector<BenchProblem> problems;
+  for (const auto& f : files)
+    if (auto p = read_problem(f, robot.dof())) problems.push_back(std::move(*p));
+  if (problems.empty())
+    usage_error("no MotionBenchMaker problem files (*.yaml with family/start/goal) under '" +
+                args.problems_dir + "'");
+
+  // ---- plugins: names and parameters checked on the first problem before any run ----
+  Registry& registry = Registry::instance();
+  std::vector<fs::path> extra(args.plugin_paths.begin(), args.plugin_paths.end());
+  registry.scan(extra);
+  registry.find(Kind::kPlanner, args.planner);      // PluginError (exit 3) when unknown
+  registry.find(Kind::kCollision, args.collision);  // idem
+  registry.find(Kind::kCollision, "fcl");           // the validator
+  const ConfigNode planner_params = params_arg(args.planner_params, "--planner-params");
+  const ConfigNode collision_params = params_arg(args.collision_params, "--collision-params");
+  ConfigNode validator_params = ConfigNode::make_map({"<validator>", 0, 0}, "validation");
+  validator_params.set("use_meshes", ConfigNode::make_scalar("true", {}, "use_meshes"));
+  QuietLogger logger;
+  {
+    BenchContext probe(robot, problems.front().scene, args.seed, logger);
+    auto pl = probe.make_planner(args.planner, planner_params);
+    auto cc = probe.make_collision(args.collision, collision_params);
+  }
+
+  fs::create_directories(args.out_dir);
+  const fs::path out(args.out_dir);
+  std::ofstream runs_csv(out / "runs.csv");
+  if (!runs_csv) usage_error("cannot write " + (out / "runs.csv").string());
+  runs_csv << "family,problem,run,seed,solved,planner_status,planning_time_s,path_length_rad,"
+              "waypoints,collision_checks,validator_ok,validator_note,endpoint_limits\n";
+
+  const bool tty = isatty(STDOUT_FILENO) != 0;
+  std::map<std::string, FamilySummary> families;
+  std::vector<RunRow> rows;
+  const auto bench_start = std::chrono::steady_clock::now();
+
+  for (std::size_t pi = 0; pi < problems.size(); ++pi) {
+    const BenchProblem& prob = problems[pi];
+    FamilySummary& fam = families[prob.family];
+    fam.family = prob.family;
+    ++fam.problems;
+
+    std::string limit_detail;
+    std::string cls_s = limit_class(prob.start, limits, tol, limit_detail);
+    std::string cls_g = limit_class(prob.goal, limits, tol, limit_detail);
+    std::string endpoint = (cls_s == "outside" || cls_g == "outside")     ? "outside"
+                           : (cls_s == "on_limit" || cls_g == "on_limit") ? "on_limit"
+                                                                          : "inside";
+    if (endpoint == "outside") {
+      ++fam.outside_limit_problems;
+      fam.outside_limit_names.push_back(prob.name + " (" + limit_detail + ")");
+    } else if (endpoint == "on_limit") {
+      ++fam.on_limit_problems;
+    }
+
+    BenchContext context(robot, prob.scene, args.seed, logger);
+    auto validator = context.make_collision("fcl", validator_params);
+    auto checker = context.make_collision(args.collision, collision_params);
+    const bool start_free = !validator->in_collision(prob.start);
+    const bool goal_free = !validator->in_collision(prob.goal);
+    if (!start_free || !goal_free) {
+      ++fam.invalid_endpoint_problems;
+      fam.invalid_endpoint_names.push_back(prob.name + (start_free ? "" : " start") +
+                                           (goal_free ? "" : " goal"));
+    }
+
+    int solved_here = 0;
+    for (int r = 0; r < args.runs; ++r) {
+      RunRow row;
+      row.family = prob.family;
+      row.problem = prob.name;
+      row.run = r;
+      row.seed = args.seed + static_cast<std::uint64_t>(r);
+      row.endpoint_limits = endpoint;
+      if (tty)
+        std::cout << "\r[" << pi + 1 << "/" << problems.size() << "] " << prob.family << "/"
+                  << prob.name << " run " << r + 1 << "/" << args.runs << "        " << std::flush;
+
+      auto planner = context.make_planner(args.planner, planner_params);
+      PlanningProblem pp;
+      pp.start = prob.start;
+      pp.goal = prob.goal;
+      pp.checker = checker.get();
+      pp.limits = &planner_limits;
+      pp.seed = row.seed;
+      const std::uint64_t checks_before = checker->checks();
+      const auto t0 = std::chrono::steady_clock::now();
+      PlanResult result;
+      try {
+        const Termination termination(args.time_limit_s);
+        result = planner->plan(pp, termination);
+      } catch (const std::exception& e) {
+        result.status = PlanStatus::kInfeasible;
+        result.message = std::string("planner threw: ") + e.what();
+      }
+      row.planning_time_s =
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      row.planner_status = to_string(result.status);
+      row.collision_checks = result.collision_checks != 0 ? result.collision_checks
+                                                          : checker->checks() - checks_before;
+      row.waypoints = result.path.size();
+      for (std::size_t i = 1; i < result.path.size(); ++i)
+        row.path_length_rad += (result.path[i] - result.path[i - 1]).norm();
+
+      const bool planner_solved = result.status == PlanStatus::kSolved;
+      if (planner_solved) {
+        ++fam.planner_solved;
+        const Verdict v = validate_path(result.path, prob.start, prob.goal, limits, tol, *validator,
+                                        args.validate_resolution_rad);
+        row.validator_ok = v.ok ? "1" : "0";
+        row.validator_note = v.note;
+        row.solved = v.ok;
+        if (!v.ok) ++fam.validator_rejected;
+      } else {
+        row.validator_ok = "na";
+        row.validator_note = result.message;
+      }
+      ++fam.runs;
+      fam.all_times.push_back(row.planning_time_s);
+      if (row.solved) {
+        ++fam.solved;
+        ++solved_here;
+        fam.solved_times.push_back(row.planning_time_s);
+      }
+      runs_csv << csv_field(row.family) << "," << csv_field(row.problem) << "," << row.run << ","
+               << row.seed << "," << (row.solved ? 1 : 0) << "," << row.planner_status << ","
+               << num(row.planning_time_s) << ","
+               << (planner_solved ? num(row.path_length_rad) : "") << "," << row.waypoints << ","
+               << row.collision_checks << "," << row.validator_ok << ","
+               << csv_field(row.validator_note) << "," << row.endpoint_limits << "\n";
+      runs_csv.flush();
+      rows.push_back(std::move(row));
+    }
+    if (!tty)
+      std::cout << "[" << pi + 1 << "/" << problems.size() << "] " << prob.family << "/"
+                << prob.name << ": " << solved_here << "/" << args.runs << " solved"
+                << (endpoint != "inside" ? " (endpoint " + endpoint + ")" : "")
+                << (!start_free || !goal_free ? " (endpoint in collision for the validator)" : "")
+                << std::endl;
+  }
+  if (tty) std::cout << "\n";
+
+  // ---- summaries ----
+  FamilySummary total;
+  total.family = "ALL";
+  for (const auto& [name, f] : families) {
+    total.problems += f.problems;
+    total.runs += f.runs;
+    total.solved += f.solved;
+    total.planner_solved += f.planner_solved;
+    total.validator_rejected += f.validator_rejected;
+    total.on_limit_problems += f.on_limit_problems;
+    total.outside_limit_problems += f.outside_limit_problems;
+    total.invalid_endpoint_problems += f.invalid_endpoint_problems;
+    total.solved_times.insert(total.solved_times.end(), f.solved_times.begin(),
+                              f.solved_times.end());
+    total.all_times.insert(total.all_times.end(), f.all_times.begin(), f.all_times.end());
+  }
+  std::vector<const FamilySummary*> all;
+  for (const auto& [name, f] : families) all.push_back(&f);
+  all.push_back(&total);
+
+  std::ofstream sum_csv(out / "summary.csv");
+  sum_csv << "family,problems,runs,solved,success_rate,planner_solved,validator_rejected,"
+             "median_planning_time_s,p95_planning_time_s,median_planning_time_all_s,"
+             "on_limit_problems,outside_limit_problems,invalid_endpoint_problems\n";
+  for (const FamilySummary* f : all) {
+    const double rate = f->runs > 0 ? static_cast<double>(f->solved) / f->runs : 0.0;
+    sum_csv << csv_field(f->family) << "," << f->problems << "," << f->runs << "," << f->solved
+            << "," << num(rate) << "," << f->planner_solved << "," << f->validator_rejected << ","
+            << num(quantile(f->solved_times, 0.5)) << "," << num(quantile(f->solved_times, 0.95))
+            << "," << num(quantile(f->all_times, 0.5)) << "," << f->on_limit_problems << ","
+            << f->outside_limit_problems << "," << f->invalid_endpoint_problems << "\n";
+  }
+
+  std::ofstream js(out / "summary.json");
+  js << "{\n  \"planner\": " << json_string(args.planner)
+     << ",\n  \"planner_params\": " << json_string(planner_params.to_yaml())
+     << ",\n  \"collision\": " << json_string(args.collision)
+     << ",\n  \"collision_params\": " << json_string(collision_params.to_yaml())
+     << ",\n  \"validator\": {\"plugin\": \"fcl\", \"use_meshes\": true, \"robot_urdf\": "
+     << json_string(ro.urdf.string())
+     << ", \"resolution_rad\": " << json_num(args.validate_resolution_rad)
+     << ", \"limit_tolerance_rad\": " << json_num(tol)
+     << "},\n  \"runs_per_problem\": " << args.runs
+     << ",\n  \"time_limit_s\": " << json_num(args.time_limit_s) << ",\n  \"seed\": " << args.seed
+     << ",\n  \"wall_time_s\": "
+     << json_num(
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - bench_start).count())
+     << ",\n  \"timing_note\": \"median/p95 over validator-accepted runs; *_all over every run\""
+     << ",\n  \"families\": [\n";
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    const FamilySummary& f = *all[i];
+    const double rate = f.runs > 0 ? static_cast<double>(f.solved) / f.runs : 0.0;
+    js << "    {\"family\": " << json_string(f.family) << ", \"problems\": " << f.problems
+       << ", \"runs\": " << f.runs << ", \"solved\": " << f.solved
+       << ", \"success_rate\": " << json_num(rate) << ", \"planner_solved\": " << f.planner_solved
+       << ", \"validator_rejected\": " << f.validator_rejected
+       << ", \"median_planning_time_s\": " << json_num(quantile(f.solved_times, 0.5))
+       << ", \"p95_planning_time_s\": " << json_num(quantile(f.solved_times, 0.95))
+       << ", \"median_planning_time_all_s\": " << json_num(quantile(f.all_times, 0.5))
+       << ", \"on_limit_problems\": " << f.on_limit_problems << ", \"outside_limit_problems\": [";
+    for (std::size_t k = 0; k < f.outside_limit_names.size(); ++k)
+      js << (k ? ", " : "") << json_string(f.outside_limit_names[k]);
+    js << "], \"invalid_endpoint_problems\": [";
+    for (std::size_t k = 0; k < f.invalid_endpoint_names.size(); ++k)
+      js << (k ? ", " : "") << json_string(f.invalid_endpoint_names[k]);
+    js << "]}" << (i + 1 < all.size() ? "," : "") << "\n";
+  }
+  js << "  ]\n}\n";
+
+  std::cout << "bench: " << total.solved << "/" << total.runs << " runs solved and validated ("
+            << total.validator_rejected << " rejected by the validator) over " << total.problems
+            << " problems; results in " << out.string()
+            << "/ (runs.csv, summary.csv, summary.json)\n";
+  return 0;
+}
+
+}  // namespace recede::cli

@@ -1,0 +1,41 @@
+# Shared part of the paper's RRT + MPC pipeline on its obstacle maps (configs/maps/map{1..4}.yaml
+# extend this file; it has no task of its own). Hardikar, Ernest P, Bhikule, "MPC approaches for
+# collision free manipulator arm control" (github.com/JoshuaErne/manipulator_mpc): RRT finds a
+# joint-space path, an MPC tracks it. Here: best_of_k over bidirectional `rrt`, kinematic simulator,
+# independent fcl re-check of the executed trajectory (metrics.json: success, collision_free).
+#
+# Controller: the paper's pipeline is `controller: mpc.tracking` with `scorer: mpc.tracking`.
+# mpc.tracking has not landed in the repository yet, so this file falls back to `scurve` (time-scaled
+# jerk-limited S-curves through the waypoints) and path-length scoring. Once mpc.tracking is built:
+#   recede run configs/maps/map1.yaml --set controller.plugin=mpc.tracking \
+#       --set planner.params.scorer=mpc.tracking --out out/map1_mpc
+schema: 1
+seed: 1
+
+robot:
+  urdf: ../robots/panda/panda.urdf
+  limits: ../robots/panda/limits.yaml
+  srdf: ../robots/panda/panda.srdf
+
+collision: {plugin: fcl, params: {padding_m: 0.0}}
+planner:
+  plugin: best_of_k
+  time_limit_s: 10.0
+  params:
+    inner: rrt
+    inner_params: {bidirectional: true, step_size_rad: 0.3, resolution_rad: 0.005}
+    k: 4
+    threads: 2
+    scorer: ""                         # "mpc.tracking" once it lands (path length until then)
+controller: {plugin: scurve, params: {time_scale: 0.8}}   # mpc.tracking once it lands
+simulator: {plugin: kinematic}
+
+execution:
+  control_period_s: 0.001
+  max_duration_s: 60.0
+  goal_tolerance_rad: 1.0e-3
+
+validation:
+  collision: {plugin: fcl}
+  resolution_rad: 0.005
+  clearance_stride: 20

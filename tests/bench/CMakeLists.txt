@@ -1,0 +1,21 @@
+# `recede bench`: a tiny bench end to end (2 problems x 1 run, 1 s) and its bad inputs.
+set(RECEDE_BENCH_ROBOT "${PROJECT_SOURCE_DIR}/configs/robots/panda/panda.urdf")
+add_test(NAME bench.tiny
+  COMMAND ${CMAKE_COMMAND} -DRECEDE=$<TARGET_FILE:recede> -DPROBLEMS=${CMAKE_CURRENT_SOURCE_DIR}/problems
+          -DROBOT=${RECEDE_BENCH_ROBOT} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/out_tiny
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/run_tiny_bench.cmake)
+
+# Bad input: exit 2 (usage) or 3 (plugin) with a clear message, before any run (no runs.csv).
+function(recede_bench_bad name code regex)
+  set(out ${CMAKE_CURRENT_BINARY_DIR}/out_bad_${name})
+  add_test(NAME bench.bad.${name}
+    COMMAND ${CMAKE_COMMAND} -DRECEDE=$<TARGET_FILE:recede> -DCODE=${code} "-DREGEX=${regex}"
+            "-DARGS=bench;${ARGN};--robot-urdf;${RECEDE_BENCH_ROBOT};--out;${out}"
+            -DNO_OUT=${out}/runs.csv -P ${CMAKE_CURRENT_SOURCE_DIR}/expect_exit.cmake)
+endfunction()
+set(P ${CMAKE_CURRENT_SOURCE_DIR}/problems)
+recede_bench_bad(empty_folder 2 "no MotionBenchMaker problem files" ${CMAKE_CURRENT_SOURCE_DIR}/empty --planner rrt)
+recede_bench_bad(unknown_planner 3 "unknown planner 'rrrt'" ${P} --planner rrrt)
+recede_bench_bad(unknown_collision 3 "unknown collision 'fclx'" ${P} --planner rrt --collision fclx)
+recede_bench_bad(zero_runs 2 "--runs must be at least 1" ${P} --planner rrt --runs 0)
+recede_bench_bad(zero_time 2 "--time-limit must be a positive" ${P} --planner rrt --time-limit 0)

@@ -1,0 +1,13 @@
+# Runs RECEDE with ARGS; expects exit code CODE, stderr matching REGEX, and no NO_OUT file.
+cmake_minimum_required(VERSION 3.20)
+file(REMOVE "${NO_OUT}")
+execute_process(COMMAND ${RECEDE} ${ARGS} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+if(NOT rc EQUAL CODE)
+  message(FATAL_ERROR "expected exit ${CODE}, got ${rc}\nstdout: ${out}\nstderr: ${err}")
+endif()
+if(NOT err MATCHES "${REGEX}")
+  message(FATAL_ERROR "stderr does not match '${REGEX}':\n${err}")
+endif()
+if(EXISTS "${NO_OUT}")
+  message(FATAL_ERROR "${NO_OUT} was written although the input was rejected")
+endif()
