@@ -5,3 +5,5 @@ target_include_directories(recede PRIVATE "${PROJECT_SOURCE_DIR}/tests/conforman
 target_compile_definitions(recede PRIVATE RECEDE_SOURCE_ROBOT_DIR="${PROJECT_SOURCE_DIR}/configs/robots/panda")
 set_target_properties(recede PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bin")
 install(TARGETS recede RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# `recede bench` (MotionBenchMaker problem folders).
+target_sources(recede PRIVATE bench.cpp)

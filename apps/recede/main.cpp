@@ -7,6 +7,7 @@
 #include <recede/error.hpp>
 #include <recede/version.hpp>
 
+#include "bench.hpp"
 #include "commands.hpp"
 #include "conformance.hpp"
 #include "experiment.hpp"
@@ -66,6 +67,30 @@ int main(int argc, char** argv) {
   experiment->add_option("--pairs", exp.pairs, "number of start/goal pairs (overrides the config)");
   experiment->add_option("--seed", exp.seed, "random seed (overrides the config)");
 
+  recede::cli::BenchArgs bench_args;
+  auto* bench = app.add_subcommand(
+      "bench", "run a planner on every MotionBenchMaker problem of a folder, validate each path");
+  bench->add_option("problems", bench_args.problems_dir, "folder of MBM problem YAML files")
+      ->required();
+  bench->add_option("--planner", bench_args.planner, "planner plugin")->required();
+  bench->add_option("--planner-params", bench_args.planner_params, "YAML file or inline map");
+  bench->add_option("--collision", bench_args.collision, "planner's collision plugin (fcl)");
+  bench->add_option("--collision-params", bench_args.collision_params, "YAML file or inline map");
+  bench->add_option("--runs", bench_args.runs, "runs per problem, seeds SEED..SEED+R-1");
+  bench->add_option("--time-limit", bench_args.time_limit_s, "planning time limit per run [s]");
+  bench->add_option("--seed", bench_args.seed, "first seed (default 1)");
+  bench->add_option("--out", bench_args.out_dir, "output folder (runs.csv, summary.csv/json)")
+      ->required();
+  bench->add_option("--robot-urdf", bench_args.robot_urdf, "reference robot URDF");
+  bench->add_option("--robot-srdf", bench_args.robot_srdf, "reference robot SRDF");
+  bench->add_option("--robot-limits", bench_args.robot_limits, "limits.yaml");
+  bench->add_option("--package-path", bench_args.package_paths, "root for package:// meshes");
+  bench->add_option("--limit-tolerance-rad", bench_args.limit_tolerance_rad,
+                    "start/goal tolerance on position limits [rad] (1e-4)");
+  bench->add_option("--validate-resolution-rad", bench_args.validate_resolution_rad,
+                    "validator edge resolution [rad] (<= 0.005)");
+  bench->add_option("--plugin-path", bench_args.plugin_paths, "extra plugin folder");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -77,6 +102,7 @@ int main(int argc, char** argv) {
     if (*validate) return recede::cli::validate(validate_config, validate_overrides);
     if (*plugins) return recede::cli::plugins(plugin_name, plugin_paths);
     if (*conformance) return recede::cli::conformance(conf);
+    if (*bench) return recede::cli::bench(bench_args);
     if (*experiment) return recede::cli::experiment(exp);
   } catch (const recede::Error& e) {
     std::cerr << "recede: error: " << e.what() << "\n";
