@@ -19,7 +19,7 @@ endforeach()
 # Bad inputs: each case is a config (or CLI arguments) with the exit code and a message regex.
 include(${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs/cases.cmake)
 
-foreach(dir IN ITEMS conformance broken_plugins sdk)
+foreach(dir IN ITEMS conformance broken_plugins sdk bench)
   if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt")
     add_subdirectory(${dir})
   endif()
