@@ -306,7 +306,7 @@ def main():
              "  Named states: ready (Franka's usual start pose); home = the almost straight arm [0, 0, 0, -0.1,",
              "  0, 1.571, 0.785]: joint4 must lie in [-3.0718, -0.0698], and joint6 = 0 folds the hand onto",
              "  panda_link5 (self-collision), so joints 6/7 are those of ready. Both are checked collision-free.",
-             "  disable_collisions, derived from OUR collision primitives (capsules) and OUR FK:",
+             "  disable_collisions, derived from OUR collision primitives (cylinders, capsules) and OUR FK:",
              "   * Adjacent: links joined by one joint (panda_link8 has no geometry, so panda_link7 -",
              "     panda_hand counts as adjacent);",
              "   * Never, rigid: links fixed to each other (fingers and panda_link7 via panda_hand) whose",
@@ -315,7 +315,7 @@ def main():
              f"     {N_SAMPLES} random configurations within the current Franka limits ({LIMIT_BIAS:.0%} biased",
              "     to the limits) and after a local descent from the closest samples stayed >= "
              f"{THRESHOLD*100:.0f} cm.",
-             "  Distances below are the minimum found [mm] (sampled / after descent).",
+             "  Distances below are the minimum found [mm] (sampled / after descent; rigorous lower bounds).",
              "-->", '<robot name="panda">',
              '  <group name="panda_arm">', '    <chain base_link="panda_link0" tip_link="panda_link8"/>',
              "  </group>",
