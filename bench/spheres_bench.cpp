@@ -1,0 +1,125 @@
+// spheres vs fcl: in_collision per configuration on three MotionBenchMaker scenes, the same 1024
+// seeded configurations (uniform in the Panda limits) for every backend:
+//   spheres_single / spheres_batch : reference-Panda covering sphere model (59 spheres)
+//   fcl_meshes                      : the reference Panda's collision meshes (FCL BVHs)
+//   fcl_primitives / spheres_project_batch : the project's primitive Panda and its sphere model
+// Run (medians, as in docs/spheres.md):
+//   build/bench/recede_spheres_bench --benchmark_repetitions=5
+//   --benchmark_report_aggregates_only=true
+// The "per_config" counter is seconds per configuration (batched: per iteration 64 of them).
+#include <random>
+
+#include <benchmark/benchmark.h>
+
+#include <recede/config.hpp>
+#include <recede/robot_model.hpp>
+#include <recede/scene.hpp>
+
+#include "fcl_backend.hpp"
+#include "spheres_backend.hpp"
+
+namespace {
+
+using recede::JointVector;
+constexpr int kConfigs = 1024;
+constexpr int kBatch = 64;
+
+recede::RobotModel reference_panda() {
+  recede::RobotLoadOptions o;
+  o.urdf = std::string(RECEDE_SHARED_DIR) + "/panda_reference/panda.urdf";
+  o.limits = std::string(RECEDE_SOURCE_DIR) + "/configs/robots/panda/limits.yaml";
+  o.srdf = std::string(RECEDE_SHARED_DIR) + "/panda_reference/panda.srdf";
+  o.package_paths = {std::string(RECEDE_SHARED_DIR) + "/panda_reference"};
+  return recede::RobotModel::load(o);
+}
+recede::RobotModel project_panda() {
+  recede::RobotLoadOptions o;
+  o.urdf = std::string(RECEDE_SOURCE_DIR) + "/configs/robots/panda/panda.urdf";
+  o.limits = std::string(RECEDE_SOURCE_DIR) + "/configs/robots/panda/limits.yaml";
+  o.srdf = std::string(RECEDE_SOURCE_DIR) + "/configs/robots/panda/panda.srdf";
+  return recede::RobotModel::load(o);
+}
+const char* kScenes[] = {"bookshelf_small", "cage", "table_pick"};
+recede::Scene scene(int i) {
+  const std::string f = kScenes[i];
+  const recede::ConfigNode doc =
+      recede::load_yaml_file(std::string(RECEDE_SHARED_DIR) + "/mbm/" + f + "/" + f + "_0001.yaml");
+  return recede::Scene(recede::parse_obstacles(doc.at("obstacles")));
+}
+std::vector<JointVector> configurations(const recede::RobotModel& m) {
+  std::mt19937_64 rng(42);
+  std::vector<JointVector> out;
+  for (int k = 0; k < kConfigs; ++k) {
+    JointVector q(m.dof());
+    for (int i = 0; i < m.dof(); ++i)
+      q[i] =
+          std::uniform_real_distribution<double>(m.limits().lower()[i], m.limits().upper()[i])(rng);
+    out.push_back(q);
+  }
+  return out;
+}
+recede::collision::SpheresOptions ref_model() {
+  recede::collision::SpheresOptions o;
+  o.model =
+      std::string(RECEDE_SOURCE_DIR) + "/collision/spheres/models/panda_reference_spheres.yaml";
+  return o;
+}
+recede::collision::SpheresOptions project_model() {
+  recede::collision::SpheresOptions o;
+  o.model = std::string(RECEDE_SOURCE_DIR) + "/configs/robots/panda/spheres.yaml";
+  return o;
+}
+void per_config(benchmark::State& state, double n) {
+  state.counters["per_config"] = benchmark::Counter(
+      n, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
+void BM_spheres_single(benchmark::State& state) {
+  const auto robot = reference_panda();
+  recede::collision::SpheresChecker c(robot, scene(static_cast<int>(state.range(0))), ref_model());
+  const auto qs = configurations(robot);
+  std::size_t i = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(c.in_collision(qs[i++ & (kConfigs - 1)]));
+  per_config(state, 1);
+  state.SetLabel(kScenes[state.range(0)]);
+}
+void batch(benchmark::State& state, const recede::RobotModel& robot,
+           const recede::collision::SpheresOptions& o) {
+  recede::collision::SpheresChecker c(robot, scene(static_cast<int>(state.range(0))), o);
+  const auto qs = configurations(robot);
+  bool out[kBatch];
+  std::size_t i = 0;
+  for (auto _ : state) {
+    c.in_collision_batch(&qs[i], kBatch, out);
+    benchmark::DoNotOptimize(out);
+    i = (i + kBatch) & (kConfigs - 1);
+  }
+  per_config(state, kBatch);
+  state.SetLabel(std::string(kScenes[state.range(0)]) + (c.uses_avx2() ? " avx2" : " generic"));
+}
+void BM_spheres_batch(benchmark::State& state) { batch(state, reference_panda(), ref_model()); }
+void BM_spheres_project_batch(benchmark::State& state) {
+  batch(state, project_panda(), project_model());
+}
+void fcl(benchmark::State& state, const recede::RobotModel& robot, bool meshes) {
+  recede::collision::FclOptions o;
+  o.use_meshes = meshes;
+  recede::collision::FclChecker c(robot, scene(static_cast<int>(state.range(0))), o);
+  const auto qs = configurations(robot);
+  std::size_t i = 0;
+  for (auto _ : state) benchmark::DoNotOptimize(c.in_collision(qs[i++ & (kConfigs - 1)]));
+  per_config(state, 1);
+  state.SetLabel(kScenes[state.range(0)]);
+}
+void BM_fcl_meshes(benchmark::State& state) { fcl(state, reference_panda(), true); }
+void BM_fcl_primitives(benchmark::State& state) { fcl(state, project_panda(), false); }
+
+BENCHMARK(BM_spheres_single)->DenseRange(0, 2);
+BENCHMARK(BM_spheres_batch)->DenseRange(0, 2);
+BENCHMARK(BM_spheres_project_batch)->DenseRange(0, 2);
+BENCHMARK(BM_fcl_meshes)->DenseRange(0, 2);
+BENCHMARK(BM_fcl_primitives)->DenseRange(0, 2);
+
+}  // namespace
+
+BENCHMARK_MAIN();

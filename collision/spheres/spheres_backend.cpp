@@ -1,0 +1,366 @@
+#include "spheres_backend.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include <recede/assert.hpp>
+#include <recede/collision/mesh.hpp>
+#include <recede/error.hpp>
+
+#include "src/octree_boxes.hpp"
+#include "src/sphere_kernel.hpp"
+
+namespace recede::collision {
+
+namespace {
+using Vec = Eigen::Vector3d;
+
+template <class T>
+struct Arrays {
+  std::vector<T> X_PJ, axis, sphere, bound, sph, box, cyl, cap;
+};
+}  // namespace
+
+struct SpheresChecker::Model {
+  RobotModel robot;
+  int dof = 0;
+  // Shared integer data.
+  std::vector<int> parent, dof_index, kind, sphere_begin, self_begin, self_pairs;
+  std::vector<int> sphere_link;                         // link of each global sphere
+  std::vector<std::string> sphere_names;                // "link/k"
+  std::vector<std::string> obstacle_names;              // scene order
+  std::vector<int> sph_obs, box_obs, cyl_obs, cap_obs;  // primitive -> scene obstacle
+  Arrays<double> d;
+  Arrays<float> f;
+  kernel::ModelData<double> md;
+  kernel::ModelData<float> mf;
+  bool avx2 = false;
+
+  explicit Model(const RobotModel& r) : robot(r) {}
+
+  void add_box(const Pose& X, const Eigen::Vector3d& half, int obstacle) {
+    const auto& R = X.R;
+    const std::initializer_list<double> v = {X.p.x(), X.p.y(), X.p.z(),  R(0, 0),  R(1, 0),
+                                             R(2, 0), R(0, 1), R(1, 1),  R(2, 1),  R(0, 2),
+                                             R(1, 2), R(2, 2), half.x(), half.y(), half.z()};
+    for (double x : v) d.box.push_back(x), f.box.push_back(static_cast<float>(x));
+    box_obs.push_back(obstacle);
+  }
+
+  template <class T>
+  kernel::ModelData<T> view(const Arrays<T>& a, int num_links) const {
+    kernel::ModelData<T> m;
+    m.num_links = num_links;
+    m.parent = parent.data();
+    m.dof_index = dof_index.data();
+    m.kind = kind.data();
+    m.X_PJ = a.X_PJ.data();
+    m.axis = a.axis.data();
+    m.sphere_begin = sphere_begin.data();
+    m.sphere = a.sphere.data();
+    m.bound = a.bound.data();
+    m.self_begin = self_begin.data();
+    m.self_pairs = self_pairs.data();
+    m.num_sph = static_cast<int>(sph_obs.size());
+    m.sph = a.sph.data();
+    m.num_box = static_cast<int>(box_obs.size());
+    m.box = a.box.data();
+    m.num_cyl = static_cast<int>(cyl_obs.size());
+    m.cyl = a.cyl.data();
+    m.num_cap = static_cast<int>(cap_obs.size());
+    m.cap = a.cap.data();
+    return m;
+  }
+};
+
+namespace {
+
+template <class T>
+void push(std::vector<T>& v, std::initializer_list<double> xs) {
+  for (double x : xs) v.push_back(static_cast<T>(x));
+}
+
+}  // namespace
+
+SpheresChecker::SpheresChecker(const RobotModel& robot, const Scene& scene,
+                               const SpheresOptions& options)
+    : SpheresChecker(robot, scene, load_sphere_model(options.model), options) {}
+
+SpheresChecker::SpheresChecker(const RobotModel& robot, const Scene& scene,
+                               const SphereModel& spheres, const SpheresOptions& options) {
+  check_sphere_model(spheres, robot);
+  auto m = std::make_shared<Model>(robot);
+  m->dof = robot.dof();
+  const int L = robot.num_links();
+  if (L > kernel::kMaxLinks)
+    throw ConfigError("spheres backend: robot has " + std::to_string(L) + " links (max " +
+                          std::to_string(kernel::kMaxLinks) + ")",
+                      {robot.urdf_path().string(), 0, 0});
+  if (!(options.padding_m >= 0.0)) throw ConfigError("padding_m must be >= 0", {});
+  std::vector<const LinkSphereSet*> per_link(static_cast<std::size_t>(L), nullptr);
+  for (const auto& s : spheres.links)
+    per_link[static_cast<std::size_t>(robot.link_index(s.link))] = &s;
+  int last = -1;
+  for (int i = 0; i < L; ++i) {
+    const Link& link = robot.links()[static_cast<std::size_t>(i)];
+    const auto* set = per_link[static_cast<std::size_t>(i)];
+    if (set != nullptr && !set->spheres.empty()) last = i;
+    if (!link.collision.empty() && (set == nullptr || set->spheres.empty()) &&
+        !options.allow_missing_links)
+      throw ConfigError("sphere model " + options.model.string() + " has no spheres for link '" +
+                            link.name + "', which has collision geometry (set allow_missing_links)",
+                        {options.model.string(), 0, 0}, "links." + link.name);
+  }
+  const int nl = last + 1;
+  m->sphere_begin.push_back(0);
+  for (int i = 0; i < L; ++i) {
+    const Link& link = robot.links()[static_cast<std::size_t>(i)];
+    m->parent.push_back(link.parent);
+    m->dof_index.push_back(link.dof_index);
+    int kind = kernel::kFixed;
+    Vec axis = link.axis;
+    if (link.parent >= 0 && link.dof_index >= 0) {
+      if (link.joint_type == JointType::kPrismatic) {
+        kind = kernel::kPrismatic;
+      } else if (link.joint_type == JointType::kRevolute) {
+        kind = kernel::kRevoluteAxis;
+        if (std::abs(std::abs(axis.z()) - 1.0) < 1e-12 && std::abs(axis.x()) < 1e-12 &&
+            std::abs(axis.y()) < 1e-12) {
+          kind = kernel::kRevoluteZ;
+          axis = Vec(0, 0, axis.z() > 0 ? 1.0 : -1.0);
+        }
+      }
+    }
+    m->kind.push_back(kind);
+    const auto& R = link.X_PJ.R;
+    const auto& p = link.X_PJ.p;
+    auto put_x = [&](auto& a) {
+      push(a.X_PJ, {R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2), R(2, 0), R(2, 1), R(2, 2),
+                    p.x(), p.y(), p.z()});
+      push(a.axis, {axis.x(), axis.y(), axis.z()});
+    };
+    put_x(m->d);
+    put_x(m->f);
+    const auto* set = per_link[static_cast<std::size_t>(i)];
+    int k = 0;
+    Vec c = Vec::Zero();
+    if (set != nullptr) {
+      for (const auto& s : set->spheres) {
+        const double r = s.radius_m + options.padding_m;
+        push(m->d.sphere, {s.center_L.x(), s.center_L.y(), s.center_L.z(), r});
+        push(m->f.sphere, {s.center_L.x(), s.center_L.y(), s.center_L.z(), r + kFloatSlack_m});
+        m->sphere_link.push_back(i);
+        m->sphere_names.push_back(link.name + "/" + std::to_string(k++));
+        c += s.center_L;
+      }
+    }
+    if (k > 0) {
+      c /= k;
+      double br = 0.0;
+      for (const auto& s : set->spheres)
+        br = std::max(br, (s.center_L - c).norm() + s.radius_m + options.padding_m);
+      push(m->d.bound, {c.x(), c.y(), c.z(), br * (1 + 1e-9) + 1e-12});
+      push(m->f.bound, {c.x(), c.y(), c.z(), br * (1 + 1e-6) + 2 * kFloatSlack_m});
+    } else {
+      push(m->d.bound, {0, 0, 0, -1});
+      push(m->f.bound, {0, 0, 0, -1});
+    }
+    m->sphere_begin.push_back(static_cast<int>(m->sphere_link.size()));
+  }
+  if (static_cast<int>(m->sphere_link.size()) > kernel::kMaxSpheres)
+    throw ConfigError("sphere model has " + std::to_string(m->sphere_link.size()) +
+                          " spheres (max " + std::to_string(kernel::kMaxSpheres) + ")",
+                      {options.model.string(), 0, 0});
+  // Self-collision pairs, grouped by the later link (checked as soon as it is posed).
+  std::vector<std::pair<int, int>> extra;
+  for (const auto& [a, b] : options.extra_allowed_pairs) {
+    const int ia = robot.link_index(a), ib = robot.link_index(b);
+    if (ia < 0 || ib < 0)
+      throw ConfigError("extra_allowed_pairs: robot '" + robot.name() + "' has no link '" +
+                            (ia < 0 ? a : b) + "'",
+                        {options.model.string(), 0, 0});
+    extra.emplace_back(std::min(ia, ib), std::max(ia, ib));
+  }
+  m->self_begin.push_back(0);
+  for (int b = 0; b < L; ++b) {
+    for (int a = 0; a < b && options.self_collision; ++a) {
+      const bool sa = m->sphere_begin[a + 1] > m->sphere_begin[a];
+      const bool sb = m->sphere_begin[b + 1] > m->sphere_begin[b];
+      if (sa && sb && !robot.collision_allowed(a, b) &&
+          std::find(extra.begin(), extra.end(), std::make_pair(a, b)) == extra.end()) {
+        m->self_pairs.push_back(a);
+        m->self_pairs.push_back(b);
+      }
+    }
+    m->self_begin.push_back(static_cast<int>(m->self_pairs.size() / 2));
+  }
+  // Obstacles.
+  int oi = 0;
+  for (const Obstacle& o : scene.obstacles()) {
+    m->obstacle_names.push_back(o.name);
+    const Shape& s = o.shape;
+    const Vec a = o.X_WO.R.col(2);
+    switch (s.type) {
+      case ShapeType::kSphere:
+        push(m->d.sph, {o.X_WO.p.x(), o.X_WO.p.y(), o.X_WO.p.z(), s.radius});
+        push(m->f.sph, {o.X_WO.p.x(), o.X_WO.p.y(), o.X_WO.p.z(), s.radius});
+        m->sph_obs.push_back(oi);
+        break;
+      case ShapeType::kBox:
+        m->add_box(o.X_WO, 0.5 * s.size, oi);
+        break;
+      case ShapeType::kCylinder:
+      case ShapeType::kCapsule: {
+        auto& dst_d = s.type == ShapeType::kCylinder ? m->d.cyl : m->d.cap;
+        auto& dst_f = s.type == ShapeType::kCylinder ? m->f.cyl : m->f.cap;
+        const std::initializer_list<double> v = {o.X_WO.p.x(), o.X_WO.p.y(),  o.X_WO.p.z(),
+                                                 a.x(),        a.y(),         a.z(),
+                                                 s.radius,     0.5 * s.length};
+        push(dst_d, v);
+        push(dst_f, v);
+        (s.type == ShapeType::kCylinder ? m->cyl_obs : m->cap_obs).push_back(oi);
+        break;
+      }
+      case ShapeType::kMesh: {  // conservative: the mesh's bounding box in its own frame
+        const TriangleMesh mesh = load_mesh(s.file, s.scale);
+        Vec lo = Vec::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+        for (const auto& v : mesh.vertices) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+        Pose X = o.X_WO;
+        X.p = o.X_WO * Vec(0.5 * (lo + hi));
+        m->add_box(X, 0.5 * (hi - lo), oi);
+        break;
+      }
+      case ShapeType::kOctree:
+        for (const OctreeLeaf& leaf : load_octree_leaves(s.file)) {
+          Pose X = o.X_WO;
+          X.p = o.X_WO * Vec(leaf.center[0], leaf.center[1], leaf.center[2]);
+          m->add_box(X, Vec::Constant(0.5 * leaf.size_m), oi);
+        }
+        break;
+    }
+    ++oi;
+  }
+  m->md = m->view(m->d, nl);
+  m->mf = m->view(m->f, nl);
+  m->avx2 = kernel::avx2_available();
+  model_ = std::move(m);
+}
+
+SpheresChecker::SpheresChecker(std::shared_ptr<const Model> model) : model_(std::move(model)) {}
+SpheresChecker::~SpheresChecker() = default;
+
+bool SpheresChecker::in_collision(const JointVector& q) {
+  count_check();
+  RECEDE_DEMAND(q.size() == model_->dof, "spheres: q has the wrong size");
+  return kernel::check_one(model_->md, q.data());
+}
+
+void SpheresChecker::in_collision_batch(const JointVector* qs, int count, bool* out) {
+  constexpr int kChunk = 64;
+  const double* ptr[kChunk];
+  for (int base = 0; base < count; base += kChunk) {
+    const int n = std::min(kChunk, count - base);
+    for (int i = 0; i < n; ++i) {
+      RECEDE_DEMAND(qs[base + i].size() == model_->dof, "spheres: q has the wrong size");
+      ptr[i] = qs[base + i].data();
+      count_check();
+    }
+    if (model_->avx2)
+      kernel::check_batch_avx2(model_->mf, ptr, n, out + base);
+    else
+      kernel::check_batch_generic(model_->mf, ptr, n, out + base);
+  }
+}
+
+namespace {
+double box_sd(const Vec& x, const double* b) {
+  const Vec d = x - Vec(b[0], b[1], b[2]);
+  const Vec q(std::abs(Vec(b[3], b[4], b[5]).dot(d)) - b[12],
+              std::abs(Vec(b[6], b[7], b[8]).dot(d)) - b[13],
+              std::abs(Vec(b[9], b[10], b[11]).dot(d)) - b[14]);
+  return q.cwiseMax(0.0).norm() + std::min(q.maxCoeff(), 0.0);
+}
+double cyl_sd(const Vec& x, const double* c) {
+  const Vec d = x - Vec(c[0], c[1], c[2]), a(c[3], c[4], c[5]);
+  const double t = a.dot(d);
+  const double dr = (d - t * a).norm() - c[6], dz = std::abs(t) - c[7];
+  return std::hypot(std::max(dr, 0.0), std::max(dz, 0.0)) + std::min(std::max(dr, dz), 0.0);
+}
+double cap_sd(const Vec& x, const double* c) {
+  const Vec d = x - Vec(c[0], c[1], c[2]), a(c[3], c[4], c[5]);
+  const double t = std::clamp(a.dot(d), -c[7], c[7]);
+  return (d - t * a).norm() - c[6];
+}
+}  // namespace
+
+DistanceResult SpheresChecker::distance(const JointVector& q) {
+  const Model& m = *model_;
+  RECEDE_DEMAND(q.size() == m.dof, "spheres: q has the wrong size");
+  std::vector<Pose> X(static_cast<std::size_t>(m.robot.num_links()));
+  m.robot.forward_kinematics(q, X);
+  const int S = static_cast<int>(m.sphere_link.size());
+  std::vector<Vec> c(static_cast<std::size_t>(S));
+  for (int k = 0; k < S; ++k) {
+    const double* s = &m.d.sphere[4 * static_cast<std::size_t>(k)];
+    c[static_cast<std::size_t>(k)] =
+        X[static_cast<std::size_t>(m.sphere_link[static_cast<std::size_t>(k)])] *
+        Vec(s[0], s[1], s[2]);
+  }
+  DistanceResult best;
+  best.distance_m = std::numeric_limits<double>::infinity();
+  auto consider = [&](double dist, int a, int b) {
+    if (dist < best.distance_m) best = {dist, a, b};
+  };
+  for (int k = 0; k < S; ++k) {
+    const Vec& x = c[static_cast<std::size_t>(k)];
+    const double r = m.d.sphere[4 * static_cast<std::size_t>(k) + 3];
+    for (std::size_t o = 0; o < m.sph_obs.size(); ++o) {
+      const double* s = &m.d.sph[4 * o];
+      consider((x - Vec(s[0], s[1], s[2])).norm() - s[3] - r, k, S + m.sph_obs[o]);
+    }
+    for (std::size_t o = 0; o < m.box_obs.size(); ++o)
+      consider(box_sd(x, &m.d.box[15 * o]) - r, k, S + m.box_obs[o]);
+    for (std::size_t o = 0; o < m.cyl_obs.size(); ++o)
+      consider(cyl_sd(x, &m.d.cyl[8 * o]) - r, k, S + m.cyl_obs[o]);
+    for (std::size_t o = 0; o < m.cap_obs.size(); ++o)
+      consider(cap_sd(x, &m.d.cap[8 * o]) - r, k, S + m.cap_obs[o]);
+  }
+  for (std::size_t p = 0; p < m.self_pairs.size(); p += 2) {
+    const int a = m.self_pairs[p], b = m.self_pairs[p + 1];
+    for (int ka = m.sphere_begin[a]; ka < m.sphere_begin[a + 1]; ++ka)
+      for (int kb = m.sphere_begin[b]; kb < m.sphere_begin[b + 1]; ++kb)
+        consider((c[static_cast<std::size_t>(ka)] - c[static_cast<std::size_t>(kb)]).norm() -
+                     m.d.sphere[4 * static_cast<std::size_t>(ka) + 3] -
+                     m.d.sphere[4 * static_cast<std::size_t>(kb) + 3],
+                 ka, kb);
+  }
+  if (!std::isfinite(best.distance_m)) best.distance_m = std::numeric_limits<double>::max();
+  return best;
+}
+
+std::unique_ptr<CollisionChecker> SpheresChecker::clone() const {
+  return std::unique_ptr<CollisionChecker>(new SpheresChecker(model_));
+}
+
+std::string SpheresChecker::body_name(int body) const {
+  const int S = static_cast<int>(model_->sphere_link.size());
+  if (body >= 0 && body < S) return model_->sphere_names[static_cast<std::size_t>(body)];
+  if (body >= S && body < S + static_cast<int>(model_->obstacle_names.size()))
+    return "obstacle:" + model_->obstacle_names[static_cast<std::size_t>(body - S)];
+  return "<none>";
+}
+
+int SpheresChecker::num_spheres() const { return static_cast<int>(model_->sphere_link.size()); }
+int SpheresChecker::num_self_pairs() const {
+  return static_cast<int>(model_->self_pairs.size() / 2);
+}
+int SpheresChecker::num_obstacle_primitives() const {
+  return static_cast<int>(model_->sph_obs.size() + model_->box_obs.size() + model_->cyl_obs.size() +
+                          model_->cap_obs.size());
+}
+bool SpheresChecker::uses_avx2() const { return model_->avx2; }
+
+}  // namespace recede::collision

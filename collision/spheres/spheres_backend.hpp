@@ -1,0 +1,73 @@
+#pragma once
+// `spheres` collision backend: the robot as spheres per link (a SphereModel, e.g. from
+// `recede spherize`), obstacles as primitives: boxes, cylinders (exact sphere-cylinder test),
+// spheres, capsules; a mesh obstacle becomes its oriented bounding box (conservative); an octree
+// obstacle (.bt/.ot) becomes one box per occupied leaf. Self-collision: sphere-sphere between
+// non-allowed link pairs. Conservative: never "free" where a robot sphere overlaps an obstacle.
+// Queries pose links one at a time (FK only as far as needed) and stop on the first hit.
+// Threading: the model is immutable and shared by clones; queries keep their scratch on the
+// stack. One object per thread (the base class's check counter is not atomic); clone() is cheap.
+// No Eigen/Dense, FCL or octomap types in this header.
+#include <filesystem>
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include <recede/collision.hpp>
+#include <recede/collision/sphere_model.hpp>
+#include <recede/robot_model.hpp>
+#include <recede/scene.hpp>
+
+namespace recede::collision {
+
+struct SpheresOptions {
+  std::filesystem::path model;  ///< sphere model YAML (required unless a SphereModel is given)
+  double padding_m = 0.0;       ///< inflates every robot sphere [m]
+  bool self_collision = true;   ///< check non-allowed robot link pairs
+  /// When false (default), a link with collision geometry but no spheres is a ConfigError.
+  bool allow_missing_links = false;
+  /// Extra link pairs whose self-collision is NOT checked, on top of the robot's allowed pairs
+  /// (URDF adjacency + SRDF). An explicit relaxation for pairs that a covering (fatter) model
+  /// makes touch although the exact geometry never does; unknown link names are ConfigErrors.
+  std::vector<std::pair<std::string, std::string>> extra_allowed_pairs;
+};
+
+class SpheresChecker final : public CollisionChecker {
+ public:
+  /// Loads options.model. Throws ConfigError: missing/malformed file, radius <= 0, a link the
+  /// robot lacks (named), unsupported obstacle data, more than 64 links / 512 spheres.
+  SpheresChecker(const RobotModel& robot, const Scene& scene, const SpheresOptions& options);
+  /// With an in-memory model (options.model ignored).
+  SpheresChecker(const RobotModel& robot, const Scene& scene, const SphereModel& spheres,
+                 const SpheresOptions& options);
+  ~SpheresChecker() override;
+
+  /// Double precision, exact primitive tests (the radii as given plus padding_m).
+  bool in_collision(const JointVector& q) override;
+  /// Blocks of 8 configurations in single precision (AVX2 when the CPU has it, else the portable
+  /// build). Conservative w.r.t. in_collision: radii are inflated by kFloatSlack_m to absorb
+  /// rounding. out[i] = qs[i] in collision. Precondition: every qs[i].size() == dof.
+  void in_collision_batch(const JointVector* qs, int count, bool* out);
+  /// Signed distance between robot spheres and obstacle primitives / non-allowed robot spheres
+  /// (negative = penetration depth of the sphere).
+  DistanceResult distance(const JointVector& q) override;
+  std::unique_ptr<CollisionChecker> clone() const override;
+  /// "panda_link3/2" (sphere 2 of that link) or "obstacle:NAME".
+  std::string body_name(int body) const override;
+
+  int num_spheres() const;
+  int num_self_pairs() const;
+  int num_obstacle_primitives() const;
+  bool uses_avx2() const;
+
+  /// Added to every radius in the single-precision batch kernel [m].
+  static constexpr double kFloatSlack_m = 5e-5;
+
+ private:
+  struct Model;
+  explicit SpheresChecker(std::shared_ptr<const Model> model);
+  std::shared_ptr<const Model> model_;
+};
+
+}  // namespace recede::collision

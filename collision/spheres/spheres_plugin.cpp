@@ -1,0 +1,55 @@
+// collision: spheres — descriptor and factory only.
+#include <recede/context.hpp>
+#include <recede/plugin_export.hpp>
+
+#include "spheres_backend.hpp"
+
+namespace {
+
+recede::ParamSchema schema() {
+  recede::ParamSchema s;
+  s.path("model", "",
+         "sphere model YAML (links: {LINK: [{center: [x,y,z], radius: r}]}, link frames, m)", true);
+  s.real("padding_m", 0.0, "m", 0.0, 0.5, "inflate every robot sphere by this margin");
+  s.boolean("self_collision", true, "check robot self-collision (non-allowed link pairs)");
+  s.boolean("allow_missing_links", false,
+            "accept links with collision geometry but no spheres (else a config error)");
+  s.string("extra_allowed_pairs", "",
+           "comma-separated LINK_A:LINK_B pairs not checked for self-collision (a relaxation "
+           "for covering models fatter than the SRDF assumed)");
+  return s;
+}
+
+std::unique_ptr<recede::PluginObject> create(const recede::Params& p, recede::Context& context) {
+  recede::collision::SpheresOptions o;
+  o.model = p.get_path("model");
+  o.padding_m = p.get_real("padding_m");
+  o.self_collision = p.get_bool("self_collision");
+  o.allow_missing_links = p.get_bool("allow_missing_links");
+  const std::string& pairs = p.get_string("extra_allowed_pairs");
+  std::size_t start = 0;
+  while (start < pairs.size()) {
+    std::size_t end = pairs.find(',', start);
+    if (end == std::string::npos) end = pairs.size();
+    const std::string item = pairs.substr(start, end - start);
+    const auto colon = item.find(':');
+    if (colon == std::string::npos)
+      p.fail("extra_allowed_pairs", "expected LINK_A:LINK_B, got '" + item + "'");
+    o.extra_allowed_pairs.emplace_back(item.substr(0, colon), item.substr(colon + 1));
+    start = end + 1;
+  }
+  return std::make_unique<recede::collision::SpheresChecker>(context.robot(), context.scene(), o);
+}
+
+}  // namespace
+
+RECEDE_PLUGIN(spheres,
+              (recede::PluginInfo{
+                  .kind = recede::Kind::kCollision,
+                  .name = "spheres",
+                  .version = "1.0.0",
+                  .description =
+                      "robot as covering spheres vs primitive obstacles (SoA, batched, early exit)",
+                  .capabilities = "distance,self_collision,batch",
+                  .schema = &schema,
+                  .create = &create}))

@@ -1,0 +1,52 @@
+#pragma once
+// The spheres backend's hot kernel on plain arrays (no Eigen/FCL types cross this boundary, so the
+// AVX2 translation unit cannot cause an ABI mismatch). Data layout: every robot/obstacle record is
+// a short run of scalars; configurations are processed in lanes (structure of arrays per link:
+// R[9][W], p[3][W]), so each lane loop is a straight SIMD loop.
+// Frames: robot spheres in link frames, obstacles in the base frame W; metres, radians.
+#include <cstdint>
+
+namespace recede::collision::kernel {
+
+inline constexpr int kMaxLinks = 64;
+inline constexpr int kMaxSpheres = 512;
+inline constexpr int kLanes = 8;  ///< configurations per block in the batched kernel
+
+enum JointKind : int { kFixed = 0, kRevoluteZ = 1, kRevoluteAxis = 2, kPrismatic = 3 };
+
+/// Views into arrays owned by the backend. Precondition: links in topological order (parents
+/// first), num_links <= kMaxLinks, total spheres <= kMaxSpheres.
+template <class T>
+struct ModelData {
+  int num_links = 0;                  ///< forward kinematics runs over links 0..num_links-1 only
+  const int* parent = nullptr;        ///< per link, -1 for the root
+  const int* dof_index = nullptr;     ///< per link, -1 if fixed
+  const int* kind = nullptr;          ///< JointKind per link
+  const T* X_PJ = nullptr;            ///< 12 per link: R row-major (9), p (3)
+  const T* axis = nullptr;            ///< 3 per link (kRevoluteZ: axis[2] = +-1 is the sign)
+  const int* sphere_begin = nullptr;  ///< num_links + 1 offsets into sphere
+  const T* sphere = nullptr;          ///< 4 per sphere: centre in the link frame, radius
+  const T* bound = nullptr;           ///< 4 per link: bounding sphere of its spheres (link frame)
+  const int* self_begin = nullptr;    ///< num_links + 1: pairs whose later link is i
+  const int* self_pairs = nullptr;    ///< 2 per pair (link a < link b)
+  int num_sph = 0;
+  const T* sph = nullptr;  ///< 4 each: centre, radius
+  int num_box = 0;
+  const T* box = nullptr;  ///< 15 each: centre, local axes u0 u1 u2 (in W), half extents
+  int num_cyl = 0;
+  const T* cyl = nullptr;  ///< 8 each: centre, unit axis, radius, half length
+  int num_cap = 0;
+  const T* cap = nullptr;  ///< 8 each: centre, unit axis, radius, half length of the segment
+};
+
+/// One configuration (q: dof values), double precision, exact tests, early exit on the first hit.
+bool check_one(const ModelData<double>& m, const double* q) noexcept;
+/// count configurations (qs[i] -> dof values), float, kLanes per block; out[i] = in collision.
+void check_batch_generic(const ModelData<float>& m, const double* const* qs, int count,
+                         bool* out) noexcept;
+void check_batch_avx2(const ModelData<float>& m, const double* const* qs, int count,
+                      bool* out) noexcept;
+/// True when this CPU runs the AVX2+FMA kernel (and it was compiled in).
+bool avx2_available() noexcept;
+
+}  // namespace recede::collision::kernel

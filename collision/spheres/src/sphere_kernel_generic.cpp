@@ -1,0 +1,16 @@
+// The portable build of the kernel (baseline ISA; SSE2 on x86-64) and the double-precision path.
+#include "sphere_kernel_impl.hpp"
+
+namespace recede::collision::kernel {
+
+bool check_one(const ModelData<double>& m, const double* q) noexcept {
+  const double* lanes[1] = {q};
+  return run_block<double>(m, lanes);
+}
+
+void check_batch_generic(const ModelData<float>& m, const double* const* qs, int count,
+                         bool* out) noexcept {
+  run_batch(m, qs, count, out);
+}
+
+}  // namespace recede::collision::kernel

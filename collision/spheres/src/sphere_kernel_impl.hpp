@@ -1,0 +1,267 @@
+// The kernel body, included by sphere_kernel_generic.cpp and sphere_kernel_avx2.cpp only. It sits
+// in an anonymous namespace so the two instantiations (different -m flags) never merge at link.
+// Lanes are GCC/Clang vector types (8 floats: one AVX register, two SSE registers in the portable
+// build) or a plain double for the single-configuration path, so every lane operation is SIMD
+// by construction, not by the auto-vectoriser's goodwill.
+#pragma once
+#include <cmath>
+#include <cstdint>
+#include <type_traits>
+
+#if defined(__SSE2__)
+#include <immintrin.h>
+#endif
+
+#include "sphere_kernel.hpp"
+
+namespace recede::collision::kernel {
+namespace {
+
+typedef float F8 __attribute__((vector_size(32)));
+typedef std::int32_t I8 __attribute__((vector_size(32)));
+
+template <class T>
+struct Lanes;
+template <>
+struct Lanes<double> {  // one configuration, double precision
+  using V = double;
+  using M = bool;
+  static constexpr int kWidth = 1;
+  static V splat(double x) { return x; }
+  static M le(V a, V b) { return a <= b; }
+  static V sel(M m, V a, V b) { return m ? a : b; }
+  static bool any(M m) { return m; }
+  static bool all(M m) { return m; }
+  static V sqrt(V a) { return std::sqrt(a); }
+  static V load_q(const double* const* qs, int dof) { return qs[0][dof]; }
+  static void sincos(V x, V& s, V& c) { s = std::sin(x), c = std::cos(x); }
+};
+template <>
+struct Lanes<float> {  // kLanes configurations, single precision
+  using V = F8;
+  using M = I8;
+  static constexpr int kWidth = 8;
+  static V splat(float x) { return V{} + x; }
+  static M le(V a, V b) { return a <= b; }
+  static V sel(M m, V a, V b) { return m ? a : b; }
+  static bool any(M m) {
+    std::int32_t a = 0;
+    for (int l = 0; l < 8; ++l) a |= m[l];
+    return a != 0;
+  }
+  static bool all(M m) {
+    std::int32_t a = -1;
+    for (int l = 0; l < 8; ++l) a &= m[l];
+    return a != 0;
+  }
+  static V sqrt(V a) {
+#if defined(__AVX__)
+    return reinterpret_cast<V>(_mm256_sqrt_ps(reinterpret_cast<__m256>(a)));
+#elif defined(__SSE2__)
+    const __m128 lo = _mm_sqrt_ps(_mm_set_ps(a[3], a[2], a[1], a[0]));
+    const __m128 hi = _mm_sqrt_ps(_mm_set_ps(a[7], a[6], a[5], a[4]));
+    V r;
+    alignas(16) float t[8];
+    _mm_store_ps(t, lo);
+    _mm_store_ps(t + 4, hi);
+    for (int l = 0; l < 8; ++l) r[l] = t[l];
+    return r;
+#else
+    V r;
+    for (int l = 0; l < 8; ++l) r[l] = std::sqrt(a[l]);
+    return r;
+#endif
+  }
+  static V load_q(const double* const* qs, int dof) {
+    V v;
+    for (int l = 0; l < 8; ++l) v[l] = static_cast<float>(qs[l][dof]);
+    return v;
+  }
+  // Cody-Waite reduction to [-pi/4, pi/4], Cephes minimax polynomials (|error| ~1e-7).
+  static void sincos(V x, V& s, V& c) {
+    const V y = x * 0.63661977236758134f;
+    const I8 qi = __builtin_convertvector(y + sel(y >= 0.0f, splat(0.5f), splat(-0.5f)), I8);
+    const V j = __builtin_convertvector(qi, V);
+    const V r = ((x - j * 1.5703125f) - j * 4.837512969970703125e-4f) - j * 7.549789954891882e-8f;
+    const V r2 = r * r;
+    const V sr =
+        r + r * r2 * (-1.6666654611e-1f + r2 * (8.3321608736e-3f + r2 * -1.9515295891e-4f));
+    const V cr =
+        1.0f - 0.5f * r2 +
+        r2 * r2 *
+            (4.166664568298827e-2f + r2 * (-1.388731625493765e-3f + r2 * 2.443315711809948e-5f));
+    const I8 swap = (qi & 1) != 0;
+    const V ss = swap ? cr : sr, cc = swap ? sr : cr;
+    s = ((qi & 2) != 0) ? -ss : ss;
+    c = (((qi + 1) & 2) != 0) ? -cc : cc;
+  }
+};
+
+template <class T>
+struct Scratch {
+  using V = typename Lanes<T>::V;
+  V R[kMaxLinks][9];
+  V P[kMaxLinks][3];
+  V B[kMaxLinks][3];    // world bounding-sphere centres
+  V S[kMaxSpheres][3];  // world sphere centres
+};
+
+template <class T>
+using Vt = typename Lanes<T>::V;
+template <class T>
+using Mt = typename Lanes<T>::M;
+
+template <class T>
+inline Vt<T> pos(Vt<T> a) {  // max(a, 0)
+  return Lanes<T>::sel(Lanes<T>::le(a, Lanes<T>::splat(0)), Lanes<T>::splat(0), a);
+}
+template <class T>
+inline Vt<T> absv(Vt<T> a) {
+  return Lanes<T>::sel(Lanes<T>::le(a, Lanes<T>::splat(0)), -a, a);
+}
+
+// One sphere (centre X, radius r) against one obstacle: the overlap mask.
+template <class T>
+inline Mt<T> vs_sphere(const Vt<T>* X, T r, const T* o) {
+  const Vt<T> dx = X[0] - o[0], dy = X[1] - o[1], dz = X[2] - o[2];
+  return Lanes<T>::le(dx * dx + dy * dy + dz * dz, Lanes<T>::splat((r + o[3]) * (r + o[3])));
+}
+template <class T>
+inline Mt<T> vs_box(const Vt<T>* X, T r, const T* o) {
+  const Vt<T> dx = X[0] - o[0], dy = X[1] - o[1], dz = X[2] - o[2];
+  const Vt<T> a = pos<T>(absv<T>(o[3] * dx + o[4] * dy + o[5] * dz) - o[12]);
+  const Vt<T> b = pos<T>(absv<T>(o[6] * dx + o[7] * dy + o[8] * dz) - o[13]);
+  const Vt<T> c = pos<T>(absv<T>(o[9] * dx + o[10] * dy + o[11] * dz) - o[14]);
+  return Lanes<T>::le(a * a + b * b + c * c, Lanes<T>::splat(r * r));
+}
+template <class T>
+inline Mt<T> vs_cylinder(const Vt<T>* X, T r, const T* o) {
+  const Vt<T> dx = X[0] - o[0], dy = X[1] - o[1], dz = X[2] - o[2];
+  const Vt<T> t = o[3] * dx + o[4] * dy + o[5] * dz;
+  const Vt<T> ex = dx - t * o[3], ey = dy - t * o[4], ez = dz - t * o[5];
+  const Vt<T> a = pos<T>(Lanes<T>::sqrt(ex * ex + ey * ey + ez * ez) - o[6]);
+  const Vt<T> b = pos<T>(absv<T>(t) - o[7]);
+  return Lanes<T>::le(a * a + b * b, Lanes<T>::splat(r * r));
+}
+template <class T>
+inline Mt<T> vs_capsule(const Vt<T>* X, T r, const T* o) {
+  const Vt<T> dx = X[0] - o[0], dy = X[1] - o[1], dz = X[2] - o[2];
+  Vt<T> t = o[3] * dx + o[4] * dy + o[5] * dz;
+  const Vt<T> h = Lanes<T>::splat(o[7]);
+  t = Lanes<T>::sel(Lanes<T>::le(h, t), h, t);
+  t = Lanes<T>::sel(Lanes<T>::le(t, -h), -h, t);
+  const Vt<T> ex = dx - t * o[3], ey = dy - t * o[4], ez = dz - t * o[5];
+  return Lanes<T>::le(ex * ex + ey * ey + ez * ez, Lanes<T>::splat((r + o[6]) * (r + o[6])));
+}
+
+// Every sphere of the link against one obstacle kind, gated by the link's bounding sphere.
+template <class T, Mt<T> (*Test)(const Vt<T>*, T, const T*)>
+inline void link_vs(const ModelData<T>& m, const Scratch<T>& s, int link, int sb, int se, int count,
+                    const T* data, int stride, Mt<T>& hit) {
+  const T br = m.bound[4 * link + 3];
+  for (int o = 0; o < count; ++o) {
+    const T* d = data + stride * o;
+    if (!Lanes<T>::any(Test(s.B[link], br, d))) continue;
+    for (int k = sb; k < se; ++k) hit = hit | Test(s.S[k], m.sphere[4 * k + 3], d);
+  }
+}
+
+template <class T>
+inline Mt<T> sphere_pair(const Vt<T>* X, T ra, const Vt<T>* Y, T rb) {
+  const Vt<T> dx = X[0] - Y[0], dy = X[1] - Y[1], dz = X[2] - Y[2];
+  return Lanes<T>::le(dx * dx + dy * dy + dz * dz, Lanes<T>::splat((ra + rb) * (ra + rb)));
+}
+
+// One block of configurations. Links are posed one by one; each link's spheres are tested
+// against the scene and against already-posed non-allowed links; stops once every lane collides.
+template <class T>
+Mt<T> run_block(const ModelData<T>& m, const double* const* qs) {
+  using L = Lanes<T>;
+  using V = Vt<T>;
+  Scratch<T> s;
+  Mt<T> hit = L::le(L::splat(1), L::splat(0));  // all false
+  for (int i = 0; i < m.num_links; ++i) {
+    const T* X = m.X_PJ + 12 * i;
+    V* Ri = s.R[i];
+    V* Pi = s.P[i];
+    const int par = m.parent[i];
+    if (par < 0) {
+      for (int a = 0; a < 9; ++a) Ri[a] = L::splat(X[a]);
+      for (int a = 0; a < 3; ++a) Pi[a] = L::splat(X[9 + a]);
+    } else {
+      const V* Rp = s.R[par];
+      const V* Pp = s.P[par];
+      for (int a = 0; a < 3; ++a) {
+        for (int b = 0; b < 3; ++b)
+          Ri[3 * a + b] = Rp[3 * a] * X[b] + Rp[3 * a + 1] * X[3 + b] + Rp[3 * a + 2] * X[6 + b];
+        Pi[a] = Rp[3 * a] * X[9] + Rp[3 * a + 1] * X[10] + Rp[3 * a + 2] * X[11] + Pp[a];
+      }
+    }
+    const int kind = m.kind[i];
+    if (kind != kFixed) {
+      const T* ax = m.axis + 3 * i;
+      V q = L::load_q(qs, m.dof_index[i]);
+      if (kind == kPrismatic) {
+        for (int a = 0; a < 3; ++a)
+          Pi[a] = Pi[a] + (Ri[3 * a] * ax[0] + Ri[3 * a + 1] * ax[1] + Ri[3 * a + 2] * ax[2]) * q;
+      } else {
+        if (kind == kRevoluteZ) q = q * ax[2];
+        V sn, cs;
+        L::sincos(q, sn, cs);
+        if (kind == kRevoluteZ) {
+          for (int a = 0; a < 3; ++a) {
+            const V c0 = Ri[3 * a], c1 = Ri[3 * a + 1];
+            Ri[3 * a] = cs * c0 + sn * c1;
+            Ri[3 * a + 1] = cs * c1 - sn * c0;
+          }
+        } else {  // Rodrigues: R_J = c I + s [k]x + (1 - c) k k^T; R = R R_J
+          const T kx = ax[0], ky = ax[1], kz = ax[2];
+          const V v = 1 - cs;
+          const V J[9] = {cs + v * (kx * kx),      v * (kx * ky) - sn * kz, v * (kx * kz) + sn * ky,
+                          v * (kx * ky) + sn * kz, cs + v * (ky * ky),      v * (ky * kz) - sn * kx,
+                          v * (kx * kz) - sn * ky, v * (ky * kz) + sn * kx, cs + v * (kz * kz)};
+          for (int a = 0; a < 3; ++a) {
+            const V r0 = Ri[3 * a], r1 = Ri[3 * a + 1], r2 = Ri[3 * a + 2];
+            for (int b = 0; b < 3; ++b) Ri[3 * a + b] = r0 * J[b] + r1 * J[3 + b] + r2 * J[6 + b];
+          }
+        }
+      }
+    }
+    const int sb = m.sphere_begin[i], se = m.sphere_begin[i + 1];
+    if (sb == se) continue;
+    auto place = [&](const T* c, V* out) {
+      for (int a = 0; a < 3; ++a)
+        out[a] = Ri[3 * a] * c[0] + Ri[3 * a + 1] * c[1] + Ri[3 * a + 2] * c[2] + Pi[a];
+    };
+    place(m.bound + 4 * i, s.B[i]);
+    for (int k = sb; k < se; ++k) place(m.sphere + 4 * k, s.S[k]);
+    link_vs<T, vs_box<T>>(m, s, i, sb, se, m.num_box, m.box, 15, hit);
+    link_vs<T, vs_cylinder<T>>(m, s, i, sb, se, m.num_cyl, m.cyl, 8, hit);
+    link_vs<T, vs_sphere<T>>(m, s, i, sb, se, m.num_sph, m.sph, 4, hit);
+    link_vs<T, vs_capsule<T>>(m, s, i, sb, se, m.num_cap, m.cap, 8, hit);
+    for (int p = m.self_begin[i]; p < m.self_begin[i + 1]; ++p) {
+      const int a = m.self_pairs[2 * p], b = m.self_pairs[2 * p + 1];
+      if (!L::any(sphere_pair<T>(s.B[a], m.bound[4 * a + 3], s.B[b], m.bound[4 * b + 3]))) continue;
+      for (int ka = m.sphere_begin[a]; ka < m.sphere_begin[a + 1]; ++ka) {
+        if (!L::any(sphere_pair<T>(s.S[ka], m.sphere[4 * ka + 3], s.B[b], m.bound[4 * b + 3])))
+          continue;  // this sphere is clear of link b's bounding sphere
+        for (int kb = m.sphere_begin[b]; kb < m.sphere_begin[b + 1]; ++kb)
+          hit = hit | sphere_pair<T>(s.S[ka], m.sphere[4 * ka + 3], s.S[kb], m.sphere[4 * kb + 3]);
+      }
+    }
+    if (L::all(hit)) return hit;
+  }
+  return hit;
+}
+
+inline void run_batch(const ModelData<float>& m, const double* const* qs, int count, bool* out) {
+  for (int base = 0; base < count; base += kLanes) {
+    const double* lane_q[kLanes];
+    for (int l = 0; l < kLanes; ++l) lane_q[l] = qs[base + l < count ? base + l : count - 1];
+    const I8 hit = run_block<float>(m, lane_q);
+    for (int l = 0; l < kLanes && base + l < count; ++l) out[base + l] = hit[l] != 0;
+  }
+}
+
+}  // namespace
+}  // namespace recede::collision::kernel

@@ -1,0 +1,333 @@
+// The spheres backend: hand-computed cases, bad inputs, batch vs single, octree/mesh obstacles,
+// and agreement with the fcl backend on the SAME geometry (reference mesh Panda vs its covering
+// sphere model; project primitive Panda vs its covering model) in three MotionBenchMaker scenes:
+// a configuration FCL finds in collision that the spheres call free is a failure.
+// RECEDE_SPHERES_AGREEMENT_CONFIGS=10000 gives the numbers of docs/spheres.md (default 2000).
+#include "spheres_backend.hpp"
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <regex>
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+#include <octomap/OcTree.h>
+
+#include <recede/config.hpp>
+#include <recede/error.hpp>
+#include <recede/robot_model.hpp>
+#include <recede/scene.hpp>
+
+#include "fcl_backend.hpp"
+
+namespace recede::collision {
+namespace {
+
+using Vec = Eigen::Vector3d;
+
+JointVector q1(double v) {
+  JointVector q(1);
+  q[0] = v;
+  return q;
+}
+
+// A slider (prismatic x) carrying one 0.1 m sphere at its origin.
+RobotModel slider() {
+  return RobotModel::from_urdf_string(
+      "<robot name='slider'><link name='base'/>"
+      "<link name='ball'><collision><geometry><sphere radius='0.1'/></geometry></collision></link>"
+      "<joint name='x' type='prismatic'><parent link='base'/><child link='ball'/>"
+      "<axis xyz='1 0 0'/><limit lower='-3' upper='3' velocity='1' effort='1'/></joint></robot>",
+      "<slider>");
+}
+SphereModel one_sphere(const std::string& link = "ball", double r = 0.1) {
+  SphereModel m;
+  m.links.push_back({link, {{Vec::Zero(), r}}, {"<test>", 0, 0}});
+  return m;
+}
+Obstacle make(const std::string& name, ShapeType t, Vec p, Vec size = Vec::Zero(), double r = 0,
+              double len = 0, Eigen::Matrix3d R = Eigen::Matrix3d::Identity()) {
+  Obstacle o;
+  o.name = name;
+  o.shape.type = t;
+  o.shape.size = size;
+  o.shape.radius = r;
+  o.shape.length = len;
+  o.X_WO.p = p;
+  o.X_WO.R = R;
+  return o;
+}
+
+TEST(Spheres, HandComputedPrimitives) {
+  const RobotModel robot = slider();
+  // Box [0.9, 1.1] in x; the ball touches it at x = 0.8.
+  {
+    SpheresChecker c(robot, Scene({make("wall", ShapeType::kBox, {1, 0, 0}, {0.2, 0.2, 0.2})}),
+                     one_sphere(), {});
+    EXPECT_FALSE(c.in_collision(q1(0.79)));
+    EXPECT_TRUE(c.in_collision(q1(0.81)));
+    EXPECT_TRUE(c.in_collision(q1(1.0)));
+    EXPECT_NEAR(c.distance(q1(0.5)).distance_m, 0.3, 1e-12);
+    EXPECT_NEAR(c.distance(q1(1.0)).distance_m, -0.2, 1e-12);  // centre inside: -(0.1 + 0.1)
+    EXPECT_EQ(c.body_name(c.distance(q1(0.5)).body_b), "obstacle:wall");
+    EXPECT_EQ(c.body_name(c.distance(q1(0.5)).body_a), "ball/0");
+  }
+  // Box corner: rotated 45 deg about z, half-diagonal 0.1*sqrt(2) along x.
+  {
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(M_PI / 4, Vec::UnitZ()).toRotationMatrix();
+    SpheresChecker c(robot,
+                     Scene({make("d", ShapeType::kBox, {1, 0, 0}, {0.2, 0.2, 0.2}, 0, 0, R)}),
+                     one_sphere(), {});
+    const double touch = 1.0 - 0.1 * std::sqrt(2.0) - 0.1;
+    EXPECT_FALSE(c.in_collision(q1(touch - 1e-4)));
+    EXPECT_TRUE(c.in_collision(q1(touch + 1e-4)));
+  }
+  // Cylinder along y (rotated), radius 0.05, length 0.4, at x = 1: side contact at 0.85;
+  // a cylinder along x: cap contact at 1 - 0.2 - 0.1 = 0.7.
+  {
+    const Eigen::Matrix3d Ry = Eigen::AngleAxisd(M_PI / 2, Vec::UnitX()).toRotationMatrix();
+    const Eigen::Matrix3d Rx = Eigen::AngleAxisd(M_PI / 2, Vec::UnitY()).toRotationMatrix();
+    SpheresChecker side(robot,
+                        Scene({make("c", ShapeType::kCylinder, {1, 0, 0}, {}, 0.05, 0.4, Ry)}),
+                        one_sphere(), {});
+    EXPECT_FALSE(side.in_collision(q1(0.849)));
+    EXPECT_TRUE(side.in_collision(q1(0.851)));
+    EXPECT_NEAR(side.distance(q1(0.5)).distance_m, 0.35, 1e-12);
+    SpheresChecker cap(robot,
+                       Scene({make("c", ShapeType::kCylinder, {1, 0, 0}, {}, 0.05, 0.4, Rx)}),
+                       one_sphere(), {});
+    EXPECT_FALSE(cap.in_collision(q1(0.699)));
+    EXPECT_TRUE(cap.in_collision(q1(0.701)));
+    // Cylinder rim: the ball approaches the rim diagonally (centre at (x, 0.05 + d, 0)).
+    SpheresChecker capsule(robot,
+                           Scene({make("k", ShapeType::kCapsule, {1, 0, 0}, {}, 0.05, 0.4, Rx)}),
+                           one_sphere(), {});
+    EXPECT_FALSE(capsule.in_collision(q1(0.649)));  // 1 - 0.2 - 0.05 - 0.1
+    EXPECT_TRUE(capsule.in_collision(q1(0.651)));
+    SpheresChecker ball(robot, Scene({make("s", ShapeType::kSphere, {1, 0, 0}, {}, 0.05)}),
+                        one_sphere(), {});
+    EXPECT_FALSE(ball.in_collision(q1(0.849)));
+    EXPECT_TRUE(ball.in_collision(q1(0.851)));
+  }
+  // Padding inflates the robot spheres.
+  SpheresOptions pad;
+  pad.padding_m = 0.05;
+  SpheresChecker p(robot, Scene({make("wall", ShapeType::kBox, {1, 0, 0}, {0.2, 0.2, 0.2})}),
+                   one_sphere(), pad);
+  EXPECT_TRUE(p.in_collision(q1(0.79)));
+  auto clone = p.clone();
+  EXPECT_TRUE(clone->in_collision(q1(0.79)));
+  EXPECT_FALSE(clone->in_collision(q1(0.0)));
+}
+
+TEST(Spheres, CylinderRimExact) {
+  // A sphere of radius 0.1 moving along the diagonal towards the rim of a z-cylinder
+  // (radius 0.2, half length 0.3) at the origin: contact when |(x - 0.2, z - 0.3)| = 0.1.
+  const RobotModel robot = RobotModel::from_urdf_string(
+      "<robot name='d'><link name='base'/><link name='ball'><collision><geometry>"
+      "<sphere radius='0.1'/></geometry></collision></link><joint name='x' type='prismatic'>"
+      "<parent link='base'/><child link='ball'/><axis xyz='0.70710678118654752 0 "
+      "0.70710678118654752'/><limit lower='-3' upper='3' velocity='1' effort='1'/></joint></robot>",
+      "<diag>");
+  // Ball centre = s (1,0,1)/sqrt2 + (0.2 - 0.3, 0, 0): rim point (0.2, 0.3) reached at ...
+  SpheresChecker c(robot, Scene({make("c", ShapeType::kCylinder, {0.1, 0, -0.0}, {}, 0.2, 0.6)}),
+                   one_sphere(), {});
+  // Relative to the cylinder centre (0.1, 0, 0) the ball is at (s/sqrt2 - 0.1, 0, s/sqrt2).
+  // Distance to the rim (0.2, 0.3): sqrt((u - 0.3)^2 + (u - 0.3)^2) for u = s/sqrt2 >= 0.3.
+  const double u_touch = 0.3 + 0.1 / std::sqrt(2.0);
+  const double s_touch = u_touch * std::sqrt(2.0);
+  EXPECT_TRUE(c.in_collision(q1(s_touch - 1e-4)));
+  EXPECT_FALSE(c.in_collision(q1(s_touch + 1e-4)));
+  EXPECT_NEAR(c.distance(q1(s_touch + 0.01)).distance_m, 0.01, 1e-9);
+}
+
+TEST(Spheres, BadInputs) {
+  const RobotModel robot = slider();
+  const auto dir = std::filesystem::temp_directory_path();
+  // Unknown link: ConfigError naming it (and suggesting the real one).
+  try {
+    SpheresChecker c(robot, Scene(), one_sphere("bal"), {});
+    FAIL() << "no error for an unknown link";
+  } catch (const ConfigError& e) {
+    EXPECT_TRUE(std::regex_search(e.what(), std::regex("link 'bal'.*does not have.*'ball'")))
+        << e.what();
+  }
+  // radius <= 0 in a file.
+  const auto bad = dir / "recede_spheres_bad_radius.yaml";
+  std::ofstream(bad) << "links:\n  ball:\n    - {center: [0, 0, 0], radius: 0.0}\n";
+  SpheresOptions o;
+  o.model = bad;
+  try {
+    SpheresChecker c(robot, Scene(), o);
+    FAIL() << "no error for radius 0";
+  } catch (const ConfigError& e) {
+    EXPECT_TRUE(std::regex_search(e.what(), std::regex("radius must be > 0"))) << e.what();
+    EXPECT_TRUE(std::regex_search(e.what(), std::regex("recede_spheres_bad_radius.yaml:3")))
+        << e.what();
+  }
+  std::ofstream(bad) << "links:\n  ball:\n    - {center: [0, 0, 0], radius: -0.1}\n";
+  EXPECT_THROW(SpheresChecker(robot, Scene(), o), ConfigError);
+  std::ofstream(bad) << "links:\n  ball:\n    - {center: [0, 0], radius: 0.1}\n";
+  EXPECT_THROW(SpheresChecker(robot, Scene(), o), ConfigError);
+  // Missing file.
+  o.model = dir / "recede_spheres_no_such_model.yaml";
+  try {
+    SpheresChecker c(robot, Scene(), o);
+    FAIL() << "no error for a missing file";
+  } catch (const ConfigError& e) {
+    EXPECT_TRUE(std::regex_search(e.what(), std::regex("not found.*no_such_model"))) << e.what();
+  }
+  // A link with geometry but no spheres.
+  SphereModel empty;
+  EXPECT_THROW(SpheresChecker(robot, Scene(), empty, {}), ConfigError);
+  SpheresOptions allow;
+  allow.allow_missing_links = true;
+  EXPECT_FALSE(SpheresChecker(robot, Scene(), empty, allow).in_collision(q1(0)));
+}
+
+TEST(Spheres, OctreeAndMeshObstacles) {
+  const RobotModel robot = slider();
+  const auto file = std::filesystem::temp_directory_path() / "recede_spheres_test.bt";
+  {
+    octomap::OcTree tree(0.05);
+    tree.updateNode(octomap::point3d(1.0f, 0.0f, 0.0f), true);
+    tree.updateNode(octomap::point3d(1.0f, 0.0f, 0.0f), true);
+    ASSERT_TRUE(tree.writeBinary(file.string()));
+  }
+  Obstacle oc;
+  oc.name = "map";
+  oc.shape.type = ShapeType::kOctree;
+  oc.shape.file = file.string();
+  SpheresChecker c(robot, Scene({oc}), one_sphere(), {});
+  EXPECT_EQ(c.num_obstacle_primitives(), 1);
+  EXPECT_FALSE(c.in_collision(q1(0.0)));
+  EXPECT_TRUE(c.in_collision(q1(1.0)));
+  EXPECT_FALSE(c.in_collision(q1(1.5)));
+  Obstacle missing = oc;
+  missing.shape.file = "/nonexistent/map.bt";
+  EXPECT_THROW(SpheresChecker(robot, Scene({missing}), one_sphere(), {}), ConfigError);
+  // A mesh obstacle is its bounding box (conservative).
+  Obstacle mesh;
+  mesh.name = "shelves";
+  mesh.shape.type = ShapeType::kMesh;
+  mesh.shape.file = std::string(RECEDE_SHARED_DIR) + "/panda_reference/meshes/collision/link0.obj";
+  mesh.X_WO.p = {2.0, 0, 0};
+  SpheresChecker m(robot, Scene({mesh}), one_sphere(), {});
+  EXPECT_TRUE(m.in_collision(q1(2.0)));
+  EXPECT_FALSE(m.in_collision(q1(0.0)));
+}
+
+// --------------------------------------------------------------------------- Panda agreement
+RobotModel reference_panda() {
+  RobotLoadOptions o;
+  o.urdf = std::string(RECEDE_SHARED_DIR) + "/panda_reference/panda.urdf";
+  o.limits = std::string(RECEDE_SOURCE_DIR) + "/configs/robots/panda/limits.yaml";
+  o.srdf = std::string(RECEDE_SHARED_DIR) + "/panda_reference/panda.srdf";
+  o.package_paths = {std::string(RECEDE_SHARED_DIR) + "/panda_reference"};
+  return RobotModel::load(o);
+}
+RobotModel project_panda() {
+  RobotLoadOptions o;
+  o.urdf = std::string(RECEDE_SOURCE_DIR) + "/configs/robots/panda/panda.urdf";
+  o.limits = std::string(RECEDE_SOURCE_DIR) + "/configs/robots/panda/limits.yaml";
+  o.srdf = std::string(RECEDE_SOURCE_DIR) + "/configs/robots/panda/panda.srdf";
+  return RobotModel::load(o);
+}
+Scene mbm_scene(const std::string& family, int index) {
+  char name[64];
+  std::snprintf(name, sizeof(name), "%s/%s_%04d.yaml", family.c_str(), family.c_str(), index);
+  const ConfigNode doc = load_yaml_file(std::string(RECEDE_SHARED_DIR) + "/mbm/" + name);
+  return Scene(parse_obstacles(doc.at("obstacles")));
+}
+std::vector<JointVector> random_configurations(const RobotModel& m, int count, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::vector<JointVector> out;
+  for (int k = 0; k < count; ++k) {
+    JointVector q(m.dof());
+    for (int i = 0; i < m.dof(); ++i)
+      q[i] =
+          std::uniform_real_distribution<double>(m.limits().lower()[i], m.limits().upper()[i])(rng);
+    out.push_back(q);
+  }
+  return out;
+}
+int agreement_configs() {
+  const char* env = std::getenv("RECEDE_SPHERES_AGREEMENT_CONFIGS");
+  return env ? std::max(1, std::atoi(env)) : 2000;
+}
+
+void agreement(const RobotModel& robot, const std::string& model_file, bool meshes,
+               const std::string& label) {
+  const int n = agreement_configs();
+  for (const std::string family : {"bookshelf_small", "cage", "table_pick"}) {
+    const Scene scene = mbm_scene(family, 1);
+    FclOptions fo;
+    fo.use_meshes = meshes;
+    FclChecker fcl(robot, scene, fo);
+    SpheresOptions so;
+    so.model = model_file;
+    SpheresChecker sph(robot, scene, so);
+    const auto qs = random_configurations(robot, n, 7);
+    std::vector<char> batch_raw(qs.size());
+    bool* batch = reinterpret_cast<bool*>(batch_raw.data());
+    sph.in_collision_batch(qs.data(), static_cast<int>(qs.size()), batch);
+    int fcl_hits = 0, false_free = 0, false_free_batch = 0, conservative = 0, batch_not_single = 0,
+        single_not_batch = 0;
+    for (std::size_t i = 0; i < qs.size(); ++i) {
+      const bool f = fcl.in_collision(qs[i]);
+      const bool s = sph.in_collision(qs[i]);
+      fcl_hits += f;
+      if (f && !s) {
+        if (false_free++ < 3)
+          ADD_FAILURE() << label << " " << family << ": false free at " << qs[i].transpose();
+      }
+      false_free_batch += f && !batch[i];
+      conservative += !f && s;
+      batch_not_single += batch[i] && !s;
+      single_not_batch += s && !batch[i];
+    }
+    const int fcl_free = n - fcl_hits;
+    std::printf(
+        "[agreement] %s %s_0001: %d configs, fcl in collision %d, false-free %d (batch %d), "
+        "conservative %d = %.1f%% of fcl-free, batch-only hits %d\n",
+        label.c_str(), family.c_str(), n, fcl_hits, false_free, false_free_batch, conservative,
+        fcl_free > 0 ? 100.0 * conservative / fcl_free : 0.0, batch_not_single);
+    EXPECT_EQ(false_free, 0) << label << " " << family;
+    EXPECT_EQ(false_free_batch, 0) << label << " " << family;
+    EXPECT_EQ(single_not_batch, 0) << "the batch kernel must be at least as conservative";
+  }
+}
+
+TEST(SpheresAgreement, ReferenceMeshPandaVsFclMeshes) {
+  agreement(reference_panda(),
+            std::string(RECEDE_SPHERES_DIR) + "/models/panda_reference_spheres.yaml", true,
+            "reference-mesh");
+}
+
+TEST(SpheresAgreement, ProjectPandaVsFclPrimitives) {
+  agreement(project_panda(), std::string(RECEDE_SOURCE_DIR) + "/configs/robots/panda/spheres.yaml",
+            false, "project-primitives");
+}
+
+TEST(SpheresAgreement, ReadyPoseIsFreeAndDistanceSign) {
+  const RobotModel robot = reference_panda();
+  SpheresOptions so;
+  so.model = std::string(RECEDE_SPHERES_DIR) + "/models/panda_reference_spheres.yaml";
+  const Scene scene = mbm_scene("cage", 1);
+  SpheresChecker c(robot, scene, so);
+  JointVector ready(7);
+  ready << 0, -0.785, 0, -2.356, 0, 1.571, 0.785;
+  EXPECT_FALSE(c.in_collision(ready));
+  EXPECT_GT(c.distance(ready).distance_m, 0.0);
+  for (const auto& q : random_configurations(robot, 300, 3)) {
+    const bool hit = c.in_collision(q);
+    const double d = c.distance(q).distance_m;
+    EXPECT_EQ(hit, d <= 0.0) << "distance " << d << " at " << q.transpose();
+  }
+}
+
+}  // namespace
+}  // namespace recede::collision
