@@ -260,15 +260,17 @@ int agreement_configs() {
 }
 
 void agreement(const RobotModel& robot, const std::string& model_file, bool meshes,
-               const std::string& label) {
+               const std::string& label, bool self_collision = true) {
   const int n = agreement_configs();
   for (const std::string family : {"bookshelf_small", "cage", "table_pick"}) {
     const Scene scene = mbm_scene(family, 1);
     FclOptions fo;
     fo.use_meshes = meshes;
+    fo.self_collision = self_collision;
     FclChecker fcl(robot, scene, fo);
     SpheresOptions so;
     so.model = model_file;
+    so.self_collision = self_collision;
     SpheresChecker sph(robot, scene, so);
     const auto qs = random_configurations(robot, n, 7);
     std::vector<char> batch_raw(qs.size());
@@ -310,6 +312,17 @@ TEST(SpheresAgreement, ReferenceMeshPandaVsFclMeshes) {
 TEST(SpheresAgreement, ProjectPandaVsFclPrimitives) {
   agreement(project_panda(), std::string(RECEDE_SOURCE_DIR) + "/configs/robots/panda/spheres.yaml",
             false, "project-primitives");
+}
+
+// The same without self-collision (both backends): robot-vs-scene agreement only.
+TEST(SpheresAgreement, ProjectPandaVsFclPrimitivesSceneOnly) {
+  agreement(project_panda(), std::string(RECEDE_SOURCE_DIR) + "/configs/robots/panda/spheres.yaml",
+            false, "project-primitives-scene-only", false);
+}
+TEST(SpheresAgreement, ReferenceMeshPandaVsFclMeshesSceneOnly) {
+  agreement(reference_panda(),
+            std::string(RECEDE_SPHERES_DIR) + "/models/panda_reference_spheres.yaml", true,
+            "reference-mesh-scene-only", false);
 }
 
 TEST(SpheresAgreement, ReadyPoseIsFreeAndDistanceSign) {
