@@ -7,3 +7,6 @@ set_target_properties(recede PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINA
 install(TARGETS recede RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # `recede bench` (MotionBenchMaker problem folders).
 target_sources(recede PRIVATE bench.cpp)
+# `recede spherize` (collision/spheres): covering sphere models.
+target_sources(recede PRIVATE spherize.cpp)
+target_link_libraries(recede PRIVATE recede_spheres_model)

@@ -10,6 +10,7 @@
 #include "bench.hpp"
 #include "commands.hpp"
 #include "conformance.hpp"
+#include "spherize.hpp"
 #include "experiment.hpp"
 
 int main(int argc, char** argv) {
@@ -91,6 +92,17 @@ int main(int argc, char** argv) {
                     "validator edge resolution [rad] (<= 0.005)");
   bench->add_option("--plugin-path", bench_args.plugin_paths, "extra plugin folder");
 
+  recede::cli::SpherizeArgs sph;
+  auto* spherize =
+      app.add_subcommand("spherize", "covering sphere model of a URDF's collision geometry");
+  spherize->add_option("urdf", sph.urdf, "robot URDF")->required();
+  spherize->add_option("--spheres", sph.spheres, "total sphere budget (default 64)");
+  spherize->add_option("--limits", sph.limits, "limits.yaml (optional)");
+  spherize->add_option("--package-path", sph.package_paths, "root for package:// meshes");
+  spherize->add_option("--element-size-m", sph.element_size_m, "surface element size [m]");
+  spherize->add_flag("--by-area", sph.by_area, "split the budget by surface area (not greedy)");
+  spherize->add_option("--out", sph.out, "output YAML")->required();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -102,6 +114,7 @@ int main(int argc, char** argv) {
     if (*validate) return recede::cli::validate(validate_config, validate_overrides);
     if (*plugins) return recede::cli::plugins(plugin_name, plugin_paths);
     if (*conformance) return recede::cli::conformance(conf);
+    if (*spherize) return recede::cli::spherize(sph);
     if (*bench) return recede::cli::bench(bench_args);
     if (*experiment) return recede::cli::experiment(exp);
   } catch (const recede::Error& e) {
