@@ -26,6 +26,20 @@ std::string read_text(const fs::path& file) {
 }
 
 /// 1-based line of the first occurrence of `needle` in `text` (0 if absent).
+/// 1-based line of the first `needle` at or after line `from_line` (0 when absent).
+int line_of_from(const std::string& text, int from_line, const std::string& needle) {
+  std::size_t start = 0;
+  for (int l = 1; l < from_line && start != std::string::npos; ++l) {
+    start = text.find('\n', start);
+    if (start != std::string::npos) ++start;
+  }
+  if (start == std::string::npos) return 0;
+  const auto pos = text.find(needle, start);
+  if (pos == std::string::npos) return 0;
+  return 1 +
+         static_cast<int>(std::count(text.begin(), text.begin() + static_cast<long>(pos), '\n'));
+}
+
 int line_of(const std::string& text, const std::string& needle) {
   const auto pos = text.find(needle);
   if (pos == std::string::npos) return 0;
@@ -146,7 +160,11 @@ class UrdfLoader {
               case urdf::Geometry::MESH: {
                 const auto& me = static_cast<const urdf::Mesh&>(*c->geometry);
                 g.shape.type = ShapeType::kMesh;
-                g.shape.file = resolve_mesh(me.filename, origin, roots);
+                // The collision mesh's own line: the first <collision> after the link.
+                const int cline = line_of_from(text, link.urdf_line, "<collision");
+                const int mline = line_of_from(text, cline, me.filename);
+                g.shape.file = resolve_mesh(me.filename, {origin, mline ? mline : link.urdf_line, 0},
+                                            "link '" + l->name + "'", roots);
                 g.shape.scale = {me.scale.x, me.scale.y, me.scale.z};
                 break;
               }
@@ -216,8 +234,11 @@ class UrdfLoader {
     return m;
   }
 
-  static std::string resolve_mesh(const std::string& uri, const std::string& origin,
-                                  const std::vector<fs::path>& roots) {
+  /// The mesh file a collision URI names; a mesh that is not found is a ConfigError at the
+  /// URDF line listing every path tried (visual meshes are never read).
+  static std::string resolve_mesh(const std::string& uri, const SourceMark& mark,
+                                  const std::string& what, const std::vector<fs::path>& roots) {
+    const std::string& origin = mark.file;
     std::vector<fs::path> tried;
     std::string rest = uri;
     bool package = false;
@@ -227,10 +248,14 @@ class UrdfLoader {
     } else if (rest.rfind("file://", 0) == 0) {
       rest = rest.substr(7);
     }
-    if (!package && fs::path(rest).is_absolute()) return rest;
     std::vector<fs::path> bases;
-    if (!origin.empty() && origin.front() != '<') bases.push_back(fs::path(origin).parent_path());
-    for (const auto& r : roots) bases.push_back(r);
+    if (!package && fs::path(rest).is_absolute()) {
+      bases.emplace_back("/");  // an absolute path is tried as it is
+    } else {
+      if (!origin.empty() && origin.front() != '<')
+        bases.push_back(fs::path(origin).parent_path());
+      for (const auto& r : roots) bases.push_back(r);
+    }
     for (const auto& b : bases) {
       fs::path candidate = (b / rest).lexically_normal();
       tried.push_back(candidate);
@@ -245,8 +270,12 @@ class UrdfLoader {
         }
       }
     }
-    // Not fatal here: only backends that use meshes need the file (they report the paths tried).
-    return uri;
+    std::string list;
+    for (const auto& t : tried) list += "\n  " + t.string();
+    if (tried.empty()) list = " (none: give robot.package_paths or RECEDE_PACKAGE_PATH)";
+    throw ConfigError(what + ": collision mesh '" + uri + "' not found; paths tried:" + list +
+                          "\n(set robot.package_paths or RECEDE_PACKAGE_PATH)",
+                      mark);
   }
 };
 
