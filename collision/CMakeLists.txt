@@ -1,4 +1,5 @@
 add_subdirectory(mesh)
+add_subdirectory(octomap)
 add_subdirectory(fcl)
 add_subdirectory(scene_file)
-add_subdirectory(spheres)
+add_subdirectory(mbm)

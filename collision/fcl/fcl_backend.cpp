@@ -2,11 +2,13 @@
 #include "fcl_backend.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include <fcl/fcl.h>
 
 #include <recede/collision/mesh.hpp>
 #include <recede/error.hpp>
+#include <recede/octomap/octree_io.hpp>
 
 namespace recede::collision {
 
@@ -14,58 +16,84 @@ namespace {
 
 using Geometry = std::shared_ptr<fcl::CollisionGeometryd>;
 
-Geometry make_geometry(const Shape& shape, double padding, const std::string& what) {
+/// An FCL geometry with a bounding sphere (centre in the shape frame, radius incl. padding) and
+/// the part of the padding not built into the geometry (meshes: checked by distance).
+struct Built {
+  Geometry geometry;
+  Eigen::Vector3d center = Eigen::Vector3d::Zero();
+  double radius = 0.0;  ///< < 0: the shape is empty (an octree without occupied cells)
+  double margin = 0.0;
+};
+
+Built make_geometry(const Shape& shape, double padding, double occupancy_threshold,
+                    const std::string& what) {
+  Built b;
   switch (shape.type) {
     case ShapeType::kBox:
-      return std::make_shared<fcl::Boxd>(shape.size.x() + 2 * padding, shape.size.y() + 2 * padding,
-                                         shape.size.z() + 2 * padding);
+      b.geometry = std::make_shared<fcl::Boxd>(
+          shape.size.x() + 2 * padding, shape.size.y() + 2 * padding, shape.size.z() + 2 * padding);
+      b.radius = 0.5 * shape.size.norm() + std::sqrt(3.0) * padding;
+      return b;
     case ShapeType::kSphere:
-      return std::make_shared<fcl::Sphered>(shape.radius + padding);
+      b.geometry = std::make_shared<fcl::Sphered>(shape.radius + padding);
+      b.radius = shape.radius + padding;
+      return b;
     case ShapeType::kCylinder:
-      return std::make_shared<fcl::Cylinderd>(shape.radius + padding, shape.length + 2 * padding);
+      b.geometry =
+          std::make_shared<fcl::Cylinderd>(shape.radius + padding, shape.length + 2 * padding);
+      b.radius = std::hypot(shape.radius + padding, 0.5 * shape.length + padding);
+      return b;
     case ShapeType::kCapsule:
-      return std::make_shared<fcl::Capsuled>(shape.radius + padding, shape.length);
+      b.geometry = std::make_shared<fcl::Capsuled>(shape.radius + padding, shape.length);
+      b.radius = 0.5 * shape.length + shape.radius + padding;
+      return b;
     case ShapeType::kMesh: {
       const TriangleMesh mesh = load_mesh(shape.file, shape.scale);
       auto bvh = std::make_shared<fcl::BVHModel<fcl::OBBRSSd>>();
-      std::vector<fcl::Triangle> tris;
-      tris.reserve(mesh.triangles.size());
-      for (const auto& t : mesh.triangles)
-        tris.emplace_back(static_cast<std::size_t>(t[0]), static_cast<std::size_t>(t[1]),
-                          static_cast<std::size_t>(t[2]));
+      std::vector<fcl::Vector3d> v(mesh.vertices.begin(), mesh.vertices.end());
+      std::vector<fcl::Triangle> t;
+      t.reserve(mesh.triangles.size());
+      for (const auto& tri : mesh.triangles) t.emplace_back(tri[0], tri[1], tri[2]);
       bvh->beginModel();
-      bvh->addSubModel(mesh.vertices, tris);
+      bvh->addSubModel(v, t);
       bvh->endModel();
-      return bvh;
+      Eigen::Vector3d lo = v.front(), hi = v.front();
+      for (const auto& p : v) lo = lo.cwiseMin(p), hi = hi.cwiseMax(p);
+      b.center = 0.5 * (lo + hi);
+      for (const auto& p : v) b.radius = std::max(b.radius, (p - b.center).norm());
+      b.radius += padding;
+      b.margin = padding;
+      b.geometry = bvh;
+      return b;
     }
-    case ShapeType::kOctree:
-      break;
+    case ShapeType::kOctree: {
+      if (padding > 0)
+        throw ConfigError(what + ": octrees cannot be robot geometry", {shape.file, 0, 0});
+      std::shared_ptr<const octomap::OcTree> tree = load_octree(shape.file);
+      auto oc = std::make_shared<fcl::OcTreed>(tree);
+      // FCL prunes an inner node as free when its log-odds <= the free threshold, and counts a
+      // leaf as occupied when >= the occupancy threshold; keep free strictly below occupied.
+      oc->setOccupancyThres(occupancy_threshold);
+      oc->setFreeThres(std::min(occupancy_threshold, 0.5) - 1e-6);
+      const auto leaves = occupied_leaves(*tree, occupancy_threshold);
+      if (leaves.empty()) {
+        b.radius = -1.0;
+      } else {
+        Eigen::Vector3d lo = leaves.front().center, hi = lo;
+        for (const auto& l : leaves) {
+          lo = lo.cwiseMin(l.center - Eigen::Vector3d::Constant(0.5 * l.size_m));
+          hi = hi.cwiseMax(l.center + Eigen::Vector3d::Constant(0.5 * l.size_m));
+        }
+        b.center = 0.5 * (lo + hi);
+        b.radius = 0.5 * (hi - lo).norm();
+      }
+      b.geometry = oc;
+      return b;
+    }
   }
   throw ConfigError(
       what + ": shape type '" + to_string(shape.type) + "' is not supported by the fcl backend",
       {shape.file, 0, 0});
-}
-
-/// Radius of a sphere about the shape's frame origin that contains it [m].
-double bounding_radius(const Shape& s, double padding) {
-  switch (s.type) {
-    case ShapeType::kBox:
-      return 0.5 * s.size.norm() + std::sqrt(3.0) * padding;
-    case ShapeType::kSphere:
-      return s.radius + padding;
-    case ShapeType::kCylinder:
-      return std::hypot(s.radius + padding, 0.5 * s.length + padding);
-    case ShapeType::kCapsule:
-      return 0.5 * s.length + s.radius + padding;
-    case ShapeType::kMesh: {
-      double r = 0;
-      for (const auto& v : load_mesh(s.file, s.scale).vertices) r = std::max(r, v.norm());
-      return r + padding;
-    }
-    case ShapeType::kOctree:
-      break;
-  }
-  return std::numeric_limits<double>::infinity();
 }
 
 fcl::Transform3d to_fcl(const Pose& X) {
@@ -83,19 +111,23 @@ struct FclChecker::Model {
     int link;
     Geometry geometry;
     Pose X_LG;
-    double radius;
+    Eigen::Vector3d center_G;  // bounding-sphere centre in the geometry frame
+    double radius;             // bounding-sphere radius incl. padding
+    double margin;             // padding not built into the geometry (meshes)
     std::string name;
   };
   struct ObstacleGeom {
     Geometry geometry;
     fcl::Transform3d X_WO;
-    Eigen::Vector3d center;
-    double radius;
+    Eigen::Vector3d center;  // bounding-sphere centre, world frame
+    double radius;           // < 0: nothing to hit
     std::string name;
   };
   std::vector<RobotGeom> robot_geoms;
   std::vector<ObstacleGeom> obstacles;
   std::vector<std::pair<int, int>> self_pairs;  // indices into robot_geoms
+  JointVector joint_reach;                      // r_i, see joint_reach_m()
+  double max_step_m = 0.0;
   explicit Model(const RobotModel& r) : robot(r) {}
 };
 
@@ -122,28 +154,45 @@ struct FclChecker::Scratch {
 };
 
 FclChecker::FclChecker(const RobotModel& robot, const Scene& scene, const FclOptions& options) {
+  if (!(options.occupancy_threshold >= 0.5 && options.occupancy_threshold < 1.0))
+    throw ConfigError("fcl: occupancy_threshold must be in [0.5, 1)", {});
+  if (!(options.padding_m >= 0) || !std::isfinite(options.padding_m))
+    throw ConfigError("fcl: padding_m must be >= 0", {});
+  if (!(options.max_step_m >= 0) || !std::isfinite(options.max_step_m))
+    throw ConfigError("fcl: max_step_m must be >= 0", {});
   auto model = std::make_shared<Model>(robot);
   const RobotModel& r = model->robot;
+  model->max_step_m = options.max_step_m;
+  for (const auto& [name, pad] : options.link_padding_m) {
+    if (r.link_index(name) < 0)
+      throw ConfigError("fcl: link_padding_m names link '" + name + "', which the robot lacks",
+                        {r.urdf_path().string(), 0, 0});
+    if (!(pad >= 0) || !std::isfinite(pad))
+      throw ConfigError("fcl: link_padding_m['" + name + "'] must be >= 0", {});
+  }
   for (int l = 0; l < r.num_links(); ++l) {
-    for (const auto& g : r.links()[static_cast<std::size_t>(l)].collision) {
-      const std::string what =
-          "link '" + r.links()[static_cast<std::size_t>(l)].name + "' geometry '" + g.name + "'";
+    const Link& link = r.links()[static_cast<std::size_t>(l)];
+    double pad = options.padding_m;
+    if (auto it = options.link_padding_m.find(link.name); it != options.link_padding_m.end())
+      pad += it->second;
+    for (const auto& g : link.collision) {
+      const std::string what = "link '" + link.name + "' geometry '" + g.name + "'";
       if (g.shape.type == ShapeType::kMesh && !options.use_meshes)
         throw ConfigError(what + " is a mesh and use_meshes is false",
-                          {r.urdf_path().string(), 0, 0});
+                          {r.urdf_path().string(), link.urdf_line, 0});
       if (g.shape.type == ShapeType::kMesh && !std::filesystem::exists(g.shape.file))
-        throw ConfigError(
-            what + ": mesh '" + g.shape.file +
-                "' not found (set robot.package_paths or RECEDE_PACKAGE_PATH)",
-            {r.urdf_path().string(), r.links()[static_cast<std::size_t>(l)].urdf_line, 0});
-      model->robot_geoms.push_back({l, make_geometry(g.shape, options.padding_m, what), g.X_LG,
-                                    bounding_radius(g.shape, options.padding_m), g.name});
+        throw ConfigError(what + ": mesh '" + g.shape.file +
+                              "' not found (set robot.package_paths or RECEDE_PACKAGE_PATH)",
+                          {r.urdf_path().string(), link.urdf_line, 0});
+      Built b = make_geometry(g.shape, pad, options.occupancy_threshold, what);
+      model->robot_geoms.push_back(
+          {l, std::move(b.geometry), g.X_LG, b.center, b.radius, b.margin, g.name});
     }
   }
   for (const auto& o : scene.obstacles()) {
-    Model::ObstacleGeom og{make_geometry(o.shape, 0.0, "obstacle '" + o.name + "'"), to_fcl(o.X_WO),
-                           o.X_WO.p, bounding_radius(o.shape, 0.0), o.name};
-    model->obstacles.push_back(std::move(og));
+    Built b = make_geometry(o.shape, 0.0, options.occupancy_threshold, "obstacle '" + o.name + "'");
+    model->obstacles.push_back(
+        {std::move(b.geometry), to_fcl(o.X_WO), o.X_WO * b.center, b.radius, o.name});
   }
   if (options.self_collision) {
     for (std::size_t i = 0; i < model->robot_geoms.size(); ++i)
@@ -152,6 +201,34 @@ FclChecker::FclChecker(const RobotModel& robot, const Scene& scene, const FclOpt
         if (a != b && !r.collision_allowed(a, b))
           model->self_pairs.emplace_back(static_cast<int>(i), static_cast<int>(j));
       }
+  }
+  // Conservative-advancement reach: for joint i, every point of a geometry on a link below it is
+  // at most (sum of joint-origin offsets on the chain + prismatic travel + the geometry's
+  // bounding sphere) from the joint origin, which lies on the joint axis.
+  model->joint_reach = JointVector::Zero(r.dof());
+  for (int l = 0; l < r.num_links(); ++l) {
+    const Link& lj = r.links()[static_cast<std::size_t>(l)];
+    if (lj.dof_index < 0) continue;
+    if (lj.joint_type == JointType::kPrismatic) {
+      model->joint_reach[lj.dof_index] = 1.0;
+      continue;
+    }
+    double reach = 0.0;
+    for (const auto& g : model->robot_geoms) {
+      double chain = 0.0;
+      int k = g.link;
+      while (k >= 0 && k != l) {
+        const Link& lk = r.links()[static_cast<std::size_t>(k)];
+        chain += lk.X_PJ.p.norm();
+        if (lk.joint_type == JointType::kPrismatic && lk.dof_index >= 0)
+          chain += std::max(std::abs(r.limits().lower()[lk.dof_index]),
+                            std::abs(r.limits().upper()[lk.dof_index]));
+        k = lk.parent;
+      }
+      if (k != l) continue;  // not below joint l
+      reach = std::max(reach, chain + (g.X_LG * g.center_G).norm() + g.radius);
+    }
+    model->joint_reach[lj.dof_index] = reach;
   }
   model_ = std::move(model);
   scratch_ = std::make_unique<Scratch>(*model_);
@@ -170,6 +247,7 @@ int FclChecker::num_robot_geometries() const {
   return static_cast<int>(model_->robot_geoms.size());
 }
 int FclChecker::num_self_pairs() const { return static_cast<int>(model_->self_pairs.size()); }
+const JointVector& FclChecker::joint_reach_m() const { return model_->joint_reach; }
 
 std::string FclChecker::body_name(int body) const {
   const int nr = static_cast<int>(model_->robot_geoms.size());
@@ -187,7 +265,17 @@ void place(const std::vector<Pose>& X_WL, const auto& g, fcl::CollisionObjectd& 
            Eigen::Vector3d& center) {
   const Pose X_WG = X_WL[static_cast<std::size_t>(g.link)] * g.X_LG;
   obj.setTransform(X_WG.R, X_WG.p);
-  center = X_WG.p;
+  center = X_WG * g.center_G;
+}
+
+// Collision of one pair, with `margin` of padding that is not in the geometry.
+template <class S>
+bool pair_collides(S& s, fcl::CollisionObjectd& a, fcl::CollisionObjectd& b, double margin) {
+  s.result.clear();
+  if (fcl::collide(&a, &b, s.request, s.result) > 0) return true;
+  if (margin <= 0) return false;
+  s.distance_result.clear();
+  return fcl::distance(&a, &b, s.distance_request, s.distance_result) < margin;
 }
 }  // namespace
 
@@ -199,24 +287,21 @@ bool FclChecker::in_collision(const JointVector& q) {
   for (std::size_t i = 0; i < m.robot_geoms.size(); ++i)
     place(s.X_WL, m.robot_geoms[i], s.robot_objects[i], s.centers[i]);
   for (std::size_t i = 0; i < m.robot_geoms.size(); ++i) {
-    const double ri = m.robot_geoms[i].radius;
+    const auto& g = m.robot_geoms[i];
     for (std::size_t o = 0; o < m.obstacles.size(); ++o) {
       const auto& ob = m.obstacles[o];
-      if ((s.centers[i] - ob.center).squaredNorm() > (ri + ob.radius) * (ri + ob.radius)) continue;
-      s.result.clear();
-      if (fcl::collide(&s.robot_objects[i], &s.obstacle_objects[o], s.request, s.result) > 0)
-        return true;
+      if (ob.radius < 0) continue;
+      const double r = g.radius + ob.radius;
+      if ((s.centers[i] - ob.center).squaredNorm() > r * r) continue;
+      if (pair_collides(s, s.robot_objects[i], s.obstacle_objects[o], g.margin)) return true;
     }
   }
   for (const auto& [a, b] : m.self_pairs) {
-    const double r = m.robot_geoms[static_cast<std::size_t>(a)].radius +
-                     m.robot_geoms[static_cast<std::size_t>(b)].radius;
-    if ((s.centers[static_cast<std::size_t>(a)] - s.centers[static_cast<std::size_t>(b)])
-            .squaredNorm() > r * r)
-      continue;
-    s.result.clear();
-    if (fcl::collide(&s.robot_objects[static_cast<std::size_t>(a)],
-                     &s.robot_objects[static_cast<std::size_t>(b)], s.request, s.result) > 0)
+    const auto ua = static_cast<std::size_t>(a), ub = static_cast<std::size_t>(b);
+    const double r = m.robot_geoms[ua].radius + m.robot_geoms[ub].radius;
+    if ((s.centers[ua] - s.centers[ub]).squaredNorm() > r * r) continue;
+    if (pair_collides(s, s.robot_objects[ua], s.robot_objects[ub],
+                      m.robot_geoms[ua].margin + m.robot_geoms[ub].margin))
       return true;
   }
   return false;
@@ -231,14 +316,15 @@ DistanceResult FclChecker::distance(const JointVector& q) {
   DistanceResult best;
   best.distance_m = std::numeric_limits<double>::infinity();
   const int nr = static_cast<int>(m.robot_geoms.size());
-  // Bounding spheres give a lower bound on every pair's distance: skip pairs that cannot beat
-  // the best so far (exact result, far fewer narrow-phase calls).
+  // Bounding spheres (radii include padding) give a lower bound on every pair's padded distance:
+  // skip pairs that cannot beat the best so far (exact result, far fewer narrow-phase calls).
   auto consider = [&](fcl::CollisionObjectd& a, fcl::CollisionObjectd& b, int ia, int ib,
-                      double lower_bound) {
+                      double lower_bound, double margin) {
     if (lower_bound >= best.distance_m) return;
     s.distance_result.clear();
     double d = fcl::distance(&a, &b, s.distance_request, s.distance_result);
-    if (d < 0) d = std::min(d, 0.0);  // BVH pairs may only report "in collision" (-1)
+    if (d < 0) d = std::min(d, 0.0);  // BVH and octree pairs may only report "in collision" (-1)
+    d -= margin;
     if (d < best.distance_m) {
       best.distance_m = d;
       best.body_a = ia;
@@ -246,22 +332,45 @@ DistanceResult FclChecker::distance(const JointVector& q) {
     }
   };
   for (int i = 0; i < nr; ++i) {
-    const double ri = m.robot_geoms[static_cast<std::size_t>(i)].radius;
+    const auto& g = m.robot_geoms[static_cast<std::size_t>(i)];
     for (std::size_t o = 0; o < m.obstacles.size(); ++o) {
       const auto& ob = m.obstacles[o];
+      if (ob.radius < 0) continue;
       const double lb =
-          (s.centers[static_cast<std::size_t>(i)] - ob.center).norm() - ri - ob.radius;
+          (s.centers[static_cast<std::size_t>(i)] - ob.center).norm() - g.radius - ob.radius;
       consider(s.robot_objects[static_cast<std::size_t>(i)], s.obstacle_objects[o], i,
-               nr + static_cast<int>(o), lb);
+               nr + static_cast<int>(o), lb, g.margin);
     }
   }
   for (const auto& [a, b] : m.self_pairs) {
     const auto ua = static_cast<std::size_t>(a), ub = static_cast<std::size_t>(b);
     const double lb = (s.centers[ua] - s.centers[ub]).norm() - m.robot_geoms[ua].radius -
                       m.robot_geoms[ub].radius;
-    consider(s.robot_objects[ua], s.robot_objects[ub], a, b, lb);
+    consider(s.robot_objects[ua], s.robot_objects[ub], a, b, lb,
+             m.robot_geoms[ua].margin + m.robot_geoms[ub].margin);
   }
   return best;
+}
+
+int FclChecker::motion_segments(const JointVector& q0, const JointVector& q1,
+                                double resolution_rad) const {
+  const JointVector dq = (q1 - q0).cwiseAbs();
+  const double span = dq.size() > 0 ? dq.maxCoeff() : 0.0;
+  double segments = std::ceil(span / resolution_rad);
+  if (model_->max_step_m > 0)
+    segments = std::max(segments, std::ceil(model_->joint_reach.dot(dq) / model_->max_step_m));
+  return static_cast<int>(std::clamp(segments, 1.0, 1e9));
+}
+
+bool FclChecker::motion_valid(const JointVector& q0, const JointVector& q1, double resolution_rad) {
+  if (model_->max_step_m <= 0 || !(resolution_rad > 0))
+    return motion_valid_discrete(*this, q0, q1, resolution_rad);
+  const double span = (q1 - q0).cwiseAbs().maxCoeff();
+  if (!(span > 0)) return motion_valid_discrete(*this, q0, q1, resolution_rad);
+  // A joint resolution that gives at least motion_segments() segments (ceil(span / (span / n))
+  // is n or n + 1 in floating point: never fewer).
+  const int n = motion_segments(q0, q1, resolution_rad);
+  return motion_valid_discrete(*this, q0, q1, span / n);
 }
 
 }  // namespace recede::collision

@@ -1,6 +1,7 @@
 // collision: fcl — descriptor and factory only.
 #include <recede/context.hpp>
 #include <recede/plugin_export.hpp>
+#include <recede/robot_model.hpp>
 
 #include "fcl_backend.hpp"
 
@@ -8,9 +9,15 @@ namespace {
 
 recede::ParamSchema schema() {
   recede::ParamSchema s;
-  s.real("padding_m", 0.0, "m", 0.0, 0.5, "inflate every robot primitive by this margin");
+  s.real("padding_m", 0.0, "m", 0.0, 0.5,
+         "safety margin around every robot body (primitives inflated, meshes by distance)");
+  s.node("link_padding_m", "extra margin per link, {link_name: metres}, added to padding_m");
   s.boolean("self_collision", true, "check robot self-collision (non-allowed link pairs)");
   s.boolean("use_meshes", true, "use mesh collision geometry of the robot as BVHs");
+  s.real("occupancy_threshold", 0.5, "", 0.5, 0.999,
+         "octree cells with occupancy probability >= this are obstacles");
+  s.real("max_step_m", 0.0, "m", 0.0, 1.0,
+         "motion checks: max Cartesian displacement of any robot point between samples (0: off)");
   return s;
 }
 
@@ -19,17 +26,34 @@ std::unique_ptr<recede::PluginObject> create(const recede::Params& p, recede::Co
   o.padding_m = p.get_real("padding_m");
   o.self_collision = p.get_bool("self_collision");
   o.use_meshes = p.get_bool("use_meshes");
+  o.occupancy_threshold = p.get_real("occupancy_threshold");
+  o.max_step_m = p.get_real("max_step_m");
+  const recede::ConfigNode& lp = p.get_node("link_padding_m");
+  if (lp.is_map()) {
+    for (const auto& [link, value] : lp.items()) {
+      if (context.robot().link_index(link) < 0) {
+        std::vector<std::string> names;
+        for (const auto& l : context.robot().links()) names.push_back(l.name);
+        const std::string near = recede::closest_match(link, names);
+        value.fail("link_padding_m: the robot has no link '" + link + "'" +
+                   (near.empty() ? "" : " (did you mean '" + near + "'?)"));
+      }
+      const double m = value.as_double();
+      if (!(m >= 0) || m > 0.5) value.fail("link_padding_m: padding must be in [0, 0.5] m");
+      o.link_padding_m[link] = m;
+    }
+  }
   return std::make_unique<recede::collision::FclChecker>(context.robot(), context.scene(), o);
 }
 
 }  // namespace
 
-RECEDE_PLUGIN(
-    fcl, (recede::PluginInfo{
-             .kind = recede::Kind::kCollision,
-             .name = "fcl",
-             .version = "1.0.0",
-             .description = "FCL 0.7: primitives and meshes, robot-vs-scene and self-collision",
-             .capabilities = "distance,self_collision,meshes",
-             .schema = &schema,
-             .create = &create}))
+RECEDE_PLUGIN(fcl,
+              (recede::PluginInfo{
+                  .kind = recede::Kind::kCollision,
+                  .name = "fcl",
+                  .version = "1.1.0",
+                  .description = "FCL 0.7: primitives, meshes and OctoMap octrees; self-collision",
+                  .capabilities = "distance,self_collision,meshes,octree,padding",
+                  .schema = &schema,
+                  .create = &create}))

@@ -1,4 +1,20 @@
+#include <bit>
+#include <cctype>
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <poll.h>
+#include <signal.h>
+#include <sstream>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <assimp/Importer.hpp>
+#include <assimp/config.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 
@@ -8,6 +24,172 @@
 namespace recede::collision {
 
 namespace {
+
+// PLY meshes are read here, not by assimp: assimp 5.2's PLY reader loops forever on some
+// corrupt headers and aborts (ai_assert in TriangulateProcess) on some corrupt face lists, both
+// found by the fuzz test. This reader checks every count and index against the data.
+TriangleMesh load_ply(const std::filesystem::path& file, const Eigen::Vector3d& scale) {
+  std::ifstream in(file, std::ios::binary);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  auto bad = [&](const std::string& what) -> void {
+    throw ConfigError("PLY mesh: " + what, {file.string(), 0, 0});
+  };
+  struct Prop {
+    std::string name, type, count_type;
+    bool list = false;
+  };
+  struct Elem {
+    std::string name;
+    unsigned long long count = 0;
+    std::vector<Prop> props;
+  };
+  auto size_of = [&](const std::string& t) -> std::size_t {
+    if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
+    if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
+    if (t == "int" || t == "uint" || t == "float" || t == "int32" || t == "uint32" ||
+        t == "float32")
+      return 4;
+    if (t == "double" || t == "float64") return 8;
+    bad("unknown property type '" + t + "'");
+    return 0;
+  };
+  std::size_t pos = 0;
+  auto next_line = [&]() {
+    if (pos >= text.size()) bad("no 'end_header' line (truncated or corrupt header)");
+    std::size_t end = text.find('\n', pos);
+    if (end == std::string::npos) end = text.size();
+    std::string l = text.substr(pos, end - pos);
+    if (!l.empty() && l.back() == '\r') l.pop_back();
+    pos = end + 1;
+    return l;
+  };
+  if (next_line() != "ply") bad("first line must be 'ply'");
+  int format = -1;  // 0 ascii, 1 little endian, 2 big endian
+  std::vector<Elem> elems;
+  while (true) {
+    std::istringstream l(next_line());
+    std::string key;
+    if (!(l >> key)) continue;
+    if (key == "end_header") break;
+    if (key == "comment" || key == "obj_info") continue;
+    if (key == "format") {
+      std::string f;
+      l >> f;
+      format = f == "ascii"                  ? 0
+               : f == "binary_little_endian" ? 1
+               : f == "binary_big_endian"    ? 2
+                                             : -2;
+      if (format == -2) bad("unknown format '" + f + "'");
+    } else if (key == "element") {
+      Elem e;
+      long long n = -1;
+      if (!(l >> e.name >> n) || n < 0) bad("malformed element line");
+      e.count = static_cast<unsigned long long>(n);
+      elems.push_back(e);
+    } else if (key == "property") {
+      if (elems.empty()) bad("property before any element");
+      Prop pr;
+      if (!(l >> pr.type)) bad("malformed property line");
+      if (pr.type == "list") {
+        pr.list = true;
+        if (!(l >> pr.count_type >> pr.type)) bad("malformed list property");
+        (void)size_of(pr.count_type);
+      }
+      (void)size_of(pr.type);
+      if (!(l >> pr.name)) bad("property without a name");
+      elems.back().props.push_back(pr);
+    } else {
+      bad("unknown header keyword '" + key + "'");
+    }
+  }
+  if (format < 0) bad("no 'format' line");
+  if (pos > text.size()) pos = text.size();
+  const bool swap = (format == 2) != (std::endian::native == std::endian::big);
+  auto read = [&](const std::string& t) -> double {
+    if (format == 0) {
+      while (pos < text.size() && std::isspace(static_cast<unsigned char>(text[pos]))) ++pos;
+      const std::size_t start = pos;
+      while (pos < text.size() && !std::isspace(static_cast<unsigned char>(text[pos]))) ++pos;
+      if (start == pos) bad("data ends early");
+      const std::string tok = text.substr(start, pos - start);
+      char* end = nullptr;
+      const double v = std::strtod(tok.c_str(), &end);
+      if (end != tok.c_str() + tok.size()) bad("not a number: '" + tok + "'");
+      return v;
+    }
+    const std::size_t n = size_of(t);
+    if (pos + n > text.size()) bad("binary data ends early");
+    unsigned char b[8];
+    std::memcpy(b, text.data() + pos, n);
+    pos += n;
+    if (swap)
+      for (std::size_t i = 0; i < n / 2; ++i) std::swap(b[i], b[n - 1 - i]);
+    auto as = [&](auto v) {
+      std::memcpy(&v, b, sizeof v);
+      return static_cast<double>(v);
+    };
+    if (t == "char" || t == "int8") return as(std::int8_t{});
+    if (t == "uchar" || t == "uint8") return as(std::uint8_t{});
+    if (t == "short" || t == "int16") return as(std::int16_t{});
+    if (t == "ushort" || t == "uint16") return as(std::uint16_t{});
+    if (t == "int" || t == "int32") return as(std::int32_t{});
+    if (t == "uint" || t == "uint32") return as(std::uint32_t{});
+    if (t == "float" || t == "float32") return as(float{});
+    return as(double{});
+  };
+  TriangleMesh mesh;
+  bool have_vertices = false;
+  for (const Elem& e : elems) {
+    const bool vertex = e.name == "vertex", face = e.name == "face";
+    int ix = -1, iy = -1, iz = -1;
+    for (std::size_t k = 0; k < e.props.size(); ++k) {
+      const std::string& n = e.props[k].name;
+      if (!e.props[k].list) {
+        if (n == "x") ix = static_cast<int>(k);
+        if (n == "y") iy = static_cast<int>(k);
+        if (n == "z") iz = static_cast<int>(k);
+      }
+    }
+    if (vertex && (ix < 0 || iy < 0 || iz < 0)) bad("vertex element lacks x, y or z");
+    have_vertices = have_vertices || vertex;
+    std::vector<double> row(e.props.size());
+    std::vector<long long> poly;
+    for (unsigned long long r = 0; r < e.count; ++r) {
+      poly.clear();
+      for (std::size_t k = 0; k < e.props.size(); ++k) {
+        const Prop& pr = e.props[k];
+        if (!pr.list) {
+          row[k] = read(pr.type);
+          continue;
+        }
+        const double n = read(pr.count_type);
+        if (!(n >= 0) || n != std::floor(n) || n > 1e6) bad("bad list length");
+        const bool indices = face && (pr.name == "vertex_indices" || pr.name == "vertex_index");
+        for (long long i = 0; i < static_cast<long long>(n); ++i) {
+          const double v = read(pr.type);
+          if (indices) {
+            if (!(v >= 0) || v != std::floor(v) || v >= static_cast<double>(mesh.vertices.size()))
+              bad("face " + std::to_string(r) + " has an invalid vertex index");
+            poly.push_back(static_cast<long long>(v));
+          }
+        }
+      }
+      if (vertex) {
+        const Eigen::Vector3d v(row[static_cast<std::size_t>(ix)] * scale.x(),
+                                row[static_cast<std::size_t>(iy)] * scale.y(),
+                                row[static_cast<std::size_t>(iz)] * scale.z());
+        if (!v.allFinite()) bad("vertex " + std::to_string(r) + " is not finite");
+        mesh.vertices.push_back(v);
+      }
+      for (std::size_t k = 2; k < poly.size(); ++k)  // fan triangulation of polygons
+        mesh.triangles.push_back(
+            {static_cast<int>(poly[0]), static_cast<int>(poly[k - 1]), static_cast<int>(poly[k])});
+    }
+  }
+  if (!have_vertices) bad("no vertex element");
+  return mesh;
+}
+
 void collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent,
              const Eigen::Vector3d& scale, TriangleMesh& out) {
   const aiMatrix4x4 X = parent * node->mTransformation;
@@ -29,16 +211,20 @@ void collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent
   for (unsigned c = 0; c < node->mNumChildren; ++c)
     collect(scene, node->mChildren[c], X, scale, out);
 }
-}  // namespace
-
-TriangleMesh load_mesh(const std::filesystem::path& file, const Eigen::Vector3d& scale) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(file, ec))
-    throw ConfigError("mesh file does not exist", {file.string(), 0, 0});
+// Everything assimp reads, in this process (STL and OBJ; other formats through the child below).
+TriangleMesh load_assimp(const std::filesystem::path& file, const Eigen::Vector3d& scale) {
   Assimp::Importer importer;
-  const aiScene* scene =
-      importer.ReadFile(file.string(), aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
-                                           aiProcess_SortByPType);
+  // ROS convention: mesh coordinates are taken as they are (z up), not rotated to Collada's
+  // declared up axis.
+  importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
+  const aiScene* scene = nullptr;
+  try {
+    scene = importer.ReadFile(file.string(),
+                              aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
+                                  aiProcess_SortByPType | aiProcess_ValidateDataStructure);
+  } catch (const std::exception& e) {  // assimp reports through the return value; be safe
+    throw ConfigError(std::string("cannot read mesh: ") + e.what(), {file.string(), 0, 0});
+  }
   if (scene == nullptr || scene->mRootNode == nullptr)
     throw ConfigError(std::string("cannot read mesh: ") + importer.GetErrorString(),
                       {file.string(), 0, 0});
@@ -47,7 +233,138 @@ TriangleMesh load_mesh(const std::filesystem::path& file, const Eigen::Vector3d&
   if (mesh.triangles.empty()) throw ConfigError("mesh has no triangles", {file.string(), 0, 0});
   for (const auto& v : mesh.vertices)
     if (!v.allFinite()) throw ConfigError("mesh has non-finite vertices", {file.string(), 0, 0});
+  const int n = static_cast<int>(mesh.vertices.size());
+  for (const auto& t : mesh.triangles)
+    for (int i : t)
+      if (i < 0 || i >= n)
+        throw ConfigError("mesh has a triangle with an invalid vertex index",
+                          {file.string(), 0, 0});
   return mesh;
+}
+
+// assimp 5.2 is not safe on corrupt input: the fuzz test found an endless loop in its Collada
+// reader (a non-number in <p>) and in its PLY reader, and an ai_assert abort in
+// TriangulateProcess. So assimp runs in a forked child that sends the mesh back through a pipe;
+// a hang (> reader_timeout_s), a crash or an abort becomes a ConfigError naming the file. Mesh
+// loading happens once at set-up.
+TriangleMesh load_assimp_isolated(const std::filesystem::path& file, const Eigen::Vector3d& scale,
+                                  double timeout_s) {
+  auto fail = [&](const std::string& what) -> void {
+    throw ConfigError(what, {file.string(), 0, 0});
+  };
+  int fds[2];
+  if (::pipe(fds) != 0) fail("cannot read mesh: pipe() failed");
+  const pid_t pid = ::fork();
+  if (pid < 0) {
+    ::close(fds[0]);
+    ::close(fds[1]);
+    fail("cannot read mesh: fork() failed");
+  }
+  if (pid == 0) {  // child: load, write {ok, sizes, data} or {error, message}, _exit
+    ::close(fds[0]);
+    std::string out;
+    auto put = [&](const void* p, std::size_t n) { out.append(static_cast<const char*>(p), n); };
+    try {
+      const TriangleMesh m = load_assimp(file, scale);
+      const std::uint64_t head[3] = {1, m.vertices.size(), m.triangles.size()};
+      put(head, sizeof head);
+      for (const auto& v : m.vertices) put(v.data(), 3 * sizeof(double));
+      for (const auto& t : m.triangles) put(t.data(), 3 * sizeof(int));
+    } catch (const ConfigError& e) {
+      const std::uint64_t head[3] = {0, e.detail().size(), 0};
+      put(head, sizeof head);
+      put(e.detail().data(), e.detail().size());
+    } catch (...) {
+      const std::string msg = "cannot read mesh";
+      const std::uint64_t head[3] = {0, msg.size(), 0};
+      put(head, sizeof head);
+      put(msg.data(), msg.size());
+    }
+    std::size_t done = 0;
+    while (done < out.size()) {
+      const ssize_t w = ::write(fds[1], out.data() + done, out.size() - done);
+      if (w <= 0) break;
+      done += static_cast<std::size_t>(w);
+    }
+    ::_exit(0);
+  }
+  ::close(fds[1]);
+  std::string data;
+  char buf[65536];
+  bool timed_out = false;
+  const auto deadline = std::chrono::steady_clock::now() +
+                        std::chrono::milliseconds(static_cast<long>(timeout_s * 1000));
+  while (true) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(
+                          deadline - std::chrono::steady_clock::now())
+                          .count();
+    if (left <= 0) {
+      timed_out = true;
+      break;
+    }
+    pollfd pfd{fds[0], POLLIN, 0};
+    const int r = ::poll(&pfd, 1, static_cast<int>(left));
+    if (r < 0 && errno == EINTR) continue;
+    if (r <= 0) {
+      timed_out = r == 0;
+      break;
+    }
+    const ssize_t n = ::read(fds[0], buf, sizeof buf);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
+    data.append(buf, static_cast<std::size_t>(n));
+  }
+  ::close(fds[0]);
+  if (timed_out) ::kill(pid, SIGKILL);
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (timed_out)
+    fail("cannot read mesh: the mesh reader did not finish within " + std::to_string(timeout_s) +
+         " s (corrupt file?)");
+  if (WIFSIGNALED(status))
+    fail("cannot read mesh: the mesh reader crashed (signal " + std::to_string(WTERMSIG(status)) +
+         "; corrupt file?)");
+  std::uint64_t head[3];
+  if (data.size() < sizeof head) fail("cannot read mesh: the mesh reader returned nothing");
+  std::memcpy(head, data.data(), sizeof head);
+  std::size_t pos = sizeof head;
+  if (head[0] != 1) fail(data.substr(pos, static_cast<std::size_t>(head[1])));
+  const std::size_t nv = static_cast<std::size_t>(head[1]), nt = static_cast<std::size_t>(head[2]);
+  if (data.size() != pos + nv * 3 * sizeof(double) + nt * 3 * sizeof(int))
+    fail("cannot read mesh: the mesh reader's answer is incomplete");
+  TriangleMesh mesh;
+  mesh.vertices.resize(nv);
+  mesh.triangles.resize(nt);
+  for (auto& v : mesh.vertices) {
+    std::memcpy(v.data(), data.data() + pos, 3 * sizeof(double));
+    pos += 3 * sizeof(double);
+  }
+  for (auto& t : mesh.triangles) {
+    std::memcpy(t.data(), data.data() + pos, 3 * sizeof(int));
+    pos += 3 * sizeof(int);
+  }
+  return mesh;
+}
+
+}  // namespace
+
+TriangleMesh load_mesh(const std::filesystem::path& file, const Eigen::Vector3d& scale,
+                       double reader_timeout_s) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(file, ec))
+    throw ConfigError("mesh file does not exist", {file.string(), 0, 0});
+  std::string ext = file.extension().string();
+  for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (ext == ".ply") {
+    TriangleMesh mesh = load_ply(file, scale);
+    if (mesh.triangles.empty()) throw ConfigError("mesh has no triangles", {file.string(), 0, 0});
+    return mesh;
+  }
+  // STL and OBJ survived the fuzz test in assimp itself: read them in-process (a fork costs
+  // ~80 ms per file on this machine with a large parent); every other format is isolated.
+  if (ext == ".stl" || ext == ".obj") return load_assimp(file, scale);
+  return load_assimp_isolated(file, scale, reader_timeout_s);
 }
 
 }  // namespace recede::collision

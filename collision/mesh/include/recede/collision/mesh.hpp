@@ -14,8 +14,11 @@ struct TriangleMesh {
 };
 
 /// Loads every mesh of a file (STL, OBJ, DAE, PLY, ... anything assimp reads), node transforms
-/// applied, scaled by `scale`. Throws recede::ConfigError naming the file on a missing, corrupt
-/// or empty file.
-TriangleMesh load_mesh(const std::filesystem::path& file, const Eigen::Vector3d& scale);
+/// applied (Collada's up_axis ignored, as in ROS), scaled by `scale`. Throws recede::ConfigError
+/// naming the file on a missing, corrupt or empty file. PLY is read by recede's own reader; STL
+/// and OBJ by assimp in-process; other formats by assimp in a child process, so a reader that
+/// hangs (longer than `reader_timeout_s`) or crashes on corrupt data is an error, not a crash.
+TriangleMesh load_mesh(const std::filesystem::path& file, const Eigen::Vector3d& scale,
+                       double reader_timeout_s = 10.0);
 
 }  // namespace recede::collision

@@ -1,0 +1,43 @@
+// scene: mbm — the obstacles of one MotionBenchMaker problem file (shared/mbm/<family>/*.yaml).
+#include <recede/mbm/problem.hpp>
+#include <recede/plugin_export.hpp>
+#include <recede/scene_source.hpp>
+
+namespace {
+
+class MbmScene final : public recede::SceneSource {
+ public:
+  explicit MbmScene(std::filesystem::path file) : file_(std::move(file)) {}
+  recede::Scene load() override {
+    return recede::mbm::problem_scene(recede::mbm::load_problem(file_));
+  }
+
+ private:
+  std::filesystem::path file_;
+};
+
+recede::ParamSchema schema() {
+  recede::ParamSchema s;
+  s.path(
+      "file", "",
+      "MBM problem YAML (boxes: full sizes; cylinders along z; meshes relative to the mbm folder)",
+      true);
+  return s;
+}
+
+std::unique_ptr<recede::PluginObject> create(const recede::Params& p, recede::Context&) {
+  const std::filesystem::path file = p.get_path("file");
+  if (!std::filesystem::exists(file))
+    p.fail("file", "MBM problem file '" + file.string() + "' does not exist");
+  return std::make_unique<MbmScene>(file);
+}
+
+}  // namespace
+
+RECEDE_PLUGIN(mbm, (recede::PluginInfo{.kind = recede::Kind::kScene,
+                                       .name = "mbm",
+                                       .version = "1.0.0",
+                                       .description = "obstacles of a MotionBenchMaker problem",
+                                       .capabilities = "meshes",
+                                       .schema = &schema,
+                                       .create = &create}))

@@ -1,0 +1,486 @@
+// The only OctoMap reading/writing code in recede. Loading validates the whole node stream
+// before OctoMap sees it, then hands OctoMap a canonical header plus the validated bytes.
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+
+#include <octomap/OcTree.h>
+
+#include <recede/error.hpp>
+#include <recede/octomap/octree_io.hpp>
+
+namespace recede::collision {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+constexpr const char* kBinaryHeader = "# Octomap OcTree binary file";
+constexpr const char* kFullHeader = "# Octomap OcTree file";
+constexpr unsigned kTreeDepth = 16;  // octomap::OcTree's fixed depth
+
+[[noreturn]] void fail(const fs::path& file, const std::string& what) {
+  throw ConfigError(what, {file.string(), 0, 0});
+}
+
+std::string read_all(const fs::path& file, const char* kind) {
+  std::error_code ec;
+  if (!fs::is_regular_file(file, ec)) fail(file, std::string(kind) + " file does not exist");
+  std::ifstream in(file, std::ios::binary);
+  if (!in) fail(file, std::string("cannot open ") + kind + " file");
+  std::ostringstream os;
+  os << in.rdbuf();
+  return os.str();
+}
+
+struct Header {
+  bool binary = false;
+  std::string id;
+  long long size = -1;
+  double res = 0.0;
+  std::size_t data_offset = 0;
+};
+
+// Mirrors octomap::AbstractOcTree::readHeader (tokens id/size/res, '#' comments, "data" ends the
+// header), but strict: unknown keys, missing fields and bad values are errors.
+Header parse_header(const std::string& text, const fs::path& file) {
+  Header h;
+  const std::size_t eol = text.find('\n');
+  const std::string first = text.substr(0, eol);
+  if (first.rfind(kBinaryHeader, 0) == 0) {
+    h.binary = true;
+  } else if (first.rfind(kFullHeader, 0) == 0) {
+    h.binary = false;
+  } else {
+    fail(file, "not an OctoMap file: the first line must be '" + std::string(kBinaryHeader) +
+                   "' (.bt) or '" + kFullHeader + "' (.ot)");
+  }
+  if (eol == std::string::npos) fail(file, "OctoMap header ends after its first line");
+  std::size_t pos = eol + 1;
+  bool have_data = false;
+  while (pos < text.size() && !have_data) {
+    std::size_t end = text.find('\n', pos);
+    if (end == std::string::npos) end = text.size();
+    std::istringstream line(text.substr(pos, end - pos));
+    pos = end + 1;
+    std::string key;
+    if (!(line >> key) || key[0] == '#') continue;
+    if (key == "data") {
+      have_data = true;
+    } else if (key == "id") {
+      line >> h.id;
+    } else if (key == "size") {
+      if (!(line >> h.size) || h.size < 0) fail(file, "OctoMap header: 'size' is not a count");
+    } else if (key == "res") {
+      if (!(line >> h.res)) fail(file, "OctoMap header: 'res' is not a number");
+    } else {
+      fail(file, "OctoMap header: unknown key '" + key + "'");
+    }
+  }
+  if (!have_data) fail(file, "OctoMap header has no 'data' line (truncated file?)");
+  if (h.id != "OcTree")
+    fail(file, "OctoMap tree type '" + h.id + "' is not supported (only 'OcTree')");
+  if (h.size < 0) fail(file, "OctoMap header has no 'size'");
+  if (!std::isfinite(h.res) || h.res < 1e-4 || h.res > 100.0)
+    fail(file, "OctoMap resolution 'res' must be in [1e-4, 100] m");
+  h.data_offset = std::min(pos, text.size());
+  return h;
+}
+
+// Walks the node stream as OctoMap's reader would (pre-order, children 0..7) and returns the
+// number of nodes and the bytes used; rejects streams that end early or nest deeper than the tree.
+std::pair<long long, std::size_t> check_nodes(const std::string& text, std::size_t offset,
+                                              bool binary, const fs::path& file) {
+  struct Item {
+    unsigned depth;
+  };
+  std::vector<Item> stack{{0}};
+  std::size_t pos = offset;
+  long long nodes = 1;  // the root
+  while (!stack.empty()) {
+    const Item it = stack.back();
+    stack.pop_back();
+    std::vector<Item> children;
+    if (binary) {
+      if (pos + 2 > text.size())
+        fail(file, "OctoMap binary data ends early at byte " + std::to_string(pos));
+      const auto b0 = static_cast<unsigned char>(text[pos]);
+      const auto b1 = static_cast<unsigned char>(text[pos + 1]);
+      pos += 2;
+      for (unsigned i = 0; i < 8; ++i) {
+        const unsigned byte = i < 4 ? b0 : b1;
+        const unsigned lo = (byte >> ((i % 4) * 2)) & 1u, hi = (byte >> ((i % 4) * 2 + 1)) & 1u;
+        if (lo == 0 && hi == 0) continue;  // unknown: no child
+        ++nodes;
+        if (lo == 1 && hi == 1) {  // inner child: its own two bytes follow
+          if (it.depth + 1 >= kTreeDepth)
+            fail(file, "OctoMap binary data nests deeper than the tree depth (corrupt)");
+          children.push_back({it.depth + 1});
+        }
+      }
+    } else {
+      if (pos + 5 > text.size())
+        fail(file, "OctoMap data ends early at byte " + std::to_string(pos));
+      float value;
+      std::memcpy(&value, text.data() + pos, sizeof value);
+      if (!std::isfinite(value))
+        fail(file, "OctoMap node at byte " + std::to_string(pos) + " has a non-finite log-odds");
+      const auto mask = static_cast<unsigned char>(text[pos + 4]);
+      pos += 5;
+      if (mask != 0 && it.depth >= kTreeDepth)
+        fail(file, "OctoMap data nests deeper than the tree depth (corrupt)");
+      for (unsigned i = 0; i < 8; ++i)
+        if ((mask >> i) & 1u) {
+          ++nodes;
+          children.push_back({it.depth + 1});
+        }
+    }
+    for (auto c = children.rbegin(); c != children.rend(); ++c) stack.push_back(*c);
+  }
+  return {nodes, pos - offset};
+}
+
+}  // namespace
+
+std::shared_ptr<octomap::OcTree> load_octree(const fs::path& file) {
+  const std::string text = read_all(file, "octree");
+  const Header h = parse_header(text, file);
+  std::string data;
+  long long nodes = 0;
+  if (h.size > 0) {
+    const auto [n, used] = check_nodes(text, h.data_offset, h.binary, file);
+    if (n != h.size)
+      fail(file, "OctoMap header says " + std::to_string(h.size) + " nodes but the data has " +
+                     std::to_string(n) + " (corrupt or truncated)");
+    nodes = n;
+    data = text.substr(h.data_offset, used);
+  }
+  std::ostringstream canonical;
+  canonical.precision(17);
+  canonical << (h.binary ? kBinaryHeader : kFullHeader) << "\nid OcTree\nsize " << h.size
+            << "\nres " << h.res << "\ndata\n";
+  std::istringstream in(canonical.str() + data, std::ios::binary);
+  std::shared_ptr<octomap::OcTree> tree;
+  try {
+    if (h.binary) {
+      tree = std::make_shared<octomap::OcTree>(h.res);
+      if (!tree->readBinary(in)) fail(file, "OctoMap rejected the binary data");
+    } else {
+      std::unique_ptr<octomap::AbstractOcTree> t(octomap::AbstractOcTree::read(in));
+      auto* oc = dynamic_cast<octomap::OcTree*>(t.get());
+      if (oc == nullptr) fail(file, "OctoMap could not read the tree");
+      t.release();
+      tree.reset(oc);
+    }
+  } catch (const ConfigError&) {
+    throw;
+  } catch (const std::exception& e) {
+    fail(file, std::string("OctoMap failed to read the tree: ") + e.what());
+  }
+  if (static_cast<long long>(tree->size()) != nodes)
+    fail(file, "OctoMap read " + std::to_string(tree->size()) + " nodes, expected " +
+                   std::to_string(nodes));
+  tree->updateInnerOccupancy();
+  return tree;
+}
+
+void save_octree(const octomap::OcTree& tree, const fs::path& file) {
+  const std::string ext = file.extension().string();
+  if (ext != ".bt" && ext != ".ot")
+    throw ConfigError("octree file must end in .bt or .ot", {file.string(), 0, 0});
+  std::error_code ec;
+  if (file.has_parent_path()) fs::create_directories(file.parent_path(), ec);
+  std::ofstream out(file, std::ios::binary);
+  if (!out) throw ConfigError("cannot write octree file", {file.string(), 0, 0});
+  const bool ok = ext == ".bt" ? static_cast<bool>(tree.writeBinaryConst(out))
+                               : static_cast<bool>(tree.write(out));
+  out.close();
+  if (!ok || !out) throw ConfigError("writing the octree failed", {file.string(), 0, 0});
+}
+
+// ---------------------------------------------------------------------------------------------
+// Point clouds.
+
+namespace {
+
+enum class PlyFormat { kAscii, kLittle, kBig };
+
+struct PlyProperty {
+  std::string name;
+  std::string type;  // normalised: i8 u8 i16 u16 i32 u32 f32 f64
+  bool list = false;
+};
+
+struct PlyElement {
+  std::string name;
+  long long count = 0;
+  std::vector<PlyProperty> properties;
+};
+
+std::string ply_type(const std::string& t) {
+  if (t == "char" || t == "int8") return "i8";
+  if (t == "uchar" || t == "uint8") return "u8";
+  if (t == "short" || t == "int16") return "i16";
+  if (t == "ushort" || t == "uint16") return "u16";
+  if (t == "int" || t == "int32") return "i32";
+  if (t == "uint" || t == "uint32") return "u32";
+  if (t == "float" || t == "float32") return "f32";
+  if (t == "double" || t == "float64") return "f64";
+  return "";
+}
+
+std::size_t type_size(const std::string& t) {
+  if (t == "i8" || t == "u8") return 1;
+  if (t == "i16" || t == "u16") return 2;
+  if (t == "i32" || t == "u32" || t == "f32") return 4;
+  return 8;
+}
+
+double decode(const char* p, const std::string& t, bool big_endian) {
+  unsigned char b[8];
+  const std::size_t n = type_size(t);
+  std::memcpy(b, p, n);
+  const bool swap = big_endian != (std::endian::native == std::endian::big);
+  if (swap)
+    for (std::size_t i = 0; i < n / 2; ++i) std::swap(b[i], b[n - 1 - i]);
+  auto as = [&](auto v) {
+    std::memcpy(&v, b, sizeof v);
+    return static_cast<double>(v);
+  };
+  if (t == "i8") return as(std::int8_t{});
+  if (t == "u8") return as(std::uint8_t{});
+  if (t == "i16") return as(std::int16_t{});
+  if (t == "u16") return as(std::uint16_t{});
+  if (t == "i32") return as(std::int32_t{});
+  if (t == "u32") return as(std::uint32_t{});
+  if (t == "f32") return as(float{});
+  return as(double{});
+}
+
+std::vector<Eigen::Vector3d> read_ply(const std::string& text, const fs::path& file) {
+  std::size_t pos = 0;
+  int line_no = 0;
+  auto next_line = [&]() -> std::string {
+    if (pos >= text.size()) fail(file, "PLY header ends without 'end_header'");
+    std::size_t end = text.find('\n', pos);
+    if (end == std::string::npos) end = text.size();
+    std::string l = text.substr(pos, end - pos);
+    if (!l.empty() && l.back() == '\r') l.pop_back();
+    pos = end + 1;
+    ++line_no;
+    return l;
+  };
+  auto bad = [&](const std::string& what) -> void {
+    throw ConfigError("PLY header: " + what, {file.string(), line_no, 0});
+  };
+  if (next_line() != "ply") fail(file, "not a PLY file (first line must be 'ply')");
+  PlyFormat format = PlyFormat::kAscii;
+  bool have_format = false;
+  std::vector<PlyElement> elements;
+  while (true) {
+    std::istringstream l(next_line());
+    std::string key;
+    if (!(l >> key)) continue;
+    if (key == "end_header") break;
+    if (key == "comment" || key == "obj_info") continue;
+    if (key == "format") {
+      std::string f;
+      l >> f;
+      if (f == "ascii")
+        format = PlyFormat::kAscii;
+      else if (f == "binary_little_endian")
+        format = PlyFormat::kLittle;
+      else if (f == "binary_big_endian")
+        format = PlyFormat::kBig;
+      else
+        bad("unknown format '" + f + "'");
+      have_format = true;
+    } else if (key == "element") {
+      PlyElement e;
+      if (!(l >> e.name >> e.count) || e.count < 0) bad("malformed 'element' line");
+      elements.push_back(std::move(e));
+    } else if (key == "property") {
+      if (elements.empty()) bad("'property' before any 'element'");
+      PlyProperty p;
+      std::string t;
+      l >> t;
+      if (t == "list") {
+        std::string count_type, item_type;
+        l >> count_type >> item_type;
+        p.list = true;
+        p.type = ply_type(count_type) + ":" + ply_type(item_type);
+        if (ply_type(count_type).empty() || ply_type(item_type).empty())
+          bad("unknown list property type");
+      } else {
+        p.type = ply_type(t);
+        if (p.type.empty()) bad("unknown property type '" + t + "'");
+      }
+      if (!(l >> p.name)) bad("property without a name");
+      elements.back().properties.push_back(std::move(p));
+    } else {
+      bad("unknown keyword '" + key + "'");
+    }
+  }
+  if (!have_format) fail(file, "PLY header has no 'format' line");
+  // Only elements before "vertex" must be skipped; that is only possible without lists in binary.
+  std::vector<Eigen::Vector3d> points;
+  for (const PlyElement& e : elements) {
+    int ix = -1, iy = -1, iz = -1;
+    for (std::size_t k = 0; k < e.properties.size(); ++k) {
+      const auto& p = e.properties[k];
+      if (p.list) continue;
+      if (p.name == "x") ix = static_cast<int>(k);
+      if (p.name == "y") iy = static_cast<int>(k);
+      if (p.name == "z") iz = static_cast<int>(k);
+    }
+    const bool is_vertex = e.name == "vertex";
+    if (is_vertex && (ix < 0 || iy < 0 || iz < 0))
+      fail(file, "PLY vertex element lacks x, y or z properties");
+    if (format == PlyFormat::kAscii) {
+      for (long long v = 0; v < e.count; ++v) {
+        if (pos >= text.size())
+          throw ConfigError("PLY data ends early (element '" + e.name + "' has " +
+                                std::to_string(e.count) + " entries)",
+                            {file.string(), line_no, 0});
+        const std::string l = next_line();
+        if (!is_vertex) continue;
+        std::istringstream in(l);
+        std::vector<double> vals;
+        for (const auto& p : e.properties) {
+          if (p.list) fail(file, "PLY vertex element with list properties is not supported");
+          double x;
+          if (!(in >> x))
+            throw ConfigError("PLY vertex line has too few numbers", {file.string(), line_no, 0});
+          vals.push_back(x);
+        }
+        points.emplace_back(vals[static_cast<std::size_t>(ix)], vals[static_cast<std::size_t>(iy)],
+                            vals[static_cast<std::size_t>(iz)]);
+        if (!points.back().allFinite())
+          throw ConfigError("PLY vertex is not finite", {file.string(), line_no, 0});
+      }
+    } else {
+      std::size_t stride = 0;
+      for (const auto& p : e.properties) {
+        if (p.list) {
+          if (is_vertex) fail(file, "PLY vertex element with list properties is not supported");
+          stride = 0;
+          break;
+        }
+        stride += type_size(p.type);
+      }
+      if (stride == 0) {
+        if (is_vertex) fail(file, "PLY vertex element has no properties");
+        break;  // a list element (faces) before or after the vertices: stop here
+      }
+      if (static_cast<unsigned long long>(e.count) >
+          (text.size() - std::min(pos, text.size())) / stride)
+        fail(file, "PLY binary data is shorter than its header says (element '" + e.name + "')");
+      if (!is_vertex) {
+        pos += static_cast<std::size_t>(e.count) * stride;
+        continue;
+      }
+      std::vector<std::size_t> offsets;
+      std::size_t off = 0;
+      for (const auto& p : e.properties) {
+        offsets.push_back(off);
+        off += type_size(p.type);
+      }
+      for (long long v = 0; v < e.count; ++v) {
+        const char* row = text.data() + pos + static_cast<std::size_t>(v) * stride;
+        auto get = [&](int k) {
+          const auto uk = static_cast<std::size_t>(k);
+          return decode(row + offsets[uk], e.properties[uk].type, format == PlyFormat::kBig);
+        };
+        points.emplace_back(get(ix), get(iy), get(iz));
+        if (!points.back().allFinite())
+          fail(file, "PLY vertex " + std::to_string(v) + " is not finite");
+      }
+      pos += static_cast<std::size_t>(e.count) * stride;
+    }
+    if (is_vertex) break;
+  }
+  return points;
+}
+
+std::vector<Eigen::Vector3d> read_xyz(const std::string& text, const fs::path& file) {
+  std::vector<Eigen::Vector3d> points;
+  std::istringstream in(text);
+  std::string line;
+  int line_no = 0;
+  while (std::getline(in, line)) {
+    ++line_no;
+    const auto first = line.find_first_not_of(" \t\r");
+    if (first == std::string::npos || line[first] == '#') continue;
+    std::istringstream l(line);
+    double x, y, z;
+    if (!(l >> x >> y >> z))
+      throw ConfigError("expected 'x y z' (three numbers)", {file.string(), line_no, 0});
+    if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(z))
+      throw ConfigError("point is not finite", {file.string(), line_no, 0});
+    points.emplace_back(x, y, z);
+  }
+  return points;
+}
+
+}  // namespace
+
+std::vector<Eigen::Vector3d> read_point_cloud(const fs::path& file) {
+  const std::string text = read_all(file, "point cloud");
+  const std::string ext = file.extension().string();
+  std::vector<Eigen::Vector3d> points;
+  if (ext == ".ply" || ext == ".PLY")
+    points = read_ply(text, file);
+  else if (ext == ".xyz" || ext == ".txt" || ext == ".XYZ")
+    points = read_xyz(text, file);
+  else
+    fail(file, "unknown point cloud format '" + ext + "' (.ply, .xyz, .txt)");
+  if (points.empty()) fail(file, "point cloud is empty");
+  return points;
+}
+
+std::shared_ptr<octomap::OcTree> octree_from_point_cloud(const std::vector<Eigen::Vector3d>& points,
+                                                         const PointCloudOctreeOptions& options) {
+  if (!(options.resolution_m > 0) || !std::isfinite(options.resolution_m))
+    throw std::invalid_argument("resolution_m must be > 0");
+  if (points.empty()) throw std::invalid_argument("the point cloud is empty");
+  if (!options.sensor_origin.allFinite())
+    throw std::invalid_argument("sensor origin is not finite");
+  // OctoMap addresses 2^16 cells per axis centred on the origin.
+  const double reach = options.resolution_m * 32767.0;
+  octomap::Pointcloud cloud;
+  cloud.reserve(points.size());
+  for (const auto& p : points) {
+    if (!p.allFinite()) throw std::invalid_argument("a point is not finite");
+    if (p.cwiseAbs().maxCoeff() >= reach || options.sensor_origin.cwiseAbs().maxCoeff() >= reach)
+      throw std::invalid_argument("a point lies outside the octree's range (+-" +
+                                  std::to_string(reach) + " m at this resolution)");
+    cloud.push_back(static_cast<float>(p.x()), static_cast<float>(p.y()),
+                    static_cast<float>(p.z()));
+  }
+  auto tree = std::make_shared<octomap::OcTree>(options.resolution_m);
+  const octomap::point3d origin(static_cast<float>(options.sensor_origin.x()),
+                                static_cast<float>(options.sensor_origin.y()),
+                                static_cast<float>(options.sensor_origin.z()));
+  tree->insertPointCloud(cloud, origin, options.max_range_m > 0 ? options.max_range_m : -1.0,
+                         /*lazy_eval=*/false, /*discretize=*/true);
+  tree->updateInnerOccupancy();
+  return tree;
+}
+
+std::vector<OctreeLeaf> occupied_leaves(const octomap::OcTree& tree, double occupancy_threshold) {
+  const double threshold_log_odds = octomap::logodds(occupancy_threshold);
+  std::vector<OctreeLeaf> out;
+  for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it) {
+    if (static_cast<double>(it->getLogOdds()) < threshold_log_odds) continue;
+    const octomap::point3d c = it.getCoordinate();
+    out.push_back({Eigen::Vector3d(c.x(), c.y(), c.z()), it.getSize(), it->getOccupancy()});
+  }
+  return out;
+}
+
+}  // namespace recede::collision
