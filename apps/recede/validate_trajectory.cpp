@@ -1,0 +1,171 @@
+#include "validate_trajectory.hpp"
+
+#include <cmath>
+#include <iostream>
+#include <limits>
+#include <sstream>
+
+#include <recede/collision.hpp>
+#include <recede/config.hpp>
+#include <recede/context.hpp>
+#include <recede/error.hpp>
+#include <recede/registry.hpp>
+#include <recede/robot_model.hpp>
+#include <recede/scene.hpp>
+#include <recede/scene_source.hpp>
+#include <recede/trajectory.hpp>
+#include <recede/validator.hpp>
+
+namespace recede::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+class CheckContext final : public Context {
+ public:
+  explicit CheckContext(const RobotModel& robot) : robot_(robot) {}
+  const RobotModel& robot() const override { return robot_; }
+  const Scene& scene() const override { return scene_; }
+  void set_scene(Scene scene) { scene_ = std::move(scene); }
+  std::uint64_t seed() const override { return 1; }
+  Logger& logger() override { return logger_; }
+  PluginPtr<Planner> make_planner(std::string_view name, const ConfigNode&) override {
+    throw PluginError("validate-trajectory creates no planners", std::string(name));
+  }
+  PluginPtr<Controller> make_controller(std::string_view name, const ConfigNode&) override {
+    throw PluginError("validate-trajectory creates no controllers", std::string(name));
+  }
+  PluginPtr<CollisionChecker> make_collision(std::string_view name,
+                                             const ConfigNode& params) override {
+    return Registry::instance().create<CollisionChecker>(Kind::kCollision, name, params, *this);
+  }
+
+ private:
+  struct Err final : Logger {
+    void log(LogLevel level, std::string_view m) override {
+      if (level >= LogLevel::kWarning) std::cerr << "recede: " << m << "\n";
+    }
+  };
+  const RobotModel& robot_;
+  Scene scene_;
+  Err logger_;
+};
+
+RobotModel load_robot(const ConfigNode& config) {
+  const ConfigNode& r = config.at("robot");
+  r.require_keys_in({"urdf", "limits", "srdf", "package_paths"}, "'robot'");
+  RobotLoadOptions o;
+  auto existing = [](const ConfigNode& n, const char* what) {
+    const fs::path p = n.as_path();
+    if (!fs::exists(p)) n.fail(std::string(what) + " '" + p.string() + "' does not exist");
+    return p;
+  };
+  o.urdf = existing(r.at("urdf"), "URDF file");
+  if (const ConfigNode* l = r.find("limits")) o.limits = existing(*l, "limits file");
+  if (const ConfigNode* s = r.find("srdf")) o.srdf = existing(*s, "SRDF file");
+  if (const ConfigNode* pp = r.find("package_paths"))
+    for (const auto& e : pp->elements()) o.package_paths.push_back(e.as_path());
+  return RobotModel::load(o);
+}
+
+std::string fmt(double v) {
+  std::ostringstream os;
+  os.precision(6);
+  os << v;
+  return os.str();
+}
+
+}  // namespace
+
+int validate_trajectory(const ValidateTrajectoryArgs& args) {
+  const ConfigNode config = load_config(args.config, args.overrides);
+  std::vector<fs::path> plugin_paths;
+  if (const ConfigNode* pp = config.find("plugin_paths"))
+    for (const auto& e : pp->elements()) plugin_paths.push_back(e.as_path());
+  Registry::instance().scan(plugin_paths);
+  const RobotModel robot = load_robot(config);
+  CheckContext context(robot);
+
+  // The scene: inline obstacles or the config's scene plugin (its data are loaded here).
+  if (const ConfigNode* sc = config.find("scene"); sc != nullptr && !sc->is_null()) {
+    if (sc->has("obstacles")) {
+      context.set_scene(Scene(parse_obstacles(sc->at("obstacles"))));
+    } else {
+      sc->require_keys_in({"plugin", "params"}, "'scene'");
+      const ConfigNode params = sc->has("params") ? sc->at("params") : ConfigNode();
+      auto source = Registry::instance().create<SceneSource>(
+          Kind::kScene, sc->at("plugin").scalar(), params, context);
+      context.set_scene(source->load());
+    }
+  }
+
+  ValidationOptions vo;
+  vo.clearance_stride = 1;
+  ConfigNode fcl_params = ConfigNode::make_map(config.mark(), "validation.collision.params");
+  if (const ConfigNode* v = config.find("validation")) {
+    if (const ConfigNode* x = v->find("resolution_rad")) vo.resolution_rad = x->as_double();
+    if (const ConfigNode* x = v->find("clearance_stride"))
+      vo.clearance_stride = static_cast<int>(x->as_int());
+    if (const ConfigNode* c = v->find("collision"))  // its fcl parameters (padding...) if fcl
+      if (c->has("params") && (!c->has("plugin") || c->at("plugin").scalar() == "fcl"))
+        fcl_params = c->at("params");
+  }
+  if (args.resolution_rad > 0) vo.resolution_rad = args.resolution_rad;
+  if (args.clearance_stride > 0) vo.clearance_stride = args.clearance_stride;
+  if (!(vo.resolution_rad > 0) || vo.resolution_rad > 0.1)
+    throw ConfigError("validation resolution must be in (0, 0.1] rad", {args.config, 0, 0});
+  if (vo.clearance_stride < 1)
+    throw ConfigError("clearance stride must be >= 1", {args.config, 0, 0});
+  auto checker =
+      Registry::instance().create<CollisionChecker>(Kind::kCollision, "fcl", fcl_params, context);
+
+  const Trajectory traj = read_trajectory_csv(args.trajectory, robot.dof());
+  if (traj.empty()) throw ConfigError("trajectory has no samples", {args.trajectory, 0, 0});
+  const ValidationReport r = validate_trajectory(traj, robot.limits(), *checker, vo);
+
+  std::cout << "trajectory: " << traj.size() << " samples, t = " << fmt(traj.front().t_s) << " .. "
+            << fmt(traj.back().t_s) << " s, " << r.configurations_checked
+            << " configurations checked (resolution " << fmt(vo.resolution_rad)
+            << " rad, fresh fcl, " << context.scene().obstacles().size() << " obstacles)\n";
+  std::cout << "collision-free: " << (r.collision_free ? "yes" : "NO") << "\n";
+  std::cout << "min clearance: "
+            << (std::isfinite(r.min_clearance_m) ? fmt(r.min_clearance_m) + " m"
+                                                 : "none (nothing to hit)")
+            << " (every " << vo.clearance_stride << " samples)\n";
+  std::cout << "within limits: " << (r.within_limits ? "yes" : "NO") << " (max relative violation "
+            << fmt(r.max_limit_violation) << ")\n";
+  if (r.ok()) {
+    std::cout << "valid\n";
+    return 0;
+  }
+  // The earliest problem, with its time and what it is.
+  const double tc = r.first_collision_t_s.value_or(std::numeric_limits<double>::infinity());
+  const double tl = r.first_limit_violation_t_s.value_or(std::numeric_limits<double>::infinity());
+  std::string first;
+  if (tc <= tl) {
+    std::size_t k = 0;
+    while (k + 1 < traj.size() && traj[k + 1].t_s <= tc) ++k;
+    JointVector q = traj[k].q;
+    if (k + 1 < traj.size()) {
+      const double a = (tc - traj[k].t_s) / (traj[k + 1].t_s - traj[k].t_s);
+      q = traj[k].q + a * (traj[k + 1].q - traj[k].q);
+    }
+    const DistanceResult d = checker->distance(q);
+    first = "t=" + fmt(tc) + " s: collision between " + checker->body_name(d.body_a) + " and " +
+            checker->body_name(d.body_b);
+  } else {
+    for (const auto& s : traj) {
+      std::string what;
+      if (s.t_s == tl) {
+        (void)limit_violation(s, robot.limits(), &what);
+        first = "t=" + fmt(tl) + " s: " + what;
+        break;
+      }
+    }
+  }
+  std::cout << "first violation: " << first << "\n";
+  return static_cast<int>(ExitCode::kTaskFailed);
+}
+
+}  // namespace recede::cli

@@ -1,0 +1,23 @@
+#pragma once
+// `recede validate-trajectory CONFIG TRAJECTORY.csv`: re-checks a trajectory (the CSV that
+// `recede run` writes) independently, with a fresh `fcl` checker built from the config's robot
+// (collision meshes where the URDF has them) and scene: collisions between samples (joint
+// interpolation at validation.resolution_rad), minimum clearance, and position, velocity,
+// acceleration and jerk limits. Reports the first violation with its time.
+// Exit codes: 0 valid, 4 a violation, 2 bad input (config, files, CSV).
+#include <string>
+#include <vector>
+
+namespace recede::cli {
+
+struct ValidateTrajectoryArgs {
+  std::string config;
+  std::string trajectory;
+  std::vector<std::string> overrides;
+  double resolution_rad = 0.0;  ///< 0: validation.resolution_rad of the config (default 0.005)
+  int clearance_stride = 0;     ///< 0: validation.clearance_stride of the config (default 1)
+};
+
+int validate_trajectory(const ValidateTrajectoryArgs& args);
+
+}  // namespace recede::cli
