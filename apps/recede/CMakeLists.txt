@@ -1,4 +1,4 @@
-add_executable(recede main.cpp commands.cpp conformance.cpp experiment.cpp)
+add_executable(recede main.cpp commands.cpp conformance.cpp experiment.cpp validate_trajectory.cpp)
 target_link_libraries(recede PRIVATE recede_core CLI11::CLI11 recede_warnings)
 # `recede conformance`: the suite headers and the source tree's Panda as the default reference robot.
 target_include_directories(recede PRIVATE "${PROJECT_SOURCE_DIR}/tests/conformance/include")

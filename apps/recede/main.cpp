@@ -11,6 +11,7 @@
 #include "commands.hpp"
 #include "conformance.hpp"
 #include "spherize.hpp"
+#include "validate_trajectory.hpp"
 #include "experiment.hpp"
 
 int main(int argc, char** argv) {
@@ -103,6 +104,19 @@ int main(int argc, char** argv) {
   spherize->add_flag("--by-area", sph.by_area, "split the budget by surface area (not greedy)");
   spherize->add_option("--out", sph.out, "output YAML")->required();
 
+  recede::cli::ValidateTrajectoryArgs vt;
+  auto* validate_traj = app.add_subcommand(
+      "validate-trajectory",
+      "re-check a trajectory CSV with a fresh fcl checker: collisions, clearance, limits "
+      "(exit 0 valid, 4 violation, 2 bad input)");
+  validate_traj->add_option("config", vt.config, "pipeline YAML (robot, scene)")->required();
+  validate_traj->add_option("trajectory", vt.trajectory, "trajectory CSV")->required();
+  validate_traj->add_option("--set", vt.overrides, "override a config value: KEY.PATH=VALUE");
+  validate_traj->add_option("--resolution-rad", vt.resolution_rad,
+                            "max joint step between checks [rad]");
+  validate_traj->add_option("--clearance-stride", vt.clearance_stride,
+                            "distance every Nth sample (default 1)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -114,6 +128,7 @@ int main(int argc, char** argv) {
     if (*validate) return recede::cli::validate(validate_config, validate_overrides);
     if (*plugins) return recede::cli::plugins(plugin_name, plugin_paths);
     if (*conformance) return recede::cli::conformance(conf);
+    if (*validate_traj) return recede::cli::validate_trajectory(vt);
     if (*spherize) return recede::cli::spherize(sph);
     if (*bench) return recede::cli::bench(bench_args);
     if (*experiment) return recede::cli::experiment(exp);
