@@ -276,6 +276,7 @@ struct FamilySummary {
   std::string family;
   int problems = 0, runs = 0, solved = 0, planner_solved = 0, validator_rejected = 0;
   int on_limit_problems = 0, outside_limit_problems = 0, invalid_endpoint_problems = 0;
+  int over_time_limit = 0;  ///< solved runs whose plan() returned after the time limit
   std::vector<double> solved_times, all_times;
   std::vector<std::string> outside_limit_names, invalid_endpoint_names;
 };
@@ -452,6 +453,7 @@ int bench(const BenchArgs& args) {
       }
       ++fam.runs;
       fam.all_times.push_back(row.planning_time_s);
+      if (row.solved && row.planning_time_s > args.time_limit_s) ++fam.over_time_limit;
       if (row.solved) {
         ++fam.solved;
         ++solved_here;
@@ -487,6 +489,7 @@ int bench(const BenchArgs& args) {
     total.on_limit_problems += f.on_limit_problems;
     total.outside_limit_problems += f.outside_limit_problems;
     total.invalid_endpoint_problems += f.invalid_endpoint_problems;
+    total.over_time_limit += f.over_time_limit;
     total.solved_times.insert(total.solved_times.end(), f.solved_times.begin(),
                               f.solved_times.end());
     total.all_times.insert(total.all_times.end(), f.all_times.begin(), f.all_times.end());
@@ -498,14 +501,15 @@ int bench(const BenchArgs& args) {
   std::ofstream sum_csv(out / "summary.csv");
   sum_csv << "family,problems,runs,solved,success_rate,planner_solved,validator_rejected,"
              "median_planning_time_s,p95_planning_time_s,median_planning_time_all_s,"
-             "on_limit_problems,outside_limit_problems,invalid_endpoint_problems\n";
+             "on_limit_problems,outside_limit_problems,invalid_endpoint_problems,over_time_limit\n";
   for (const FamilySummary* f : all) {
     const double rate = f->runs > 0 ? static_cast<double>(f->solved) / f->runs : 0.0;
     sum_csv << csv_field(f->family) << "," << f->problems << "," << f->runs << "," << f->solved
             << "," << num(rate) << "," << f->planner_solved << "," << f->validator_rejected << ","
             << num(quantile(f->solved_times, 0.5)) << "," << num(quantile(f->solved_times, 0.95))
             << "," << num(quantile(f->all_times, 0.5)) << "," << f->on_limit_problems << ","
-            << f->outside_limit_problems << "," << f->invalid_endpoint_problems << "\n";
+            << f->outside_limit_problems << "," << f->invalid_endpoint_problems << ","
+            << f->over_time_limit << "\n";
   }
 
   std::ofstream js(out / "summary.json");
@@ -534,6 +538,7 @@ int bench(const BenchArgs& args) {
        << ", \"median_planning_time_s\": " << json_num(quantile(f.solved_times, 0.5))
        << ", \"p95_planning_time_s\": " << json_num(quantile(f.solved_times, 0.95))
        << ", \"median_planning_time_all_s\": " << json_num(quantile(f.all_times, 0.5))
+       << ", \"over_time_limit\": " << f.over_time_limit
        << ", \"on_limit_problems\": " << f.on_limit_problems << ", \"outside_limit_problems\": [";
     for (std::size_t k = 0; k < f.outside_limit_names.size(); ++k)
       js << (k ? ", " : "") << json_string(f.outside_limit_names[k]);

@@ -4,11 +4,9 @@
 # joint-space path, an MPC tracks it. Here: best_of_k over bidirectional `rrt`, kinematic simulator,
 # independent fcl re-check of the executed trajectory (metrics.json: success, collision_free).
 #
-# Controller: the paper's pipeline is `controller: mpc.tracking` with `scorer: mpc.tracking`.
-# mpc.tracking has not landed in the repository yet, so this file falls back to `scurve` (time-scaled
-# jerk-limited S-curves through the waypoints) and path-length scoring. Once mpc.tracking is built:
-#   recede run configs/maps/map1.yaml --set controller.plugin=mpc.tracking \
-#       --set planner.params.scorer=mpc.tracking --out out/map1_mpc
+# Controller: `mpc.tracking` (jerk-model MPC tracking the time-parametrised path), which also
+# scores best_of_k's candidates (`path_cost` = the executed duration). The S-curve fallback:
+#   recede run configs/maps/map1.yaml --set controller.plugin=scurve --set planner.params.scorer=""
 schema: 1
 seed: 1
 
@@ -26,8 +24,8 @@ planner:
     inner_params: {bidirectional: true, step_size_rad: 0.3, resolution_rad: 0.005}
     k: 4
     threads: 2
-    scorer: ""                         # "mpc.tracking" once it lands (path length until then)
-controller: {plugin: scurve, params: {time_scale: 0.8}}   # mpc.tracking once it lands
+    scorer: mpc.tracking               # "" = path length
+controller: {plugin: mpc.tracking, params: {time_scale: 0.8}}
 simulator: {plugin: kinematic}
 
 execution:
