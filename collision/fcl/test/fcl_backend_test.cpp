@@ -1,6 +1,7 @@
 #include "fcl_backend.hpp"
 
 #include <cmath>
+#include <random>
 
 #include <gtest/gtest.h>
 
@@ -150,6 +151,61 @@ TEST(Fcl, ReferencePandaMeshes) {
   down[1] = 1.7;  // shoulder pitched forward, arm stretched into the shelf
   down[3] = -0.1;
   EXPECT_TRUE(c.in_collision(down));
+}
+
+// max_step_m: between consecutive motion-check samples no robot point moves farther than the
+// bound (checked on every link origin and every geometry's bounding-sphere centre by FK).
+TEST(Fcl, MaxStepBoundsCartesianDisplacement) {
+  RobotLoadOptions o;
+  o.urdf = std::string(RECEDE_SOURCE_DIR) + "/configs/robots/panda/panda.urdf";
+  o.limits = std::string(RECEDE_SOURCE_DIR) + "/configs/robots/panda/limits.yaml";
+  o.srdf = std::string(RECEDE_SOURCE_DIR) + "/configs/robots/panda/panda.srdf";
+  const RobotModel robot = RobotModel::load(o);
+  FclOptions opt;
+  opt.max_step_m = 0.01;
+  FclChecker c(robot, Scene(), opt);
+  for (int j = 0; j < 7; ++j) EXPECT_GT(c.joint_reach_m()[j], 0.05) << j;
+  EXPECT_GT(c.joint_reach_m()[0], c.joint_reach_m()[6]);  // the base joint reaches farthest
+  std::mt19937_64 rng(3);
+  std::vector<Pose> X0(static_cast<std::size_t>(robot.num_links())), X1 = X0;
+  double worst = 0.0;
+  for (int k = 0; k < 50; ++k) {
+    JointVector q0(7), q1(7);
+    for (int j = 0; j < 7; ++j) {
+      std::uniform_real_distribution<double> u(robot.limits().lower()[j],
+                                               robot.limits().upper()[j]);
+      q0[j] = u(rng);
+      q1[j] = q0[j] + 0.3 * (u(rng) - q0[j]);
+    }
+    const int n = c.motion_segments(q0, q1, 1.0);  // joint resolution inactive: Cartesian bound
+    ASSERT_GE(n, 1);
+    for (int i = 0; i < n; ++i) {
+      robot.forward_kinematics(q0 + (q1 - q0) * (double(i) / n), X0);
+      robot.forward_kinematics(q0 + (q1 - q0) * (double(i + 1) / n), X1);
+      for (std::size_t l = 0; l < X0.size(); ++l) {
+        worst = std::max(worst, (X1[l].p - X0[l].p).norm());
+        for (const auto& g : robot.links()[l].collision)
+          worst = std::max(worst, ((X1[l] * g.X_LG).p - (X0[l] * g.X_LG).p).norm());
+      }
+    }
+  }
+  EXPECT_LE(worst, 0.01);
+  EXPECT_GT(worst, 0.001);  // the bound is conservative but not absurdly so
+  // motion_valid uses those samples: a thin wall between two free poses is found.
+  JointVector a(7), b(7);
+  a << -1.2, 0, 0, -1.5, 0, 1.5, 0.785;
+  b << 1.2, 0, 0, -1.5, 0, 1.5, 0.785;
+  std::vector<Pose> X(static_cast<std::size_t>(robot.num_links()));
+  JointVector mid = 0.5 * (a + b);
+  robot.forward_kinematics(mid, X);
+  const Eigen::Vector3d hand = X[static_cast<std::size_t>(robot.link_index("panda_hand"))].p;
+  FclOptions no_self = opt;
+  no_self.self_collision = false;
+  FclChecker walled(robot, Scene({box("wall", hand, {0.3, 0.005, 0.02})}), no_self);
+  ASSERT_FALSE(walled.in_collision(a));
+  ASSERT_FALSE(walled.in_collision(b));
+  EXPECT_FALSE(
+      walled.motion_valid(a, b, 10.0));  // huge joint resolution: the Cartesian bound decides
 }
 
 }  // namespace
