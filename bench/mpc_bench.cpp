@@ -33,6 +33,7 @@ void BM_MpcStep(benchmark::State& state) {
   o.recalc_period_s = 1e-3;
   o.terminal_tolerance = 1e-4;  // ADMM meets eps only
   o.solver = admm ? MpcSolver::kAdmm : MpcSolver::kStructured;
+  o.check_final_time = false;  // start() without the closed-loop simulation (restarts are cheap)
   JerkMpcController c(o, "bench");
   c.start(task);
   JointState x = task.start;

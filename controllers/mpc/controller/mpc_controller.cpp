@@ -577,8 +577,10 @@ struct JerkMpcController::Impl {
       const long k_lb = std::max(k_min, static_cast<long>(std::ceil(t_lower_bound / dt - 1e-9)));
       if (opt.final_time_s > 0) {
         k_f = std::lround(opt.final_time_s / dt);
-        Check c =
-            k_f >= k_min ? check(k_f) : Check{false, "shorter than horizon x control period", 0.0};
+        Check c = k_f < k_min ? Check{false, "shorter than horizon x control period", 0.0}
+                  : opt.check_final_time
+                      ? check(k_f)
+                      : Check{true, "", std::numeric_limits<double>::quiet_NaN()};
         if (!c.ok) {
           std::string best;
           try {

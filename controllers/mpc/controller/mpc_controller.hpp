@@ -55,9 +55,10 @@ struct MpcOptions {
   double final_time_resolution_s = 0.005;  ///< bisection stops at this bracket width [s]
   double final_time_max_s = 60.0;          ///< search cap [s]
   double time_scale = 0.8;         ///< tracking: reference timing uses this fraction of the limits
-  double limit_margin_rel = 1e-3;  ///< QP velocity/acceleration bounds scaled by (1 − this)
+  double limit_margin_rel = 1e-2;  ///< QP velocity/acceleration bounds scaled by (1 − this)
   double position_margin_rad = 1e-4;  ///< QP position bounds tightened by this (see solve_at)
   double tracking_knot_s = 0.02;      ///< tracking: knot spacing of the receding phase [s]
+  bool check_final_time = true;       ///< p2p with final_time_s > 0: run the closed-loop check
   int dump_qp_step = -1;              ///< index of the re-solve to write as JSON (-1: off)
   std::string dump_qp_file;
 };

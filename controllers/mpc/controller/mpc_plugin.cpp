@@ -29,7 +29,7 @@ void common(ParamSchema& s, const char* q_default) {
   s.choice("solver", "structured", {"structured", "admm"},
            "structured: exact per-joint Goldfarb-Idnani (allocation-free); admm: OSQP-style "
            "general solver");
-  s.real("limit_margin_rel", 1e-3, "", 0.0, 0.5,
+  s.real("limit_margin_rel", 1e-2, "", 0.0, 0.5,
          "QP velocity and acceleration bounds are the limits times (1 - this) (margin for the "
          "motion between knots, which the knot constraints do not bound)");
   s.real("position_margin_rad", 1e-4, "rad", 0.0, 0.1,
@@ -43,6 +43,10 @@ void common(ParamSchema& s, const char* q_default) {
   s.real("terminal_tolerance", 1e-6, "", 1e-12, 1.0,
          "start() check: accepted |x(T_F) - x_goal| (rad, rad/s, rad/s^2) of the simulated closed "
          "loop");
+  s.boolean(
+      "check_final_time", true,
+      "with final_time_s > 0: simulate the closed loop in start() and refuse a T_F that fails "
+      "(off: no check, path_cost is NaN)");
   s.real("final_time_resolution_s", 0.005, "s", 1e-4, 10.0,
          "bisection resolution of the T_F search");
   s.real("final_time_max_s", 60.0, "s", 0.01, 3600.0, "give up the T_F search beyond this");
@@ -154,6 +158,7 @@ recede::mpc::MpcOptions options_from(const Params& p, int n, recede::mpc::MpcMod
   o.terminal_tolerance = p.get_real("terminal_tolerance");
   o.final_time_resolution_s = p.get_real("final_time_resolution_s");
   o.final_time_max_s = p.get_real("final_time_max_s");
+  o.check_final_time = p.get_bool("check_final_time");
   if (mode == recede::mpc::MpcMode::kTracking) {
     o.time_scale = p.get_real("time_scale");
     o.tracking_knot_s = p.get_real("tracking_knot_s");
