@@ -377,6 +377,43 @@ void RobotModel::apply_srdf(const fs::path& srdf) {
           std::string("disable_collisions names unknown link '") + (a < 0 ? l1 : l2) + "'", mark);
     acm_.emplace_back(std::min(a, b), std::max(a, b));
   }
+  for (const auto* g = robot->FirstChildElement("group"); g != nullptr; g = g->NextSiblingElement("group")) {
+    const char* name = g->Attribute("name");
+    const SourceMark mark{srdf.string(), g->GetLineNum(), 0};
+    if (name == nullptr) throw ConfigError("<group> needs a name", mark);
+    std::vector<int> links;
+    auto need_link = [&](const char* link, const tinyxml2::XMLElement* at) {
+      const int i = link == nullptr ? -1 : link_index(link);
+      if (i < 0)
+        throw ConfigError(std::string("group '") + name + "' names unknown link '" + (link ? link : "") + "'",
+                          {srdf.string(), at->GetLineNum(), 0});
+      return i;
+    };
+    for (const auto* c = g->FirstChildElement("chain"); c != nullptr; c = c->NextSiblingElement("chain")) {
+      const int base = need_link(c->Attribute("base_link"), c);
+      std::vector<int> chain;
+      for (int i = need_link(c->Attribute("tip_link"), c); i >= 0 && i != base;
+           i = links_[static_cast<std::size_t>(i)].parent)
+        chain.push_back(i);
+      chain.push_back(base);
+      links.insert(links.end(), chain.rbegin(), chain.rend());
+    }
+    for (const auto* l = g->FirstChildElement("link"); l != nullptr; l = l->NextSiblingElement("link"))
+      links.push_back(need_link(l->Attribute("name"), l));
+    for (const auto* j = g->FirstChildElement("joint"); j != nullptr; j = j->NextSiblingElement("joint")) {
+      const char* jn = j->Attribute("name");
+      int found = -1;
+      for (int i = 0; i < num_links(); ++i)
+        if (jn != nullptr && links_[static_cast<std::size_t>(i)].joint_name == jn) found = i;
+      if (found < 0)
+        throw ConfigError(std::string("group '") + name + "' names unknown joint '" + (jn ? jn : "") + "'",
+                          {srdf.string(), j->GetLineNum(), 0});
+      links.push_back(found);
+    }
+    std::sort(links.begin(), links.end());
+    links.erase(std::unique(links.begin(), links.end()), links.end());
+    groups_.emplace_back(name, std::move(links));
+  }
   for (const auto* e = robot->FirstChildElement("group_state"); e != nullptr;
        e = e->NextSiblingElement("group_state")) {
     const char* name = e->Attribute("name");

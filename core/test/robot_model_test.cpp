@@ -128,6 +128,9 @@ TEST(RobotModel, ProjectPandaLimitsAndSrdf) {
   EXPECT_NEAR(m.limits().acceleration()[6], 20.0, 1e-9);
   EXPECT_TRUE(m.collision_allowed(m.link_index("panda_link0"), m.link_index("panda_link1")));
   EXPECT_FALSE(m.named_states().empty());
+  ASSERT_FALSE(m.groups().empty());
+  EXPECT_EQ(m.groups().front().first, "panda_arm");
+  EXPECT_GE(m.groups().front().second.size(), 8u);  // link0 .. link7 at least
   for (const auto& l : m.links())
     for (const auto& g : l.collision) EXPECT_NE(g.shape.type, ShapeType::kMesh) << l.name;
 }

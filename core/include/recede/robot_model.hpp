@@ -84,6 +84,10 @@ class RobotModel final {
   const std::vector<std::pair<std::string, JointVector>>& named_states() const noexcept {
     return named_states_;
   }
+  /// SRDF groups: name -> link indices (from <chain>, <link> and <joint> entries).
+  const std::vector<std::pair<std::string, std::vector<int>>>& groups() const noexcept {
+    return groups_;
+  }
   const std::filesystem::path& urdf_path() const noexcept { return urdf_path_; }
 
   /// Poses of every link in the base frame, X_WL[i] for links()[i]. Precondition: q.size() ==
@@ -104,6 +108,7 @@ class RobotModel final {
   JointLimits limits_;
   std::vector<std::pair<int, int>> acm_;
   std::vector<std::pair<std::string, JointVector>> named_states_;
+  std::vector<std::pair<std::string, std::vector<int>>> groups_;
   std::filesystem::path urdf_path_;
   std::vector<double> urdf_lower_, urdf_upper_, urdf_velocity_, urdf_effort_;  // as in the URDF
   friend class UrdfLoader;
