@@ -19,7 +19,7 @@ task:
 
 collision: {plugin: fcl, params: {padding_m: 0.0}}
 planner: {plugin: direct, time_limit_s: 5.0, params: {resolution_rad: 0.005}}
-controller: {plugin: scurve, params: {time_scale: 0.8}}
+controller: {plugin: mpc.tracking, params: {time_scale: 0.8}}
 simulator: {plugin: kinematic}
 
 execution:
