@@ -1,5 +1,7 @@
-# recede's default pipeline: the Franka Panda moves from its ready pose to a goal beside a box,
-# planned, controlled and simulated; the executed trajectory is re-checked independently.
+# recede's default pipeline: the paper's RRT + MPC on its map 1. Best of 4 bidirectional RRT paths
+# (scored by the MPC's path cost), tracked by the jerk-model MPC at 1 kHz in the kinematic
+# simulator; the executed trajectory is re-checked independently (fcl, 0.005 rad, every limit).
+# The same pipeline on maps 2-4: configs/maps/; the previous straight-line demo: configs/direct_scurve.yaml.
 schema: 1
 name: default
 seed: 1
@@ -11,20 +13,28 @@ robot:
 
 scene:
   plugin: scene_file
-  params: {file: scenes/table_boxes.yaml}
+  params: {file: scenes/map1.yaml}     # the paper's map 1 (see the file's header for its source)
 
 task:
-  start: ready                         # a named state of the SRDF, or 7 joint angles [rad]
-  goal: [-0.6, 0.4, 0.2, -1.9, 0.1, 2.3, 0.785]
+  start: [-0.7854, 0.0, 0.0, -1.5708, 0.0, 1.5708, 0.7854]   # a named SRDF state or 7 angles [rad]
+  goal: [1.0654, 0.6283, 0.0, -1.0472, 0.0, 1.5708, 0.7854]  # see configs/maps/map1.yaml
 
 collision: {plugin: fcl, params: {padding_m: 0.0}}
-planner: {plugin: direct, time_limit_s: 5.0, params: {resolution_rad: 0.005}}
+planner:
+  plugin: best_of_k
+  time_limit_s: 10.0
+  params:
+    inner: rrt
+    inner_params: {bidirectional: true, step_size_rad: 0.3, resolution_rad: 0.005}
+    k: 4
+    threads: 2
+    scorer: mpc.tracking               # candidates scored by the MPC's path cost
 controller: {plugin: mpc.tracking, params: {time_scale: 0.8}}
 simulator: {plugin: kinematic}
 
 execution:
   control_period_s: 0.001              # 1 kHz
-  max_duration_s: 30.0
+  max_duration_s: 60.0
   goal_tolerance_rad: 1.0e-3
 
 validation:                            # independent re-check of what was executed

@@ -8,6 +8,7 @@
 #include <boost/dll/runtime_symbol_info.hpp>
 #include <boost/dll/shared_library.hpp>
 
+#include <recede/abi_layout.hpp>
 #include <recede/config.hpp>
 #include <recede/registry.hpp>
 

@@ -31,17 +31,11 @@ class Context;
 using Factory = std::unique_ptr<PluginObject> (*)(const Params& params, Context& context);
 using SchemaFn = ParamSchema (*)();
 
-/// sizeof checks of the types that cross the boundary, folded into one number.
-inline constexpr std::uint64_t layout_tag() noexcept {
-  return (sizeof(ConfigNode) << 48) ^ (sizeof(Params) << 32) ^ (sizeof(ParamSpec) << 16) ^
-         sizeof(std::string);
-}
-
 /// Everything the core knows about one plugin. Plain data with static storage in the plugin.
 struct Descriptor {
   std::uint32_t abi_version = 0;      ///< RECEDE_ABI_VERSION the plugin was built against
   std::uint32_t descriptor_size = 0;  ///< sizeof(Descriptor) in the plugin
-  std::uint64_t layout = 0;           ///< layout_tag() in the plugin
+  std::uint64_t layout = 0;           ///< layout_tag() in the plugin (abi_layout.hpp)
   Kind kind = Kind::kPlanner;
   const char* name = "";         ///< unique within its kind, e.g. "direct", "mpc.tracking"
   const char* version = "";      ///< the plugin's own semantic version
@@ -62,21 +56,6 @@ struct PluginInfo {
   SchemaFn schema = nullptr;
   Factory create = nullptr;
 };
-
-inline constexpr Descriptor make_descriptor(const PluginInfo& info) noexcept {
-  Descriptor d;
-  d.abi_version = RECEDE_ABI_VERSION;
-  d.descriptor_size = sizeof(Descriptor);
-  d.layout = layout_tag();
-  d.kind = info.kind;
-  d.name = info.name;
-  d.version = info.version;
-  d.description = info.description;
-  d.capabilities = info.capabilities;
-  d.schema = info.schema;
-  d.create = info.create;
-  return d;
-}
 
 /// Owns an object made by a plugin and keeps its library loaded: the object is destroyed first,
 /// then the library reference is dropped. Move-only.

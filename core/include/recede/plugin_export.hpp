@@ -9,7 +9,7 @@
 // recede_plugin_ID (section "boostdll"), which the registry finds without loading the library.
 #include <boost/dll/alias.hpp>
 
-#include <recede/plugin.hpp>
+#include <recede/abi_layout.hpp>
 
 #define RECEDE_PLUGIN(ID, INFO)                                              \
   namespace recede_plugin_detail_##ID {                                      \

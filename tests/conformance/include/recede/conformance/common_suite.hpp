@@ -8,6 +8,7 @@
 #include <set>
 #include <unistd.h>
 
+#include <recede/abi_layout.hpp>
 #include <recede/conformance/harness.hpp>
 
 namespace recede::conformance {
