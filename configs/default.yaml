@@ -17,9 +17,12 @@ scene:
 
 task:
   start: [-0.7854, 0.0, 0.0, -1.5708, 0.0, 1.5708, 0.7854]   # a named SRDF state or 7 angles [rad]
-  goal: [1.0654, 0.6283, 0.0, -1.0472, 0.0, 1.5708, 0.7854]  # see configs/maps/map1.yaml
+  # The paper's goal collides (configs/maps/map1.yaml); this one keeps >= 1 cm from the box.
+  goal: [1.25, 0.6283, 0.0, -1.0472, 0.0, 1.5708, 0.7854]
 
-collision: {plugin: fcl, params: {padding_m: 0.0}}
+# Planning keeps 1 cm from obstacles, so the MPC's small deviation from the straight path
+# segments (< 2e-3 rad) cannot graze them; the validator checks the unpadded model.
+collision: {plugin: fcl, params: {padding_m: 0.01}}
 planner:
   plugin: best_of_k
   time_limit_s: 10.0

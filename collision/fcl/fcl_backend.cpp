@@ -125,7 +125,12 @@ struct FclChecker::Model {
   };
   std::vector<RobotGeom> robot_geoms;
   std::vector<ObstacleGeom> obstacles;
-  std::vector<std::pair<int, int>> self_pairs;  // indices into robot_geoms
+  std::vector<std::pair<int, int>> self_pairs;  // indices into self_geoms()
+  // Unpadded copies for self-collision when padding applies to obstacles only (empty otherwise).
+  std::vector<RobotGeom> unpadded_geoms;
+  const std::vector<RobotGeom>& self_geoms() const {
+    return unpadded_geoms.empty() ? robot_geoms : unpadded_geoms;
+  }
   JointVector joint_reach;                      // r_i, see joint_reach_m()
   double max_step_m = 0.0;
   explicit Model(const RobotModel& r) : robot(r) {}
@@ -136,6 +141,8 @@ struct FclChecker::Scratch {
   std::vector<fcl::CollisionObjectd> robot_objects;
   std::vector<fcl::CollisionObjectd> obstacle_objects;
   std::vector<Eigen::Vector3d> centers;
+  std::vector<fcl::CollisionObjectd> self_objects;  // only with separate unpadded geometry
+  std::vector<Eigen::Vector3d> self_centers;
   fcl::CollisionRequestd request;
   fcl::CollisionResultd result;
   fcl::DistanceRequestd distance_request{false, true};
@@ -148,6 +155,9 @@ struct FclChecker::Scratch {
     obstacle_objects.reserve(m.obstacles.size());
     for (const auto& o : m.obstacles) obstacle_objects.emplace_back(o.geometry, o.X_WO);
     centers.resize(m.robot_geoms.size());
+    self_objects.reserve(m.unpadded_geoms.size());
+    for (const auto& g : m.unpadded_geoms) self_objects.emplace_back(g.geometry);
+    self_centers.resize(m.unpadded_geoms.size());
     request.num_max_contacts = 1;
     request.enable_contact = false;
   }
@@ -187,17 +197,28 @@ FclChecker::FclChecker(const RobotModel& robot, const Scene& scene, const FclOpt
       Built b = make_geometry(g.shape, pad, options.occupancy_threshold, what);
       model->robot_geoms.push_back(
           {l, std::move(b.geometry), g.X_LG, b.center, b.radius, b.margin, g.name});
+      if (!options.self_padding && options.self_collision) {
+        Built u = make_geometry(g.shape, 0.0, options.occupancy_threshold, what);
+        model->unpadded_geoms.push_back(
+            {l, std::move(u.geometry), g.X_LG, u.center, u.radius, u.margin, g.name});
+      }
     }
   }
+  bool padded = false;
+  for (const auto& g : model->robot_geoms) padded = padded || g.margin > 0;
+  if (options.padding_m > 0) padded = true;
+  for (const auto& [name, pad] : options.link_padding_m) padded = padded || pad > 0;
+  if (!padded) model->unpadded_geoms.clear();
   for (const auto& o : scene.obstacles()) {
     Built b = make_geometry(o.shape, 0.0, options.occupancy_threshold, "obstacle '" + o.name + "'");
     model->obstacles.push_back(
         {std::move(b.geometry), to_fcl(o.X_WO), o.X_WO * b.center, b.radius, o.name});
   }
   if (options.self_collision) {
-    for (std::size_t i = 0; i < model->robot_geoms.size(); ++i)
-      for (std::size_t j = i + 1; j < model->robot_geoms.size(); ++j) {
-        const int a = model->robot_geoms[i].link, b = model->robot_geoms[j].link;
+    const auto& sg = model->self_geoms();
+    for (std::size_t i = 0; i < sg.size(); ++i)
+      for (std::size_t j = i + 1; j < sg.size(); ++j) {
+        const int a = sg[i].link, b = sg[j].link;
         if (a != b && !r.collision_allowed(a, b))
           model->self_pairs.emplace_back(static_cast<int>(i), static_cast<int>(j));
       }
@@ -296,13 +317,16 @@ bool FclChecker::in_collision(const JointVector& q) {
       if (pair_collides(s, s.robot_objects[i], s.obstacle_objects[o], g.margin)) return true;
     }
   }
+  const auto& sg = m.self_geoms();
+  auto& so = m.unpadded_geoms.empty() ? s.robot_objects : s.self_objects;
+  auto& sc = m.unpadded_geoms.empty() ? s.centers : s.self_centers;
+  if (!m.unpadded_geoms.empty())
+    for (std::size_t i = 0; i < sg.size(); ++i) place(s.X_WL, sg[i], so[i], sc[i]);
   for (const auto& [a, b] : m.self_pairs) {
     const auto ua = static_cast<std::size_t>(a), ub = static_cast<std::size_t>(b);
-    const double r = m.robot_geoms[ua].radius + m.robot_geoms[ub].radius;
-    if ((s.centers[ua] - s.centers[ub]).squaredNorm() > r * r) continue;
-    if (pair_collides(s, s.robot_objects[ua], s.robot_objects[ub],
-                      m.robot_geoms[ua].margin + m.robot_geoms[ub].margin))
-      return true;
+    const double r = sg[ua].radius + sg[ub].radius;
+    if ((sc[ua] - sc[ub]).squaredNorm() > r * r) continue;
+    if (pair_collides(s, so[ua], so[ub], sg[ua].margin + sg[ub].margin)) return true;
   }
   return false;
 }
@@ -342,12 +366,15 @@ DistanceResult FclChecker::distance(const JointVector& q) {
                nr + static_cast<int>(o), lb, g.margin);
     }
   }
+  const auto& sg = m.self_geoms();
+  auto& so = m.unpadded_geoms.empty() ? s.robot_objects : s.self_objects;
+  auto& sc = m.unpadded_geoms.empty() ? s.centers : s.self_centers;
+  if (!m.unpadded_geoms.empty())
+    for (std::size_t i = 0; i < sg.size(); ++i) place(s.X_WL, sg[i], so[i], sc[i]);
   for (const auto& [a, b] : m.self_pairs) {
     const auto ua = static_cast<std::size_t>(a), ub = static_cast<std::size_t>(b);
-    const double lb = (s.centers[ua] - s.centers[ub]).norm() - m.robot_geoms[ua].radius -
-                      m.robot_geoms[ub].radius;
-    consider(s.robot_objects[ua], s.robot_objects[ub], a, b, lb,
-             m.robot_geoms[ua].margin + m.robot_geoms[ub].margin);
+    const double lb = (sc[ua] - sc[ub]).norm() - sg[ua].radius - sg[ub].radius;
+    consider(so[ua], so[ub], a, b, lb, sg[ua].margin + sg[ub].margin);
   }
   return best;
 }

@@ -22,6 +22,9 @@ struct FclOptions {
   /// Extra margin per link name, added to padding_m [m] (names must exist in the robot).
   std::map<std::string, double> link_padding_m;
   bool self_collision = true;  ///< check non-allowed robot link pairs
+  /// Apply the padding to self-collision pairs too (default: padding is a margin to obstacles;
+  /// self-collision uses the unpadded geometry).
+  bool self_padding = false;
   bool use_meshes = true;      ///< robot mesh geometry as BVHs (else a mesh link is an error)
   /// Octree cells with occupancy probability >= this are obstacles; others (and unknown space)
   /// are free. In [0.5, 1).

@@ -13,6 +13,8 @@ recede::ParamSchema schema() {
          "safety margin around every robot body (primitives inflated, meshes by distance)");
   s.node("link_padding_m", "extra margin per link, {link_name: metres}, added to padding_m");
   s.boolean("self_collision", true, "check robot self-collision (non-allowed link pairs)");
+  s.boolean("self_padding", false,
+            "apply padding to self-collision pairs too (default: padding is a margin to obstacles)");
   s.boolean("use_meshes", true, "use mesh collision geometry of the robot as BVHs");
   s.real("occupancy_threshold", 0.5, "", 0.5, 0.999,
          "octree cells with occupancy probability >= this are obstacles");
@@ -25,6 +27,7 @@ std::unique_ptr<recede::PluginObject> create(const recede::Params& p, recede::Co
   recede::collision::FclOptions o;
   o.padding_m = p.get_real("padding_m");
   o.self_collision = p.get_bool("self_collision");
+  o.self_padding = p.get_bool("self_padding");
   o.use_meshes = p.get_bool("use_meshes");
   o.occupancy_threshold = p.get_real("occupancy_threshold");
   o.max_step_m = p.get_real("max_step_m");

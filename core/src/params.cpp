@@ -212,8 +212,8 @@ ParamValue convert(const ParamSpec& s, const ConfigNode& n, const std::string& p
       }
       case ParamType::kString:
         return n.scalar();
-      case ParamType::kPath:
-        return n.as_path().string();
+      case ParamType::kPath:  // an empty string means "not set"
+        return n.scalar().empty() ? std::string() : n.as_path().string();
       case ParamType::kChoice: {
         const std::string v = n.scalar();
         for (const auto& c : s.choices)

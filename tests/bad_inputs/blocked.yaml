@@ -1,5 +1,5 @@
 # A wall between start and goal: the straight segment collides, so `direct` must fail cleanly.
-extends: ../../configs/default.yaml
+extends: ../../configs/direct_scurve.yaml
 scene:
   plugin: scene_file
   params: {file: wall_scene.yaml}

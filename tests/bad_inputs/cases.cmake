@@ -13,7 +13,7 @@ recede_bad_input(missing_config 2 "nope\\.yaml.*cannot open file" run ${BAD}/nop
 recede_bad_input(malformed_yaml 2 "malformed\\.yaml:[0-9]+:[0-9]+: malformed YAML" validate ${BAD}/malformed.yaml)
 recede_bad_input(unknown_top_key 2 "unknown_key\\.yaml:[0-9]+:[0-9]+: key 'controler'.*did you mean 'controller'" validate ${BAD}/unknown_key.yaml)
 recede_bad_input(unknown_plugin 3 "unknown planner 'drect'.*available: .*direct.*did you mean 'direct'" validate ${DEFAULT} --set planner.plugin=drect)
-recede_bad_input(param_out_of_range 2 "<command line --set.*key 'planner.params.resolution_rad'.*out of range" validate ${DEFAULT} --set planner.params.resolution_rad=5)
+recede_bad_input(param_out_of_range 2 "<command line --set.*key 'collision.params.padding_m'.*parameter 'padding_m'.*out of range \\[0, 0.5\\] m" validate ${DEFAULT} --set collision.params.padding_m=5)
 recede_bad_input(param_wrong_type 2 "param_type\\.yaml:[0-9]+:[0-9]+: key 'controller.params.time_scale'.*parameter 'time_scale'.*expected a finite number" validate ${BAD}/param_type.yaml)
 recede_bad_input(param_unknown 2 "key 'collision.params.pading_m'.*did you mean 'padding_m'" validate ${DEFAULT} --set collision.params.pading_m=0.1)
 recede_bad_input(set_without_value 2 "--set expects KEY=VALUE" validate ${DEFAULT} --set planner.plugin)
