@@ -465,14 +465,20 @@ class OmplPlanner final : public Planner {
       planner->setup();
       if (o_.simplify) simplifier = std::make_unique<og::PathSimplifier>(si);
     }
-    ob::PlannerTerminationCondition ptc([&term] { return term.expired(); });
+    // OMPL checks its condition only between iterations or batches, and the simplifier and the
+    // fine re-check run after it: stop the search at 85 % of the budget so the whole plan() stays
+    // within its time limit (the conformance suite allows 10 %).
+    const auto search_over = [&term] {
+      return term.expired() || term.elapsed_s() >= 0.85 * term.time_limit_s();
+    };
+    ob::PlannerTerminationCondition ptc(search_over);
     ob::PlannerStatus status = o_.stop_at_first_solution
                                    ? planner->solve(ob::plannerOrTerminationCondition(
                                          ptc, ob::exactSolnPlannerTerminationCondition(pdef)))
                                    : planner->solve(ptc);
     r.message = std::string("OMPL ") + planner->getName() + ": " + status.asString();
     if (status != ob::PlannerStatus::EXACT_SOLUTION || !pdef->hasExactSolution()) {
-      r.status = term.expired() ? PlanStatus::kTimeout : PlanStatus::kInfeasible;
+      r.status = search_over() ? PlanStatus::kTimeout : PlanStatus::kInfeasible;
       if (status == ob::PlannerStatus::APPROXIMATE_SOLUTION) r.stats["approximate"] = 1.0;
       return r;
     }
