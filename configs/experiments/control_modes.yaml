@@ -7,9 +7,9 @@
 # Compare final_error_rad, final_speed_rad_s, simulator_events (torque_limit, torque_rate_limit,
 # *_limit) and validation in each metrics.json, and the tracking error of trajectory.csv against
 # a kinematic-simulator run of the same config (--set simulator.plugin=kinematic).
-# TODO(issue 7.4): switch planner/controller to the RRT + MPC pipeline and the paper's maps when
-# those land (planner: {plugin: rrt ...}, controller: {plugin: mpc.tracking ...}, scene: the maps);
-# until then this is configs/default.yaml's direct planner + scurve controller.
+# Not yet the paper's experiment: this runs the straight-line demo (direct planner, scurve
+# controller, configs/direct_scurve.yaml's scene). Running it on the paper's maps with RRT + MPC
+# (configs/maps/) is open work (issue 7, point 4; docs/status.md).
 schema: 1
 name: control_modes
 seed: 1
