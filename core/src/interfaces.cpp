@@ -8,6 +8,7 @@
 #include <recede/controller.hpp>
 #include <recede/planner.hpp>
 #include <recede/plugin.hpp>
+#include <recede/registry.hpp>
 #include <recede/scene_source.hpp>
 #include <recede/simulator.hpp>
 
@@ -74,6 +75,17 @@ const char* to_string(ControlStatus status) noexcept {
       return "failed";
   }
   return "?";
+}
+
+PluginPtr<Planner> Context::make_planner(std::string_view name, const ConfigNode& params) {
+  return Registry::instance().create<Planner>(Kind::kPlanner, name, params, *this);
+}
+PluginPtr<Controller> Context::make_controller(std::string_view name, const ConfigNode& params) {
+  return Registry::instance().create<Controller>(Kind::kController, name, params, *this);
+}
+PluginPtr<CollisionChecker> Context::make_collision(std::string_view name,
+                                                    const ConfigNode& params) {
+  return Registry::instance().create<CollisionChecker>(Kind::kCollision, name, params, *this);
 }
 
 std::mt19937_64 Context::make_rng(std::string_view stream) const {

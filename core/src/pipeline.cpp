@@ -53,16 +53,6 @@ class RunContext final : public Context {
   void set_scene(const Scene& scene) { scene_ = &scene; }
   std::uint64_t seed() const override { return seed_; }
   Logger& logger() override { return logger_; }
-  PluginPtr<Planner> make_planner(std::string_view name, const ConfigNode& params) override {
-    return Registry::instance().create<Planner>(Kind::kPlanner, name, params, *this);
-  }
-  PluginPtr<Controller> make_controller(std::string_view name, const ConfigNode& params) override {
-    return Registry::instance().create<Controller>(Kind::kController, name, params, *this);
-  }
-  PluginPtr<CollisionChecker> make_collision(std::string_view name,
-                                             const ConfigNode& params) override {
-    return Registry::instance().create<CollisionChecker>(Kind::kCollision, name, params, *this);
-  }
 
  private:
   const RobotModel& robot_;

@@ -29,15 +29,6 @@ class TestContext final : public Context {
   const Scene& scene() const override { return scene_; }
   std::uint64_t seed() const override { return 1; }
   Logger& logger() override { return logger_; }
-  PluginPtr<Planner> make_planner(std::string_view n, const ConfigNode& p) override {
-    return Registry::instance().create<Planner>(Kind::kPlanner, n, p, *this);
-  }
-  PluginPtr<Controller> make_controller(std::string_view n, const ConfigNode& p) override {
-    return Registry::instance().create<Controller>(Kind::kController, n, p, *this);
-  }
-  PluginPtr<CollisionChecker> make_collision(std::string_view n, const ConfigNode& p) override {
-    return Registry::instance().create<CollisionChecker>(Kind::kCollision, n, p, *this);
-  }
 
  private:
   struct NullLogger final : Logger {

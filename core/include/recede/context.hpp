@@ -38,12 +38,12 @@ class Context {
   /// users get independent, reproducible streams.
   std::mt19937_64 make_rng(std::string_view stream) const;
   virtual Logger& logger() = 0;
-  /// Creates another plugin by name; `params` is validated against its schema.
-  virtual PluginPtr<Planner> make_planner(std::string_view name, const ConfigNode& params) = 0;
-  virtual PluginPtr<Controller> make_controller(std::string_view name,
-                                                const ConfigNode& params) = 0;
+  /// Creates another plugin by name through the process registry (Registry::instance());
+  /// `params` is validated against its schema. Override only to create plugins differently.
+  virtual PluginPtr<Planner> make_planner(std::string_view name, const ConfigNode& params);
+  virtual PluginPtr<Controller> make_controller(std::string_view name, const ConfigNode& params);
   virtual PluginPtr<CollisionChecker> make_collision(std::string_view name,
-                                                     const ConfigNode& params) = 0;
+                                                     const ConfigNode& params);
 };
 
 }  // namespace recede

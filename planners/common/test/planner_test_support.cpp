@@ -111,17 +111,6 @@ void scan_plugins() {
 
 void TestLogger::log(LogLevel, std::string_view message) { lines.emplace_back(message); }
 
-PluginPtr<Planner> TestContext::make_planner(std::string_view name, const ConfigNode& params) {
-  return Registry::instance().create<Planner>(Kind::kPlanner, name, params, *this);
-}
-PluginPtr<Controller> TestContext::make_controller(std::string_view name,
-                                                   const ConfigNode& params) {
-  return Registry::instance().create<Controller>(Kind::kController, name, params, *this);
-}
-PluginPtr<CollisionChecker> TestContext::make_collision(std::string_view name,
-                                                        const ConfigNode& params) {
-  return Registry::instance().create<CollisionChecker>(Kind::kCollision, name, params, *this);
-}
 
 ConfigNode yaml(const std::string& text) {
   if (text.empty()) return ConfigNode::make_map(SourceMark{"<test>", 0, 0}, "params");

@@ -66,10 +66,6 @@ class TestContext final : public Context {
   const Scene& scene() const override { return scene_; }
   std::uint64_t seed() const override { return seed_; }
   Logger& logger() override { return logger_; }
-  PluginPtr<Planner> make_planner(std::string_view name, const ConfigNode& params) override;
-  PluginPtr<Controller> make_controller(std::string_view name, const ConfigNode& params) override;
-  PluginPtr<CollisionChecker> make_collision(std::string_view name,
-                                             const ConfigNode& params) override;
   TestLogger logger_;
 
  private:

@@ -108,16 +108,6 @@ class TestContext final : public Context {
   const Scene& scene() const override { return scene_; }
   std::uint64_t seed() const override { return seed_; }
   Logger& logger() override { return logger_; }
-  PluginPtr<Planner> make_planner(std::string_view name, const ConfigNode& params) override {
-    return Registry::instance().create<Planner>(Kind::kPlanner, name, params, *this);
-  }
-  PluginPtr<Controller> make_controller(std::string_view name, const ConfigNode& params) override {
-    return Registry::instance().create<Controller>(Kind::kController, name, params, *this);
-  }
-  PluginPtr<CollisionChecker> make_collision(std::string_view name,
-                                             const ConfigNode& params) override {
-    return Registry::instance().create<CollisionChecker>(Kind::kCollision, name, params, *this);
-  }
 
  private:
   const RobotModel& robot_;
