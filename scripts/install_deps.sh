@@ -8,6 +8,7 @@ PKGS=(
   liburdfdom-dev libtinyxml2-dev libassimp-dev libboost-dev libboost-filesystem-dev
   libsimbody-dev libyaml-cpp-dev libspdlog-dev libfmt-dev libcli11-dev
   nlohmann-json3-dev libsqlite3-dev libgtest-dev libgmock-dev libbenchmark-dev
+  ompl-demos python3-matplotlib slurm-wlm munge
 )
 missing=()
 for p in "${PKGS[@]}"; do
