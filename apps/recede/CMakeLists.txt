@@ -10,3 +10,10 @@ target_sources(recede PRIVATE bench.cpp)
 # `recede spherize` (collision/spheres): covering sphere models.
 target_sources(recede PRIVATE spherize.cpp)
 target_link_libraries(recede PRIVATE recede_spheres_model)
+# `recede bench EXPERIMENT.yaml` (sweep runner, SQLite + OMPL logs, shards, merge) and `recede report`.
+find_package(SQLite3 REQUIRED)
+target_sources(recede PRIVATE bench_db.cpp bench_sweep.cpp report.cpp)
+target_link_libraries(recede PRIVATE SQLite::SQLite3)
+target_compile_definitions(recede PRIVATE
+  RECEDE_REPORT_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/report/recede_report.py")
+install(FILES "${PROJECT_SOURCE_DIR}/scripts/report/recede_report.py" DESTINATION share/recede)

@@ -27,6 +27,8 @@
 #include <recede/robot_model.hpp>
 #include <recede/scene.hpp>
 
+#include "bench_common.hpp"
+
 #ifndef RECEDE_SOURCE_ROBOT_DIR
 #define RECEDE_SOURCE_ROBOT_DIR ""
 #endif
@@ -35,45 +37,9 @@ namespace recede::cli {
 
 namespace fs = std::filesystem;
 
-namespace {
+namespace bench_detail {
 
-struct BenchProblem {
-  fs::path file;
-  std::string family;
-  std::string name;  ///< file stem, e.g. box_0001
-  JointVector start, goal;
-  Scene scene;
-};
-
-/// Warnings and errors only; plugins' info lines would drown the progress output.
-class QuietLogger final : public Logger {
- public:
-  void log(LogLevel level, std::string_view message) override {
-    if (level < LogLevel::kWarning) return;
-    std::cerr << "[recede " << (level == LogLevel::kWarning ? "warning" : "error") << "] "
-              << message << "\n";
-  }
-};
-
-class BenchContext final : public Context {
- public:
-  BenchContext(const RobotModel& robot, const Scene& scene, std::uint64_t seed, Logger& logger)
-      : robot_(robot), scene_(scene), seed_(seed), logger_(logger) {}
-  const RobotModel& robot() const override { return robot_; }
-  const Scene& scene() const override { return scene_; }
-  std::uint64_t seed() const override { return seed_; }
-  Logger& logger() override { return logger_; }
-
- private:
-  const RobotModel& robot_;
-  const Scene& scene_;
-  std::uint64_t seed_;
-  Logger& logger_;
-};
-
-[[noreturn]] void usage_error(const std::string& message) {
-  throw Error("bench: " + message, ExitCode::kUsage);
-}
+void usage_error(const std::string& message) { throw Error("bench: " + message, ExitCode::kUsage); }
 
 /// "" -> empty map; an existing file -> its YAML; else the text as inline YAML. Must be a map.
 ConfigNode params_arg(const std::string& text, const std::string& option) {
@@ -167,11 +133,6 @@ std::string limit_class(const JointVector& q, const JointLimits& lim, double tol
   return cls;
 }
 
-struct Verdict {
-  bool ok = false;
-  std::string note;
-};
-
 /// The independent check of a returned path: endpoints, limits, and every edge sampled so that no
 /// joint moves more than resolution_rad between in_collision calls (endpoints included).
 Verdict validate_path(const Path& path, const JointVector& start, const JointVector& goal,
@@ -210,6 +171,49 @@ Verdict validate_path(const Path& path, const JointVector& start, const JointVec
   }
   return {true, ""};
 }
+
+std::vector<BenchProblem> find_problems(const fs::path& dir, int dof) {
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::recursive_directory_iterator(dir)) {
+    if (!entry.is_regular_file()) continue;
+    const std::string ext = entry.path().extension().string();
+    if (ext == ".yaml" || ext == ".yml") files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  std::vector<BenchProblem> problems;
+  for (const auto& f : files)
+    if (auto p = read_problem(f, dof)) problems.push_back(std::move(*p));
+  return problems;
+}
+
+RobotModel load_reference_robot(const std::string& urdf, const std::string& srdf,
+                                const std::string& limits,
+                                const std::vector<std::string>& package_paths,
+                                const fs::path& problems_dir) {
+  std::error_code ec;
+  RobotLoadOptions ro;
+  ro.urdf = urdf.empty() ? default_reference_urdf(problems_dir) : fs::path(urdf);
+  if (ro.urdf.empty())
+    usage_error(
+        "no reference robot: give --robot-urdf (no panda_reference/panda.urdf found next "
+        "to '" +
+        problems_dir.string() + "' or its parents)");
+  if (!srdf.empty()) {
+    ro.srdf = srdf;
+  } else if (fs::is_regular_file(ro.urdf.parent_path() / "panda.srdf", ec)) {
+    ro.srdf = ro.urdf.parent_path() / "panda.srdf";
+  }
+  ro.limits = limits.empty() ? fs::path(RECEDE_SOURCE_ROBOT_DIR) / "limits.yaml" : fs::path(limits);
+  for (const auto& p : package_paths) ro.package_paths.emplace_back(p);
+  ro.package_paths.push_back(ro.urdf.parent_path());
+  return RobotModel::load(ro);
+}
+
+}  // namespace bench_detail
+
+namespace {
+
+using namespace bench_detail;
 
 struct RunRow {
   std::string family, problem, planner_status, validator_ok, validator_note, endpoint_limits;
@@ -290,24 +294,8 @@ int bench(const BenchArgs& args) {
     usage_error("problem folder '" + args.problems_dir + "' is not a directory");
 
   // ---- reference robot ----
-  RobotLoadOptions ro;
-  ro.urdf = args.robot_urdf.empty() ? default_reference_urdf(args.problems_dir)
-                                    : fs::path(args.robot_urdf);
-  if (ro.urdf.empty())
-    usage_error(
-        "no reference robot: give --robot-urdf (no panda_reference/panda.urdf found next "
-        "to '" +
-        args.problems_dir + "' or its parents)");
-  if (!args.robot_srdf.empty()) {
-    ro.srdf = args.robot_srdf;
-  } else if (fs::is_regular_file(ro.urdf.parent_path() / "panda.srdf", ec)) {
-    ro.srdf = ro.urdf.parent_path() / "panda.srdf";
-  }
-  ro.limits = args.robot_limits.empty() ? fs::path(RECEDE_SOURCE_ROBOT_DIR) / "limits.yaml"
-                                        : fs::path(args.robot_limits);
-  for (const auto& p : args.package_paths) ro.package_paths.emplace_back(p);
-  ro.package_paths.push_back(ro.urdf.parent_path());
-  const RobotModel robot = RobotModel::load(ro);
+  const RobotModel robot = load_reference_robot(args.robot_urdf, args.robot_srdf, args.robot_limits,
+                                                args.package_paths, args.problems_dir);
   const JointLimits& limits = robot.limits();
   const double tol = args.limit_tolerance_rad;
   // The planner's limits: position bounds widened by the tolerance (MBM goals lie ON limits).
@@ -316,16 +304,7 @@ int bench(const BenchArgs& args) {
                                    limits.acceleration(), limits.jerk(), limits.effort());
 
   // ---- problems ----
-  std::vector<fs::path> files;
-  for (const auto& entry : fs::recursive_directory_iterator(args.problems_dir)) {
-    if (!entry.is_regular_file()) continue;
-    const std::string ext = entry.path().extension().string();
-    if (ext == ".yaml" || ext == ".yml") files.push_back(entry.path());
-  }
-  std::sort(files.begin(), files.end());
-  std::vector<BenchProblem> problems;
-  for (const auto& f : files)
-    if (auto p = read_problem(f, robot.dof())) problems.push_back(std::move(*p));
+  std::vector<BenchProblem> problems = find_problems(args.problems_dir, robot.dof());
   if (problems.empty())
     usage_error("no MotionBenchMaker problem files (*.yaml with family/start/goal) under '" +
                 args.problems_dir + "'");
@@ -508,7 +487,9 @@ int bench(const BenchArgs& args) {
      << ",\n  \"collision\": " << json_string(args.collision)
      << ",\n  \"collision_params\": " << json_string(collision_params.to_yaml())
      << ",\n  \"validator\": {\"plugin\": \"fcl\", \"use_meshes\": true, \"robot_urdf\": "
-     << json_string(ro.urdf.string())
+     << json_string((args.robot_urdf.empty() ? default_reference_urdf(args.problems_dir)
+                                             : fs::path(args.robot_urdf))
+                        .string())
      << ", \"resolution_rad\": " << json_num(args.validate_resolution_rad)
      << ", \"limit_tolerance_rad\": " << json_num(tol)
      << "},\n  \"runs_per_problem\": " << args.runs

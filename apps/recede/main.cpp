@@ -8,6 +8,8 @@
 #include <recede/version.hpp>
 
 #include "bench.hpp"
+#include "bench_sweep.hpp"
+#include "report.hpp"
 #include "commands.hpp"
 #include "conformance.hpp"
 #include "spherize.hpp"
@@ -70,19 +72,22 @@ int main(int argc, char** argv) {
   experiment->add_option("--seed", exp.seed, "random seed (overrides the config)");
 
   recede::cli::BenchArgs bench_args;
+  recede::cli::SweepArgs sweep_args;
   auto* bench = app.add_subcommand(
-      "bench", "run a planner on every MotionBenchMaker problem of a folder, validate each path");
-  bench->add_option("problems", bench_args.problems_dir, "folder of MBM problem YAML files")
-      ->required();
-  bench->add_option("--planner", bench_args.planner, "planner plugin")->required();
+      "bench",
+      "a planner on every MotionBenchMaker problem of a folder (validated), or a sweep: "
+      "`bench EXPERIMENT.yaml --out DIR [--shard I/N]`; `bench merge OUT.db IN.db...`");
+  bench->add_option("problems", bench_args.problems_dir,
+                    "folder of MBM problem YAML files, or an experiment YAML (sweep)");
+  bench->add_option("--planner", bench_args.planner, "planner plugin (folder mode)");
   bench->add_option("--planner-params", bench_args.planner_params, "YAML file or inline map");
   bench->add_option("--collision", bench_args.collision, "planner's collision plugin (fcl)");
   bench->add_option("--collision-params", bench_args.collision_params, "YAML file or inline map");
   bench->add_option("--runs", bench_args.runs, "runs per problem, seeds SEED..SEED+R-1");
   bench->add_option("--time-limit", bench_args.time_limit_s, "planning time limit per run [s]");
   bench->add_option("--seed", bench_args.seed, "first seed (default 1)");
-  bench->add_option("--out", bench_args.out_dir, "output folder (runs.csv, summary.csv/json)")
-      ->required();
+  bench->add_option("--out", bench_args.out_dir,
+                    "output folder (runs.csv, summary.csv/json; sweep: results.db, ompl_logs/)");
   bench->add_option("--robot-urdf", bench_args.robot_urdf, "reference robot URDF");
   bench->add_option("--robot-srdf", bench_args.robot_srdf, "reference robot SRDF");
   bench->add_option("--robot-limits", bench_args.robot_limits, "limits.yaml");
@@ -92,6 +97,22 @@ int main(int argc, char** argv) {
   bench->add_option("--validate-resolution-rad", bench_args.validate_resolution_rad,
                     "validator edge resolution [rad] (<= 0.005)");
   bench->add_option("--plugin-path", bench_args.plugin_paths, "extra plugin folder");
+  bench->add_option("--shard", sweep_args.shard, "sweep: run shard I of N (1 <= I <= N)");
+  bench->add_option("--max-runs", sweep_args.max_runs,
+                    "sweep: stop after this many new runs (rerun to resume)");
+  recede::cli::MergeArgs merge_args;
+  auto* bench_merge = bench->add_subcommand("merge", "combine sweep shard databases");
+  bench_merge->add_option("out", merge_args.out_db, "output database")->required();
+  bench_merge->add_option("inputs", merge_args.inputs, "shard databases")->required();
+  bench_merge->add_option("--ompl-logs", merge_args.ompl_logs_dir,
+                          "also write OMPL benchmark logs here");
+
+  recede::cli::ReportArgs report_args;
+  auto* report = app.add_subcommand(
+      "report", "plots (PNG + SVG) and index.html from a run, p2p, bench or sweep folder");
+  report->add_option("input", report_args.inputs,
+                     "run / experiment / bench folders (repeatable)")->required();
+  report->add_option("--out", report_args.out_dir, "output folder")->required();
 
   recede::cli::SpherizeArgs sph;
   auto* spherize =
@@ -130,7 +151,33 @@ int main(int argc, char** argv) {
     if (*conformance) return recede::cli::conformance(conf);
     if (*validate_traj) return recede::cli::validate_trajectory(vt);
     if (*spherize) return recede::cli::spherize(sph);
-    if (*bench) return recede::cli::bench(bench_args);
+    if (*bench) {
+      if (*bench_merge) return recede::cli::bench_merge(merge_args);
+      if (bench_args.problems_dir.empty())
+        throw recede::Error("bench: give a problem folder or an experiment YAML",
+                            recede::ExitCode::kUsage);
+      if (recede::cli::is_experiment_file(bench_args.problems_dir)) {
+        if (!bench_args.planner.empty())
+          throw recede::Error(
+              "bench: --planner applies to a problem folder; a sweep names its pipelines in "
+              "the experiment file",
+              recede::ExitCode::kUsage);
+        sweep_args.experiment = bench_args.problems_dir;
+        sweep_args.out_dir = bench_args.out_dir;
+        sweep_args.plugin_paths = bench_args.plugin_paths;
+        return recede::cli::bench_sweep(sweep_args);
+      }
+      if (bench_args.planner.empty())
+        throw recede::Error("bench: --planner is required with a problem folder",
+                            recede::ExitCode::kUsage);
+      if (bench_args.out_dir.empty())
+        throw recede::Error("bench: --out DIR is required", recede::ExitCode::kUsage);
+      if (!sweep_args.shard.empty() || sweep_args.max_runs != 0)
+        throw recede::Error("bench: --shard and --max-runs apply to a sweep (an experiment YAML)",
+                            recede::ExitCode::kUsage);
+      return recede::cli::bench(bench_args);
+    }
+    if (*report) return recede::cli::report(report_args);
     if (*experiment) return recede::cli::experiment(exp);
   } catch (const recede::Error& e) {
     std::cerr << "recede: error: " << e.what() << "\n";

@@ -19,3 +19,17 @@ recede_bench_bad(unknown_planner 3 "unknown planner 'rrrt'" ${P} --planner rrrt)
 recede_bench_bad(unknown_collision 3 "unknown collision 'fclx'" ${P} --planner rrt --collision fclx)
 recede_bench_bad(zero_runs 2 "--runs must be at least 1" ${P} --planner rrt --runs 0)
 recede_bench_bad(zero_time 2 "--time-limit must be a positive" ${P} --planner rrt --time-limit 0)
+
+# The sweep runner (`recede bench EXPERIMENT.yaml`): resume, OMPL log format through Debian's
+# ompl_benchmark_statistics, shards + merge == one process, bad input, the xargs route, and a
+# single-node Slurm array (SKIP where Slurm cannot run). Debian's Python (matplotlib, sqlite3).
+find_program(RECEDE_DEBIAN_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(RECEDE_DEBIAN_PYTHON)
+  foreach(case resume ompl_stats shards bad_input xargs slurm)
+    add_test(NAME bench.sweep.${case}
+      COMMAND ${RECEDE_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.py ${case}
+              $<TARGET_FILE:recede> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/sweep_${case})
+    set_tests_properties(bench.sweep.${case} PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 170)
+  endforeach()
+  set_tests_properties(bench.sweep.slurm PROPERTIES TIMEOUT 100 RUN_SERIAL TRUE)
+endif()
