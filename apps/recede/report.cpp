@@ -1,14 +1,25 @@
 // `recede report`: checks its inputs, then runs the matplotlib script (report.hpp).
 #include "report.hpp"
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <string>
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <recede/error.hpp>
+#include <recede/collision.hpp>
+#include <recede/config.hpp>
+#include <recede/context.hpp>
+#include <recede/registry.hpp>
+#include <recede/robot_model.hpp>
+#include <recede/scene.hpp>
+#include <recede/scene_source.hpp>
+#include <recede/trajectory.hpp>
+
+#include "bench_common.hpp"
 
 #ifndef RECEDE_REPORT_SCRIPT
 #define RECEDE_REPORT_SCRIPT ""
@@ -37,6 +48,80 @@ fs::path find_script() {
   throw Error("report: scripts/report/recede_report.py not found (set RECEDE_REPORT_SCRIPT)");
 }
 
+class ReportContext final : public Context {
+ public:
+  explicit ReportContext(const RobotModel& robot) : robot_(robot) {}
+  const RobotModel& robot() const override { return robot_; }
+  const Scene& scene() const override { return scene_; }
+  void set_scene(Scene scene) { scene_ = std::move(scene); }
+  std::uint64_t seed() const override { return 1; }
+  Logger& logger() override { return logger_; }
+
+ private:
+  const RobotModel& robot_;
+  Scene scene_;
+  bench_detail::QuietLogger logger_;
+};
+
+/// Clearance along a run's executed trajectory: a fresh `fcl` (the run's validation parameters)
+/// on the run's robot and scene (config.resolved.yaml), distance every `stride_s`. Writes
+/// t_s,clearance_m; returns false (and says why) when the run folder lacks what is needed.
+bool write_clearance(const fs::path& run_dir, const fs::path& csv, double stride_s) {
+  std::error_code ec;
+  const fs::path cfg = run_dir / "config.resolved.yaml";
+  if (!fs::is_regular_file(cfg, ec) || !fs::is_regular_file(run_dir / "trajectory.csv", ec))
+    return false;
+  const ConfigNode config = load_config(cfg);
+  std::vector<fs::path> plugin_paths;
+  if (const ConfigNode* pp = config.find("plugin_paths"))
+    for (const auto& e : pp->elements()) plugin_paths.push_back(e.as_path());
+  Registry::instance().scan(plugin_paths);
+  const ConfigNode& r = config.at("robot");
+  RobotLoadOptions o;
+  o.urdf = r.at("urdf").as_path();
+  if (const ConfigNode* l = r.find("limits"); l && !l->is_null() && !l->scalar().empty())
+    o.limits = l->as_path();
+  if (const ConfigNode* x = r.find("srdf"); x && !x->is_null() && !x->scalar().empty())
+    o.srdf = x->as_path();
+  if (const ConfigNode* pp = r.find("package_paths"); pp && pp->is_sequence())
+    for (const auto& e : pp->elements()) o.package_paths.push_back(e.as_path());
+  const RobotModel robot = RobotModel::load(o);
+  ReportContext context(robot);
+  if (const ConfigNode* sc = config.find("scene"); sc != nullptr && !sc->is_null()) {
+    if (sc->has("obstacles")) {
+      context.set_scene(Scene(parse_obstacles(sc->at("obstacles"))));
+    } else {
+      const ConfigNode params = sc->has("params") ? sc->at("params") : ConfigNode();
+      auto source = Registry::instance().create<SceneSource>(
+          Kind::kScene, sc->at("plugin").scalar(), params, context);
+      context.set_scene(source->load());
+    }
+  }
+  ConfigNode fcl_params = ConfigNode::make_map(config.mark(), "validation.collision.params");
+  if (const ConfigNode* v = config.find("validation"))
+    if (const ConfigNode* c = v->find("collision"))
+      if (c->has("params") && (!c->has("plugin") || c->at("plugin").scalar() == "fcl"))
+        fcl_params = c->at("params");
+  auto checker =
+      Registry::instance().create<CollisionChecker>(Kind::kCollision, "fcl", fcl_params, context);
+  const Trajectory traj = read_trajectory_csv(run_dir / "trajectory.csv", robot.dof());
+  std::ofstream out(csv);
+  if (!out) throw Error("report: cannot write " + csv.string(), ExitCode::kError);
+  out << "t_s,clearance_m,in_collision\n";
+  double next_t = -1e300;
+  for (std::size_t i = 0; i < traj.size(); ++i) {
+    if (traj[i].t_s < next_t && i + 1 != traj.size()) continue;
+    next_t = traj[i].t_s + stride_s;
+    const double d = checker->distance(traj[i].q).distance_m;
+    out << traj[i].t_s << ",";
+    if (std::isfinite(d)) out << d;
+    // A distance <= 0 is cross-checked: FCL 0.7's libccd distance occasionally returns 0 for a
+    // configuration its collision query finds free; the plot marks those samples.
+    out << "," << (d <= 0.0 ? (checker->in_collision(traj[i].q) ? 1 : 0) : 0) << "\n";
+  }
+  return true;
+}
+
 }  // namespace
 
 int report(const ReportArgs& args) {
@@ -49,6 +134,14 @@ int report(const ReportArgs& args) {
   // usually lacks matplotlib.
   const std::string python = fs::exists("/usr/bin/python3", ec) ? "/usr/bin/python3" : "python3";
   std::vector<std::string> argv_s{python, script.string(), "--out", args.out_dir};
+  fs::create_directories(fs::path(args.out_dir) / "data");
+  for (std::size_t i = 0; i < args.inputs.size(); ++i) {
+    const fs::path csv = fs::path(args.out_dir) / "data" / (std::to_string(i) + "_clearance.csv");
+    if (fs::is_directory(args.inputs[i], ec) && write_clearance(args.inputs[i], csv, 0.01)) {
+      argv_s.push_back("--clearance");
+      argv_s.push_back(std::to_string(i) + "=" + csv.string());
+    }
+  }
   for (const std::string& in : args.inputs) argv_s.push_back(in);
   std::vector<char*> argv;
   for (std::string& s : argv_s) argv.push_back(s.data());

@@ -138,7 +138,9 @@ def report_run(d, label, out, figures, tables, clearance_csv):
             ax.set_ylim(-1.15 * m - 1e-9, 1.15 * m + 1e-9)
         ax.set_ylabel("%s [%s]" % (kind, UNITS[kind]))
         ax.set_title({"q": "position", "qd": "velocity", "qdd": "acceleration",
-                      "jerk": "jerk"}[kind] + (" (dashed: limits)" if limits else ""))
+                      "jerk": "jerk"}[kind] + (" (dashed: limits)" if kind == "q" and limits else
+                                               " (limits off scale: see utilisation)" if limits
+                                               else ""))
         ax.grid(alpha=0.3)
     for ax in axes[1]:
         ax.set_xlabel("time [s]")
@@ -182,8 +184,23 @@ def report_run(d, label, out, figures, tables, clearance_csv):
         ct = [float(r["t_s"]) for r in cr]
         cd = [fnum(r["clearance_m"]) for r in cr]
         fig, ax = plt.subplots()
-        ax.plot(ct, [c * 1000 if c is not None else float("nan") for c in cd])
+        ax.plot(ct, [c * 1000 if c is not None else float("nan") for c in cd], label="distance")
         ax.axhline(0.0, color="r", lw=0.8)
+        odd = [(x, c) for x, c, r in zip(ct, cd, cr) if c is not None and c <= 0 and
+               r.get("in_collision") == "0"]
+        hit = [(x, c) for x, c, r in zip(ct, cd, cr) if r.get("in_collision") == "1"]
+        if odd:
+            ax.plot([x for x, _ in odd], [c * 1000 for _, c in odd], "o", mfc="none", color="orange",
+                    label="distance <= 0 but in_collision false (%d samples; FCL/libccd)" % len(odd))
+        if hit:
+            ax.plot([x for x, _ in hit], [c * 1000 for _, c in hit], "rx", label="in collision")
+        if odd or hit:
+            ax.legend(fontsize=8)
+        free = [c for c, r in zip(cd, cr) if c is not None and (c > 0 or r.get("in_collision") != "1")]
+        tables.append(("%s: clearance (fresh fcl every 10 ms)" % label, ["quantity", "value"], [
+            ["samples", len(cr)], ["min distance [m]", min(cd_ for cd_ in cd if cd_ is not None)],
+            ["min distance > 0 [m]", min((c for c in free if c > 0), default=None)],
+            ["samples in collision", len(hit)], ["distance <= 0 but free", len(odd)]]))
         ax.set_xlabel("time [s]")
         ax.set_ylabel("clearance [mm]")
         ax.set_title("%s: distance to the nearest obstacle along the path (fresh fcl)" % label)

@@ -33,3 +33,11 @@ if(RECEDE_DEBIAN_PYTHON)
   endforeach()
   set_tests_properties(bench.sweep.slurm PROPERTIES TIMEOUT 100 RUN_SERIAL TRUE)
 endif()
+
+# `recede report`: figures of a run, p2p, sweep and run-comparison folder are valid PNG/SVG.
+if(RECEDE_DEBIAN_PYTHON)
+  add_test(NAME bench.report
+    COMMAND ${RECEDE_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/report_test.py
+            $<TARGET_FILE:recede> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/report)
+  set_tests_properties(bench.report PROPERTIES TIMEOUT 120)
+endif()
