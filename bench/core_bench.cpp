@@ -61,24 +61,46 @@ recede::Scene ten_boxes() {
   return recede::Scene(obs);
 }
 
+// Arg 0: recede's GJK/EPA narrow phase (the default), arg 1: FCL's libccd (the baseline).
+recede::collision::FclOptions narrow(const benchmark::State& state) {
+  recede::collision::FclOptions o;
+  o.narrow_phase = state.range(0) == 0 ? recede::collision::FclOptions::NarrowPhase::kGjk
+                                       : recede::collision::FclOptions::NarrowPhase::kFcl;
+  return o;
+}
+
 void BM_FclInCollision10Boxes(benchmark::State& state) {
   const recede::RobotModel m = panda();
-  recede::collision::FclChecker checker(m, ten_boxes(), {});
+  recede::collision::FclChecker checker(m, ten_boxes(), narrow(state));
   const auto qs = configurations(m, 1024);
   std::size_t i = 0, hits = 0;
   for (auto _ : state) hits += checker.in_collision(qs[i++ & 1023]) ? 1 : 0;
   state.counters["collision_fraction"] = static_cast<double>(hits) / static_cast<double>(i);
 }
-BENCHMARK(BM_FclInCollision10Boxes);
+BENCHMARK(BM_FclInCollision10Boxes)->ArgName("fcl_narrow_phase")->Arg(0)->Arg(1);
+
+// Scene pairs only (no self-collision): every configuration reaches the obstacle narrow phase
+// instead of exiting at the first self-collision.
+void BM_FclInCollision10BoxesSceneOnly(benchmark::State& state) {
+  const recede::RobotModel m = panda();
+  auto o = narrow(state);
+  o.self_collision = false;
+  recede::collision::FclChecker checker(m, ten_boxes(), o);
+  const auto qs = configurations(m, 1024);
+  std::size_t i = 0, hits = 0;
+  for (auto _ : state) hits += checker.in_collision(qs[i++ & 1023]) ? 1 : 0;
+  state.counters["collision_fraction"] = static_cast<double>(hits) / static_cast<double>(i);
+}
+BENCHMARK(BM_FclInCollision10BoxesSceneOnly)->ArgName("fcl_narrow_phase")->Arg(0)->Arg(1);
 
 void BM_FclDistance10Boxes(benchmark::State& state) {
   const recede::RobotModel m = panda();
-  recede::collision::FclChecker checker(m, ten_boxes(), {});
+  recede::collision::FclChecker checker(m, ten_boxes(), narrow(state));
   const auto qs = configurations(m, 1024);
   std::size_t i = 0;
   for (auto _ : state) benchmark::DoNotOptimize(checker.distance(qs[i++ & 1023]).distance_m);
 }
-BENCHMARK(BM_FclDistance10Boxes);
+BENCHMARK(BM_FclDistance10Boxes)->ArgName("fcl_narrow_phase")->Arg(0)->Arg(1);
 
 }  // namespace
 

@@ -1,5 +1,5 @@
 # collision: fcl — FCL 0.7 backend (library) + its thin plugin module.
-add_library(recede_fcl_backend STATIC fcl_backend.cpp)
+add_library(recede_fcl_backend STATIC fcl_backend.cpp convex.cpp)
 target_include_directories(recede_fcl_backend PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(recede_fcl_backend PUBLIC recede_core PRIVATE fcl recede_mesh recede_octomap_io
                       recede_warnings)
@@ -17,4 +17,7 @@ if(RECEDE_BUILD_TESTS)
   target_link_libraries(recede_fcl_alloc_test PRIVATE recede_fcl_backend GTest::gtest_main)
   target_compile_definitions(recede_fcl_alloc_test PRIVATE RECEDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(recede_fcl_alloc_test DISCOVERY_TIMEOUT 60)
+  add_executable(recede_convex_test test/convex_test.cpp)
+  target_link_libraries(recede_convex_test PRIVATE recede_fcl_backend fcl GTest::gtest_main)
+  gtest_discover_tests(recede_convex_test DISCOVERY_TIMEOUT 60)
 endif()

@@ -3,12 +3,15 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 #include <fcl/fcl.h>
 
 #include <recede/collision/mesh.hpp>
 #include <recede/error.hpp>
 #include <recede/octomap/octree_io.hpp>
+
+#include "convex.hpp"
 
 namespace recede::collision {
 
@@ -20,6 +23,7 @@ using Geometry = std::shared_ptr<fcl::CollisionGeometryd>;
 /// the part of the padding not built into the geometry (meshes: checked by distance).
 struct Built {
   Geometry geometry;
+  std::optional<convex::Convex> convex;  ///< primitives: the same shape for the GJK narrow phase
   Eigen::Vector3d center = Eigen::Vector3d::Zero();
   double radius = 0.0;  ///< < 0: the shape is empty (an octree without occupied cells)
   double margin = 0.0;
@@ -33,19 +37,23 @@ Built make_geometry(const Shape& shape, double padding, double occupancy_thresho
       b.geometry = std::make_shared<fcl::Boxd>(
           shape.size.x() + 2 * padding, shape.size.y() + 2 * padding, shape.size.z() + 2 * padding);
       b.radius = 0.5 * shape.size.norm() + std::sqrt(3.0) * padding;
+      b.convex = convex::Convex::box(shape.size + Eigen::Vector3d::Constant(2 * padding));
       return b;
     case ShapeType::kSphere:
       b.geometry = std::make_shared<fcl::Sphered>(shape.radius + padding);
       b.radius = shape.radius + padding;
+      b.convex = convex::Convex::sphere(shape.radius + padding);
       return b;
     case ShapeType::kCylinder:
       b.geometry =
           std::make_shared<fcl::Cylinderd>(shape.radius + padding, shape.length + 2 * padding);
       b.radius = std::hypot(shape.radius + padding, 0.5 * shape.length + padding);
+      b.convex = convex::Convex::cylinder(shape.radius + padding, shape.length + 2 * padding);
       return b;
     case ShapeType::kCapsule:
       b.geometry = std::make_shared<fcl::Capsuled>(shape.radius + padding, shape.length);
       b.radius = 0.5 * shape.length + shape.radius + padding;
+      b.convex = convex::Convex::capsule(shape.radius + padding, shape.length);
       return b;
     case ShapeType::kMesh: {
       const TriangleMesh mesh = load_mesh(shape.file, shape.scale);
@@ -115,6 +123,7 @@ struct FclChecker::Model {
     double radius;             // bounding-sphere radius incl. padding
     double margin;             // padding not built into the geometry (meshes)
     std::string name;
+    std::optional<convex::Convex> convex;  // primitives with the GJK narrow phase
   };
   struct ObstacleGeom {
     Geometry geometry;
@@ -122,6 +131,8 @@ struct FclChecker::Model {
     Eigen::Vector3d center;  // bounding-sphere centre, world frame
     double radius;           // < 0: nothing to hit
     std::string name;
+    std::optional<convex::Convex> convex;  // primitives with the GJK narrow phase
+    Pose X_WO_pose;
   };
   std::vector<RobotGeom> robot_geoms;
   std::vector<ObstacleGeom> obstacles;
@@ -131,13 +142,15 @@ struct FclChecker::Model {
   const std::vector<RobotGeom>& self_geoms() const {
     return unpadded_geoms.empty() ? robot_geoms : unpadded_geoms;
   }
-  JointVector joint_reach;                      // r_i, see joint_reach_m()
+  JointVector joint_reach;  // r_i, see joint_reach_m()
   double max_step_m = 0.0;
   explicit Model(const RobotModel& r) : robot(r) {}
 };
 
 struct FclChecker::Scratch {
   std::vector<Pose> X_WL;
+  std::vector<Pose> X_WG;       // robot geometries' poses (GJK pairs)
+  std::vector<Pose> X_WG_self;  // unpadded self-collision copies' poses
   std::vector<fcl::CollisionObjectd> robot_objects;
   std::vector<fcl::CollisionObjectd> obstacle_objects;
   std::vector<Eigen::Vector3d> centers;
@@ -155,6 +168,8 @@ struct FclChecker::Scratch {
     obstacle_objects.reserve(m.obstacles.size());
     for (const auto& o : m.obstacles) obstacle_objects.emplace_back(o.geometry, o.X_WO);
     centers.resize(m.robot_geoms.size());
+    X_WG.resize(m.robot_geoms.size());
+    X_WG_self.resize(m.unpadded_geoms.size());
     self_objects.reserve(m.unpadded_geoms.size());
     for (const auto& g : m.unpadded_geoms) self_objects.emplace_back(g.geometry);
     self_centers.resize(m.unpadded_geoms.size());
@@ -173,6 +188,7 @@ FclChecker::FclChecker(const RobotModel& robot, const Scene& scene, const FclOpt
   auto model = std::make_shared<Model>(robot);
   const RobotModel& r = model->robot;
   model->max_step_m = options.max_step_m;
+  const bool gjk = options.narrow_phase == FclOptions::NarrowPhase::kGjk;
   for (const auto& [name, pad] : options.link_padding_m) {
     if (r.link_index(name) < 0)
       throw ConfigError("fcl: link_padding_m names link '" + name + "', which the robot lacks",
@@ -195,12 +211,12 @@ FclChecker::FclChecker(const RobotModel& robot, const Scene& scene, const FclOpt
                               "' not found (set robot.package_paths or RECEDE_PACKAGE_PATH)",
                           {r.urdf_path().string(), link.urdf_line, 0});
       Built b = make_geometry(g.shape, pad, options.occupancy_threshold, what);
-      model->robot_geoms.push_back(
-          {l, std::move(b.geometry), g.X_LG, b.center, b.radius, b.margin, g.name});
+      model->robot_geoms.push_back({l, std::move(b.geometry), g.X_LG, b.center, b.radius, b.margin,
+                                    g.name, gjk ? b.convex : std::nullopt});
       if (!options.self_padding && options.self_collision) {
         Built u = make_geometry(g.shape, 0.0, options.occupancy_threshold, what);
-        model->unpadded_geoms.push_back(
-            {l, std::move(u.geometry), g.X_LG, u.center, u.radius, u.margin, g.name});
+        model->unpadded_geoms.push_back({l, std::move(u.geometry), g.X_LG, u.center, u.radius,
+                                         u.margin, g.name, gjk ? u.convex : std::nullopt});
       }
     }
   }
@@ -211,8 +227,8 @@ FclChecker::FclChecker(const RobotModel& robot, const Scene& scene, const FclOpt
   if (!padded) model->unpadded_geoms.clear();
   for (const auto& o : scene.obstacles()) {
     Built b = make_geometry(o.shape, 0.0, options.occupancy_threshold, "obstacle '" + o.name + "'");
-    model->obstacles.push_back(
-        {std::move(b.geometry), to_fcl(o.X_WO), o.X_WO * b.center, b.radius, o.name});
+    model->obstacles.push_back({std::move(b.geometry), to_fcl(o.X_WO), o.X_WO * b.center, b.radius,
+                                o.name, gjk ? b.convex : std::nullopt, o.X_WO});
   }
   if (options.self_collision) {
     const auto& sg = model->self_geoms();
@@ -283,11 +299,13 @@ std::string FclChecker::body_name(int body) const {
 
 namespace {
 void place(const std::vector<Pose>& X_WL, const auto& g, fcl::CollisionObjectd& obj,
-           Eigen::Vector3d& center) {
-  const Pose X_WG = X_WL[static_cast<std::size_t>(g.link)] * g.X_LG;
-  obj.setTransform(X_WG.R, X_WG.p);
+           Eigen::Vector3d& center, Pose& X_WG) {
+  X_WG = X_WL[static_cast<std::size_t>(g.link)] * g.X_LG;
+  obj.setTransform(X_WG.R, X_WG.p);  // cheap; used when the other body is a mesh/octree
   center = X_WG * g.center_G;
 }
+
+convex::Placed placed(const convex::Convex& c, const Pose& X) { return {&c, X.R, X.p}; }
 
 // Collision of one pair, with `margin` of padding that is not in the geometry.
 template <class S>
@@ -306,7 +324,7 @@ bool FclChecker::in_collision(const JointVector& q) {
   Scratch& s = *scratch_;
   m.robot.forward_kinematics(q, s.X_WL);
   for (std::size_t i = 0; i < m.robot_geoms.size(); ++i)
-    place(s.X_WL, m.robot_geoms[i], s.robot_objects[i], s.centers[i]);
+    place(s.X_WL, m.robot_geoms[i], s.robot_objects[i], s.centers[i], s.X_WG[i]);
   for (std::size_t i = 0; i < m.robot_geoms.size(); ++i) {
     const auto& g = m.robot_geoms[i];
     for (std::size_t o = 0; o < m.obstacles.size(); ++o) {
@@ -314,19 +332,30 @@ bool FclChecker::in_collision(const JointVector& q) {
       if (ob.radius < 0) continue;
       const double r = g.radius + ob.radius;
       if ((s.centers[i] - ob.center).squaredNorm() > r * r) continue;
-      if (pair_collides(s, s.robot_objects[i], s.obstacle_objects[o], g.margin)) return true;
+      if (g.convex && ob.convex) {
+        if (convex::intersect(placed(*g.convex, s.X_WG[i]), placed(*ob.convex, ob.X_WO_pose)))
+          return true;
+      } else if (pair_collides(s, s.robot_objects[i], s.obstacle_objects[o], g.margin)) {
+        return true;
+      }
     }
   }
   const auto& sg = m.self_geoms();
   auto& so = m.unpadded_geoms.empty() ? s.robot_objects : s.self_objects;
   auto& sc = m.unpadded_geoms.empty() ? s.centers : s.self_centers;
+  auto& sx = m.unpadded_geoms.empty() ? s.X_WG : s.X_WG_self;
   if (!m.unpadded_geoms.empty())
-    for (std::size_t i = 0; i < sg.size(); ++i) place(s.X_WL, sg[i], so[i], sc[i]);
+    for (std::size_t i = 0; i < sg.size(); ++i) place(s.X_WL, sg[i], so[i], sc[i], sx[i]);
   for (const auto& [a, b] : m.self_pairs) {
     const auto ua = static_cast<std::size_t>(a), ub = static_cast<std::size_t>(b);
     const double r = sg[ua].radius + sg[ub].radius;
     if ((sc[ua] - sc[ub]).squaredNorm() > r * r) continue;
-    if (pair_collides(s, so[ua], so[ub], sg[ua].margin + sg[ub].margin)) return true;
+    if (sg[ua].convex && sg[ub].convex) {
+      if (convex::intersect(placed(*sg[ua].convex, sx[ua]), placed(*sg[ub].convex, sx[ub])))
+        return true;
+    } else if (pair_collides(s, so[ua], so[ub], sg[ua].margin + sg[ub].margin)) {
+      return true;
+    }
   }
   return false;
 }
@@ -336,18 +365,24 @@ DistanceResult FclChecker::distance(const JointVector& q) {
   Scratch& s = *scratch_;
   m.robot.forward_kinematics(q, s.X_WL);
   for (std::size_t i = 0; i < m.robot_geoms.size(); ++i)
-    place(s.X_WL, m.robot_geoms[i], s.robot_objects[i], s.centers[i]);
+    place(s.X_WL, m.robot_geoms[i], s.robot_objects[i], s.centers[i], s.X_WG[i]);
   DistanceResult best;
   best.distance_m = std::numeric_limits<double>::infinity();
   const int nr = static_cast<int>(m.robot_geoms.size());
   // Bounding spheres (radii include padding) give a lower bound on every pair's padded distance:
   // skip pairs that cannot beat the best so far (exact result, far fewer narrow-phase calls).
   auto consider = [&](fcl::CollisionObjectd& a, fcl::CollisionObjectd& b, int ia, int ib,
-                      double lower_bound, double margin) {
+                      double lower_bound, double margin, const std::optional<convex::Convex>& ca,
+                      const Pose& Xa, const std::optional<convex::Convex>& cb, const Pose& Xb) {
     if (lower_bound >= best.distance_m) return;
-    s.distance_result.clear();
-    double d = fcl::distance(&a, &b, s.distance_request, s.distance_result);
-    if (d < 0) d = std::min(d, 0.0);  // BVH and octree pairs may only report "in collision" (-1)
+    double d = 0.0;
+    if (ca && cb) {
+      d = convex::signed_distance(placed(*ca, Xa), placed(*cb, Xb));
+    } else {
+      s.distance_result.clear();
+      d = fcl::distance(&a, &b, s.distance_request, s.distance_result);
+      if (d < 0) d = std::min(d, 0.0);  // BVH and octree pairs may only report "in collision" (-1)
+    }
     d -= margin;
     if (d < best.distance_m) {
       best.distance_m = d;
@@ -363,18 +398,21 @@ DistanceResult FclChecker::distance(const JointVector& q) {
       const double lb =
           (s.centers[static_cast<std::size_t>(i)] - ob.center).norm() - g.radius - ob.radius;
       consider(s.robot_objects[static_cast<std::size_t>(i)], s.obstacle_objects[o], i,
-               nr + static_cast<int>(o), lb, g.margin);
+               nr + static_cast<int>(o), lb, g.margin, g.convex,
+               s.X_WG[static_cast<std::size_t>(i)], ob.convex, ob.X_WO_pose);
     }
   }
   const auto& sg = m.self_geoms();
   auto& so = m.unpadded_geoms.empty() ? s.robot_objects : s.self_objects;
   auto& sc = m.unpadded_geoms.empty() ? s.centers : s.self_centers;
+  auto& sx = m.unpadded_geoms.empty() ? s.X_WG : s.X_WG_self;
   if (!m.unpadded_geoms.empty())
-    for (std::size_t i = 0; i < sg.size(); ++i) place(s.X_WL, sg[i], so[i], sc[i]);
+    for (std::size_t i = 0; i < sg.size(); ++i) place(s.X_WL, sg[i], so[i], sc[i], sx[i]);
   for (const auto& [a, b] : m.self_pairs) {
     const auto ua = static_cast<std::size_t>(a), ub = static_cast<std::size_t>(b);
     const double lb = (sc[ua] - sc[ub]).norm() - sg[ua].radius - sg[ub].radius;
-    consider(so[ua], so[ub], a, b, lb, sg[ua].margin + sg[ub].margin);
+    consider(so[ua], so[ub], a, b, lb, sg[ua].margin + sg[ub].margin, sg[ua].convex, sx[ua],
+             sg[ub].convex, sx[ub]);
   }
   return best;
 }

@@ -25,7 +25,7 @@ struct FclOptions {
   /// Apply the padding to self-collision pairs too (default: padding is a margin to obstacles;
   /// self-collision uses the unpadded geometry).
   bool self_padding = false;
-  bool use_meshes = true;      ///< robot mesh geometry as BVHs (else a mesh link is an error)
+  bool use_meshes = true;  ///< robot mesh geometry as BVHs (else a mesh link is an error)
   /// Octree cells with occupancy probability >= this are obstacles; others (and unknown space)
   /// are free. In [0.5, 1).
   double occupancy_threshold = 0.5;
@@ -33,6 +33,11 @@ struct FclOptions {
   /// between samples [m] (in addition to the joint-space resolution). With padding >= max_step_m/2
   /// the unpadded robot is then collision-free along the whole segment.
   double max_step_m = 0.0;
+  /// Narrow phase for primitive-primitive pairs (sphere, capsule, box, cylinder): recede's
+  /// allocation-free GJK/EPA (convex.hpp), or FCL's own (libccd: allocates per pair; use it for an
+  /// independent check). Meshes and octrees always go through FCL.
+  enum class NarrowPhase { kGjk, kFcl };
+  NarrowPhase narrow_phase = NarrowPhase::kGjk;
 };
 
 class FclChecker final : public CollisionChecker {

@@ -13,13 +13,17 @@ recede::ParamSchema schema() {
          "safety margin around every robot body (primitives inflated, meshes by distance)");
   s.node("link_padding_m", "extra margin per link, {link_name: metres}, added to padding_m");
   s.boolean("self_collision", true, "check robot self-collision (non-allowed link pairs)");
-  s.boolean("self_padding", false,
-            "apply padding to self-collision pairs too (default: padding is a margin to obstacles)");
+  s.boolean(
+      "self_padding", false,
+      "apply padding to self-collision pairs too (default: padding is a margin to obstacles)");
   s.boolean("use_meshes", true, "use mesh collision geometry of the robot as BVHs");
   s.real("occupancy_threshold", 0.5, "", 0.5, 0.999,
          "octree cells with occupancy probability >= this are obstacles");
   s.real("max_step_m", 0.0, "m", 0.0, 1.0,
          "motion checks: max Cartesian displacement of any robot point between samples (0: off)");
+  s.choice("narrow_phase", "gjk", {"gjk", "fcl"},
+           "primitive pairs: recede's allocation-free GJK/EPA, or FCL's libccd (allocates; use it "
+           "for an independent check)");
   return s;
 }
 
@@ -31,6 +35,9 @@ std::unique_ptr<recede::PluginObject> create(const recede::Params& p, recede::Co
   o.use_meshes = p.get_bool("use_meshes");
   o.occupancy_threshold = p.get_real("occupancy_threshold");
   o.max_step_m = p.get_real("max_step_m");
+  o.narrow_phase = p.get_string("narrow_phase") == "fcl"
+                       ? recede::collision::FclOptions::NarrowPhase::kFcl
+                       : recede::collision::FclOptions::NarrowPhase::kGjk;
   const recede::ConfigNode& lp = p.get_node("link_padding_m");
   if (lp.is_map()) {
     for (const auto& [link, value] : lp.items()) {
@@ -55,7 +62,7 @@ RECEDE_PLUGIN(fcl,
               (recede::PluginInfo{
                   .kind = recede::Kind::kCollision,
                   .name = "fcl",
-                  .version = "1.1.0",
+                  .version = "1.2.0",
                   .description = "FCL 0.7: primitives, meshes and OctoMap octrees; self-collision",
                   .capabilities = "distance,self_collision,meshes,octree,padding",
                   .schema = &schema,

@@ -220,6 +220,16 @@ Setup read_setup(const ConfigNode& config, const RunOptions* options) {
       if (const ConfigNode* p = c->find("plugin")) s.validation_collision.plugin = p->scalar();
       if (const ConfigNode* p = c->find("params")) s.validation_collision.params = *p;
     }
+  }
+  // The independent check must not share the planner's shortcuts: the default validator is `fcl`
+  // with FCL's own primitive narrow phase (libccd), not the GJK/EPA the planning `fcl` uses.
+  if (s.validation_collision.plugin == "fcl" &&
+      !s.validation_collision.params.has("narrow_phase")) {
+    const std::string path = s.validation_collision.params.path();
+    s.validation_collision.params.set(
+        "narrow_phase", ConfigNode::make_scalar("fcl", config.mark(), path + ".narrow_phase"));
+  }
+  if (const ConfigNode* v = config.find("validation")) {
     if (const ConfigNode* x = v->find("resolution_rad")) {
       s.validation_resolution_rad = x->as_double();
       if (!(s.validation_resolution_rad > 0) || s.validation_resolution_rad > 0.1)
@@ -301,6 +311,18 @@ RunOutcome run_pipeline(const ConfigNode& config, const RunOptions& options) {
   record_params("planner", s.planner, Kind::kPlanner);
   record_params("controller", s.controller, Kind::kController);
   record_params("simulator", s.simulator, Kind::kSimulator);
+  {  // the validator's collision plugin, with every parameter (e.g. fcl's narrow_phase: fcl)
+    const Params p =
+        validate_params(registry.schema(Kind::kCollision, s.validation_collision.plugin),
+                        s.validation_collision.params, s.validation_collision.plugin);
+    ConfigNode val = ConfigNode::make_map({}, "");
+    if (const ConfigNode* old = resolved.find("validation")) val = *old;
+    ConfigNode c = ConfigNode::make_map({}, "");
+    c.set("plugin", ConfigNode::make_scalar(s.validation_collision.plugin, {}, ""));
+    c.set("params", p.to_node());
+    val.set("collision", std::move(c));
+    resolved.set("validation", std::move(val));
+  }
   resolved.set("seed", ConfigNode::make_scalar(std::to_string(s.seed), {}, ""));
   {  // absolute paths, so the resolved config runs from anywhere
     ConfigNode r = config.at("robot");

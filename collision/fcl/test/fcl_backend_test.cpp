@@ -3,6 +3,7 @@
 #include <cmath>
 #include <random>
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 
 #include <recede/robot_model.hpp>
@@ -135,6 +136,51 @@ TEST(Fcl, PandaPrimitivesAgainstABox) {
       FclChecker(robot, Scene({box("at_hand", hand, {0.05, 0.05, 0.05})}), {}).in_collision(ready));
   EXPECT_FALSE(
       FclChecker(robot, Scene({box("far", {2, 2, 2}, {0.1, 0.1, 0.1})}), {}).in_collision(ready));
+}
+
+// The GJK narrow phase (default) and FCL's own answer the same on the Panda among mixed primitives,
+// except within 1 mm of contact (FCL's libccd tolerances); distances agree to FCL's accuracy.
+TEST(Fcl, GjkNarrowPhaseAgreesWithFclsOnThePanda) {
+  RobotLoadOptions o;
+  o.urdf = std::string(RECEDE_SOURCE_DIR) + "/configs/robots/panda/panda.urdf";
+  o.limits = std::string(RECEDE_SOURCE_DIR) + "/configs/robots/panda/limits.yaml";
+  o.srdf = std::string(RECEDE_SOURCE_DIR) + "/configs/robots/panda/panda.srdf";
+  const RobotModel robot = RobotModel::load(o);
+  std::vector<Obstacle> obstacles;
+  for (int k = 0; k < 8; ++k) {
+    Obstacle b = box("o" + std::to_string(k),
+                     {0.5 * std::cos(0.8 * k), 0.5 * std::sin(0.8 * k), 0.1 * k}, {0.1, 0.3, 0.08});
+    if (k % 3 == 1)
+      b.shape.type = ShapeType::kCylinder, b.shape.radius = 0.07, b.shape.length = 0.25;
+    if (k % 3 == 2) b.shape.type = ShapeType::kSphere, b.shape.radius = 0.09;
+    b.X_WO.R = Eigen::AngleAxisd(0.4 * k, Eigen::Vector3d(1, 1, 0).normalized()).toRotationMatrix();
+    obstacles.push_back(b);
+  }
+  const Scene scene(obstacles);
+  FclOptions gjk_options, fcl_options;
+  gjk_options.padding_m = fcl_options.padding_m = 0.01;
+  fcl_options.narrow_phase = FclOptions::NarrowPhase::kFcl;
+  FclChecker gjk(robot, scene, gjk_options), ref(robot, scene, fcl_options);
+  std::mt19937 rng(11);
+  int compared = 0, hits = 0;
+  for (int k = 0; k < 2000; ++k) {
+    JointVector q(7);
+    for (int j = 0; j < 7; ++j)
+      q[j] = std::uniform_real_distribution<double>(robot.limits().lower()[j],
+                                                    robot.limits().upper()[j])(rng);
+    const double d = gjk.distance(q).distance_m;
+    const double d_ref = ref.distance(q).distance_m;
+    if (d_ref > 1e-3) EXPECT_NEAR(d, d_ref, 2e-3) << "configuration " << k;
+    EXPECT_EQ(d < 0, gjk.in_collision(q)) << "configuration " << k;
+    if (std::abs(d) < 1e-3) continue;
+    ++compared;
+    const bool hit = gjk.in_collision(q);
+    hits += hit ? 1 : 0;
+    EXPECT_EQ(hit, ref.in_collision(q)) << "configuration " << k << " distance " << d;
+  }
+  EXPECT_GT(compared, 1900);
+  EXPECT_GT(hits, 100);
+  EXPECT_LT(hits, compared - 100);
 }
 
 TEST(Fcl, ReferencePandaMeshes) {
