@@ -2,8 +2,10 @@
 #include "bench_sweep.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -56,6 +58,36 @@ struct Experiment {
   std::vector<fs::path> problem_sets;
   std::vector<const ConfigNode*> problem_set_nodes;
   std::vector<PipelineSpec> pipelines;
+};
+
+/// Set by SIGINT/SIGTERM during a sweep: the running plan is cancelled (through Termination), not
+/// recorded, and the sweep stops; every finished run is already committed. A function-local static
+/// because a signal handler can reach nothing else.
+std::atomic<bool>& interrupt_flag() {
+  static std::atomic<bool> flag{false};
+  return flag;
+}
+
+extern "C" void on_interrupt(int) { interrupt_flag().store(true); }
+
+/// Installs on_interrupt for SIGINT and SIGTERM; restores the previous handlers on destruction.
+class InterruptGuard {
+ public:
+  InterruptGuard() {
+    interrupt_flag().store(false);
+    old_int_ = std::signal(SIGINT, on_interrupt);
+    old_term_ = std::signal(SIGTERM, on_interrupt);
+  }
+  ~InterruptGuard() {
+    std::signal(SIGINT, old_int_);
+    std::signal(SIGTERM, old_term_);
+  }
+  InterruptGuard(const InterruptGuard&) = delete;
+  InterruptGuard& operator=(const InterruptGuard&) = delete;
+
+ private:
+  void (*old_int_)(int) = SIG_DFL;
+  void (*old_term_)(int) = SIG_DFL;
 };
 
 std::uint64_t fnv1a(const std::string& s) {
@@ -214,7 +246,7 @@ void execute(Context& context, const PipelineSpec& spec, const Path& path,
     ControlStatus status = ControlStatus::kRunning;
     const auto steps = static_cast<long>(std::ceil(max_s / task.control_period_s));
     long k = 0;
-    for (; k < steps && status == ControlStatus::kRunning; ++k) {
+    for (; k < steps && status == ControlStatus::kRunning && !interrupt_flag().load(); ++k) {
       status = controller->step(sim->time_s(), sim->state(), cmd);
       if (status == ControlStatus::kRunning) sim->step(cmd, task.control_period_s);
     }
@@ -401,6 +433,8 @@ int bench_sweep(const SweepArgs& args) {
                                    (limits.upper().array() + tol).matrix(), limits.velocity(),
                                    limits.acceleration(), limits.jerk(), limits.effort());
   const bool tty = isatty(STDOUT_FILENO) != 0;
+  const InterruptGuard interrupt_guard;
+  bool interrupted = false;
   const auto t_start = std::chrono::steady_clock::now();
   std::size_t current_problem = static_cast<std::size_t>(-1);
   std::optional<BenchContext> context;
@@ -412,6 +446,10 @@ int bench_sweep(const SweepArgs& args) {
                                 ? std::min(todo.size(), static_cast<std::size_t>(args.max_runs))
                                 : todo.size();
   for (std::size_t k = 0; k < limit; ++k) {
+    if (interrupt_flag().load()) {
+      interrupted = true;
+      break;
+    }
     const RunItem& it = todo[k];
     const BenchProblem& prob = problems[it.problem];
     const PipelineSpec& spec = e.pipelines[it.pipeline];
@@ -457,11 +495,15 @@ int bench_sweep(const SweepArgs& args) {
     const auto t0 = std::chrono::steady_clock::now();
     PlanResult result;
     try {
-      const Termination termination(e.time_limit_s);
+      const Termination termination(e.time_limit_s, &interrupt_flag());
       result = planner->plan(pp, termination);
     } catch (const std::exception& ex) {
       result.status = PlanStatus::kInfeasible;
       result.message = std::string("planner threw: ") + ex.what();
+    }
+    if (interrupt_flag().load()) {  // cut short by the interruption: not a result, not recorded
+      interrupted = true;
+      break;
     }
     row.planning_time_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -483,6 +525,10 @@ int bench_sweep(const SweepArgs& args) {
         execute(*context, spec, result.path, limits, e.max_execution_s, row);
     } else {
       row.validator_note = result.message;
+    }
+    if (interrupt_flag().load()) {  // the controller run was cut short: not recorded
+      interrupted = true;
+      break;
     }
     db.insert(row);  // committed: an interruption after this line keeps the run
     ++finished;
@@ -522,6 +568,12 @@ int bench_sweep(const SweepArgs& args) {
     std::cout << " (" << std::setprecision(4) << 60.0 * finished / wall << " runs/min)";
   std::cout << "; database " << all.size() << " runs, " << solved << " solved; " << logs.size()
             << " OMPL logs in " << (out / "ompl_logs").string() << "\n";
+  if (interrupted) {
+    std::cout << "sweep: interrupted; " << finished << " runs finished in this session are kept ("
+              << all.size() << " in the database); rerun the same command to resume ("
+              << todo.size() - finished << " left)\n";
+    return 130;
+  }
   if (finished < todo.size())
     std::cout << "sweep: stopped after " << finished
               << " runs (--max-runs); rerun the same command "

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """ctest driver for `recede bench EXPERIMENT.yaml` (the sweep runner). Usage:
   sweep_test.py CASE RECEDE SOURCE_DIR WORK_DIR
-CASE: resume | ompl_stats | shards | bad_input | xargs | slurm
+CASE: resume | interrupt | ompl_stats | shards | bad_input | xargs | slurm
 Exit 0 pass, 1 fail, 77 skip (ctest SKIP_RETURN_CODE)."""
 import os
 import shutil
@@ -76,7 +76,69 @@ def case_resume():
     solved = sum(r[8] for r in allrows)
     if solved != 8:
         fail("expected 8/8 solved, got %d: %s" % (solved, allrows))
-    print("resume: 3 + 5 runs, 8/8 solved")
+    # On a terminal: a progress bar redrawn in place ("\r[###---] k/8 ..% ETA ...").
+    import pty
+    master, slave = pty.openpty()
+    tout = fresh("resume_tty")
+    proc = subprocess.Popen([RECEDE, "bench", EXP, "--out", tout], stdout=slave,
+                            stderr=subprocess.DEVNULL)
+    os.close(slave)
+    data = b""
+    while True:
+        try:
+            chunk = os.read(master, 4096)
+        except OSError:
+            break
+        if not chunk:
+            break
+        data += chunk
+    proc.wait(timeout=60)
+    os.close(master)
+    text = data.decode(errors="replace")
+    if proc.returncode != 0 or "\r[" not in text or "8/8 100% ETA" not in text or "#" not in text:
+        fail("no progress bar on a terminal (exit %s):\n%r" % (proc.returncode, text[-600:]))
+    print("resume: 3 + 5 runs, 8/8 solved; progress bar on a pty")
+
+
+def case_interrupt():
+    """SIGINT in the middle of a sweep: exit 130, every finished run kept, the rerun resumes."""
+    import signal
+    exp = os.path.join(SRC, "tests/bench/sweep_many.yaml")
+    out = fresh("interrupt")
+    db = os.path.join(out, "results.db")
+    proc = subprocess.Popen([RECEDE, "bench", exp, "--out", out], stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
+    seen = 0
+    deadline = time.time() + 60
+    while time.time() < deadline and proc.poll() is None:
+        try:
+            with sqlite3.connect("file:%s?mode=ro" % db, uri=True, timeout=5) as c:
+                seen = c.execute("SELECT COUNT(*) FROM runs").fetchone()[0]
+        except sqlite3.Error:
+            seen = 0
+        if seen >= 20:
+            break
+        time.sleep(0.02)
+    if proc.poll() is not None:
+        print("SKIP: the sweep finished before it could be interrupted")
+        sys.exit(SKIP)
+    proc.send_signal(signal.SIGINT)
+    stdout, stderr = proc.communicate(timeout=60)
+    if proc.returncode != 130 or "interrupted" not in stdout:
+        fail("expected exit 130 and 'interrupted', got %d:\n%s\n%s" % (proc.returncode,
+                                                                       stdout[-2000:], stderr))
+    kept = rows(db)
+    progress = [l for l in stdout.splitlines() if l.startswith("[")]
+    if len(kept) < seen or len(kept) != len(progress) or len(kept) >= 600:
+        fail("after SIGINT: %d rows, %d progress lines, %d seen before the signal" %
+             (len(kept), len(progress), seen))
+    p = run([RECEDE, "bench", exp, "--out", out], timeout=120)
+    if "%d already finished (resuming)" % len(kept) not in p.stdout:
+        fail("resume after SIGINT:\n" + p.stdout[-1000:])
+    after = rows(db)
+    if len(after) != 600 or [r for r in after if r[0] in {k[0] for k in kept}] != kept:
+        fail("after resuming: %d rows (expected 600, finished rows unchanged)" % len(after))
+    print("interrupt: SIGINT after %d runs, %d kept, resumed to 600" % (seen, len(kept)))
 
 
 def case_ompl_stats():
@@ -230,5 +292,5 @@ def case_slurm():
 
 
 os.makedirs(WORK, exist_ok=True)
-{"resume": case_resume, "ompl_stats": case_ompl_stats, "shards": case_shards,
+{"resume": case_resume, "interrupt": case_interrupt, "ompl_stats": case_ompl_stats, "shards": case_shards,
  "bad_input": case_bad_input, "xargs": case_xargs, "slurm": case_slurm}[CASE]()
