@@ -25,6 +25,8 @@
 #include <recede/registry.hpp>
 #include <recede/robot_model.hpp>
 #include <recede/simulator.hpp>
+#include <recede/trajectory.hpp>
+#include <recede/validator.hpp>
 
 #include "bench_common.hpp"
 #include "bench_db.hpp"
@@ -229,7 +231,8 @@ std::string format_duration(double s) {
 
 /// Executes the planned path with the controller on the `kinematic` simulator at 1 kHz.
 void execute(Context& context, const PipelineSpec& spec, const Path& path,
-             const JointLimits& limits, double max_s, RunRecord& row) {
+             const JointLimits& limits, double max_s, CollisionChecker& validator,
+             double resolution_rad, RunRecord& row) {
   try {
     auto controller = context.make_controller(spec.controller, spec.controller_params);
     auto sim = Registry::instance().create<Simulator>(
@@ -242,19 +245,32 @@ void execute(Context& context, const PipelineSpec& spec, const Path& path,
     task.control_period_s = 1e-3;
     controller->start(task);
     sim->reset(task.start, 0.0);
-    Command cmd;
+    const auto n = path.front().size();
+    Command cmd{JointVector::Zero(n), JointVector::Zero(n), path.front(), JointVector::Zero(n),
+                JointVector::Zero(n)};
     ControlStatus status = ControlStatus::kRunning;
     const auto steps = static_cast<long>(std::ceil(max_s / task.control_period_s));
+    Trajectory executed;
     long k = 0;
     for (; k < steps && status == ControlStatus::kRunning && !interrupt_flag().load(); ++k) {
-      status = controller->step(sim->time_s(), sim->state(), cmd);
+      const double t = static_cast<double>(k) * task.control_period_s;
+      const JointState& x = sim->state();
+      status = controller->step(t, x, cmd);
+      executed.push_back({t, x.q, x.qd, x.qdd, cmd.jerk_begin});
       if (status == ControlStatus::kRunning) sim->step(cmd, task.control_period_s);
     }
     row.controller_status = status == ControlStatus::kRunning ? "timeout" : to_string(status);
-    row.execution_time_s = sim->time_s();
+    row.execution_time_s = executed.empty() ? 0.0 : executed.back().t_s;
     row.final_error_rad = (sim->state().q - path.back()).cwiseAbs().maxCoeff();
     if (!sim->events().empty())
-      row.controller_status += " (" + std::to_string(sim->events().size()) + " limit events)";
+      row.controller_status += "; " + std::to_string(sim->events().size()) + " simulator events";
+    // The executed trajectory through the same independent validator as the path.
+    ValidationOptions vo;
+    vo.resolution_rad = resolution_rad;
+    vo.compute_clearance = false;
+    const ValidationReport v = validate_trajectory(executed, limits, validator, vo);
+    row.controller_status += v.ok() ? "; executed trajectory valid"
+                                    : "; executed trajectory INVALID: " + v.first_violation;
   } catch (const std::exception& ex) {
     row.controller_status = std::string("failed: ") + ex.what();
     row.execution_time_s = std::nan("");
@@ -522,7 +538,8 @@ int bench_sweep(const SweepArgs& args) {
       row.solved = v.ok;
       row.validator_note = v.note;
       if (v.ok && !spec.controller.empty())
-        execute(*context, spec, result.path, limits, e.max_execution_s, row);
+        execute(*context, spec, result.path, limits, e.max_execution_s, *validator,
+                e.validate_resolution_rad, row);
     } else {
       row.validator_note = result.message;
     }

@@ -25,7 +25,7 @@ recede_bench_bad(zero_time 2 "--time-limit must be a positive" ${P} --planner rr
 # single-node Slurm array (SKIP where Slurm cannot run). Debian's Python (matplotlib, sqlite3).
 find_program(RECEDE_DEBIAN_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
 if(RECEDE_DEBIAN_PYTHON)
-  foreach(case resume interrupt ompl_stats shards bad_input xargs slurm)
+  foreach(case resume interrupt controller ompl_stats shards bad_input xargs slurm)
     add_test(NAME bench.sweep.${case}
       COMMAND ${RECEDE_DEBIAN_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/sweep_test.py ${case}
               $<TARGET_FILE:recede> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/sweep_${case})

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """ctest driver for `recede bench EXPERIMENT.yaml` (the sweep runner). Usage:
   sweep_test.py CASE RECEDE SOURCE_DIR WORK_DIR
-CASE: resume | interrupt | ompl_stats | shards | bad_input | xargs | slurm
+CASE: resume | interrupt | controller | ompl_stats | shards | bad_input | xargs | slurm
 Exit 0 pass, 1 fail, 77 skip (ctest SKIP_RETURN_CODE)."""
 import os
 import shutil
@@ -139,6 +139,22 @@ def case_interrupt():
     if len(after) != 600 or [r for r in after if r[0] in {k[0] for k in kept}] != kept:
         fail("after resuming: %d rows (expected 600, finished rows unchanged)" % len(after))
     print("interrupt: SIGINT after %d runs, %d kept, resumed to 600" % (seen, len(kept)))
+
+
+def case_controller():
+    exp = os.path.join(SRC, "tests/bench/sweep_controller.yaml")
+    out = fresh("controller")
+    run([RECEDE, "bench", exp, "--out", out])
+    got = rows(os.path.join(out, "results.db"),
+               "pipeline, controller, solved, controller_status, execution_time_s, final_error_rad")
+    if len(got) != 4 or {g[1] for g in got} != {"mpc.tracking", "scurve"}:
+        fail("expected 4 runs over mpc.tracking and scurve: %s" % got)
+    for g in got:
+        if not g[2] or not g[3].startswith("finished; executed trajectory valid"):
+            fail("run %s: not solved or not executed validly" % (g,))
+        if not (g[4] and g[4] > 0.1) or not (g[5] is not None and g[5] < 1e-3):
+            fail("run %s: execution time / final error implausible" % (g,))
+    print("controller: 4 runs executed (mpc.tracking, scurve), all valid, final error < 1e-3 rad")
 
 
 def case_ompl_stats():
@@ -292,5 +308,5 @@ def case_slurm():
 
 
 os.makedirs(WORK, exist_ok=True)
-{"resume": case_resume, "interrupt": case_interrupt, "ompl_stats": case_ompl_stats, "shards": case_shards,
+{"resume": case_resume, "interrupt": case_interrupt, "controller": case_controller, "ompl_stats": case_ompl_stats, "shards": case_shards,
  "bad_input": case_bad_input, "xargs": case_xargs, "slurm": case_slurm}[CASE]()
