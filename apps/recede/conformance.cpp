@@ -272,6 +272,12 @@ int conformance(const ConformanceArgs& args) {
     options.set_params[kv.substr(0, eq)] = kv.substr(eq + 1);
   }
   const fs::path robot_dir = find_robot_dir(args.robot_dir);
+  if (!args.scene_fixtures.empty()) {
+    if (!fs::is_directory(args.scene_fixtures))
+      throw Error("--scene-fixtures '" + args.scene_fixtures + "' is not a folder",
+                  ExitCode::kUsage);
+    options.scene_fixtures = fs::absolute(args.scene_fixtures);
+  }
 
   // 1. Probe in a child: which plugins does the target name?
   const ChildOutput probe = run_child(

@@ -9,12 +9,13 @@
 namespace recede::cli {
 
 struct ConformanceArgs {
-  std::string target;       ///< a library path, or a plugin name
-  std::string kind;         ///< optional kind filter
-  std::string junit;        ///< JUnit XML output file
-  std::string filter;       ///< glob on case names (e.g. "planner.*")
-  double timeout_s = 30.0;  ///< per case
-  std::string robot_dir;    ///< reference robot folder (default: the installed/source Panda)
+  std::string target;          ///< a library path, or a plugin name
+  std::string kind;            ///< optional kind filter
+  std::string junit;           ///< JUnit XML output file
+  std::string filter;          ///< glob on case names (e.g. "planner.*")
+  double timeout_s = 30.0;     ///< per case
+  std::string robot_dir;       ///< reference robot folder (default: the installed/source Panda)
+  std::string scene_fixtures;  ///< folder of scene fixtures manifests (DIR/<plugin>/fixtures.yaml)
   std::vector<std::string> plugin_paths;
   std::vector<std::string> set_params;  ///< NAME=YAML for parameters without a default
   bool all_builtin = false;             ///< every plugin `recede plugins` lists

@@ -58,6 +58,9 @@ int main(int argc, char** argv) {
   conformance->add_option("--plugin-path", conf.plugin_paths,
                           "extra plugin folder (searched first)");
   conformance->add_option("--set", conf.set_params, "NAME=VALUE for a parameter without a default");
+  conformance->add_option("--scene-fixtures", conf.scene_fixtures,
+                          "folder of scene fixtures: DIR/<plugin>/fixtures.yaml lists files of a "
+                          "scene plugin's own format");
   conformance->add_flag("--all-builtin", conf.all_builtin,
                         "every plugin that `recede plugins` lists");
   conformance->add_flag("--list", conf.list, "list the applicable cases only");

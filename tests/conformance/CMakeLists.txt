@@ -1,7 +1,8 @@
 # Conformance: every plugin the build produces runs its kind's suite. One ctest per kind runs
 # `recede conformance --all-builtin --kind K` (it iterates over what `recede plugins` lists, so a
 # new plugin is covered without editing a list) and fails on any failure not waived in
-# known_failures.txt. JUnit: <build>/conformance/<kind>.xml. RUN_SERIAL: the planner checks
+# known_failures.txt. Scene plugins that read other formats get their files from fixtures/
+# (`--scene-fixtures`: fixtures/<plugin>/fixtures.yaml). JUnit: <build>/conformance/<kind>.xml. RUN_SERIAL: the planner checks
 # include time limits (10 %), which other tests' CPU load would distort on a 2-core machine.
 file(MAKE_DIRECTORY "${PROJECT_BINARY_DIR}/conformance")
 foreach(kind IN ITEMS planner controller collision scene simulator)
@@ -9,6 +10,7 @@ foreach(kind IN ITEMS planner controller collision scene simulator)
     COMMAND ${CMAKE_COMMAND} "-DRECEDE=$<TARGET_FILE:recede>" -DKIND=${kind}
             "-DJUNIT=${PROJECT_BINARY_DIR}/conformance/${kind}.xml"
             "-DWAIVERS=${CMAKE_CURRENT_SOURCE_DIR}/known_failures.txt"
+            "-DFIXTURES=${CMAKE_CURRENT_SOURCE_DIR}/fixtures"
             -P ${CMAKE_CURRENT_SOURCE_DIR}/check_conformance.cmake)
   set_tests_properties(conformance.builtin.${kind} PROPERTIES
     ENVIRONMENT "RECEDE_PLUGIN_PATH=" LABELS conformance TIMEOUT 900 RUN_SERIAL TRUE)

@@ -1,6 +1,11 @@
-# Runs `recede conformance --all-builtin --kind KIND` and fails on any FAIL that
+# Runs `recede conformance --all-builtin --kind KIND [--scene-fixtures FIXTURES]` and fails on any FAIL that
 # known_failures.txt does not waive (plugin, check and message must all match an entry).
+set(extra)
+if(FIXTURES)
+  list(APPEND extra --scene-fixtures "${FIXTURES}")
+endif()
 execute_process(COMMAND "${RECEDE}" conformance --all-builtin --kind ${KIND} --junit "${JUNIT}"
+                        ${extra}
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 message("${out}${err}")
 file(STRINGS "${WAIVERS}" waiver_lines REGEX "^[^#]")

@@ -4,6 +4,7 @@
 // suites.)
 #include <fstream>
 #include <malloc.h>
+#include <optional>
 #include <regex>
 #include <set>
 #include <unistd.h>
@@ -22,14 +23,90 @@ inline double resident_mb() {
          (1024.0 * 1024.0);
 }
 
-/// Parameters for constructing the subject: a scene plugin gets a reference scene file.
+/// One file of a scene plugin's own format, from a fixtures manifest.
+struct SceneFixture {
+  std::filesystem::path file;  ///< absolute, or relative to the working folder
+  ConfigNode params;           ///< extra parameters for this file (a map, or null)
+  int obstacles = -1;          ///< reference files: the obstacle count the scene must have
+  /// Malformed files: where the error must point: "line" (ConfigError with a line) or "byte"
+  /// (binary formats: the message names the byte offset, "byte N").
+  std::string position = "line";
+};
+
+/// A scene plugin's fixtures manifest (fixtures.yaml):
+///   reference: [{file: F, obstacles: N, params: {...}}, ...]   # must load, N obstacles
+///   malformed: [{file: F, position: line|byte, params: {...}}, ...]  # ConfigError with a position
+/// File paths are relative to the manifest's folder (absolute paths are kept).
+struct SceneFixtures {
+  std::filesystem::path manifest;
+  std::vector<SceneFixture> reference, malformed;
+};
+
+/// The subject's manifest: <scene_fixtures>/<plugin name>/fixtures.yaml, else
+/// <scene_fixtures>/fixtures.yaml; nullopt when neither exists (then the suite writes recede
+/// scene YAML files). A manifest that exists but is invalid throws its ConfigError.
+inline std::optional<SceneFixtures> scene_fixtures(const Harness& h) {
+  namespace fs = std::filesystem;
+  const fs::path root = h.options().scene_fixtures;
+  if (root.empty()) return std::nullopt;
+  fs::path manifest = root / h.subject().name / "fixtures.yaml";
+  if (!fs::exists(manifest)) manifest = root / "fixtures.yaml";
+  if (!fs::exists(manifest)) return std::nullopt;
+  const ConfigNode doc = load_yaml_file(manifest);
+  doc.require_keys_in({"reference", "malformed", "notes"}, "a scene fixtures manifest");
+  SceneFixtures out;
+  out.manifest = manifest;
+  auto read = [&](const char* key, std::vector<SceneFixture>& list, bool reference) {
+    const ConfigNode* seq = doc.find(key);
+    if (seq == nullptr) return;
+    for (const ConfigNode& e : seq->elements()) {
+      e.require_keys_in({"file", "obstacles", "params", "position", "notes"}, "a scene fixture");
+      SceneFixture f;
+      const fs::path file = e.at("file").as_path();
+      f.file = file.is_absolute() ? file : (manifest.parent_path() / file).lexically_normal();
+      if (const ConfigNode* p = e.find("params")) {
+        if (!p->is_map()) p->fail("params must be a map of the plugin's parameters");
+        f.params = *p;
+      }
+      if (reference) {
+        if (!e.has("obstacles"))
+          e.fail("a reference fixture needs 'obstacles' (the expected count)");
+        f.obstacles = static_cast<int>(e.at("obstacles").as_int());
+      }
+      if (const ConfigNode* p = e.find("position")) {
+        f.position = p->scalar();
+        if (f.position != "line" && f.position != "byte")
+          p->fail("position: expected line or byte");
+      }
+      list.push_back(std::move(f));
+    }
+  };
+  read("reference", out.reference, true);
+  read("malformed", out.malformed, false);
+  if (out.reference.empty())
+    throw ConfigError("a scene fixtures manifest needs at least one reference file",
+                      {manifest.string(), 0, 0});
+  return out;
+}
+
+/// Parameters for constructing the subject: a scene plugin gets its first reference fixture (with
+/// that fixture's parameters), or a reference scene file in recede's format.
 inline ConfigNode subject_params(Harness& h) {
   std::filesystem::path file;
+  ConfigNode extra;
   if (h.subject().kind == Kind::kScene) {
-    file = h.scratch("boxes.yaml");
-    write_scene_file(reference_scene(SceneId::kBoxes), file);
+    if (const auto fx = scene_fixtures(h)) {
+      file = fx->reference.front().file;
+      extra = fx->reference.front().params;
+    } else {
+      file = h.scratch("boxes.yaml");
+      write_scene_file(reference_scene(SceneId::kBoxes), file);
+    }
   }
-  return h.default_params(file);
+  ConfigNode m = h.default_params(file);
+  if (extra.is_map())
+    for (const auto& [k, v] : extra.items()) m.set(k, v);
+  return m;
 }
 
 namespace detail {
@@ -177,12 +254,14 @@ inline CaseResult case_invalid_params(Harness& h) {
       const double span = std::isfinite(s.max - s.min) ? std::max(1.0, s.max - s.min) : 1.0;
       if (std::isfinite(s.min)) {
         double v = s.min - 0.5 * span;
-        if (s.type == ParamType::kInt) v = std::abs(s.min) < 1e15 ? std::floor(s.min) - 1 : 2 * s.min;
+        if (s.type == ParamType::kInt)
+          v = std::abs(s.min) < 1e15 ? std::floor(s.min) - 1 : 2 * s.min;
         bad.push_back({s.name, value(v), "below its minimum"});
       }
       if (std::isfinite(s.max)) {
         double v = s.max + 0.5 * span;
-        if (s.type == ParamType::kInt) v = std::abs(s.max) < 1e15 ? std::ceil(s.max) + 1 : 2 * s.max;
+        if (s.type == ParamType::kInt)
+          v = std::abs(s.max) < 1e15 ? std::ceil(s.max) + 1 : 2 * s.max;
         bad.push_back({s.name, value(v), "above its maximum"});
       }
     }

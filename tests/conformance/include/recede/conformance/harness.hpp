@@ -54,8 +54,11 @@ struct CaseEnd {
 struct SuiteOptions {
   int configurations_per_scene = 2000;  ///< collision agreement
   int distance_configurations = 200;
-  double fine_resolution_rad = 0.001;    ///< independent edge check of planner paths
-  double planner_time_limit_s = 2.0;     ///< for the reference problems
+  double fine_resolution_rad = 0.001;  ///< independent edge check of planner paths
+  double planner_time_limit_s = 2.0;   ///< for the reference problems
+  /// For the wall and narrow-passage problems of a planner that declares
+  /// probabilistically_complete (it must solve them within this limit).
+  double complete_time_limit_s = 5.0;
   double time_limit_rel_slack = 0.10;    ///< respects its time limit within 10 % ...
   double time_limit_abs_slack_s = 0.05;  ///< ... plus this
   double rss_growth_limit_mb = 8.0;      ///< construct/destroy 100 times
@@ -63,6 +66,10 @@ struct SuiteOptions {
   /// Values for parameters without a default (key -> YAML text), from `--set`.
   std::map<std::string, std::string> set_params;
   std::filesystem::path scratch_dir;  ///< for scene files written by the suite
+  /// Scene fixtures (`--scene-fixtures DIR`): DIR/<plugin name>/fixtures.yaml, or
+  /// DIR/fixtures.yaml, lists the reference and malformed files of a scene plugin's own format
+  /// (see scene_suite.hpp). Empty or no manifest: the suite writes recede scene YAML files.
+  std::filesystem::path scene_fixtures;
 };
 
 /// The files of a robot description folder: *.urdf (not *spherized*), limits.yaml, *.srdf.
