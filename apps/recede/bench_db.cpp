@@ -148,6 +148,10 @@ BenchDb::BenchDb(const fs::path& file, bool create, const std::string& fingerpri
 
 BenchDb::~BenchDb() = default;
 
+void BenchDb::begin() { impl_->exec("BEGIN IMMEDIATE;", file_); }
+
+void BenchDb::commit() { impl_->exec("COMMIT;", file_); }
+
 void BenchDb::set_meta(const std::string& key, const std::string& value) {
   Stmt s(impl_->db, "INSERT OR REPLACE INTO meta (key, value) VALUES (?, ?)", file_);
   s.text(1, key);

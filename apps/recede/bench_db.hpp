@@ -50,6 +50,9 @@ class BenchDb final {
   bool insert_if_absent(const RunRecord& r);
   /// Every row, sorted by run key.
   std::vector<RunRecord> runs() const;
+  /// Groups the following inserts into one transaction (merge); commit() ends it.
+  void begin();
+  void commit();
   void set_meta(const std::string& key, const std::string& value);
   std::string meta(const std::string& key) const;  ///< "" when absent
 

@@ -612,6 +612,7 @@ int bench_merge(const MergeArgs& args) {
   const std::string name = ins.front()->meta("experiment_name");
   out.set_meta("experiment_name", name);
   std::size_t added = 0, duplicates = 0;
+  out.begin();  // one transaction: all inputs or nothing
   for (std::size_t i = 0; i < ins.size(); ++i) {
     for (const RunRecord& r : ins[i]->runs()) {
       if (out.insert_if_absent(r))
@@ -620,6 +621,7 @@ int bench_merge(const MergeArgs& args) {
         ++duplicates;
     }
   }
+  out.commit();
   const std::vector<RunRecord> all = out.runs();
   std::cout << "merge: " << added << " runs added from " << ins.size() << " databases ("
             << duplicates << " already present, kept as they were); " << args.out_db << " holds "
