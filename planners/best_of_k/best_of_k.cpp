@@ -219,6 +219,6 @@ RECEDE_PLUGIN(best_of_k,
                                   .version = "1.0.0",
                                   .description = "K seeded runs of an inner planner in parallel, "
                                                  "cheapest by a controller's path_cost",
-                                  .capabilities = "threads,seeded",
+                                  .capabilities = "threads,seeded,probabilistically_complete",
                                   .schema = &recede::planners::schema,
                                   .create = &recede::planners::create}))

@@ -1,6 +1,7 @@
 #include "path_tools.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <stdexcept>
 
@@ -158,12 +159,44 @@ bool path_valid(const Path& path, CollisionChecker& checker, double resolution_r
   return true;
 }
 
+double fine_check_samples(const Path& path, double resolution_rad) {
+  double n = 0;
+  for (std::size_t i = 1; i < path.size(); ++i)
+    n += std::ceil((path[i] - path[i - 1]).cwiseAbs().maxCoeff() / resolution_rad) + 1;
+  return n;
+}
+
+double motion_check_cost_s(const Path& path, CollisionChecker& checker, double resolution_rad) {
+  if (path.size() < 2) return 0.0;
+  const JointVector d = path[1] - path[0];
+  const double span = d.cwiseAbs().maxCoeff();
+  if (!(span > 0)) return 0.0;
+  constexpr int kSamples = 16;
+  const double t = std::min(1.0, kSamples * resolution_rad / span);
+  const auto t0 = std::chrono::steady_clock::now();
+  (void)checker.motion_valid(path[0], path[0] + t * d, resolution_rad);
+  const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return dt / std::max(1.0, std::ceil(t * span / resolution_rad) + 1);
+}
+
 bool postprocess(Path& path, CollisionChecker& checker, const PostProcessOptions& options,
                  std::mt19937_64& rng, const Termination* termination,
                  std::map<std::string, double>* stats) {
   const Path original = path;
   const double length_before = path_length(path);
   const double fine = std::min(options.resolution_rad, options.final_check_resolution_rad);
+  // The final re-check always runs: the optional steps stop early enough for it (its estimated
+  // time, x2.5 for load, from the measured cost of one check; shortening only makes it cheaper).
+  std::optional<Termination> optional_steps;
+  if (termination != nullptr && (options.simplify || options.shortcut_iterations > 0)) {
+    const double reserve_s =
+        2.5 * motion_check_cost_s(path, checker, fine) * fine_check_samples(path, fine);
+    optional_steps.emplace(
+        std::max(0.0, termination->time_limit_s() - termination->elapsed_s() - reserve_s));
+    if (termination->expired()) optional_steps.emplace(0.0);
+    termination = &*optional_steps;
+    if (stats != nullptr) (*stats)["final_check_reserve_s"] = reserve_s;
+  }
   int removed = remove_collinear(path);
   if (options.simplify)
     removed += remove_redundant(path, checker, options.resolution_rad, termination, fine);

@@ -63,10 +63,18 @@ int shortcut(Path& path, CollisionChecker& checker, double resolution_rad, int i
 bool path_valid(const Path& path, CollisionChecker& checker, double resolution_rad,
                 int* bad_edge = nullptr);
 
+/// Samples a motion check of every edge at resolution_rad visits (per edge ceil(span/res) + 1).
+double fine_check_samples(const Path& path, double resolution_rad);
+
+/// Seconds per sample of checker.motion_valid at resolution_rad, measured now on the first 16
+/// samples of the path's first edge (0 for a path without an edge).
+double motion_check_cost_s(const Path& path, CollisionChecker& checker, double resolution_rad);
+
 /// Applies the options to a valid path: simplify, shortcut, simplify again, then re-checks every
 /// edge at the finest resolution. If the processed path fails the final check the input path is
 /// re-checked and returned instead; if that fails too, returns false (path unchanged). The
-/// termination only stops the optional steps; the final check always runs.
+/// termination only stops the optional steps, which end early enough for the final check (its
+/// time estimated from the measured cost of a check); the final check always runs.
 bool postprocess(Path& path, CollisionChecker& checker, const PostProcessOptions& options,
                  std::mt19937_64& rng, const Termination* termination,
                  std::map<std::string, double>* stats = nullptr);

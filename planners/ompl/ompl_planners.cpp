@@ -10,6 +10,7 @@
 // solve) are reseeded from the plan's own seed. ompl::msg::setLogLevel is process-wide too.
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -76,43 +77,50 @@
 #include "path_tools.hpp"
 
 // X(Name, capabilities): the exported planners (ompl::geometric::Name, plugin "ompl.Name").
-#define RECEDE_OMPL_PLANNERS(X)                   \
-  X(RRT, "seeded")                                \
-  X(RRTConnect, "seeded")                         \
-  X(RRTstar, "seeded,optimizing,anytime")         \
-  X(InformedRRTstar, "seeded,optimizing,anytime") \
-  X(SORRTstar, "seeded,optimizing,anytime")       \
-  X(RRTsharp, "seeded,optimizing,anytime")        \
-  X(RRTXstatic, "seeded,optimizing,anytime")      \
-  X(LazyRRT, "seeded")                            \
-  X(LBTRRT, "seeded,optimizing,anytime")          \
-  X(TRRT, "seeded")                               \
-  X(BiTRRT, "seeded")                             \
-  X(pRRT, "threads")                              \
-  X(BITstar, "seeded,optimizing,anytime")         \
-  X(ABITstar, "seeded,optimizing,anytime")        \
-  X(AITstar, "seeded,optimizing,anytime")         \
-  X(PRM, "seeded")                                \
-  X(PRMstar, "seeded,optimizing,anytime")         \
-  X(LazyPRM, "seeded")                            \
-  X(LazyPRMstar, "seeded,optimizing,anytime")     \
-  X(SPARS, "seeded")                              \
-  X(SPARStwo, "seeded")                           \
-  X(KPIECE1, "seeded")                            \
-  X(BKPIECE1, "seeded")                           \
-  X(LBKPIECE1, "seeded")                          \
-  X(EST, "seeded")                                \
-  X(BiEST, "seeded")                              \
-  X(ProjEST, "seeded")                            \
-  X(SBL, "seeded")                                \
-  X(pSBL, "threads")                              \
-  X(STRIDE, "seeded")                             \
-  X(PDST, "seeded")                               \
-  X(FMT, "seeded,optimizing")                     \
-  X(BFMT, "seeded,optimizing")                    \
-  X(SST, "seeded,optimizing,anytime")             \
-  X(RLRT, "seeded")                               \
-  X(BiRLRT, "seeded")                             \
+// deterministic: single-threaded and stops at its first solution (or, FMT/BFMT, after one batch
+//   sized by the time limit), so the same seed gives the same path; anytime/optimizing planners
+//   (they improve until the deadline), the PRM family (a roadmap thread; PRM and LazyPRM also
+//   grow until the deadline) and the multi-threaded ones (pRRT, pSBL, CForest) do not declare it.
+// probabilistically_complete: the tree/graph planners that solve the conformance wall and
+//   narrow-passage problems within its limit (anytime planners are complete too, but would use
+//   the whole longer limit there; they are not declared).
+#define RECEDE_OMPL_PLANNERS(X)                                    \
+  X(RRT, "seeded,deterministic,probabilistically_complete")        \
+  X(RRTConnect, "seeded,deterministic,probabilistically_complete") \
+  X(RRTstar, "seeded,optimizing,anytime")                          \
+  X(InformedRRTstar, "seeded,optimizing,anytime")                  \
+  X(SORRTstar, "seeded,optimizing,anytime")                        \
+  X(RRTsharp, "seeded,optimizing,anytime")                         \
+  X(RRTXstatic, "seeded,optimizing,anytime")                       \
+  X(LazyRRT, "seeded,deterministic")                               \
+  X(LBTRRT, "seeded,optimizing,anytime")                           \
+  X(TRRT, "seeded,deterministic,probabilistically_complete")       \
+  X(BiTRRT, "seeded,deterministic,probabilistically_complete")     \
+  X(pRRT, "threads,probabilistically_complete")                    \
+  X(BITstar, "seeded,optimizing,anytime")                          \
+  X(ABITstar, "seeded,optimizing,anytime")                         \
+  X(AITstar, "seeded,optimizing,anytime")                          \
+  X(PRM, "seeded,anytime")                                         \
+  X(PRMstar, "seeded,optimizing,anytime")                          \
+  X(LazyPRM, "seeded,anytime")                                     \
+  X(LazyPRMstar, "seeded,optimizing,anytime")                      \
+  X(SPARS, "seeded,anytime")                                       \
+  X(SPARStwo, "seeded,anytime")                                    \
+  X(KPIECE1, "seeded,deterministic,probabilistically_complete")    \
+  X(BKPIECE1, "seeded,deterministic,probabilistically_complete")   \
+  X(LBKPIECE1, "seeded,deterministic,probabilistically_complete")  \
+  X(EST, "seeded,deterministic,probabilistically_complete")        \
+  X(BiEST, "seeded,deterministic,probabilistically_complete")      \
+  X(ProjEST, "seeded,deterministic,probabilistically_complete")    \
+  X(SBL, "seeded,deterministic,probabilistically_complete")        \
+  X(pSBL, "threads,probabilistically_complete")                    \
+  X(STRIDE, "seeded,deterministic,probabilistically_complete")     \
+  X(PDST, "seeded,deterministic")                                  \
+  X(FMT, "seeded,deterministic,optimizing")                        \
+  X(BFMT, "seeded,deterministic,optimizing")                       \
+  X(SST, "seeded,optimizing,anytime")                              \
+  X(RLRT, "seeded,deterministic,probabilistically_complete")       \
+  X(BiRLRT, "seeded,deterministic,probabilistically_complete")     \
   X(CForest, "threads,optimizing,anytime")
 
 namespace recede::planners {
@@ -187,28 +195,63 @@ void from_joint(const JointVector& q, ob::State* s) {
   for (int i = 0; i < q.size(); ++i) rv->values[i] = q[i];
 }
 
+/// A point on the plan's clock (seconds since the Termination started) after which a validator
+/// reports every query invalid. That is conservative (nothing is accepted unchecked) and makes
+/// the work OMPL still does between two termination checks cheap, so solve() and the simplifier
+/// end close to their deadlines. Thread-safe; +inf = no deadline.
+class Deadline {
+ public:
+  explicit Deadline(const Termination* term) : term_(term) {}
+  void set(double end_s) { end_s_.store(end_s, std::memory_order_relaxed); }
+  void clear() { set(std::numeric_limits<double>::infinity()); }
+  bool passed() const {
+    const double end = end_s_.load(std::memory_order_relaxed);
+    if (term_ == nullptr || !std::isfinite(end) || term_->elapsed_s() < end) return false;
+    rejected_.fetch_add(1, std::memory_order_relaxed);
+    return true;
+  }
+  std::uint64_t rejected() const { return rejected_.load(std::memory_order_relaxed); }
+
+ private:
+  const Termination* term_;
+  std::atomic<double> end_s_{std::numeric_limits<double>::infinity()};
+  mutable std::atomic<std::uint64_t> rejected_{0};
+};
+
 class Validity final : public ob::StateValidityChecker {
  public:
-  Validity(const ob::SpaceInformationPtr& si, const CheckerPool* pool, int dof)
-      : ob::StateValidityChecker(si), pool_(pool), dof_(dof) {}
+  Validity(const ob::SpaceInformationPtr& si, const CheckerPool* pool, int dof,
+           const Deadline* deadline = nullptr)
+      : ob::StateValidityChecker(si), pool_(pool), dof_(dof), deadline_(deadline) {}
   bool isValid(const ob::State* s) const override {
     if (pool_ == nullptr) return true;  // dummy space for the schema
+    if (deadline_ != nullptr && deadline_->passed()) return false;
     return !pool_->get().in_collision(to_joint(s, dof_));
   }
 
  private:
   const CheckerPool* pool_;
   int dof_;
+  const Deadline* deadline_;
 };
 
 class Motion final : public ob::MotionValidator {
  public:
-  Motion(const ob::SpaceInformationPtr& si, const CheckerPool* pool, int dof, double resolution_rad)
-      : ob::MotionValidator(si), pool_(pool), dof_(dof), resolution_rad_(resolution_rad) {}
+  Motion(const ob::SpaceInformationPtr& si, const CheckerPool* pool, int dof, double resolution_rad,
+         const Deadline* deadline = nullptr)
+      : ob::MotionValidator(si),
+        pool_(pool),
+        dof_(dof),
+        resolution_rad_(resolution_rad),
+        deadline_(deadline) {}
   /// For the simplifier after solve() (not while planning threads run).
   void set_resolution(double resolution_rad) { resolution_rad_ = resolution_rad; }
   bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
     if (pool_ == nullptr) return true;
+    if (deadline_ != nullptr && deadline_->passed()) {
+      ++invalid_;
+      return false;
+    }
     const bool ok =
         pool_->get().motion_valid(to_joint(s1, dof_), to_joint(s2, dof_), resolution_rad_);
     ok ? ++valid_ : ++invalid_;
@@ -218,6 +261,12 @@ class Motion final : public ob::MotionValidator {
   /// (and state, when asked).
   bool checkMotion(const ob::State* s1, const ob::State* s2,
                    std::pair<ob::State*, double>& last_valid) const override {
+    if (pool_ != nullptr && deadline_ != nullptr && deadline_->passed()) {
+      last_valid.second = 0.0;
+      if (last_valid.first != nullptr) si_->copyState(last_valid.first, s1);
+      ++invalid_;
+      return false;
+    }
     const JointVector a = to_joint(s1, dof_), b = to_joint(s2, dof_);
     CollisionChecker* c = pool_ != nullptr ? &pool_->get() : nullptr;
     const double span = (b - a).cwiseAbs().maxCoeff();
@@ -241,6 +290,7 @@ class Motion final : public ob::MotionValidator {
   const CheckerPool* pool_;
   int dof_;
   double resolution_rad_;
+  const Deadline* deadline_;
 };
 
 /// Uniform sampler whose generator is seeded from the plan (not from OMPL's global seed).
@@ -262,15 +312,15 @@ struct OmplParam {
   ParamType type = ParamType::kReal;
 };
 
-const std::vector<std::string> kCommonNames = {"simplify",
-                                               "resolution_rad",
-                                               "seed",
-                                               "stop_at_first_solution",
-                                               "goal_tolerance_rad",
-                                               "shortcut_iterations",
-                                               "final_check_resolution_rad",
-                                               "ompl_log_level",
-                                               "simplify_time_s"};
+/// FMT/BFMT batch size per second of time limit (measured: see num_samples_per_s).
+constexpr double kDefaultSamplesPerS = 100.0;
+
+const std::vector<std::string> kCommonNames = {
+    "num_samples_per_s",      "simplify",
+    "resolution_rad",         "seed",
+    "stop_at_first_solution", "goal_tolerance_rad",
+    "shortcut_iterations",    "final_check_resolution_rad",
+    "ompl_log_level",         "simplify_time_s"};
 
 bool looks_real(const std::string& s) {
   return s.find_first_of(".eE") != std::string::npos || s.find("inf") != std::string::npos ||
@@ -296,8 +346,30 @@ ob::SpaceInformationPtr dummy_space() {
   return si;
 }
 
-/// OMPL's ParamSet of a planner on the dummy space, as recede specs (plus the name mapping).
-void ompl_params(Allocator alloc, std::vector<ParamSpec>* specs, std::vector<OmplParam>* names) {
+/// recede defaults that replace OMPL's for one planner (plugin name, OMPL parameter, value, why).
+struct DefaultOverride {
+  const char* plugin;
+  const char* param;
+  const char* value;
+  const char* why;
+};
+// SST's OMPL defaults (selection 5, pruning 3) suit small control spaces; in the 7-D joint space
+// they prune almost every node and SST returns only approximate solutions. 0.2 / 0.1 [rad] (the
+// SST paper's values) solve the conformance free, wall and narrow problems.
+constexpr DefaultOverride kDefaultOverrides[] = {
+    {"ompl.SST", "selection_radius", "0.2", "recede default for the 7-D joint space [rad]"},
+    {"ompl.SST", "pruning_radius", "0.1", "recede default for the 7-D joint space [rad]"},
+};
+
+const DefaultOverride* default_override(const std::string& plugin, const std::string& param) {
+  for (const auto& d : kDefaultOverrides)
+    if (plugin == d.plugin && param == d.param) return &d;
+  return nullptr;
+}
+
+/// OMPL's ParamSet of a planner on the dummy 7-D space, as recede specs (plus the name mapping).
+void ompl_params(Allocator alloc, std::vector<ParamSpec>* specs, std::vector<OmplParam>* names,
+                 const std::string& plugin = {}) {
   std::lock_guard<std::mutex> lock(ompl_global_mutex());
   quietly([&] {
     ob::PlannerPtr planner = alloc(dummy_space());
@@ -343,13 +415,17 @@ void ompl_params(Allocator alloc, std::vector<ParamSpec>* specs, std::vector<Omp
         }
       }
       spec.type = op.type;
+      if (const DefaultOverride* d = default_override(plugin, name)) {
+        spec.doc += "; " + std::string(d->why) + " " + d->value + " (OMPL's: " + value + ")";
+        spec.default_value = d->value;
+      }
       if (specs != nullptr) specs->push_back(std::move(spec));
       if (names != nullptr) names->push_back(std::move(op));
     }
   });
 }
 
-ParamSchema make_schema(Allocator alloc) {
+ParamSchema make_schema(Allocator alloc, const std::string& plugin) {
   ParamSchema s;
   s.real("resolution_rad", 0.005, "rad", 1e-5, 0.1,
          "motion-check resolution: largest per-joint step between checked samples");
@@ -371,7 +447,14 @@ ParamSchema make_schema(Allocator alloc) {
   s.choice("ompl_log_level", "warn", {"debug", "info", "warn", "error", "none"},
            "OMPL console log level (process-wide)");
   std::vector<ParamSpec> specs;
-  ompl_params(alloc, &specs, nullptr);
+  ompl_params(alloc, &specs, nullptr, plugin);
+  const bool batch = std::any_of(specs.begin(), specs.end(),
+                                 [](const ParamSpec& p) { return p.name == "num_samples"; });
+  if (batch)
+    s.real("num_samples_per_s", kDefaultSamplesPerS, "1/s", 0.0, 1e7,
+           "batch size per second of the time limit: num_samples = ceil(this x time limit), so the "
+           "batch is connected within the limit (0 = OMPL's num_samples; an explicit num_samples "
+           "wins)");
   for (auto& spec : specs) s.add(std::move(spec));
   return s;
 }
@@ -388,6 +471,7 @@ struct OmplOptions {
   std::uint64_t seed = 0;
   bool stop_at_first_solution = false;
   double goal_tolerance_rad = 1e-3;
+  double num_samples_per_s = 0.0;  ///< batch size per second of time limit (FMT, BFMT); 0 = off
   PostProcessOptions post;
 };
 
@@ -418,16 +502,64 @@ class OmplPlanner final : public Planner {
   }
 
  private:
+  /// Seconds per sample of a fine-resolution motion check, measured on this machine now (a short
+  /// edge from the start towards the goal), so that the time the final re-check will take can be
+  /// reserved before it runs.
+  double fine_check_cost_s(const PlanningProblem& problem, double fine) const {
+    const JointVector d = problem.goal - problem.start;
+    const double span = d.cwiseAbs().maxCoeff();
+    if (!(span > 0)) return 0.0;
+    const int samples = 16;
+    const JointVector q1 = problem.start + d * std::min(1.0, samples * fine / span);
+    const auto t0 = std::chrono::steady_clock::now();
+    (void)problem.checker->motion_valid(problem.start, q1, fine);
+    const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return dt / samples;
+  }
+
+  /// Samples of the fine re-check of a path (per edge: ceil(span / fine) + 1).
+  static double fine_samples(const std::vector<JointVector>& path, double fine) {
+    double n = 0;
+    for (std::size_t i = 1; i < path.size(); ++i)
+      n += std::ceil((path[i] - path[i - 1]).cwiseAbs().maxCoeff() / fine) + 1;
+    return n;
+  }
+
   PlanResult solve(const PlanningProblem& problem, const Termination& term,
                    const CheckerPool& pool) {
     PlanResult r;
     const int dof = problem.limits->dof();
     const std::uint64_t seed = mix_seed(problem.seed, o_.seed);
+    const double limit = term.time_limit_s();
+    const double fine = std::min(o_.resolution_rad, o_.post.final_check_resolution_rad);
+    // Budget: OMPL checks its termination condition only between iterations or batches, and the
+    // simplifier and recede's fine re-check run after the search. The search therefore ends
+    // `reserve` before the limit: kReserveRel of it, or more once a solution is known whose
+    // re-check (estimated from the measured cost of a check, x kSafety for load) needs more. After
+    // their deadlines the validators report every query invalid, so nothing OMPL still does
+    // between two termination checks takes long (and nothing unchecked is accepted).
+    constexpr double kReserveRel = 0.15, kSafety = 2.5;
+    const double check_cost_s = fine_check_cost_s(problem, fine);
+    r.stats["fine_check_cost_us"] = check_cost_s * 1e6;
+    auto reserve_s = std::make_shared<std::atomic<double>>(kReserveRel * limit);
+    Deadline state_deadline(&term), motion_deadline(&term);
+    state_deadline.set(limit - reserve_s->load());
+    motion_deadline.set(limit - reserve_s->load());
+    auto update_reserve = [&, reserve_s](const std::vector<JointVector>& path) {
+      const double need = kSafety * check_cost_s * fine_samples(path, fine) + 0.02 * limit;
+      const double reserve = std::max(kReserveRel * limit, std::min(need, 0.5 * limit));
+      if (reserve > reserve_s->load()) {
+        reserve_s->store(reserve);
+        state_deadline.set(limit - reserve);
+        motion_deadline.set(limit - reserve);
+      }
+    };
     ob::SpaceInformationPtr si;
     ob::ProblemDefinitionPtr pdef;
     ob::PlannerPtr planner;
     std::unique_ptr<og::PathSimplifier> simplifier;
     std::shared_ptr<Motion> motion;
+    const double t_setup0 = term.elapsed_s();
     {
       std::lock_guard<std::mutex> lock(ompl_global_mutex());
       quietly([&] { ompl::RNG::setSeed(seed32(seed)); });
@@ -445,8 +577,8 @@ class OmplPlanner final : public Planner {
             return std::make_shared<SeededSampler>(s, sampler_seed + 7919U * counter->fetch_add(1));
           });
       si = std::make_shared<ob::SpaceInformation>(space);
-      si->setStateValidityChecker(std::make_shared<Validity>(si, &pool, dof));
-      motion = std::make_shared<Motion>(si, &pool, dof, o_.resolution_rad);
+      si->setStateValidityChecker(std::make_shared<Validity>(si, &pool, dof, &state_deadline));
+      motion = std::make_shared<Motion>(si, &pool, dof, o_.resolution_rad, &motion_deadline);
       si->setMotionValidator(motion);
       si->setup();
       pdef = std::make_shared<ob::ProblemDefinition>(si);
@@ -459,23 +591,46 @@ class OmplPlanner final : public Planner {
       if (o_.stop_at_first_solution)
         objective->setCostThreshold(ob::Cost(std::numeric_limits<double>::infinity()));
       pdef->setOptimizationObjective(objective);
+      // Anytime planners report each better solution: reserve the time its re-check needs.
+      pdef->setIntermediateSolutionCallback(
+          [&update_reserve, dof](const ob::Planner*, const std::vector<const ob::State*>& states,
+                                 const ob::Cost) {
+            std::vector<JointVector> path;
+            path.reserve(states.size());
+            for (const ob::State* st : states) path.push_back(to_joint(st, dof));
+            update_reserve(path);
+          });
       planner = o_.alloc(si);
       for (const auto& [key, value] : o_.ompl_values) planner->params().setParam(key, value);
+      // Batch planners (FMT, BFMT) draw all their samples before they connect any: size the
+      // batch by the time limit (num_samples_per_s), unless num_samples is given.
+      if (o_.num_samples_per_s > 0 && planner->params().hasParam("num_samples") &&
+          o_.ompl_values.count("num_samples") == 0) {
+        const double n = std::ceil(o_.num_samples_per_s * limit);
+        planner->params().setParam("num_samples",
+                                   std::to_string(static_cast<long>(std::clamp(n, 20.0, 1e6))));
+      }
       planner->setProblemDefinition(pdef);
       planner->setup();
       if (o_.simplify) simplifier = std::make_unique<og::PathSimplifier>(si);
     }
-    // OMPL checks its condition only between iterations or batches, and the simplifier and the
-    // fine re-check run after it: stop the search at 85 % of the budget so the whole plan() stays
-    // within its time limit (the conformance suite allows 10 %).
-    const auto search_over = [&term] {
-      return term.expired() || term.elapsed_s() >= 0.85 * term.time_limit_s();
+    const double t_search0 = term.elapsed_s();
+    r.stats["time_setup_s"] = t_search0 - t_setup0;
+    const auto search_over = [&term, limit, reserve_s] {
+      return term.expired() || term.elapsed_s() >= limit - reserve_s->load();
     };
     ob::PlannerTerminationCondition ptc(search_over);
     ob::PlannerStatus status = o_.stop_at_first_solution
                                    ? planner->solve(ob::plannerOrTerminationCondition(
                                          ptc, ob::exactSolnPlannerTerminationCondition(pdef)))
                                    : planner->solve(ptc);
+    const double t_search1 = term.elapsed_s();
+    r.stats["time_search_s"] = t_search1 - t_search0;
+    r.stats["search_reserve_s"] = reserve_s->load();
+    r.stats["deadline_rejections"] =
+        static_cast<double>(state_deadline.rejected() + motion_deadline.rejected());
+    state_deadline.clear();
+    motion_deadline.clear();
     r.message = std::string("OMPL ") + planner->getName() + ": " + status.asString();
     if (status != ob::PlannerStatus::EXACT_SOLUTION || !pdef->hasExactSolution()) {
       r.status = search_over() ? PlanStatus::kTimeout : PlanStatus::kInfeasible;
@@ -485,13 +640,32 @@ class OmplPlanner final : public Planner {
     auto* geometric = pdef->getSolutionPath()->as<og::PathGeometric>();
     og::PathGeometric path(*geometric);
     r.stats["ompl_waypoints"] = static_cast<double>(path.getStateCount());
-    // Optimised edges graze obstacles between coarse samples: simplify at the final resolution.
-    motion->set_resolution(std::min(o_.resolution_rad, o_.post.final_check_resolution_rad));
+    auto joint_path = [&] {
+      std::vector<JointVector> out;
+      out.reserve(path.getStateCount() + 2);
+      out.push_back(problem.start);
+      for (std::size_t i = 0; i < path.getStateCount(); ++i)
+        out.push_back(to_joint(path.getState(i), dof));
+      out.push_back(problem.goal);
+      return out;
+    };
+    // What the fine re-check of this path will take (an upper bound: simplifying shortens it).
+    const double final_reserve_s = kSafety * check_cost_s * fine_samples(joint_path(), fine);
+    r.stats["ompl_final_check_reserve_s"] = final_reserve_s;
+    // Optimised edges graze obstacles between coarse samples: simplify at the final resolution,
+    // within the time left after the re-check's reserve (never "at least once").
+    motion->set_resolution(fine);
     if (simplifier) {
       const double budget =
-          std::min(o_.simplify_time_s, std::max(0.0, term.time_limit_s() - term.elapsed_s()));
-      simplifier->simplify(path, ob::timedPlannerTerminationCondition(budget));
+          std::min(o_.simplify_time_s, limit - term.elapsed_s() - final_reserve_s - 0.02 * limit);
+      if (budget > 0) {
+        motion_deadline.set(term.elapsed_s() + budget);
+        simplifier->simplify(path, ob::timedPlannerTerminationCondition(budget), false);
+        motion_deadline.clear();
+      }
     }
+    const double t_simplify1 = term.elapsed_s();
+    r.stats["time_simplify_s"] = t_simplify1 - t_search1;
     Path out;
     out.reserve(path.getStateCount() + 2);
     for (std::size_t i = 0; i < path.getStateCount(); ++i)
@@ -519,7 +693,10 @@ class OmplPlanner final : public Planner {
       return r;
     }
     std::mt19937_64 rng(mix_seed(seed, 0x5eedULL));
-    if (!postprocess(out, checker, o_.post, rng, &term, &r.stats)) {
+    // recede's optional shortcutting stops in time for the re-check (which always runs).
+    const bool ok = postprocess(out, checker, o_.post, rng, &term, &r.stats);
+    r.stats["time_postprocess_s"] = term.elapsed_s() - t_simplify1;
+    if (!ok) {
       r.status = PlanStatus::kInfeasible;
       r.message += "; the path failed the final fine-resolution re-check";
       return r;
@@ -576,9 +753,12 @@ std::unique_ptr<PluginObject> make_planner(const char* name, Allocator alloc, co
   ompl::msg::setLogLevel(log_level(p.get_string("ompl_log_level")));
   std::vector<OmplParam> names;
   ompl_params(alloc, nullptr, &names);
+  if (std::any_of(names.begin(), names.end(),
+                  [](const OmplParam& op) { return op.ompl_name == "num_samples"; }))
+    o.num_samples_per_s = p.get_real("num_samples_per_s");
   for (const OmplParam& op : names) {
-    if (!p.was_set(op.recede_name))
-      continue;  // keep OMPL's own default (some are computed in setup)
+    // Keep OMPL's own default (some are computed in setup) unless recede overrides it.
+    if (!p.was_set(op.recede_name) && default_override(name, op.ompl_name) == nullptr) continue;
     o.ompl_values[op.ompl_name] = to_ompl_value(p, op);
   }
   // Let OMPL validate the values now (a ConfigError at load time, not a silent no-op later).
@@ -594,13 +774,13 @@ std::unique_ptr<PluginObject> make_planner(const char* name, Allocator alloc, co
   return std::make_unique<OmplPlanner>(std::move(o));
 }
 
-#define RECEDE_OMPL_FUNCTIONS(NAME, CAPS)                                  \
-  ob::PlannerPtr alloc_##NAME(const ob::SpaceInformationPtr& si) {         \
-    return std::make_shared<og::NAME>(si);                                 \
-  }                                                                        \
-  ParamSchema schema_##NAME() { return make_schema(&alloc_##NAME); }       \
-  std::unique_ptr<PluginObject> create_##NAME(const Params& p, Context&) { \
-    return make_planner("ompl." #NAME, &alloc_##NAME, p);                  \
+#define RECEDE_OMPL_FUNCTIONS(NAME, CAPS)                                           \
+  ob::PlannerPtr alloc_##NAME(const ob::SpaceInformationPtr& si) {                  \
+    return std::make_shared<og::NAME>(si);                                          \
+  }                                                                                 \
+  ParamSchema schema_##NAME() { return make_schema(&alloc_##NAME, "ompl." #NAME); } \
+  std::unique_ptr<PluginObject> create_##NAME(const Params& p, Context&) {          \
+    return make_planner("ompl." #NAME, &alloc_##NAME, p);                           \
   }
 RECEDE_OMPL_PLANNERS(RECEDE_OMPL_FUNCTIONS)
 #undef RECEDE_OMPL_FUNCTIONS

@@ -254,6 +254,6 @@ RECEDE_PLUGIN(
              .version = "1.0.0",
              .description =
                  "RRT with goal bias, or RRT-Connect (bidirectional); k-d tree nearest neighbour",
-             .capabilities = "deterministic,seeded",
+             .capabilities = "deterministic,seeded,probabilistically_complete",
              .schema = &recede::planners::schema,
              .create = &recede::planners::create}))

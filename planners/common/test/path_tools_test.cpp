@@ -66,5 +66,30 @@ TEST(PathTools, PostprocessRejectsAnInvalidPath) {
   EXPECT_FALSE(postprocess(p, *checker, PostProcessOptions{}, rng, nullptr));
 }
 
+TEST(PathTools, FineCheckSamplesCountsEverySampleOfEveryEdge) {
+  const Path p = {q({0, 0}), q({0.01, -0.004}), q({0.01, 0.026})};
+  // Edge 1: max span 0.01 -> 10 steps + 1; edge 2: span 0.03 -> 30 steps + 1.
+  EXPECT_DOUBLE_EQ(fine_check_samples(p, 0.001), 11.0 + 31.0);
+  EXPECT_DOUBLE_EQ(fine_check_samples(Path{q({0, 0})}, 0.001), 0.0);
+}
+
+TEST(PathTools, PostprocessWithAnExpiredBudgetStillRunsTheFinalCheck) {
+  const RobotModel robot = testing::planar_arm();
+  const Scene scene = testing::wall_scene();
+  auto checker = testing::make_checker(robot, scene);
+  const Termination expired(0.0);
+  std::mt19937_64 rng(2);
+  PostProcessOptions o;
+  o.shortcut_iterations = 200;
+  Path through = {q({1.2, 0, 0}), q({-1.2, 0, 0})};  // straight through the wall
+  EXPECT_FALSE(postprocess(through, *checker, o, rng, &expired));
+  Path around = {q({1.5, 0, 0}), q({1.5, 2.5, 0}), q({-1.5, 2.5, 0}), q({-1.5, 0, 0})};
+  const Path before = around;
+  std::map<std::string, double> stats;
+  EXPECT_TRUE(postprocess(around, *checker, o, rng, &expired, &stats));
+  EXPECT_EQ(stats.at("shortcuts_accepted"), 0.0);  // no time for optional steps
+  EXPECT_TRUE(around == before);
+}
+
 }  // namespace
 }  // namespace recede::planners

@@ -53,6 +53,22 @@ TEST(Ompl, SchemaComesFromOmplParamSet) {
   EXPECT_EQ(b.find("rewire_factor")->max, 3.0);
 }
 
+TEST(Ompl, RecedeDefaultsForSstAndBatchSizeForFmt) {
+  testing::scan_plugins();
+  const ParamSchema sst = Registry::instance().schema(Kind::kPlanner, "ompl.SST");
+  ASSERT_NE(sst.find("selection_radius"), nullptr);
+  EXPECT_EQ(sst.find("selection_radius")->default_value, "0.2");
+  EXPECT_EQ(sst.find("pruning_radius")->default_value, "0.1");
+  for (const char* batch : {"ompl.FMT", "ompl.BFMT"}) {
+    const ParamSchema s = Registry::instance().schema(Kind::kPlanner, batch);
+    EXPECT_NE(s.find("num_samples_per_s"), nullptr) << batch;
+    EXPECT_NE(s.find("num_samples"), nullptr) << batch;
+  }
+  EXPECT_EQ(
+      Registry::instance().schema(Kind::kPlanner, "ompl.RRTConnect").find("num_samples_per_s"),
+      nullptr);
+}
+
 TEST(Ompl, BadParameterValueIsAConfigError) {
   testing::scan_plugins();
   const RobotModel robot = testing::planar_arm();

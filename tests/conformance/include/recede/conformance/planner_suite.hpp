@@ -4,7 +4,8 @@
 // instance checking every edge at SuiteOptions::fine_resolution_rad. Where no path exists the
 // planner must return the right failure status (never throw or crash), and it must respect its
 // time limit. Planners with the capability "probabilistically_complete" must also solve the
-// wall and narrow-passage problems; for the others an unsolved problem is a PASS with a note.
+// wall and narrow-passage problems (within SuiteOptions::complete_time_limit_s); for the others
+// an unsolved problem is a PASS with a note.
 #include <chrono>
 
 #include <recede/conformance/common_suite.hpp>
@@ -101,6 +102,18 @@ inline PlanRun run_plan(Planner& planner, CollisionChecker& checker, const Harne
 
 inline bool plan_solved(PlanStatus s) { return s == PlanStatus::kSolved; }
 
+/// The planner's own timing stats (keys starting with "time_"), for an overrun message.
+inline std::string timing_stats(const PlanResult& r) {
+  std::string out;
+  char buf[96];
+  for (const auto& [key, value] : r.stats)
+    if (key.rfind("time_", 0) == 0) {
+      std::snprintf(buf, sizeof buf, "%s%s=%.3f", out.empty() ? "" : ", ", key.c_str(), value);
+      out += buf;
+    }
+  return out.empty() ? out : " (" + out + ")";
+}
+
 /// Runs the subject on one reference problem and judges the outcome.
 inline CaseResult planner_case(Harness& h, const std::string& which) {
   const PlannerProblem p = planner_problem(h, which);
@@ -119,7 +132,10 @@ inline CaseResult planner_case(Harness& h, const std::string& which) {
   auto planner = h.make<Planner>(h.default_params(), p.scene, h.options().seed);
   auto checker = h.make_named<CollisionChecker>(Kind::kCollision, "fcl",
                                                 ConfigNode::make_map({}, "params"), p.scene, 1);
-  const double limit = h.options().planner_time_limit_s;
+  const bool complete = h.subject().has_capability("probabilistically_complete");
+  const double limit = complete && p.expect == Expect::kMaybeSolvable
+                           ? h.options().complete_time_limit_s
+                           : h.options().planner_time_limit_s;
   PlanRun run;
   try {
     run = run_plan(*planner, *checker, h, p, limit, h.options().seed);
@@ -132,8 +148,8 @@ inline CaseResult planner_case(Harness& h, const std::string& which) {
   const double allowed =
       limit * (1 + h.options().time_limit_rel_slack) + h.options().time_limit_abs_slack_s;
   if (run.wall_s > allowed)
-    return fail(std::string("plan() overran its time limit: ") + timing + " for a " +
-                std::to_string(limit) + " s limit");
+    return fail(std::string("plan() overran its time limit:") + timing + " for a " +
+                std::to_string(limit) + " s limit" + timing_stats(run.result));
   if (plan_solved(st) || st == PlanStatus::kApproximate) {
     if (st == PlanStatus::kSolved) {
       const std::string bad = check_path(h, *reference, p, run.result.path);
@@ -177,7 +193,7 @@ inline CaseResult planner_case(Harness& h, const std::string& which) {
       return fail(std::string("did not solve a free-space problem: ") + to_string(st) + ": " +
                   run.result.message);
     case Expect::kMaybeSolvable:
-      if (h.subject().has_capability("probabilistically_complete"))
+      if (complete)
         return fail(std::string("declares probabilistically_complete but did not solve it in ") +
                     std::to_string(limit) + " s: " + to_string(st));
       if (st == PlanStatus::kInvalidStart || st == PlanStatus::kInvalidGoal)
@@ -214,7 +230,7 @@ inline CaseResult case_planner_time_limit(Harness& h) {
   char msg[160];
   std::snprintf(msg, sizeof msg, "%.3f s for a %.2f s limit (allowed %.3f s), status %s",
                 run.wall_s, limit, allowed, to_string(run.result.status));
-  if (run.wall_s > allowed) return fail(std::string("overran: ") + msg);
+  if (run.wall_s > allowed) return fail(std::string("overran: ") + msg + timing_stats(run.result));
   if (run.result.status == PlanStatus::kSolved)
     return fail(std::string("solved an unreachable problem: ") + msg);
   return pass(msg);
@@ -229,8 +245,10 @@ inline CaseResult case_planner_solve_clear_solve(Harness& h) {
   auto reference = h.reference_checker(p.scene);
   for (int round = 0; round < 2; ++round) {
     if (round == 1) planner->clear();
-    const PlanRun run = run_plan(*planner, *checker, h, p, h.options().planner_time_limit_s,
-                                 h.options().seed + round);
+    const PlanRun run =
+        run_plan(*planner, *checker, h, p,
+                 complete ? h.options().complete_time_limit_s : h.options().planner_time_limit_s,
+                 h.options().seed + round);
     if (run.result.status != PlanStatus::kSolved)
       return fail("round " + std::to_string(round + 1) + " (" + p.name +
                   "): " + to_string(run.result.status));
@@ -240,9 +258,13 @@ inline CaseResult case_planner_solve_clear_solve(Harness& h) {
   return pass("solve, clear, solve on '" + p.name + "'");
 }
 
-/// Same seed, fresh instances: same status and the same path.
+/// Same seed, fresh instances. A planner that declares `deterministic` must return the same
+/// status and the same path. One that does not (multi-threaded, or anytime under a wall-clock
+/// limit) is only required to return two valid results (a verified path or an honest failure
+/// status); the identity part is then SKIPPED with that note.
 inline CaseResult case_planner_determinism(Harness& h) {
   const PlannerProblem p = planner_problem(h, "wall");
+  auto reference = h.reference_checker(p.scene);
   std::vector<PlanResult> results;
   for (int i = 0; i < 2; ++i) {
     auto planner = h.make<Planner>(h.default_params(), p.scene, h.options().seed);
@@ -250,14 +272,28 @@ inline CaseResult case_planner_determinism(Harness& h) {
     results.push_back(
         run_plan(*planner, *checker, h, p, h.options().planner_time_limit_s, 42).result);
   }
+  if (!h.subject().has_capability("deterministic")) {
+    for (int i = 0; i < 2; ++i) {
+      const PlanResult& r = results[static_cast<std::size_t>(i)];
+      const std::string run = "run " + std::to_string(i + 1) + ": ";
+      if (r.status == PlanStatus::kSolved) {
+        const std::string bad = check_path(h, *reference, p, r.path);
+        if (!bad.empty()) return fail(run + "returned solved, but " + bad);
+      } else if (r.status == PlanStatus::kInvalidStart || r.status == PlanStatus::kInvalidGoal) {
+        return fail(run + "start and goal are valid, but it returned " + to_string(r.status));
+      }
+    }
+    const bool same = results[0].status == results[1].status && results[0].path == results[1].path;
+    return skip(std::string("does not declare deterministic: both runs valid (") +
+                to_string(results[0].status) + ", " + to_string(results[1].status) + "; " +
+                (same ? "identical" : "different") + "), identity not required");
+  }
   if (results[0].status != results[1].status)
     return fail(std::string("same seed, different status: ") + to_string(results[0].status) +
                 " vs " + to_string(results[1].status));
   if (results[0].path != results[1].path)
-    return h.subject().has_capability("time_dependent")
-               ? skip("paths differ with the same seed (declares time_dependent)")
-               : fail("same seed, different paths (" + std::to_string(results[0].path.size()) +
-                      " vs " + std::to_string(results[1].path.size()) + " waypoints)");
+    return fail("same seed, different paths (" + std::to_string(results[0].path.size()) + " vs " +
+                std::to_string(results[1].path.size()) + " waypoints)");
   return pass(std::string("identical ") + to_string(results[0].status) + " results");
 }
 
