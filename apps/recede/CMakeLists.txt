@@ -17,3 +17,6 @@ target_link_libraries(recede PRIVATE SQLite::SQLite3)
 target_compile_definitions(recede PRIVATE
   RECEDE_REPORT_SCRIPT="${PROJECT_SOURCE_DIR}/scripts/report/recede_report.py")
 install(FILES "${PROJECT_SOURCE_DIR}/scripts/report/recede_report.py" DESTINATION share/recede)
+# `recede regions` (controllers/convex_regions): region generation and the convex-region experiment.
+target_sources(recede PRIVATE regions.cpp)
+target_link_libraries(recede PRIVATE recede_regions)

@@ -15,6 +15,7 @@
 #include "spherize.hpp"
 #include "validate_trajectory.hpp"
 #include "experiment.hpp"
+#include "regions.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"recede: plugin-based MPC motion framework for robot arms"};
@@ -141,6 +142,20 @@ int main(int argc, char** argv) {
   validate_traj->add_option("--clearance-stride", vt.clearance_stride,
                             "distance every Nth sample (default 1)");
 
+  recede::cli::RegionsArgs reg;
+  auto* regions_cmd = app.add_subcommand(
+      "regions", "convex joint-space regions: `regions generate CONFIG --out FILE`, "
+                 "`regions experiment EXPERIMENT.yaml --out DIR`");
+  regions_cmd->add_option("action", reg.action, "generate | experiment")->required();
+  regions_cmd->add_option("config", reg.config, "pipeline config (generate) or experiment YAML")
+      ->required();
+  regions_cmd->add_option("--out", reg.out, "region file (generate) or output folder (experiment)");
+  regions_cmd->add_option("--options", reg.options, "generate: YAML map of region options");
+  regions_cmd->add_option("--set", reg.overrides, "generate: override a config value KEY=VALUE");
+  regions_cmd->add_option("--seed", reg.seed, "random seed (overrides the config)");
+  regions_cmd->add_option("--max-problems", reg.max_problems, "experiment: first N problems");
+  regions_cmd->add_flag("--no-baseline", reg.no_baseline, "experiment: skip RRT + MPC");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -182,6 +197,7 @@ int main(int argc, char** argv) {
     }
     if (*report) return recede::cli::report(report_args);
     if (*experiment) return recede::cli::experiment(exp);
+    if (*regions_cmd) return recede::cli::regions(reg);
   } catch (const recede::Error& e) {
     std::cerr << "recede: error: " << e.what() << "\n";
     return static_cast<int>(e.exit_code());

@@ -12,6 +12,8 @@
 #include <recede/error.hpp>
 #include <recede/types.hpp>
 
+#include "recede/regions/region_graph.hpp"
+
 namespace recede::regions {
 
 namespace {
@@ -84,7 +86,8 @@ Polytope grow_region(CollisionChecker& checker, const Eigen::VectorXd& lower,
       throw TaskError("region seed " + vec_text(seed) + " is not inside the joint limits (joint " +
                       std::to_string(j + 1) + ")");
   GrowStats st;
-  if (collides(checker, seed)) throw TaskError("region seed " + vec_text(seed) + " is in collision");
+  if (collides(checker, seed))
+    throw TaskError("region seed " + vec_text(seed) + " is in collision");
   st.collision_checks = 1;
   const int m = certificate_samples(opt.epsilon, opt.delta);
   const Polytope box = box_polytope(lower, upper);
@@ -162,7 +165,8 @@ Polytope grow_region(CollisionChecker& checker, const Eigen::VectorXd& lower,
     Eigen::MatrixXd l0 = llt.matrixL();
     double s = std::numeric_limits<double>::infinity();
     for (int f = 0; f < p.faces(); ++f)
-      s = std::min(s, (p.b(f) - p.a.row(f).dot(seed)) / (l0.transpose() * p.a.row(f).transpose()).norm());
+      s = std::min(
+          s, (p.b(f) - p.a.row(f).dot(seed)) / (l0.transpose() * p.a.row(f).transpose()).norm());
     if (!(s > 0) || !std::isfinite(s)) break;
     L = s * l0;
     const double logdet = L.diagonal().array().abs().log().sum();
@@ -197,9 +201,9 @@ double estimate_coverage(CollisionChecker& checker, const Eigen::VectorXd& lower
 }
 
 CoverageResult cover(CollisionChecker& checker, const Eigen::VectorXd& lower,
-                     const Eigen::VectorXd& upper, const std::vector<Eigen::VectorXd>& initial_seeds,
-                     const CoverageOptions& opt, std::mt19937_64& rng,
-                     const std::function<bool(const RegionSet&)>& done) {
+                     const Eigen::VectorXd& upper,
+                     const std::vector<Eigen::VectorXd>& initial_seeds, const CoverageOptions& opt,
+                     std::mt19937_64& rng, const std::function<bool(const RegionSet&)>& done) {
   const auto t0 = Clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(Clock::now() - t0).count(); };
   CoverageResult res;
@@ -245,6 +249,35 @@ CoverageResult cover(CollisionChecker& checker, const Eigen::VectorXd& lower,
     if (cov >= opt.target_coverage) {
       res.stop_reason = "target coverage";
       break;
+    }
+    if (opt.guide_to_connect && initial_seeds.size() >= 2 && uncovered.size() > 1) {
+      // bridge the start's component and the goal's: best candidates first, one random last
+      const RegionGraph graph(res.set, opt.interior_margin_rad);
+      const std::vector<int> comp = graph.components();
+      auto comp_of = [&](const Eigen::VectorXd& q) {
+        for (std::size_t r = 0; r < res.set.regions.size(); ++r)
+          if (res.set.regions[r].contains(q)) return comp[r];
+        return -1;
+      };
+      const int ca = comp_of(initial_seeds[0]), cb = comp_of(initial_seeds[1]);
+      if (ca >= 0 && cb >= 0 && ca != cb) {
+        auto violation = [&](const Eigen::VectorXd& q, int c) {
+          double best = std::numeric_limits<double>::infinity();
+          for (std::size_t r = 0; r < res.set.regions.size(); ++r)
+            if (comp[r] == c) best = std::min(best, -res.set.regions[r].depth(q));
+          return best;
+        };
+        std::vector<std::pair<double, std::size_t>> score(uncovered.size());
+        for (std::size_t i = 0; i < uncovered.size(); ++i)
+          score[i] = {violation(uncovered[i], ca) + violation(uncovered[i], cb), i};
+        std::sort(score.begin(), score.end());
+        std::uniform_int_distribution<std::size_t> pick(0, uncovered.size() - 1);
+        std::vector<Eigen::VectorXd> ordered;
+        for (int i = 0; i + 1 < opt.seeds_per_round && i < static_cast<int>(score.size()); ++i)
+          ordered.push_back(uncovered[score[static_cast<std::size_t>(i)].second]);
+        ordered.push_back(uncovered[pick(rng)]);
+        uncovered = std::move(ordered);
+      }
     }
     int grown = 0;
     for (const auto& q : uncovered) {

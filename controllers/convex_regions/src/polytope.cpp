@@ -137,8 +137,7 @@ RegionSet load_regions(const std::filesystem::path& file, int expected_dof) {
   if (const ConfigNode* s = root.find("joint_names"); s != nullptr && !s->is_null())
     set.joint_names = s->as_string_vector();
   const ConfigNode* regions = root.find("regions");
-  if (regions == nullptr || regions->is_null() || !regions->is_sequence() ||
-      regions->size() == 0)
+  if (regions == nullptr || regions->is_null() || !regions->is_sequence() || regions->size() == 0)
     (regions != nullptr ? *regions : root)
         .fail("the region file '" + file.string() + "' has no regions");
   int dim = expected_dof > 0 ? expected_dof : -1;

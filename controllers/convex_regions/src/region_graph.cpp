@@ -50,8 +50,7 @@ RegionGraph::RegionGraph(const RegionSet& set, double interior_margin_rad) : set
   for (std::size_t i = 0; i < rs.size(); ++i)
     for (std::size_t j = i + 1; j < rs.size(); ++j) {
       Eigen::VectorXd x;
-      if (intersection_point(rs[i], rs[j], interior_margin_rad, 0.5 * (rs[i].seed + rs[j].seed),
-                             x))
+      if (intersection_point(rs[i], rs[j], interior_margin_rad, 0.5 * (rs[i].seed + rs[j].seed), x))
         edges_.push_back({static_cast<int>(i), static_cast<int>(j), x});
     }
 }

@@ -199,8 +199,8 @@ std::string load_error(const std::string& text, int dof = 2) {
 
 TEST(Regions, BadFilesNameFileAndLine) {
   EXPECT_NE(load_error("schema: 1\nregions: []\n").find("has no regions"), std::string::npos);
-  const std::string wrong_dim = load_error(
-      "regions:\n  - name: a\n    seed: [0, 0, 0]\n    a: [[1, 0, 0]]\n    b: [1]\n");
+  const std::string wrong_dim =
+      load_error("regions:\n  - name: a\n    seed: [0, 0, 0]\n    a: [[1, 0, 0]]\n    b: [1]\n");
   EXPECT_NE(wrong_dim.find("expected 2"), std::string::npos) << wrong_dim;
   EXPECT_NE(wrong_dim.find("bad.yaml:3"), std::string::npos) << wrong_dim;
   const std::string row =

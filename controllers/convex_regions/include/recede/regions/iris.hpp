@@ -38,9 +38,9 @@ struct GrowOptions {
   int max_outer_iterations = 2;      ///< ellipsoid updates
   int max_rounds = 40;               ///< sample / cut rounds per outer iteration
   int max_faces_per_round = 8;
-  int max_faces = 120;               ///< obstacle faces (the 2n limit faces come on top)
-  double bisection_tol_rad = 2e-3;   ///< bracket of the boundary search (max-norm)
-  int mixing_steps = 8;              ///< hit-and-run steps between kept samples
+  int max_faces = 120;              ///< obstacle faces (the 2n limit faces come on top)
+  double bisection_tol_rad = 2e-3;  ///< bracket of the boundary search (max-norm)
+  int mixing_steps = 8;             ///< hit-and-run steps between kept samples
 };
 
 /// Samples needed for the certificate: ceil(ln(1/delta)/epsilon).
@@ -68,7 +68,12 @@ struct CoverageOptions {
   int coverage_samples = 400;    ///< free samples per coverage estimate
   double time_budget_s = 30.0;   ///< stop growing new regions after this long
   int max_regions = 40;
-  int seeds_per_round = 4;       ///< regions grown from one estimate's uncovered samples
+  int seeds_per_round = 4;  ///< regions grown from one estimate's uncovered samples
+  /// With >= 2 initial seeds (start, goal): all but one of each round's seeds are the uncovered
+  /// free samples that best bridge the first seed's graph component and the second's (smallest
+  /// sum of face violations to the nearest region of each); the last one is random (coverage).
+  bool guide_to_connect = true;
+  double interior_margin_rad = 0.01;  ///< for the region graph used by the guidance
 };
 
 struct CoverageResult {
@@ -84,7 +89,8 @@ struct CoverageResult {
 /// Regions around `initial_seeds` (each must be free; a seed already covered is skipped), then
 /// coverage rounds until the target, the time budget, max_regions, or `done(set)` returns true.
 CoverageResult cover(CollisionChecker& checker, const Eigen::VectorXd& lower,
-                     const Eigen::VectorXd& upper, const std::vector<Eigen::VectorXd>& initial_seeds,
+                     const Eigen::VectorXd& upper,
+                     const std::vector<Eigen::VectorXd>& initial_seeds,
                      const CoverageOptions& options, std::mt19937_64& rng,
                      const std::function<bool(const RegionSet&)>& done = {});
 

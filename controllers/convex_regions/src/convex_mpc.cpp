@@ -1,0 +1,653 @@
+#include "convex_mpc.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include <climits>
+
+#include <recede/error.hpp>
+#include <recede/joint_limits.hpp>
+#include <recede/mpc/admm_qp.hpp>
+#include <recede/mpc/jerk_qp.hpp>
+#include <recede/mpc/qp_io.hpp>
+#include <recede/regions/region_graph.hpp>
+#include <recede/triple_integrator.hpp>
+
+#include "scurve.hpp"
+
+namespace recede::regions {
+
+namespace {
+
+std::string fmt(double v, int prec = 6) {
+  std::ostringstream os;
+  os.precision(prec);
+  os << v;
+  return os.str();
+}
+
+double percentile(std::vector<double> v, double p) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const auto idx = static_cast<std::size_t>(std::max(
+      0.0, std::min<double>(static_cast<double>(v.size()) - 1, std::ceil(p * v.size()) - 1)));
+  return v[idx];
+}
+
+struct Term {
+  int var;
+  double coef;
+};
+
+}  // namespace
+
+struct ConvexRegionMpc::Impl {
+  ConvexMpcOptions opt;
+  RegionSet set;
+  std::string name;
+
+  JointLimits limits;
+  int n = 0, horizon = 0;
+  double dt = 1e-3;
+  JointVector goal;
+  JointState start_state;
+  bool started = false;
+  RegionChain chain;
+  std::vector<std::vector<int>> active_faces;  // per region: faces that are not joint limits
+  double qdd_norm = 0.0;
+
+  mpc::JerkQpProblem prob;
+  mpc::JerkQpStandardForm form;
+  mpc::AdmmQpSolver admm;
+  mpc::AdmmSettings settings;
+  mpc::AdmmResult ares;
+  Eigen::MatrixXd au, ax, plan_u;
+
+  long k_final = 0, k_last = 0, stride = 20, next_solve = 0, plan_k0 = 0, plan_span = 1;
+  bool has_plan = false, live = false;
+  JointVector last_jerk;
+  int seg = 0;
+  long n_solves = 0, n_failed = 0, outside_samples = 0;
+  std::string last_detail;
+  long last_fail_k = -1;
+  bool failed = false;
+  std::vector<double> solve_times;
+  double t_stop_go = 0.0;
+  std::string info, first_why;
+  double max_exit = 0.0;  // largest distance outside the chain's regions [rad]
+
+  // per solve scratch
+  std::vector<int> assign;
+  std::vector<Eigen::Triplet<double>> trip;
+
+  double sync_time(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const {
+    double v = std::numeric_limits<double>::infinity(), ac = v, j = v;
+    bool moves = false;
+    const double m = 1.0 - opt.limit_margin_rel;
+    for (int i = 0; i < n; ++i) {
+      const double d = std::abs(b(i) - a(i));
+      if (d < 1e-12) continue;
+      moves = true;
+      v = std::min(v, m * limits.velocity()[i] / d);
+      ac = std::min(ac, m * limits.acceleration()[i] / d);
+      j = std::min(j, limits.jerk()[i] / d);
+    }
+    return moves ? control::scurve_times(v, ac, j).total() : 0.0;
+  }
+
+  const Polytope& region_of_segment(int s) const {
+    return set.regions[static_cast<std::size_t>(chain.regions[static_cast<std::size_t>(s)])];
+  }
+
+  // Terms of the position of joint `j` at fraction tau in (0, 1] of interval `iota`, plus the
+  // constant part (hat variables, see qp_io.hpp).
+  double point_terms(int iota, double tau, int j, Term* t, int& count) const {
+    count = 0;
+    if (tau >= 1.0) {
+      t[count++] = {form.state_index(iota + 1, j), 1.0};
+      return 0.0;
+    }
+    const double c1 = tau, c2 = 0.5 * tau * tau, t3 = tau * tau * tau, t4 = t3 * tau;
+    double constant = 0.0;
+    if (iota == 0) {
+      constant = prob.x0(j) + c1 * prob.h_s * prob.x0(n + j) +
+                 c2 * prob.h_s * prob.h_s * prob.x0(2 * n + j);
+    } else {
+      t[count++] = {form.state_index(iota, j), 1.0};
+      t[count++] = {form.state_index(iota, n + j), c1};
+      t[count++] = {form.state_index(iota, 2 * n + j), c2};
+    }
+    t[count++] = {form.input_index(iota, j), t3 / 6.0 - t4 / 24.0};
+    t[count++] = {form.input_index(iota + 1, j), t4 / 24.0};
+    return constant;
+  }
+
+  Eigen::VectorXd eval_point(const Eigen::VectorXd& v, int iota, double tau) const {
+    Eigen::VectorXd q(n);
+    Term t[5];
+    int c = 0;
+    for (int j = 0; j < n; ++j) {
+      double s = point_terms(iota, tau, j, t, c);
+      for (int i = 0; i < c; ++i) s += t[i].coef * v(t[i].var);
+      q(j) = s;
+    }
+    return q;
+  }
+
+  // One constrained point: (interval, tau, segment whose region holds it).
+  struct Point {
+    int iota;
+    double tau;
+    int segment;
+  };
+  std::vector<Point> points;
+
+  bool assign_knots(const Eigen::VectorXd& q) {
+    const int m = static_cast<int>(chain.regions.size());
+    while (seg + 1 < m && region_of_segment(seg + 1).contains(q, 0.0)) ++seg;
+    std::vector<double> d(static_cast<std::size_t>(m), 0.0);
+    double total = 0.0;
+    for (int i = seg; i < m; ++i) {
+      d[static_cast<std::size_t>(i)] =
+          i == seg ? sync_time(q, chain.waypoints[static_cast<std::size_t>(i + 1)])
+                   : sync_time(chain.waypoints[static_cast<std::size_t>(i)],
+                               chain.waypoints[static_cast<std::size_t>(i + 1)]);
+      total += d[static_cast<std::size_t>(i)];
+    }
+    assign.assign(static_cast<std::size_t>(horizon + 1), seg);
+    for (int k = 1; k <= horizon; ++k) {
+      int s = m - 1;
+      if (total > 0) {
+        const double f = total * k / horizon;
+        double cum = 0.0;
+        for (int i = seg; i < m; ++i) {
+          cum += d[static_cast<std::size_t>(i)];
+          if (cum >= f - 1e-12) {
+            s = i;
+            break;
+          }
+        }
+      }
+      assign[static_cast<std::size_t>(k)] = s;
+    }
+    assign[1] = seg;
+    assign[static_cast<std::size_t>(horizon)] = m - 1;
+    for (int k = 2; k <= horizon; ++k) {
+      auto& s = assign[static_cast<std::size_t>(k)];
+      s = std::clamp(s, assign[static_cast<std::size_t>(k - 1)],
+                     assign[static_cast<std::size_t>(k - 1)] + 1);
+    }
+    assign[static_cast<std::size_t>(horizon)] = m - 1;
+    for (int k = horizon - 1; k >= 1; --k) {
+      auto& s = assign[static_cast<std::size_t>(k)];
+      s = std::max(s, assign[static_cast<std::size_t>(k + 1)] - 1);
+    }
+    if (assign[1] != seg) {
+      last_detail = "more regions left in the chain than knots in the horizon";
+      return false;
+    }
+    points.clear();
+    const int ss = std::max(1, opt.substeps);
+    for (int iota = 0; iota < horizon; ++iota) {
+      const int s = assign[static_cast<std::size_t>(iota + 1)];
+      for (int j = 1; j <= ss; ++j) {
+        if (iota == horizon - 1 && j == ss) continue;  // the goal (terminal equality)
+        points.push_back({iota, static_cast<double>(j) / ss, s});
+      }
+      if (iota >= 1 && s != assign[static_cast<std::size_t>(iota)])
+        points.push_back({iota - 1, 1.0, s});  // the switch knot iota is in both regions
+    }
+    return true;
+  }
+
+  double rhs(const Polytope& p, int f, int segment, double delta, const Eigen::VectorXd& q0) const {
+    double r = p.b(f) - delta;
+    const int m = static_cast<int>(chain.regions.size());
+    if (segment == seg) r = std::max(r, std::min(p.b(f), p.a.row(f).dot(q0)));
+    if (segment == m - 1) r = std::max(r, std::min(p.b(f), p.a.row(f).dot(goal.head(n))));
+    return r;
+  }
+
+  bool solve_at(long k, const JointState& x) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const bool ok = solve_impl(k, x);
+    if (live)
+      solve_times.push_back(
+          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    ++n_solves;
+    if (!ok) {
+      ++n_failed;
+      last_fail_k = k;
+    }
+    return ok;
+  }
+
+  bool solve_impl(long k, const JointState& x) {
+    const long span = k_final - k;
+    const double h = static_cast<double>(span) * dt / horizon;
+    prob.h_s = h;
+    const double mg = opt.position_margin_rad;
+    for (int j = 0; j < n; ++j) {
+      prob.x0(j) = x.q[j];
+      prob.x0(n + j) = x.qd[j];
+      prob.x0(2 * n + j) = x.qdd[j];
+      prob.u0(j) = last_jerk[j];
+      prob.q_min(j) = std::min({limits.lower()[j] + mg, x.q[j], goal[j]});
+      prob.q_max(j) = std::max({limits.upper()[j] - mg, x.q[j], goal[j]});
+    }
+    const Eigen::VectorXd q0 = x.q.head(n);
+    if (!assign_knots(q0)) return false;
+    if (!mpc::build_jerk_qp_standard_form(prob, form)) {
+      last_detail = "standard form: inconsistent sizes";
+      return false;
+    }
+    const double ss = std::max(1, opt.substeps);
+    // deviation of the motion from the polyline through the constrained points; the regions'
+    // own c-space margin (set.margin_rad) is credited when use_region_margin is on
+    const double credit = opt.use_region_margin ? set.margin_rad : 0.0;
+    const double delta =
+        std::max(0.0, (h / ss) * (h / ss) / 8.0 * qdd_norm - credit) + opt.region_margin_rad;
+    const int nv = static_cast<int>(form.qp.q.size());
+    const int m0 = static_cast<int>(form.qp.a.rows());
+    // Constraint generation: start with the faces that are close at a reference position (the
+    // current plan, else the straight chain), add every violated face after a solve, re-solve.
+    std::vector<std::vector<char>> use(points.size());
+    Eigen::VectorXd v_ref;
+    const bool have_ref = has_plan && ares.x.size() == nv;
+    for (std::size_t p = 0; p < points.size(); ++p) {
+      const Polytope& poly = region_of_segment(points[p].segment);
+      use[p].assign(static_cast<std::size_t>(poly.faces()), 0);
+      // reference point: the waypoint of the segment's end (coarse) or the previous plan
+      Eigen::VectorXd ref = have_ref ? eval_point(ares.x, points[p].iota, points[p].tau) : q0;
+      for (int f : active_faces[static_cast<std::size_t>(
+               chain.regions[static_cast<std::size_t>(points[p].segment)])])
+        if (poly.b(f) - poly.a.row(f).dot(ref) < 0.3) use[p][static_cast<std::size_t>(f)] = 1;
+    }
+    for (int round = 0; round < 8; ++round) {
+      trip.clear();
+      for (int c = 0; c < form.qp.a.outerSize(); ++c)
+        for (Eigen::SparseMatrix<double>::InnerIterator it(form.qp.a, c); it; ++it)
+          trip.emplace_back(static_cast<int>(it.row()), static_cast<int>(it.col()), it.value());
+      std::vector<double> upper;
+      int row = m0;
+      Term t[5];
+      int cnt = 0;
+      for (std::size_t p = 0; p < points.size(); ++p) {
+        const Polytope& poly = region_of_segment(points[p].segment);
+        for (int f = 0; f < poly.faces(); ++f) {
+          if (!use[p][static_cast<std::size_t>(f)]) continue;
+          double constant = 0.0;
+          for (int j = 0; j < n; ++j) {
+            const double a = poly.a(f, j);
+            if (a == 0.0) continue;
+            constant += a * point_terms(points[p].iota, points[p].tau, j, t, cnt);
+            for (int i = 0; i < cnt; ++i) trip.emplace_back(row, t[i].var, a * t[i].coef);
+          }
+          upper.push_back(rhs(poly, f, points[p].segment, delta, q0) - constant);
+          ++row;
+        }
+      }
+      mpc::SparseQp qp;
+      qp.p = form.qp.p;
+      qp.q = form.qp.q;
+      qp.a.resize(row, nv);
+      qp.a.setFromTriplets(trip.begin(), trip.end());
+      qp.l.resize(row);
+      qp.u.resize(row);
+      qp.l.head(m0) = form.qp.l;
+      qp.u.head(m0) = form.qp.u;
+      for (int r = m0; r < row; ++r) {
+        qp.l(r) = -mpc::kAdmmInfinity;
+        qp.u(r) = upper[static_cast<std::size_t>(r - m0)];
+      }
+      const Eigen::VectorXd x_prev = have_ref ? ares.x : Eigen::VectorXd();
+      mpc::AdmmSettings st_now = settings;
+      if (k >= k_last) {  // the end game's solve is played out to T_F: solve it tightly
+        st_now.eps_abs = st_now.eps_rel = std::min(settings.eps_abs, 1e-7);
+        st_now.max_iter = std::max(settings.max_iter, 100000);
+        st_now.polish = true;
+      }
+      // a fresh solver per solve: its adaptive state never carries over (determinism)
+      mpc::AdmmStatus st = mpc::AdmmStatus::invalid_input;
+      for (int attempt = 0; attempt < 2; ++attempt) {
+        admm = mpc::AdmmQpSolver();
+        if (admm.setup(qp, st_now) != mpc::AdmmStatus::solved) {
+          last_detail = "ADMM setup refused the problem";
+          return false;
+        }
+        if (x_prev.size() == nv) admm.warm_start(x_prev, Eigen::VectorXd::Zero(row));
+        st = admm.solve(ares);
+        if (st == mpc::AdmmStatus::solved || k < k_last) break;
+        st_now = settings;  // the tight end-game solve did not converge: the normal tolerance
+      }
+      if (st != mpc::AdmmStatus::solved) {
+        last_detail = std::string("ADMM: ") + mpc::to_string(st) + " (" + std::to_string(row - m0) +
+                      " region rows)";
+        return false;
+      }
+      // every face of every constrained point, against the solution
+      bool added = false;
+      for (std::size_t p = 0; p < points.size(); ++p) {
+        const Polytope& poly = region_of_segment(points[p].segment);
+        const Eigen::VectorXd q = eval_point(ares.x, points[p].iota, points[p].tau);
+        for (int f : active_faces[static_cast<std::size_t>(
+                 chain.regions[static_cast<std::size_t>(points[p].segment)])])
+          if (!use[p][static_cast<std::size_t>(f)] &&
+              poly.a.row(f).dot(q) > rhs(poly, f, points[p].segment, delta, q0) + 1e-6) {
+            use[p][static_cast<std::size_t>(f)] = 1;
+            added = true;
+          }
+      }
+      if (!added) {
+        mpc::jerk_solution_from_standard_form(form, ares.x, prob.x0, au, ax);
+        for (int j = 0; j < n; ++j) {
+          const double jm = prob.jerk_max(j);
+          for (int i = 0; i <= horizon; ++i) au(j, i) = std::clamp(au(j, i), -jm, jm);
+          au(j, 0) = prob.u0(j);
+        }
+        plan_u = au;
+        plan_k0 = k;
+        plan_span = span;
+        has_plan = true;
+        return true;
+      }
+    }
+    last_detail = "region constraints still violated after 8 constraint-generation rounds";
+    return false;
+  }
+
+  void jerk_at(long k, JointVector& out) const {
+    const double xk = static_cast<double>((k - plan_k0) * horizon) / static_cast<double>(plan_span);
+    if (xk >= horizon) {
+      for (int j = 0; j < n; ++j) out[j] = plan_u(j, horizon);
+      return;
+    }
+    const int i = std::clamp(static_cast<int>(std::floor(xk)), 0, horizon - 1);
+    const double f = std::clamp(xk - i, 0.0, 1.0);
+    for (int j = 0; j < n; ++j) out[j] = plan_u(j, i) + f * (plan_u(j, i + 1) - plan_u(j, i));
+  }
+
+  void begin_run(long k_f) {
+    k_final = k_f;
+    const double below = std::max(opt.final_solve_below_s, horizon * dt);
+    long m = static_cast<long>(std::floor(below / (horizon * dt) + 1e-9));
+    m = std::max<long>(1, std::min(m, k_f / horizon));
+    k_last = k_f - horizon * m;
+    stride = std::max<long>(1, std::lround(opt.recalc_period_s / dt));
+    next_solve = 0;
+    has_plan = false;
+    last_jerk.setZero(n);
+    seg = 0;
+    n_solves = n_failed = outside_samples = 0;
+    max_exit = 0.0;
+    failed = false;
+    last_fail_k = -1;
+    ares = mpc::AdmmResult{};
+    solve_times.clear();
+  }
+
+  // Largest depth of q in a chain region (< 0: outside every one by that much) [rad].
+  double chain_depth(const JointVector& q) const {
+    const Eigen::VectorXd v = q.head(n);
+    double best = -std::numeric_limits<double>::infinity();
+    for (int r : chain.regions)
+      best = std::max(best, set.regions[static_cast<std::size_t>(r)].depth(v));
+    return best;
+  }
+  bool in_chain(const JointVector& q) {
+    const double d = chain_depth(q);
+    max_exit = std::max(max_exit, -d);
+    return d >= -opt.region_tolerance_rad;
+  }
+
+  void hold(Command& out) const {
+    out.jerk_begin.setZero(n);
+    out.jerk_end.setZero(n);
+    out.q_ref = goal;
+    out.qd_ref.setZero(n);
+    out.qdd_ref.setZero(n);
+  }
+
+  ControlStatus step_impl(long k, const JointState& x, Command& out) {
+    out.jerk_begin.resize(n);  // fixed-capacity vectors: no allocation
+    out.jerk_end.resize(n);
+    if (failed || x.q.size() != n || !x.q.allFinite() || !x.qd.allFinite() || !x.qdd.allFinite()) {
+      failed = true;
+      hold(out);
+      if (x.q.size() == n && x.q.allFinite()) out.q_ref = x.q;
+      return ControlStatus::kFailed;
+    }
+    if (!in_chain(x.q)) ++outside_samples;
+    if (k >= k_final) {
+      hold(out);
+      return ControlStatus::kFinished;
+    }
+    if (k >= next_solve && k <= k_last) {
+      solve_at(k, x);
+      next_solve = k >= k_last ? LONG_MAX : std::min(k_last, (k / stride + 1) * stride);
+    }
+    if (!has_plan) {
+      failed = true;
+      hold(out);
+      out.q_ref = x.q;
+      return ControlStatus::kFailed;
+    }
+    jerk_at(k, out.jerk_begin);
+    jerk_at(k + 1, out.jerk_end);
+    JointState s = x;
+    integrate_linear_jerk(s, out.jerk_begin, out.jerk_end, dt);
+    out.q_ref = s.q;
+    out.qd_ref = s.qd;
+    out.qdd_ref = s.qdd;
+    last_jerk = out.jerk_end;
+    return ControlStatus::kRunning;
+  }
+
+  /// Closed loop on the exact kinematic model; "" when it reaches the goal within the limits,
+  /// every QP solved and every sample inside the chain's regions.
+  std::string check(long k_f) {
+    live = false;
+    begin_run(k_f);
+    JointState x = start_state;
+    Command cmd{JointVector::Zero(n), JointVector::Zero(n), JointVector::Zero(n),
+                JointVector::Zero(n), JointVector::Zero(n)};
+    for (long k = 0; k < k_f; ++k) {
+      const ControlStatus st = step_impl(k, x, cmd);
+      // a failed re-solve plays on the previous plan, which satisfies every constraint to T_F
+      // (counted and reported); only "no plan at all" fails here, the rest is checked below
+      if (st == ControlStatus::kFailed)
+        return "the QP at t = " + fmt(static_cast<double>(last_fail_k) * dt) + " s failed (" +
+               last_detail + ")";
+      for (int j = 0; j < n; ++j)
+        if (std::max(std::abs(cmd.jerk_begin[j]), std::abs(cmd.jerk_end[j])) >
+            limits.jerk()[j] * (1 + 1e-9))
+          return "jerk limit of joint " + std::to_string(j + 1) + " at t = " + fmt(k * dt) + " s";
+      integrate_linear_jerk(x, cmd.jerk_begin, cmd.jerk_end, dt);
+      const double v = limits.worst_violation(x);
+      if (!(v <= 1e-9))
+        return "a limit is exceeded (relative " + fmt(v, 3) + ") at t = " + fmt((k + 1) * dt) +
+               " s";
+      if (!in_chain(x.q))
+        return "the motion leaves the chain's regions at t = " + fmt((k + 1) * dt) + " s";
+    }
+    // ADMM meets the terminal equality to its tolerance in hat units (h^2 qdd): the position and
+    // velocity must be within terminal_tolerance, the acceleration within 100x that
+    double term = 0.0, term_a = 0.0;
+    for (int j = 0; j < n; ++j) {
+      term = std::max({term, std::abs(x.q[j] - goal[j]), std::abs(x.qd[j])});
+      term_a = std::max(term_a, std::abs(x.qdd[j]));
+    }
+    if (!(term <= opt.terminal_tolerance) || !(term_a <= 100 * opt.terminal_tolerance))
+      return "misses the goal by " + fmt(term, 3) + " (rad, rad/s), " + fmt(term_a, 3) +
+             " rad/s^2 at T_F";
+    return "";
+  }
+
+  void start(const ControlTask& task) {
+    started = false;
+    if (task.limits == nullptr) throw TaskError(name + ": the task has no joint limits");
+    if (!(task.control_period_s > 0)) throw TaskError(name + ": the control period must be > 0");
+    limits = *task.limits;
+    n = limits.dof();
+    dt = task.control_period_s;
+    horizon = opt.horizon;
+    if (task.path.size() < 2) throw TaskError(name + ": the path needs a start and a goal");
+    goal = task.path.back();
+    start_state = task.start;
+    if (goal.size() != n || start_state.q.size() != n || !goal.allFinite() ||
+        !start_state.q.allFinite())
+      throw TaskError(name + ": the start or goal has the wrong number of joints or is not finite");
+    if (!limits.contains(goal)) throw TaskError(name + ": the goal is outside the joint limits");
+    for (const auto& r : set.regions)
+      if (r.dim() != n)
+        throw TaskError(name + ": region '" + r.name + "' has dimension " +
+                        std::to_string(r.dim()) + " but the robot has " + std::to_string(n) +
+                        " joints");
+    // graph and chain
+    RegionGraph graph(set, opt.interior_margin_rad);
+    chain = graph.shortest_chain(start_state.q.head(n), goal.head(n));
+    if (!chain.found) throw TaskError(name + ": " + chain.message);
+    active_faces.assign(set.regions.size(), {});
+    for (std::size_t r = 0; r < set.regions.size(); ++r) {
+      const Polytope& p = set.regions[r];
+      for (int f = 0; f < p.faces(); ++f) {
+        int nz = 0, jj = -1;
+        for (int j = 0; j < n; ++j)
+          if (p.a(f, j) != 0.0) {
+            ++nz;
+            jj = j;
+          }
+        const bool limit_face =
+            nz == 1 && ((p.a(f, jj) > 0 && p.b(f) >= limits.upper()[jj] - 1e-12) ||
+                        (p.a(f, jj) < 0 && p.b(f) >= -limits.lower()[jj] - 1e-12));
+        if (!limit_face) active_faces[r].push_back(f);
+      }
+    }
+    qdd_norm = limits.acceleration().head(n).norm();
+    std::string chain_text;
+    {
+      std::ostringstream cs;
+      cs.precision(6);
+      cs << "chain";
+      for (int r : chain.regions) {
+        const Polytope& p = set.regions[static_cast<std::size_t>(r)];
+        cs << " " << p.name << "(faces " << p.faces() << ", collision fraction < "
+           << (p.collision_fraction_bound >= 0 ? fmt(p.collision_fraction_bound) : "uncertified")
+           << ")";
+      }
+      cs << ", chain length " << chain.length_rad << " rad";
+      chain_text = cs.str();
+    }
+    // QP
+    prob.n_joints = n;
+    prob.horizon = horizon;
+    prob.x0 = Eigen::VectorXd::Zero(3 * n);
+    prob.x_goal = Eigen::VectorXd::Zero(3 * n);
+    prob.x_goal.head(n) = goal.head(n);
+    prob.q_min = limits.lower().head(n);
+    prob.q_max = limits.upper().head(n);
+    prob.qd_max = (1.0 - opt.limit_margin_rel) * limits.velocity().head(n);
+    prob.qdd_max = (1.0 - opt.limit_margin_rel) * limits.acceleration().head(n);
+    prob.jerk_max = limits.jerk().head(n);
+    prob.q_weight = Eigen::MatrixXd::Zero(3, 3 * n);
+    for (int j = 0; j < n; ++j)
+      for (int c = 0; c < 3; ++c) prob.q_weight(c, 3 * j + c) = opt.q_weight[c];
+    prob.r_weight = Eigen::MatrixXd::Constant(n, 1, opt.r_weight);
+    prob.u0_fixed = true;
+    prob.u0 = Eigen::VectorXd::Zero(n);
+    prob.x_ref.resize(0, 0);
+    settings = mpc::AdmmSettings{};
+    settings.eps_abs = settings.eps_rel = opt.admm_eps;
+    settings.max_iter = opt.admm_max_iter;
+    settings.polish = opt.admm_polish;
+    last_jerk = JointVector::Zero(n);
+    plan_u = Eigen::MatrixXd::Zero(n, horizon + 1);
+    // final time
+    t_stop_go = 0.0;
+    for (std::size_t i = 0; i + 1 < chain.waypoints.size(); ++i)
+      t_stop_go += sync_time(chain.waypoints[i], chain.waypoints[i + 1]);
+    double t_f = opt.final_time_s > 0 ? opt.final_time_s : opt.time_factor * t_stop_go;
+    long k_f = std::max<long>(horizon, std::lround(t_f / dt));
+    std::string why;
+    first_why.clear();
+    int attempt = 0;
+    if (opt.check_closed_loop) {
+      for (; attempt < opt.max_time_attempts; ++attempt) {
+        why = check(k_f);
+        if (why.empty()) break;
+        if (first_why.empty()) first_why = why;
+        k_f = static_cast<long>(std::ceil(static_cast<double>(k_f) * 1.25));
+      }
+      if (!why.empty())
+        throw TaskError(name + ": " + chain_text +
+                        "; no final time passed the closed-loop check (last T_F = " +
+                        fmt(static_cast<double>(k_f) / 1.25 * dt) + " s: " + why + ")");
+    }
+    std::ostringstream os;
+    os.precision(6);
+    os << chain_text << ", stop-and-go " << t_stop_go << " s, T_F = " << k_f * dt << " s ("
+       << attempt << " x 1.25" << (first_why.empty() ? "" : ", first check: " + first_why)
+       << "), N = " << horizon;
+    info = os.str();
+    live = true;
+    begin_run(k_f);
+    started = true;
+  }
+};
+
+ConvexRegionMpc::ConvexRegionMpc(ConvexMpcOptions options, RegionSet regions, std::string name)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->opt = options;
+  impl_->set = std::move(regions);
+  impl_->name = std::move(name);
+}
+
+ConvexRegionMpc::~ConvexRegionMpc() = default;
+
+void ConvexRegionMpc::start(const ControlTask& task) { impl_->start(task); }
+
+ControlStatus ConvexRegionMpc::step(double t_s, const JointState& state, Command& out) noexcept {
+  Impl& m = *impl_;
+  if (!m.started || !std::isfinite(t_s)) {
+    m.failed = true;
+    return ControlStatus::kFailed;
+  }
+  try {
+    return m.step_impl(std::lround(t_s / m.dt), state, out);
+  } catch (...) {  // allocation failure inside the solver
+    m.failed = true;
+    m.last_detail = "exception in the solver";
+    return ControlStatus::kFailed;
+  }
+}
+
+std::string ConvexRegionMpc::message() const {
+  const Impl& m = *impl_;
+  std::string s = m.name + ": " + m.info;
+  if (!m.started) return s + "; not started";
+  s += "; " + std::to_string(m.n_solves) + " re-solves, " + std::to_string(m.n_failed) +
+       " failed; solve_time_median_s=" + fmt(percentile(m.solve_times, 0.5)) +
+       " solve_time_p99_s=" + fmt(percentile(m.solve_times, 0.99)) +
+       "; samples outside the chain's regions (by > region_tolerance_rad): " +
+       std::to_string(m.outside_samples) + ", largest excursion " + fmt(m.max_exit) + " rad";
+  if (m.n_failed > 0)
+    s +=
+        "; last failed re-solve at t = " + fmt(m.last_fail_k * m.dt) + " s (" + m.last_detail + ")";
+  if (m.failed) s += "; failed";
+  return s;
+}
+
+std::optional<double> ConvexRegionMpc::planned_duration_s() const {
+  if (!impl_->started) return std::nullopt;
+  return static_cast<double>(impl_->k_final) * impl_->dt;
+}
+
+const std::vector<int>& ConvexRegionMpc::chain() const noexcept { return impl_->chain.regions; }
+const std::vector<double>& ConvexRegionMpc::solve_times_s() const noexcept {
+  return impl_->solve_times;
+}
+
+}  // namespace recede::regions

@@ -1,0 +1,75 @@
+#pragma once
+// controller: mpc.convex_regions — the jerk-model MPC of mpc.point_to_point (FOH triple
+// integrator per joint, u_0 fixed to the applied jerk, x_N = goal, limits at every knot,
+// shrinking horizon h = (T_F - t)/N, last re-solve on the control grid then exact play-out) with,
+// in addition, region constraints: every constrained point q(t_k + j h / S), j = 1..S, of the
+// interval after knot k lies in the region assigned to knot k+1, tightened by
+// delta = (h/S)^2 / 8 * |qdd_max|_2 (the largest distance of the jerk-model motion from the
+// polyline through the constrained points). Knots are assigned to the segments of the region
+// chain (RegionGraph::shortest_chain) by the time share of each remaining segment (its
+// synchronised rest-to-rest duration), re-decided at every re-solve from the current segment;
+// the assignment advances by at most one region per knot, and a knot where it changes is
+// constrained to both regions (it lies in their intersection). Solved with AdmmQpSolver
+// (coupled rows). T_F = time_factor x the chain's stop-and-go duration, multiplied by 1.25 until
+// the closed loop (simulated on the exact kinematic model in start()) solves every QP, keeps the
+// limits and reaches the goal. Thread model: one controller per thread; step() allocates (ADMM).
+#include <memory>
+#include <optional>
+#include <string>
+
+#include <Eigen/Core>
+
+#include <recede/controller.hpp>
+#include <recede/regions/polytope.hpp>
+
+namespace recede::regions {
+
+struct ConvexMpcOptions {
+  int horizon = 20;
+  double recalc_period_s = 0.02;
+  double final_solve_below_s = 0.05;
+  double final_time_s = 0.0;  ///< 0: time_factor x stop-and-go duration of the chain
+  double time_factor = 1.5;
+  int max_time_attempts = 5;  ///< T_F x 1.25 per failed closed-loop check
+  bool check_closed_loop = true;
+  int substeps = 4;                ///< constrained points per knot interval (S)
+  double region_margin_rad = 0.0;  ///< extra tightening of every region face
+  /// Credit the regions' growth margin (RegionSet::margin_rad) against the between-points
+  /// deviation bound: the motion then stays within margin_rad of the certified polytope, i.e.
+  /// inside the polytope through the collision boundary points found by the bisection.
+  bool use_region_margin = true;
+  /// The closed-loop check accepts samples at most this far outside the chain's regions [rad]
+  /// (ADMM meets the region rows to its tolerance only).
+  double region_tolerance_rad = 1e-3;
+  double interior_margin_rad = 0.01;  ///< intersection points keep this inside both regions
+  double q_weight[3] = {1.0, 1.0, 1.0};
+  double r_weight = 1e-6;
+  double limit_margin_rel = 1e-2;
+  double position_margin_rad = 1e-4;
+  double admm_eps = 1e-4;
+  int admm_max_iter = 4000;
+  bool admm_polish = true;
+  double terminal_tolerance = 1e-4;
+};
+
+class ConvexRegionMpc final : public Controller {
+ public:
+  ConvexRegionMpc(ConvexMpcOptions options, RegionSet regions, std::string name);
+  ~ConvexRegionMpc() override;
+  void start(const ControlTask& task) override;
+  ControlStatus step(double t_s, const JointState& state, Command& out) noexcept override;
+  /// Includes the chain, T_F, re-solve count and per-solve time median / p99 [s]
+  /// ("solve_time_median_s=... solve_time_p99_s=...").
+  std::string message() const override;
+  std::optional<double> planned_duration_s() const override;
+
+  const std::vector<int>& chain() const noexcept;
+  /// Wall times of the live run's re-solves [s].
+  const std::vector<double>& solve_times_s() const noexcept;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace recede::regions

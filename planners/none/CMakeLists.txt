@@ -1,0 +1,1 @@
+recede_add_plugin(NAME none SOURCES none_planner.cpp)
