@@ -389,7 +389,10 @@ def report_modes(d, subdirs, label, out, figures, tables):
 
 # ---------------------------------------------------------------- main
 def label_of(path, used):
-    base = re.sub(r"[^A-Za-z0-9_.-]", "_", os.path.basename(os.path.normpath(path)) or "input")
+    name = os.path.basename(os.path.normpath(path)) or "input"
+    if name.endswith(".db"):
+        name = name[:-3]
+    base = re.sub(r"[^A-Za-z0-9_.-]", "_", name)
     label, k = base, 2
     while label in used:
         label, k = "%s_%d" % (base, k), k + 1

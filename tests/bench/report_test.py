@@ -71,5 +71,11 @@ os.makedirs(empty)
 p = run([RECEDE, "report", empty, "--out", os.path.join(WORK, "r2")], expect=2)
 if "not a run, p2p, bench or sweep folder" not in p.stderr:
     fail("bad input message: " + p.stderr)
+junk = os.path.join(WORK, "junk.db")
+with open(junk, "wb") as f:
+    f.write(b"not sqlite" * 100)
+p = run([RECEDE, "report", junk, "--out", os.path.join(WORK, "r3")], expect=2)
+if "not a recede bench database" not in p.stderr:
+    fail("corrupt database message: " + p.stderr)
 print("report: %d figures, PNG 1000x600 + SVG 720x432pt each, index.html with tables" %
       len(expected))
