@@ -9,6 +9,7 @@ a private folder, for tests and for trying scripts/slurm/sweep_array.sh without 
 
 Everything (key, sockets, state, logs, PIDs) lives under the folder; the daemons are stopped by
 their PIDs on exit. Nothing here touches /etc. Standard library only."""
+import ctypes
 import os
 import shutil
 import signal
@@ -29,6 +30,15 @@ def available():
     if missing:
         return False, "not installed: %s (apt-get install slurm-wlm munge)" % ", ".join(missing)
     return True, ""
+
+
+def _die_with_parent():
+    """preexec_fn: the daemon gets SIGTERM when the harness dies (even by SIGKILL, e.g. a ctest
+    timeout), so no munged/slurmctld/slurmd outlives a test."""
+    try:
+        ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGTERM)  # PR_SET_PDEATHSIG
+    except OSError:
+        pass
 
 
 def _free_port():
@@ -98,7 +108,7 @@ PartitionName=local Nodes={host} Default=YES MaxTime=INFINITE State=UP
     def _spawn(self, name, args):
         log = open(os.path.join(self.root, "log", name + ".stdout"), "w")
         p = subprocess.Popen(args, stdout=log, stderr=subprocess.STDOUT, env=self.env,
-                             start_new_session=True)
+                             start_new_session=True, preexec_fn=_die_with_parent)
         self.procs.append((name, p))
         return p
 
@@ -129,10 +139,11 @@ PartitionName=local Nodes={host} Default=YES MaxTime=INFINITE State=UP
 
         def node_idle():
             q = subprocess.run([_which("sinfo") or "sinfo", "-h", "-o", "%T"], capture_output=True,
-                               text=True, env=self.env, timeout=10)
+                               text=True, env=self.env, timeout=5)
             return q.returncode == 0 and q.stdout.strip().startswith("idle")
 
-        for _ in range(30):
+        deadline = time.time() + 30  # the whole start-up, whatever sinfo does
+        while time.time() < deadline:
             if ctld.poll() is not None or slurmd.poll() is not None:
                 break
             try:
