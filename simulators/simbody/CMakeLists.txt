@@ -21,7 +21,8 @@ recede_add_plugin(NAME simbody SOURCES simbody_plugin.cpp LIBRARIES recede_simbo
 
 if(RECEDE_BUILD_TESTS)
   add_executable(recede_simbody_test test/simbody_simulator_test.cpp)
-  target_link_libraries(recede_simbody_test PRIVATE recede_simbody_sim GTest::gtest_main recede_warnings)
+  target_link_libraries(recede_simbody_test PRIVATE recede_simbody_sim recede_scurve GTest::gtest_main
+                        recede_warnings)
   target_compile_definitions(recede_simbody_test PRIVATE RECEDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(recede_simbody_test)
 endif()

@@ -53,7 +53,7 @@ struct SimbodyBackend::Impl {
   BackendOptions options;
   int n = 0;
   // Preallocated work vectors.
-  SimTK::Vector tau_u, zero_u, udot_u, work_u;
+  SimTK::Vector tau_u, zero_u, udot_u, work_u, minv_in, minv_out;
   SimTK::Vector_<SimTK::SpatialVec> zero_body;
   std::string error;
 
@@ -107,6 +107,8 @@ SimbodyBackend::SimbodyBackend(const std::vector<BodySpec>& bodies, const Backen
   m.zero_u.resize(s.getNU());
   m.udot_u.resize(s.getNU());
   m.work_u.resize(s.getNU());
+  m.minv_in.resize(s.getNU());
+  m.minv_out.resize(s.getNU());
   m.tau_u = 0;
   m.zero_u = 0;
   m.zero_body.resize(m.matter.getNumBodies());
@@ -210,6 +212,16 @@ void SimbodyBackend::inverse_dynamics(const DofVector& qdd, DofVector& tau) cons
                                                 m.work_u);
   tau.resize(m.n);
   for (int k = 0; k < m.n; ++k) tau[k] = m.work_u[m.u_index[static_cast<std::size_t>(k)]];
+}
+
+void SimbodyBackend::multiply_by_inverse_mass(const DofVector& f, DofVector& a) const {
+  Impl& m = *impl_;
+  const SimTK::State& s = m.state();
+  m.system.realize(s, SimTK::Stage::Position);
+  for (int k = 0; k < m.n; ++k) m.minv_in[m.u_index[static_cast<std::size_t>(k)]] = f[k];
+  m.matter.multiplyByMInv(s, m.minv_in, m.minv_out);
+  a.resize(m.n);
+  for (int k = 0; k < m.n; ++k) a[k] = m.minv_out[m.u_index[static_cast<std::size_t>(k)]];
 }
 
 double SimbodyBackend::energy() const {

@@ -79,6 +79,9 @@ class SimbodyBackend final {
   void gravity_torque(DofVector& tau) const;
   /// Inverse dynamics at the current (q, qd): tau = M(q) qdd + c(q, qd) + g(q), no damping.
   void inverse_dynamics(const DofVector& qdd, DofVector& tau) const;
+  /// Joint accelerations a = M(q)^-1 f [rad/s^2] that the generalized forces f [N m] alone would
+  /// cause at the current q (O(n), no factorisation).
+  void multiply_by_inverse_mass(const DofVector& f, DofVector& a) const;
   /// Kinetic + gravitational potential energy [J] at the current state.
   double energy() const;
   /// Joint-space mass matrix diagonal at the current q (for gain checks and documentation).

@@ -24,6 +24,10 @@ ParamSchema simbody_schema() {
   s.reals("gravity_m_per_s2", "[0, 0, -9.81]", "m/s^2", -1e3, 1e3, "gravity in the base frame", 3);
   s.real("torque_rate_limit_nm_per_s", 1000.0, "N m/s", 0.0, 1e9,
          "bound on the change of joint torque per second (Franka: 1000); 0 = none");
+  s.real("jerk_limit_fraction", 0.0, "", 0.0, 10.0,
+         "the torque change of one step may change each joint's acceleration by at most this "
+         "fraction of its jerk limit times the step (|M^-1 dtau| <= f j_max dt; the change is "
+         "scaled down uniformly, like the torque-rate limit); 0 = no bound");
   s.choice("integrator", "rk3", integrator_names(),
            "Simbody integrator (error-controlled except explicit_euler)");
   s.real("accuracy", 1e-6, "", 1e-12, 1e-1, "relative accuracy of error-controlled integrators");
@@ -63,6 +67,7 @@ SimbodyOptions simbody_options(const Params& p, const RobotModel& robot) {
   const auto& g = p.get_reals("gravity_m_per_s2");
   o.gravity_W = Eigen::Vector3d(g[0], g[1], g[2]);
   o.torque_rate_limit_nm_per_s = p.get_real("torque_rate_limit_nm_per_s");
+  o.jerk_limit_fraction = p.get_real("jerk_limit_fraction");
   o.integrator = p.get_string("integrator");
   o.accuracy = p.get_real("accuracy");
   o.max_step_s = p.get_real("max_step_s");

@@ -48,7 +48,8 @@ enum EventBit : unsigned {
   kVelocityBit = 2,
   kAccelerationBit = 4,
   kTorqueBit = 8,
-  kTorqueRateBit = 16
+  kTorqueRateBit = 16,
+  kJerkBit = 32
 };
 
 unsigned bit_of(const char* kind) {
@@ -57,6 +58,7 @@ unsigned bit_of(const char* kind) {
   if (k == "velocity_limit") return kVelocityBit;
   if (k == "acceleration_limit") return kAccelerationBit;
   if (k == "torque_limit") return kTorqueBit;
+  if (k == "jerk_limit") return kJerkBit;
   return kTorqueRateBit;
 }
 
@@ -299,22 +301,39 @@ void SimbodySimulator::step(const Command& command, double dt_s) {
     return;
   }
   control(command, tau_desired_);
-  JointVector tau = tau_desired_;
+  JointVector& tau = tau_desired_;
   for (int i = 0; i < n; ++i) {
     const double e = limits_.effort()[i];
     if (std::abs(tau[i]) > e) {
       report("torque_limit", i, tau[i], e, t_);
       tau[i] = std::clamp(tau[i], -e, e);
     }
-    const double r = options_.torque_rate_limit_nm_per_s;
-    if (r > 0) {
-      const double lo = tau_[i] - r * dt_s, hi = tau_[i] + r * dt_s;
-      if (tau[i] < lo || tau[i] > hi) {
-        report("torque_rate_limit", i, (tau[i] - tau_[i]) / dt_s, r, t_);
-        tau[i] = std::clamp(tau[i], lo, hi);
+  }
+  // Scale the torque change uniformly: clipping joints one by one would turn the torque change,
+  // and near q2 = 0 (axes 1 and 3 aligned) the turned part drives the light anti-phase mode of
+  // joints 1 and 3 (M ~ 0.02 kg m^2): the acceleration then jumps by rad/s^2 per step (jerk of
+  // thousands of rad/s^3). tau_ and tau are both within the effort limits, so their blend is.
+  dtau_ = tau - tau_;
+  double scale = 1.0;
+  const double r = options_.torque_rate_limit_nm_per_s;
+  if (r > 0)
+    for (int i = 0; i < n; ++i)
+      if (std::abs(dtau_[i]) > r * dt_s) {
+        report("torque_rate_limit", i, dtau_[i] / dt_s, r, t_);
+        scale = std::min(scale, r * dt_s / std::abs(dtau_[i]));
+      }
+  const double f = options_.jerk_limit_fraction;
+  if (f > 0) {
+    backend_->multiply_by_inverse_mass(dtau_, dqdd_);
+    for (int i = 0; i < n; ++i) {
+      const double bound = f * limits_.jerk()[i] * dt_s;
+      if (std::abs(dqdd_[i]) > bound) {
+        report("jerk_limit", i, dqdd_[i] / dt_s, limits_.jerk()[i], t_);
+        scale = std::min(scale, bound / std::abs(dqdd_[i]));
       }
     }
   }
+  if (scale < 1.0) tau = tau_ + scale * dtau_;
   tau_ = tau;
   if (backend_->advance(tau_, dt_s) != simbody::BackendStatus::kOk) {
     diverge("integrator failed: " + backend_->error());

@@ -34,7 +34,10 @@ struct SimbodyOptions {
   JointVector damping;  ///< viscous joint damping [N m s/rad], one per joint (not compensated)
   Eigen::Vector3d gravity_W{0.0, 0.0, -9.81};  ///< [m/s^2] in the base frame
   double torque_rate_limit_nm_per_s = 1000.0;  ///< |dtau/dt| bound; 0 = none
-  std::string integrator = "rk3";              ///< see integrator_names()
+  /// The torque change of one step may change a joint's acceleration by at most this fraction of
+  /// its jerk limit times dt (|M^-1 dtau| <= f j_max dt); 0 = no bound. See step().
+  double jerk_limit_fraction = 0.0;
+  std::string integrator = "rk3";  ///< see integrator_names()
   double accuracy = 1e-6;
   double max_step_s = 0.0;                ///< 0 = up to the control period
   double limit_tolerance_rel = 1e-9;      ///< before a limit violation is reported
@@ -54,6 +57,10 @@ class SimbodySimulator final : public Simulator {
   /// Joint velocities are taken from x0, accelerations follow from the dynamics. The torque
   /// before t0 is taken to be the controller's holding torque at x0 (for the rate limit).
   void reset(const JointState& x0, double t0_s) override;
+  /// One control period: the joint controller's torque (command_mode), saturated per joint at
+  /// the effort limit, then its change from the last step scaled down uniformly (all joints by
+  /// the same factor, so the torque change keeps its direction) until it respects the torque-rate
+  /// limit and the jerk bound (jerk_limit_fraction); held constant while Simbody integrates.
   void step(const Command& command, double dt_s) override;
   const JointState& state() const override { return x_; }
   double time_s() const override { return t_; }
@@ -83,7 +90,7 @@ class SimbodySimulator final : public Simulator {
   SimbodyOptions options_;
   std::unique_ptr<simbody::SimbodyBackend> backend_;
   JointState x_;
-  JointVector tau_, tau_desired_, jerk_, qdd_prev_;
+  JointVector tau_, tau_desired_, jerk_, qdd_prev_, dtau_, dqdd_;
   double t_ = 0.0;
   bool diverged_ = false;
   std::string divergence_reason_;

@@ -16,6 +16,7 @@
 #include <recede/params.hpp>
 #include <recede/robot_model.hpp>
 
+#include "scurve.hpp"
 #include "simbody_params.hpp"
 
 namespace recede::sim {
@@ -301,6 +302,80 @@ TEST(SimbodyPanda, ComputedTorqueTracksBetterThanPositionPd) {
   const double e_p = worst_error("position");
   EXPECT_LT(e_pva, 1e-3);
   EXPECT_LT(e_pva, e_p);
+}
+
+// The straight-line demo of configs/experiments/control_modes.yaml in computed-torque mode: the
+// scurve controller from "ready" to its goal, then the pipeline's goal hold (q_ref = goal, qd_ref
+// = qdd_ref = 0) for 0.3 s. The last S-curve phase asks for more than 1000 N m/s on joints 1 and
+// 3 with the axes of joints 1 and 3 nearly aligned (q2 = 0.4); clipping each joint's torque rate
+// on its own turned the torque change into the light anti-phase mode of joints 1 and 3 and the
+// simulated jerk (finite difference of the simulated acceleration) reached 7,833 rad/s^3 on joint
+// 3 (limit 5,000) at the hand-over. The uniformly scaled change keeps it within the limits over
+// the whole run, and the arm settles at the goal.
+TEST(SimbodyPanda, ControllerToHoldHandOverKeepsSimulatedJerkWithinLimits) {
+  const RobotModel robot = panda();
+  SimbodySimulator sim(robot, panda_defaults(robot, "position_velocity_acceleration"));
+  JointVector start(7), goal(7);
+  start << 0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785;
+  goal << -0.6, 0.4, 0.2, -1.9, 0.1, 2.3, 0.785;
+  const double dt = 1e-3;
+  control::SCurveController controller(0.8);
+  controller.start({JointState::at_rest(start), {start, goal}, &robot.limits(), dt});
+  sim.reset(JointState::at_rest(start), 0.0);
+  Command c = hold(start);
+  JointVector worst = JointVector::Zero(7);
+  bool rate_limited = false;
+  auto step = [&](const Command& cmd) {
+    const JointVector qdd0 = sim.state().qdd;
+    sim.step(cmd, dt);
+    const JointVector jerk = (sim.state().qdd - qdd0) / dt;
+    EXPECT_TRUE(jerk.isApprox(sim.applied_jerk()));
+    worst = worst.cwiseMax(jerk.cwiseAbs());
+  };
+  long k = 0;
+  for (; k < 5000; ++k) {
+    if (controller.step(static_cast<double>(k) * dt, sim.state(), c) != ControlStatus::kRunning)
+      break;
+    step(c);
+  }
+  ASSERT_LT(k, 5000) << "the controller did not finish";
+  for (const auto& e : sim.events()) rate_limited |= e.kind == "torque_rate_limit";
+  EXPECT_TRUE(rate_limited) << "the case no longer exercises the torque-rate limit";
+  for (int i = 0; i < 300; ++i) step(hold(goal));
+  for (int j = 0; j < 7; ++j) EXPECT_LE(worst[j], robot.limits().jerk()[j]) << "joint " << j + 1;
+  EXPECT_LT((sim.state().q - goal).cwiseAbs().maxCoeff(), 1e-3);
+  EXPECT_LT(sim.state().qd.cwiseAbs().maxCoeff(), 1e-3);
+  EXPECT_FALSE(sim.diverged());
+}
+
+// jerk_limit_fraction bounds the acceleration jump of one step: a hand-over whose feed-forward
+// jumps from 0 to 6 rad/s^2 and back to 0 in one step (an MPC's last reference vs the hold) stays
+// within 0.8 of the jerk limits at the step boundary (plus the drift of the acceleration within the
+// step).
+TEST(SimbodyPanda, JerkLimitFractionBoundsAFeedForwardStep) {
+  const RobotModel robot = panda();
+  SimbodyOptions o = panda_defaults(robot, "position_velocity_acceleration");
+  o.jerk_limit_fraction = 0.8;
+  SimbodySimulator sim(robot, o);
+  JointVector q0(7);
+  q0 << 0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785;
+  const double dt = 1e-3;
+  sim.reset(JointState::at_rest(q0), 0.0);
+  Command c = hold(q0);
+  c.qdd_ref = JointVector::Constant(7, 6.0);
+  double worst = 0;
+  for (int k = 0; k < 400; ++k) {
+    if (k == 100) c = hold(sim.state().q);
+    const JointVector qdd0 = sim.state().qdd;
+    sim.step(c, dt);
+    const JointVector jerk = (sim.state().qdd - qdd0) / dt;
+    worst = std::max(worst, jerk.cwiseAbs().cwiseQuotient(robot.limits().jerk()).maxCoeff());
+  }
+  EXPECT_LE(worst, 1.0);
+  EXPECT_FALSE(sim.diverged());
+  bool jerk_limited = false;
+  for (const auto& e : sim.events()) jerk_limited |= e.kind == "jerk_limit";
+  EXPECT_TRUE(jerk_limited);
 }
 
 bool has_event(const SimbodySimulator& sim, const std::string& kind, int joint) {
