@@ -44,10 +44,6 @@ struct PipelineSpec {
   ConfigNode planner_params, collision_params, controller_params;
 };
 
-struct ProblemRef {
-  std::size_t set = 0;  ///< index into the problem vector
-};
-
 struct Experiment {
   std::string name;
   std::uint64_t seed = 1;
