@@ -175,11 +175,15 @@ int main(int argc, char** argv) {
         throw recede::Error("bench: give a problem folder or an experiment YAML",
                             recede::ExitCode::kUsage);
       if (recede::cli::is_experiment_file(bench_args.problems_dir)) {
-        if (!bench_args.planner.empty())
-          throw recede::Error(
-              "bench: --planner applies to a problem folder; a sweep names its pipelines in "
-              "the experiment file",
-              recede::ExitCode::kUsage);
+        for (const char* opt :
+             {"--planner", "--planner-params", "--collision", "--collision-params", "--runs",
+              "--time-limit", "--seed", "--robot-urdf", "--robot-srdf", "--robot-limits",
+              "--package-path", "--limit-tolerance-rad", "--validate-resolution-rad"})
+          if (bench->count(opt) > 0)
+            throw recede::Error(std::string("bench: ") + opt +
+                                    " applies to a problem folder; a sweep takes it from the "
+                                    "experiment file",
+                                recede::ExitCode::kUsage);
         sweep_args.experiment = bench_args.problems_dir;
         sweep_args.out_dir = bench_args.out_dir;
         sweep_args.plugin_paths = bench_args.plugin_paths;

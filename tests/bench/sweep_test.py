@@ -232,6 +232,8 @@ def case_bad_input():
         bad([RECEDE, "bench", EXP, "--out", out, "--shard", spec], 2, "--shard '%s'" % spec)
     if os.path.exists(os.path.join(out, "results.db")):
         fail("a bad shard spec created the database")
+    bad([RECEDE, "bench", EXP, "--out", out, "--runs", "3"], 2,
+        "--runs applies to a problem folder")
     bad([RECEDE, "bench", os.path.join(BAD, "unknown_planner.yaml"), "--out", out], 3,
         "unknown_planner.yaml:6:5: key 'pipelines[0]' (pipeline 'a'): plugin 'rrrt': unknown planner")
     bad([RECEDE, "bench", os.path.join(BAD, "empty_set.yaml"), "--out", out], 2,
