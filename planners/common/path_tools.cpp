@@ -173,10 +173,14 @@ double motion_check_cost_s(const Path& path, CollisionChecker& checker, double r
   if (!(span > 0)) return 0.0;
   constexpr int kSamples = 16;
   const double t = std::min(1.0, kSamples * resolution_rad / span);
-  const auto t0 = std::chrono::steady_clock::now();
-  (void)checker.motion_valid(path[0], path[0] + t * d, resolution_rad);
-  const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return dt / std::max(1.0, std::ceil(t * span / resolution_rad) + 1);
+  double best = 1e300;  // the fastest of three (a fresh checker's first query warms caches)
+  for (int k = 0; k < 3; ++k) {
+    const auto t0 = std::chrono::steady_clock::now();
+    (void)checker.motion_valid(path[0], path[0] + t * d, resolution_rad);
+    best = std::min(best,
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+  }
+  return best / std::max(1.0, std::ceil(t * span / resolution_rad) + 1);
 }
 
 bool postprocess(Path& path, CollisionChecker& checker, const PostProcessOptions& options,

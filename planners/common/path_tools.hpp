@@ -67,7 +67,7 @@ bool path_valid(const Path& path, CollisionChecker& checker, double resolution_r
 double fine_check_samples(const Path& path, double resolution_rad);
 
 /// Seconds per sample of checker.motion_valid at resolution_rad, measured now on the first 16
-/// samples of the path's first edge (0 for a path without an edge).
+/// samples of the path's first edge, fastest of three (0 for a path without an edge).
 double motion_check_cost_s(const Path& path, CollisionChecker& checker, double resolution_rad);
 
 /// Applies the options to a valid path: simplify, shortcut, simplify again, then re-checks every

@@ -195,10 +195,10 @@ void from_joint(const JointVector& q, ob::State* s) {
   for (int i = 0; i < q.size(); ++i) rv->values[i] = q[i];
 }
 
-/// A point on the plan's clock (seconds since the Termination started) after which a validator
-/// reports every query invalid. That is conservative (nothing is accepted unchecked) and makes
-/// the work OMPL still does between two termination checks cheap, so solve() and the simplifier
-/// end close to their deadlines. Thread-safe; +inf = no deadline.
+/// A point on the plan's clock (seconds since the Termination started) after which the motion
+/// validator reports every motion invalid. That is conservative (nothing is accepted unchecked) and
+/// makes the work OMPL still does between two termination checks cheap, so solve() and the
+/// simplifier end close to their deadlines. Thread-safe; +inf = no deadline.
 class Deadline {
  public:
   explicit Deadline(const Termination* term) : term_(term) {}
@@ -220,19 +220,16 @@ class Deadline {
 
 class Validity final : public ob::StateValidityChecker {
  public:
-  Validity(const ob::SpaceInformationPtr& si, const CheckerPool* pool, int dof,
-           const Deadline* deadline = nullptr)
-      : ob::StateValidityChecker(si), pool_(pool), dof_(dof), deadline_(deadline) {}
+  Validity(const ob::SpaceInformationPtr& si, const CheckerPool* pool, int dof)
+      : ob::StateValidityChecker(si), pool_(pool), dof_(dof) {}
   bool isValid(const ob::State* s) const override {
     if (pool_ == nullptr) return true;  // dummy space for the schema
-    if (deadline_ != nullptr && deadline_->passed()) return false;
     return !pool_->get().in_collision(to_joint(s, dof_));
   }
 
  private:
   const CheckerPool* pool_;
   int dof_;
-  const Deadline* deadline_;
 };
 
 class Motion final : public ob::MotionValidator {
@@ -511,10 +508,16 @@ class OmplPlanner final : public Planner {
     if (!(span > 0)) return 0.0;
     const int samples = 16;
     const JointVector q1 = problem.start + d * std::min(1.0, samples * fine / span);
-    const auto t0 = std::chrono::steady_clock::now();
-    (void)problem.checker->motion_valid(problem.start, q1, fine);
-    const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    return dt / samples;
+    // The fastest of three (the first query of a fresh checker warms its caches); kSafety in
+    // solve() covers the load.
+    double best = std::numeric_limits<double>::infinity();
+    for (int k = 0; k < 3; ++k) {
+      const auto t0 = std::chrono::steady_clock::now();
+      (void)problem.checker->motion_valid(problem.start, q1, fine);
+      best = std::min(best,
+                      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
+    }
+    return best / samples;
   }
 
   /// Samples of the fine re-check of a path (per edge: ceil(span / fine) + 1).
@@ -536,21 +539,21 @@ class OmplPlanner final : public Planner {
     // simplifier and recede's fine re-check run after the search. The search therefore ends
     // `reserve` before the limit: kReserveRel of it, or more once a solution is known whose
     // re-check (estimated from the measured cost of a check, x kSafety for load) needs more. After
-    // their deadlines the validators report every query invalid, so nothing OMPL still does
-    // between two termination checks takes long (and nothing unchecked is accepted).
+    // its deadline the motion validator reports every motion invalid, so nothing OMPL still does
+    // between two termination checks takes long (and nothing unchecked is accepted). States stay
+    // checked: some samplers loop until they draw a valid state (AITstar's addSamples), and a
+    // state check is one collision query.
     constexpr double kReserveRel = 0.15, kSafety = 2.5;
     const double check_cost_s = fine_check_cost_s(problem, fine);
     r.stats["fine_check_cost_us"] = check_cost_s * 1e6;
     auto reserve_s = std::make_shared<std::atomic<double>>(kReserveRel * limit);
-    Deadline state_deadline(&term), motion_deadline(&term);
-    state_deadline.set(limit - reserve_s->load());
+    Deadline motion_deadline(&term);
     motion_deadline.set(limit - reserve_s->load());
     auto update_reserve = [&, reserve_s](const std::vector<JointVector>& path) {
       const double need = kSafety * check_cost_s * fine_samples(path, fine) + 0.02 * limit;
       const double reserve = std::max(kReserveRel * limit, std::min(need, 0.5 * limit));
       if (reserve > reserve_s->load()) {
         reserve_s->store(reserve);
-        state_deadline.set(limit - reserve);
         motion_deadline.set(limit - reserve);
       }
     };
@@ -577,7 +580,7 @@ class OmplPlanner final : public Planner {
             return std::make_shared<SeededSampler>(s, sampler_seed + 7919U * counter->fetch_add(1));
           });
       si = std::make_shared<ob::SpaceInformation>(space);
-      si->setStateValidityChecker(std::make_shared<Validity>(si, &pool, dof, &state_deadline));
+      si->setStateValidityChecker(std::make_shared<Validity>(si, &pool, dof));
       motion = std::make_shared<Motion>(si, &pool, dof, o_.resolution_rad, &motion_deadline);
       si->setMotionValidator(motion);
       si->setup();
@@ -627,9 +630,7 @@ class OmplPlanner final : public Planner {
     const double t_search1 = term.elapsed_s();
     r.stats["time_search_s"] = t_search1 - t_search0;
     r.stats["search_reserve_s"] = reserve_s->load();
-    r.stats["deadline_rejections"] =
-        static_cast<double>(state_deadline.rejected() + motion_deadline.rejected());
-    state_deadline.clear();
+    r.stats["deadline_rejections"] = static_cast<double>(motion_deadline.rejected());
     motion_deadline.clear();
     r.message = std::string("OMPL ") + planner->getName() + ": " + status.asString();
     if (status != ob::PlannerStatus::EXACT_SOLUTION || !pdef->hasExactSolution()) {
