@@ -7,9 +7,9 @@
 # Compare final_error_rad, final_speed_rad_s, simulator_events (torque_limit, torque_rate_limit,
 # *_limit) and validation in each metrics.json, and the tracking error of trajectory.csv against
 # a kinematic-simulator run of the same config (--set simulator.plugin=kinematic).
-# Not yet the paper's experiment: this runs the straight-line demo (direct planner, scurve
-# controller, configs/direct_scurve.yaml's scene). Running it on the paper's maps with RRT + MPC
-# (configs/maps/) is open work (issue 7, point 4; docs/status.md).
+# This is the straight-line demo (direct planner, scurve controller, configs/direct_scurve.yaml's
+# scene). The paper's maps: control_modes_map{1..4}.yaml and simulators/simbody/tools/
+# control_modes_table.py (docs/simbody.md, "The control-mode experiment on the paper's maps").
 schema: 1
 name: control_modes
 seed: 1

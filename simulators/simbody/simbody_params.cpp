@@ -28,6 +28,9 @@ ParamSchema simbody_schema() {
          "the torque change of one step may change each joint's acceleration by at most this "
          "fraction of its jerk limit times the step (|M^-1 dtau| <= f j_max dt; the change is "
          "scaled down uniformly, like the torque-rate limit); 0 = no bound");
+  s.boolean("report_statistics", false,
+            "append summary entries to the events (metrics.json simulator_events): peak_torque "
+            "per joint, tracking_error_max and tracking_error_rms over the run");
   s.choice("integrator", "rk3", integrator_names(),
            "Simbody integrator (error-controlled except explicit_euler)");
   s.real("accuracy", 1e-6, "", 1e-12, 1e-1, "relative accuracy of error-controlled integrators");
@@ -68,6 +71,7 @@ SimbodyOptions simbody_options(const Params& p, const RobotModel& robot) {
   o.gravity_W = Eigen::Vector3d(g[0], g[1], g[2]);
   o.torque_rate_limit_nm_per_s = p.get_real("torque_rate_limit_nm_per_s");
   o.jerk_limit_fraction = p.get_real("jerk_limit_fraction");
+  o.report_statistics = p.get_bool("report_statistics");
   o.integrator = p.get_string("integrator");
   o.accuracy = p.get_real("accuracy");
   o.max_step_s = p.get_real("max_step_s");

@@ -265,6 +265,9 @@ void SimbodySimulator::reset(const JointState& x0, double t0_s) {
   diverged_ = false;
   divergence_reason_.clear();
   events_.clear();
+  peak_torque_ = tau_.cwiseAbs();
+  tracking_max_ = tracking_sum_sq_ = 0.0;
+  tracking_samples_ = 0;
   reported_.assign(static_cast<std::size_t>(n), 0u);
 }
 
@@ -361,6 +364,13 @@ void SimbodySimulator::step(const Command& command, double dt_s) {
   }
   jerk_ = (x.qdd - x_.qdd) / dt_s;
   x_ = x;
+  peak_torque_ = peak_torque_.cwiseMax(tau_.cwiseAbs());
+  if (!passive) {
+    const JointVector e = command.q_ref - x_.q;
+    tracking_max_ = std::max(tracking_max_, e.cwiseAbs().maxCoeff());
+    tracking_sum_sq_ += e.squaredNorm();
+    tracking_samples_ += n;
+  }
   const double tol = options_.limit_tolerance_rel;
   for (int i = 0; i < n; ++i) {
     const double range = limits_.upper()[i] - limits_.lower()[i];
@@ -373,6 +383,19 @@ void SimbodySimulator::step(const Command& command, double dt_s) {
     if (std::abs(x_.qdd[i]) > limits_.acceleration()[i] * (1 + tol))
       report("acceleration_limit", i, x_.qdd[i], limits_.acceleration()[i], t_);
   }
+}
+
+const std::vector<SimEvent>& SimbodySimulator::events() const {
+  if (!options_.report_statistics) return events_;
+  events_with_stats_ = events_;
+  for (int i = 0; i < limits_.dof(); ++i)
+    events_with_stats_.push_back({t_, "peak_torque", i, peak_torque_[i], limits_.effort()[i]});
+  const double rms = tracking_samples_ > 0
+                         ? std::sqrt(tracking_sum_sq_ / static_cast<double>(tracking_samples_))
+                         : 0.0;
+  events_with_stats_.push_back({t_, "tracking_error_max", -1, tracking_max_, 0.0});
+  events_with_stats_.push_back({t_, "tracking_error_rms", -1, rms, 0.0});
+  return events_with_stats_;
 }
 
 double SimbodySimulator::energy() const { return backend_->energy(); }

@@ -42,6 +42,10 @@ struct SimbodyOptions {
   double max_step_s = 0.0;                ///< 0 = up to the control period
   double limit_tolerance_rel = 1e-9;      ///< before a limit violation is reported
   double divergence_speed_factor = 10.0;  ///< |qd| > factor * velocity limit = divergence
+  /// Append summary entries to events(): "peak_torque" per joint (value = max |tau| [N m],
+  /// limit = effort), "tracking_error_max" and "tracking_error_rms" (joint -1, [rad]: q_ref of
+  /// each step's Command vs the simulated q at the step's end, over all joints and steps).
+  bool report_statistics = false;
 };
 
 /// Names accepted for SimbodyOptions::integrator (the explicit integrators of Simbody 3.7).
@@ -64,7 +68,8 @@ class SimbodySimulator final : public Simulator {
   void step(const Command& command, double dt_s) override;
   const JointState& state() const override { return x_; }
   double time_s() const override { return t_; }
-  const std::vector<SimEvent>& events() const override { return events_; }
+  /// The events, plus the summary entries when SimbodyOptions::report_statistics is set.
+  const std::vector<SimEvent>& events() const override;
   /// Finite difference of the simulated acceleration over the last step [rad/s^3] (not the
   /// commanded jerk: the dynamic robot does not follow it exactly).
   JointVector applied_jerk() const override { return jerk_; }
@@ -95,6 +100,10 @@ class SimbodySimulator final : public Simulator {
   bool diverged_ = false;
   std::string divergence_reason_;
   std::vector<SimEvent> events_;
+  mutable std::vector<SimEvent> events_with_stats_;
+  JointVector peak_torque_;
+  double tracking_max_ = 0.0, tracking_sum_sq_ = 0.0;
+  long tracking_samples_ = 0;
   std::vector<unsigned> reported_;  // bit per kind, per joint: report the first of each
 };
 

@@ -314,7 +314,9 @@ TEST(SimbodyPanda, ComputedTorqueTracksBetterThanPositionPd) {
 // the whole run, and the arm settles at the goal.
 TEST(SimbodyPanda, ControllerToHoldHandOverKeepsSimulatedJerkWithinLimits) {
   const RobotModel robot = panda();
-  SimbodySimulator sim(robot, panda_defaults(robot, "position_velocity_acceleration"));
+  SimbodyOptions o = panda_defaults(robot, "position_velocity_acceleration");
+  o.report_statistics = true;
+  SimbodySimulator sim(robot, o);
   JointVector start(7), goal(7);
   start << 0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785;
   goal << -0.6, 0.4, 0.2, -1.9, 0.1, 2.3, 0.785;
@@ -346,6 +348,22 @@ TEST(SimbodyPanda, ControllerToHoldHandOverKeepsSimulatedJerkWithinLimits) {
   EXPECT_LT((sim.state().q - goal).cwiseAbs().maxCoeff(), 1e-3);
   EXPECT_LT(sim.state().qd.cwiseAbs().maxCoeff(), 1e-3);
   EXPECT_FALSE(sim.diverged());
+  // report_statistics: peak torque per joint and the tracking error vs the references.
+  int peaks = 0;
+  double rms = -1, max = -1;
+  for (const auto& e : sim.events()) {
+    if (e.kind == "peak_torque") {
+      ++peaks;
+      EXPECT_GT(e.value, 0.0);
+      EXPECT_LE(e.value, robot.limits().effort()[e.joint]);
+    }
+    if (e.kind == "tracking_error_rms") rms = e.value;
+    if (e.kind == "tracking_error_max") max = e.value;
+  }
+  EXPECT_EQ(peaks, 7);
+  EXPECT_GT(rms, 0.0);
+  EXPECT_LE(rms, max);
+  EXPECT_LT(max, 1e-2);
 }
 
 // jerk_limit_fraction bounds the acceleration jump of one step: a hand-over whose feed-forward

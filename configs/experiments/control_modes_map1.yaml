@@ -1,0 +1,20 @@
+# The paper's control-mode experiment (issue 7, point 4) on map 1: the RRT + MPC pipeline of
+# configs/maps/map1.yaml executed on the dynamic simbody simulator. Run once per command mode
+# (position | position_velocity | position_velocity_acceleration), e.g.
+#   recede run configs/experiments/control_modes_map1.yaml \
+#     --set simulator.params.command_mode=position --out out/control_modes/map1/position
+# or all maps and modes with the table: simulators/simbody/tools/control_modes_table.py.
+extends: ../maps/map1.yaml
+name: control_modes_map1
+# No planning margin: map 1's goal is in collision with padding_m 0.005 (the box is that close),
+# so the executed path of the dynamic arm may touch the box (see docs/simbody.md).
+simulator:
+  plugin: simbody
+  params:
+    command_mode: position_velocity_acceleration
+    report_statistics: true   # peak_torque, tracking_error_* in metrics.json simulator_events
+execution:
+  control_period_s: 0.001
+  max_duration_s: 30.0
+  goal_tolerance_rad: 1.0e-3
+  settle_time_s: 5.0
