@@ -17,7 +17,8 @@ collision: {plugin: fcl, params: {padding_m: 0.0}}   # as configs/maps (the map 
 planner: {plugin: none}
 controller:
   plugin: mpc.convex_regions
-  params: {regions_file: ../regions/map1.yaml, horizon: 20, recalc_period_s: 0.02}
+  params: {regions_file: ../regions/map1.yaml, horizon: 20, recalc_period_s: 0.02, admm_eps: 1.0e-5,
+           max_time_attempts: 2}
 simulator: {plugin: kinematic}
 execution:
   control_period_s: 0.001

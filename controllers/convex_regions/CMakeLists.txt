@@ -26,3 +26,21 @@ if(RECEDE_BUILD_TESTS)
                         recede_warnings)
   gtest_discover_tests(recede_convex_mpc_test DISCOVERY_TIMEOUT 60)
 endif()
+
+if(RECEDE_BUILD_TESTS)
+  # Bad input through the CLI (each fails before any control step: seconds).
+  set(_cfg ${PROJECT_SOURCE_DIR}/configs/experiments/convex_map1.yaml)
+  foreach(case empty_file:empty_regions.yaml:has\ no\ regions
+               wrong_dimension:region_2d.yaml:has\ 2\ values,\ expected\ 7
+               start_in_no_region:far_region.yaml:the\ start\ is\ in\ no\ region)
+    string(REPLACE ":" ";" parts "${case}")
+    list(GET parts 0 name)
+    list(GET parts 1 file)
+    list(GET parts 2 expect)
+    add_test(NAME convex_regions.bad_input.${name}
+             COMMAND recede run ${_cfg} --quiet --out ${CMAKE_CURRENT_BINARY_DIR}/bad_${name}
+                     --set controller.params.regions_file=${CMAKE_CURRENT_SOURCE_DIR}/test/${file})
+    set_tests_properties(convex_regions.bad_input.${name} PROPERTIES
+                         PASS_REGULAR_EXPRESSION "${expect}")
+  endforeach()
+endif()

@@ -81,6 +81,8 @@ struct ConvexRegionMpc::Impl {
 
   // per solve scratch
   std::vector<int> assign;
+  std::vector<double> switch_t;  // absolute time when segment i ends [s]
+  int switch_seg = -1;           // the segment switch_t was decided from
   std::vector<Eigen::Triplet<double>> trip;
 
   double sync_time(const Eigen::VectorXd& a, const Eigen::VectorXd& b) const {
@@ -145,32 +147,39 @@ struct ConvexRegionMpc::Impl {
   };
   std::vector<Point> points;
 
-  bool assign_knots(const Eigen::VectorXd& q) {
+  // Knot -> chain segment. The time share of each remaining segment (its synchronised
+  // rest-to-rest duration) fixes the switch times over the remaining time [t, T_F]; they are kept
+  // across re-solves (so the previous plan stays a feasible guess) and re-decided whenever the
+  // state enters the next region (the current segment advances).
+  bool assign_knots(const Eigen::VectorXd& q, long k_now) {
     const int m = static_cast<int>(chain.regions.size());
     while (seg + 1 < m && region_of_segment(seg + 1).contains(q, 0.0)) ++seg;
-    std::vector<double> d(static_cast<std::size_t>(m), 0.0);
-    double total = 0.0;
-    for (int i = seg; i < m; ++i) {
-      d[static_cast<std::size_t>(i)] =
-          i == seg ? sync_time(q, chain.waypoints[static_cast<std::size_t>(i + 1)])
-                   : sync_time(chain.waypoints[static_cast<std::size_t>(i)],
-                               chain.waypoints[static_cast<std::size_t>(i + 1)]);
-      total += d[static_cast<std::size_t>(i)];
+    const double t_now = static_cast<double>(k_now) * dt;
+    const double t_end = static_cast<double>(k_final) * dt;
+    if (seg != switch_seg) {
+      std::vector<double> d(static_cast<std::size_t>(m), 0.0);
+      double total = 0.0;
+      for (int i = seg; i < m; ++i) {
+        d[static_cast<std::size_t>(i)] =
+            i == seg ? sync_time(q, chain.waypoints[static_cast<std::size_t>(i + 1)])
+                     : sync_time(chain.waypoints[static_cast<std::size_t>(i)],
+                                 chain.waypoints[static_cast<std::size_t>(i + 1)]);
+        total += d[static_cast<std::size_t>(i)];
+      }
+      switch_t.assign(static_cast<std::size_t>(m), t_end);
+      double cum = 0.0;
+      for (int i = seg; i + 1 < m; ++i) {
+        cum += d[static_cast<std::size_t>(i)];
+        switch_t[static_cast<std::size_t>(i)] =
+            total > 0 ? t_now + (t_end - t_now) * cum / total : t_now;
+      }
+      switch_seg = seg;
     }
     assign.assign(static_cast<std::size_t>(horizon + 1), seg);
     for (int k = 1; k <= horizon; ++k) {
-      int s = m - 1;
-      if (total > 0) {
-        const double f = total * k / horizon;
-        double cum = 0.0;
-        for (int i = seg; i < m; ++i) {
-          cum += d[static_cast<std::size_t>(i)];
-          if (cum >= f - 1e-12) {
-            s = i;
-            break;
-          }
-        }
-      }
+      const double tk = t_now + (t_end - t_now) * k / horizon;
+      int s = seg;
+      while (s + 1 < m && switch_t[static_cast<std::size_t>(s)] < tk - 1e-12) ++s;
       assign[static_cast<std::size_t>(k)] = s;
     }
     assign[1] = seg;
@@ -239,7 +248,7 @@ struct ConvexRegionMpc::Impl {
       prob.q_max(j) = std::max({limits.upper()[j] - mg, x.q[j], goal[j]});
     }
     const Eigen::VectorXd q0 = x.q.head(n);
-    if (!assign_knots(q0)) return false;
+    if (!assign_knots(q0, k)) return false;
     if (!mpc::build_jerk_qp_standard_form(prob, form)) {
       last_detail = "standard form: inconsistent sizes";
       return false;
@@ -381,6 +390,7 @@ struct ConvexRegionMpc::Impl {
     has_plan = false;
     last_jerk.setZero(n);
     seg = 0;
+    switch_seg = -1;
     n_solves = n_failed = outside_samples = 0;
     max_exit = 0.0;
     failed = false;

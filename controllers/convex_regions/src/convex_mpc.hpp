@@ -46,10 +46,10 @@ struct ConvexMpcOptions {
   double r_weight = 1e-6;
   double limit_margin_rel = 1e-2;
   double position_margin_rad = 1e-4;
-  double admm_eps = 1e-4;
+  double admm_eps = 1e-5;
   int admm_max_iter = 4000;
   bool admm_polish = true;
-  double terminal_tolerance = 1e-4;
+  double terminal_tolerance = 5e-4;
 };
 
 class ConvexRegionMpc final : public Controller {

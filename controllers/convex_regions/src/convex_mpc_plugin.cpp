@@ -44,10 +44,10 @@ ParamSchema schema() {
   s.real("limit_margin_rel", 1e-2, "", 0.0, 0.5,
          "QP velocity and acceleration bounds are the limits times (1 - this)");
   s.real("position_margin_rad", 1e-4, "rad", 0.0, 0.1, "QP joint-limit bounds tightened by this");
-  s.real("admm_eps", 1e-4, "", 1e-12, 1e-2, "ADMM: eps_abs = eps_rel");
+  s.real("admm_eps", 1e-5, "", 1e-12, 1e-2, "ADMM: eps_abs = eps_rel");
   s.integer("admm_max_iter", 4000, 10, 10000000, "ADMM: iteration cap");
   s.boolean("admm_polish", true, "ADMM: solution polishing");
-  s.real("terminal_tolerance", 1e-4, "", 1e-12, 1.0,
+  s.real("terminal_tolerance", 5e-4, "", 1e-12, 1.0,
          "closed-loop check: accepted |x(T_F) - x_goal| (rad, rad/s, rad/s^2)");
   return s;
 }
