@@ -2,6 +2,7 @@
 // smooth joint-space sine. Reports the real-time factor (simulated seconds per wall second) as
 // the counter "rtf".
 #include <cmath>
+#include <string>
 
 #include <benchmark/benchmark.h>
 
@@ -62,18 +63,26 @@ void run(benchmark::State& st, CommandMode mode, const char* integrator) {
   if (sim.diverged()) st.SkipWithError(sim.divergence_reason().c_str());
 }
 
-// Default integrator (rk3, accuracy 1e-6) in each command mode.
-void BM_Position(benchmark::State& st) { run(st, CommandMode::kPosition, "rk3"); }
-void BM_PositionVelocity(benchmark::State& st) { run(st, CommandMode::kPositionVelocity, "rk3"); }
+// The plugin's default integrator (verlet, accuracy 1e-6) in each command mode.
+const std::string kDefault = recede::sim::SimbodyOptions{}.integrator;
+void BM_Position(benchmark::State& st) { run(st, CommandMode::kPosition, kDefault.c_str()); }
+void BM_PositionVelocity(benchmark::State& st) {
+  run(st, CommandMode::kPositionVelocity, kDefault.c_str());
+}
 void BM_PositionVelocityAcceleration(benchmark::State& st) {
-  run(st, CommandMode::kPositionVelocityAcceleration, "rk3");
+  run(st, CommandMode::kPositionVelocityAcceleration, kDefault.c_str());
+}
+// rk3 (the default before 2026-12-14) in each mode.
+void BM_Position_RK3(benchmark::State& st) { run(st, CommandMode::kPosition, "rk3"); }
+void BM_PositionVelocity_RK3(benchmark::State& st) {
+  run(st, CommandMode::kPositionVelocity, "rk3");
 }
 // Other integrators in position_velocity_acceleration mode.
 void BM_PVA_RKMerson(benchmark::State& st) {
   run(st, CommandMode::kPositionVelocityAcceleration, "rkmerson");
 }
-void BM_PVA_Verlet(benchmark::State& st) {
-  run(st, CommandMode::kPositionVelocityAcceleration, "verlet");
+void BM_PVA_RK3(benchmark::State& st) {
+  run(st, CommandMode::kPositionVelocityAcceleration, "rk3");
 }
 void BM_PVA_RK2(benchmark::State& st) {
   run(st, CommandMode::kPositionVelocityAcceleration, "rk2");
@@ -85,7 +94,9 @@ void BM_PVA_SemiExplicitEuler2(benchmark::State& st) {
 BENCHMARK(BM_Position)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PositionVelocity)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PositionVelocityAcceleration)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_PVA_Verlet)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Position_RK3)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PositionVelocity_RK3)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_PVA_RK3)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PVA_RKMerson)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PVA_RK2)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PVA_SemiExplicitEuler2)->Unit(benchmark::kMicrosecond);

@@ -37,7 +37,7 @@ simulator:
     kp_nm_per_rad: [600, 600, 600, 600, 250, 150, 50]
     kd_nm_s_per_rad: [15, 50, 15, 40, 6, 5, 2]
     torque_rate_limit_nm_per_s: 1000.0
-    integrator: rk3
+    integrator: verlet
     accuracy: 1.0e-6
 
 execution:

@@ -31,7 +31,7 @@ ParamSchema simbody_schema() {
   s.boolean("report_statistics", false,
             "append summary entries to the events (metrics.json simulator_events): peak_torque "
             "per joint, tracking_error_max and tracking_error_rms over the run");
-  s.choice("integrator", "rk3", integrator_names(),
+  s.choice("integrator", "verlet", integrator_names(),
            "Simbody integrator (error-controlled except explicit_euler)");
   s.real("accuracy", 1e-6, "", 1e-12, 1e-1, "relative accuracy of error-controlled integrators");
   s.real("max_step_s", 0.0, "s", 0.0, 1.0,

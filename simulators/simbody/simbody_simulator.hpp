@@ -37,7 +37,7 @@ struct SimbodyOptions {
   /// The torque change of one step may change a joint's acceleration by at most this fraction of
   /// its jerk limit times dt (|M^-1 dtau| <= f j_max dt); 0 = no bound. See step().
   double jerk_limit_fraction = 0.0;
-  std::string integrator = "rk3";  ///< see integrator_names()
+  std::string integrator = "verlet";  ///< see integrator_names()
   double accuracy = 1e-6;
   double max_step_s = 0.0;                ///< 0 = up to the control period
   double limit_tolerance_rel = 1e-9;      ///< before a limit violation is reported

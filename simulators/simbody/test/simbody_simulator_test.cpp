@@ -396,6 +396,48 @@ TEST(SimbodyPanda, JerkLimitFractionBoundsAFeedForwardStep) {
   EXPECT_TRUE(jerk_limited);
 }
 
+// The integrators at the default accuracy (1e-6) against rkmerson at 1e-10 on the Panda's sine
+// tracking in computed-torque mode (2 s, 1 kHz): the error bound stated in docs/simbody.md.
+TEST(SimbodyPanda, IntegratorsAtDefaultAccuracyMatchAReference) {
+  const RobotModel robot = panda();
+  JointVector q0(7), amp(7);
+  q0 << 0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785;
+  amp << 0.3, 0.2, 0.3, 0.25, 0.3, 0.3, 0.3;
+  const double w = 2.0, dt = 1e-3;
+  auto run = [&](const std::string& integrator, double accuracy) {
+    SimbodyOptions o = panda_defaults(robot, "position_velocity_acceleration");
+    o.integrator = integrator;
+    o.accuracy = accuracy;
+    SimbodySimulator sim(robot, o);
+    JointState x0 = JointState::at_rest(q0);
+    x0.qd = amp * w;
+    sim.reset(x0, 0.0);
+    std::vector<JointVector> q;
+    for (int k = 0; k < 2000; ++k) {
+      const double t = (k + 1) * dt;
+      Command c = hold(q0);
+      for (int i = 0; i < 7; ++i) {
+        c.q_ref[i] = q0[i] + amp[i] * std::sin(w * t);
+        c.qd_ref[i] = amp[i] * w * std::cos(w * t);
+        c.qdd_ref[i] = -amp[i] * w * w * std::sin(w * t);
+      }
+      sim.step(c, dt);
+      q.push_back(sim.state().q);
+    }
+    EXPECT_FALSE(sim.diverged()) << integrator;
+    return q;
+  };
+  const auto ref = run("rkmerson", 1e-10);
+  for (const char* integrator : {"rk3", "verlet"}) {
+    const auto q = run(integrator, 1e-6);
+    double worst = 0;
+    for (std::size_t k = 0; k < q.size(); ++k)
+      worst = std::max(worst, (q[k] - ref[k]).cwiseAbs().maxCoeff());
+    std::cout << integrator << ": max |q - q_ref| = " << worst << " rad\n";
+    EXPECT_LT(worst, 1e-6) << integrator;
+  }
+}
+
 bool has_event(const SimbodySimulator& sim, const std::string& kind, int joint) {
   for (const auto& e : sim.events())
     if (e.kind == kind && e.joint == joint) return true;
