@@ -9,6 +9,7 @@ add_library(recede_core SHARED
   src/joint_limits.cpp
   src/params.cpp
   src/pipeline.cpp
+  src/online.cpp
   src/registry.cpp
   src/robot_model.cpp
   src/scene.cpp

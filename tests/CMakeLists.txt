@@ -6,6 +6,15 @@ add_test(NAME cli.default_pipeline
   COMMAND ${CMAKE_COMMAND} -DRECEDE=${RECEDE_CLI} -DCONFIG=${PROJECT_SOURCE_DIR}/configs/default.yaml
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/out_default -P ${CMAKE_CURRENT_SOURCE_DIR}/integration/run_and_check.cmake)
 
+# Moving obstacles (issue 10): a box slides into the path / crosses it back and forth; the runs
+# must reach the goal and the validator (time-varying scene) must find no collision.
+foreach(sc IN ITEMS slide cross)
+  add_test(NAME cli.dynamic_${sc}
+    COMMAND ${CMAKE_COMMAND} -DRECEDE=${RECEDE_CLI}
+            -DCONFIG=${PROJECT_SOURCE_DIR}/configs/experiments/dynamic_${sc}.yaml
+            -DOUT=${CMAKE_CURRENT_BINARY_DIR}/out_dynamic_${sc} -P ${CMAKE_CURRENT_SOURCE_DIR}/integration/run_and_check.cmake)
+endforeach()
+
 # Every shipped config validates (configs/ is the user-facing surface: keep it loadable).
 file(GLOB_RECURSE RECEDE_SHIPPED_CONFIGS CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/configs/*.yaml")
 foreach(cfg IN LISTS RECEDE_SHIPPED_CONFIGS)

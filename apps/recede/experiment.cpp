@@ -12,11 +12,14 @@
 #include <thread>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include <recede/collision.hpp>
 #include <recede/config.hpp>
 #include <recede/context.hpp>
 #include <recede/controller.hpp>
 #include <recede/error.hpp>
+#include <recede/pipeline.hpp>
 #include <recede/planner.hpp>
 #include <recede/registry.hpp>
 #include <recede/robot_model.hpp>
@@ -101,9 +104,12 @@ double param_or(const Stage& s, const char* key, double def) {
 
 }  // namespace
 
+int dynamic_experiment(const ExperimentArgs& args);
+
 int experiment(const ExperimentArgs& args) {
+  if (args.kind == "dynamic") return dynamic_experiment(args);
   if (args.kind != "p2p")
-    throw Error("experiment: unknown kind '" + args.kind + "' (available: p2p)");
+    throw Error("experiment: unknown kind '" + args.kind + "' (available: p2p, dynamic)");
   const ConfigNode config = load_config(args.config);
   config.require_keys_in(
       {"schema", "name", "seed", "robot", "experiment", "controller", "simulator", "plugin_paths"},
@@ -275,6 +281,217 @@ int experiment(const ExperimentArgs& args) {
   const bool all = converged == pairs && worst_violation <= 1e-9 && sim_events == 0;
   if (!all) std::cout << "FAILED: " << converged << " of " << pairs << " converged\n";
   return all ? 0 : static_cast<int>(ExitCode::kTaskFailed);
+}
+
+}  // namespace recede::cli
+
+namespace recede::cli {
+namespace {
+
+class SceneContext final : public Context {
+ public:
+  SceneContext(const RobotModel& robot, Scene scene) : robot_(robot), scene_(std::move(scene)) {}
+  const RobotModel& robot() const override { return robot_; }
+  const Scene& scene() const override { return scene_; }
+  std::uint64_t seed() const override { return 1; }
+  Logger& logger() override { return logger_; }
+
+ private:
+  const RobotModel& robot_;
+  Scene scene_;
+  QuietLogger logger_;
+};
+
+std::pair<double, double> range_of(const ConfigNode& e, const char* key, double lo, double hi) {
+  const ConfigNode* v = e.find(key);
+  if (v == nullptr) return {lo, hi};
+  const std::vector<double> r = v->as_double_vector();
+  if (r.size() != 2 || !(r[0] <= r[1]) || !(r[0] > 0))
+    v->fail("expected [min, max] with 0 < min <= max");
+  return {r[0], r[1]};
+}
+
+std::string vec_yaml(const Eigen::Vector3d& v) {
+  std::ostringstream os;
+  os.precision(6);
+  os << "[" << v.x() << ", " << v.y() << ", " << v.z() << "]";
+  return os.str();
+}
+
+}  // namespace
+
+// `recede experiment dynamic configs/experiments/dynamic_random.yaml --out DIR` (issue 10 (d)):
+// seeded random scenarios with 1-3 boxes moving back and forth around the paper's maps. Boxes
+// whose motion would touch the arm parked at the start or the goal are redrawn (nothing can avoid
+// a box that rams a robot at rest). Writes runs.csv, summary.json and every run's folder.
+int dynamic_experiment(const ExperimentArgs& args) {
+  const ConfigNode config = load_config(args.config);
+  config.require_keys_in({"schema", "name", "seed", "experiment", "pipeline"}, "experiment config");
+  const ConfigNode& e = config.at("experiment");
+  e.require_keys_in({"runs", "maps", "boxes", "box_size_m", "speed_m_s", "region_min_m",
+                     "region_max_m", "start_goal_clearance_m"},
+                    "'experiment'");
+  const int runs = args.pairs > 0 ? args.pairs : static_cast<int>(e.at("runs").as_int());
+  if (runs <= 0) e.at("runs").fail("must be > 0");
+  std::vector<fs::path> maps;
+  for (const auto& m : e.at("maps").elements()) {
+    maps.push_back(m.as_path());
+    if (!fs::exists(maps.back()))
+      m.fail("map config '" + maps.back().string() + "' does not exist");
+  }
+  if (maps.empty()) e.at("maps").fail("needs at least one map config");
+  std::pair<double, double> boxes{1, 3};
+  if (const ConfigNode* b = e.find("boxes")) {
+    const auto v = b->as_double_vector();
+    if (v.size() != 2 || v[0] < 1 || v[1] < v[0]) b->fail("expected [min, max] boxes, min >= 1");
+    boxes = {v[0], v[1]};
+  }
+  const auto size = range_of(e, "box_size_m", 0.08, 0.15);
+  const auto speed = range_of(e, "speed_m_s", 0.1, 0.3);
+  const auto vec = [&](const char* key, Eigen::Vector3d def) {
+    if (const ConfigNode* v = e.find(key)) {
+      const auto x = v->as_double_vector();
+      if (x.size() != 3) v->fail("expected [x, y, z]");
+      return Eigen::Vector3d(x[0], x[1], x[2]);
+    }
+    return def;
+  };
+  const Eigen::Vector3d lo = vec("region_min_m", {0.1, -0.7, 0.05});
+  const Eigen::Vector3d hi = vec("region_max_m", {0.8, 0.7, 0.9});
+  const double clearance =
+      e.find("start_goal_clearance_m") ? e.at("start_goal_clearance_m").as_double() : 0.05;
+  const std::uint64_t seed =
+      args.seed
+          ? *args.seed
+          : (config.find("seed") ? static_cast<std::uint64_t>(config.at("seed").as_int()) : 1);
+  Registry::instance().scan({});
+  const fs::path out = args.out_dir;
+  fs::create_directories(out);
+  std::ofstream csv(out / "runs.csv");
+  csv << "run,map,boxes,success,collision_free,min_clearance_m,replans,blocked,"
+         "replan_time_median_s,replan_time_p99_s,safe_stop,time_to_goal_s,planning_time_s,"
+         "message\n";
+  std::mt19937_64 rng(seed);
+  std::vector<double> replan_times, clearances, times_to_goal;
+  int ok = 0, collisions = 0, safe_stops = 0, total_replans = 0;
+  for (int i = 0; i < runs; ++i) {
+    const fs::path map = maps[static_cast<std::size_t>(i) % maps.size()];
+    ConfigNode run = load_config(map);
+    for (const auto& [key, value] : config.at("pipeline").items()) run.set(key, value);
+    const fs::path scene_file = run.at("scene").at("params").at("file").as_path();
+    ConfigNode obstacles = load_yaml_file(scene_file).at("obstacles");
+    // Robot + start/goal of this map, for the box filter.
+    const ConfigNode& r = run.at("robot");
+    RobotLoadOptions ro;
+    ro.urdf = r.at("urdf").as_path();
+    if (const ConfigNode* v = r.find("limits")) ro.limits = v->as_path();
+    if (const ConfigNode* v = r.find("srdf")) ro.srdf = v->as_path();
+    const RobotModel robot = RobotModel::load(ro);
+    JointVector q_start(robot.dof()), q_goal(robot.dof());
+    const auto st = run.at("task").at("start").as_double_vector();
+    const auto gl = run.at("task").at("goal").as_double_vector();
+    for (int j = 0; j < robot.dof(); ++j)
+      q_start[j] = st[static_cast<std::size_t>(j)], q_goal[j] = gl[static_cast<std::size_t>(j)];
+    std::uniform_int_distribution<int> nb(static_cast<int>(boxes.first),
+                                          static_cast<int>(boxes.second));
+    const int count = nb(rng);
+    std::uniform_real_distribution<double> u01(0, 1);
+    auto in_region = [&] {
+      return Eigen::Vector3d(lo.x() + u01(rng) * (hi.x() - lo.x()),
+                             lo.y() + u01(rng) * (hi.y() - lo.y()),
+                             lo.z() + u01(rng) * (hi.z() - lo.z()));
+    };
+    for (int b = 0; b < count; ++b) {
+      for (int attempt = 0; attempt < 200; ++attempt) {
+        const double side = size.first + u01(rng) * (size.second - size.first);
+        const double v = speed.first + u01(rng) * (speed.second - speed.first);
+        const Eigen::Vector3d p0 = in_region(), p1 = in_region();
+        const double period = 2 * (p1 - p0).norm() / v;
+        if (!(period > 0.5)) continue;
+        std::ostringstream y;
+        y << "- {name: mover" << b << ", type: box, size: [" << side << ", " << side << ", " << side
+          << "], cyclic: true, waypoints: [{t_s: 0, position: " << vec_yaml(p0)
+          << "}, {t_s: " << period / 2 << ", position: " << vec_yaml(p1) << "}, {t_s: " << period
+          << ", position: " << vec_yaml(p0) << "}]}\n";
+        const ConfigNode node = parse_yaml(y.str(), "dynamic_random run " + std::to_string(i));
+        const std::vector<Obstacle> box = parse_obstacles(node);
+        ConfigNode fcl_params = ConfigNode::make_map({}, "");
+        fcl_params.set("padding_m", ConfigNode::make_scalar(std::to_string(clearance), {}, ""));
+        SceneContext ctx(robot, Scene(box));
+        auto checker =
+            Registry::instance().create<CollisionChecker>(Kind::kCollision, "fcl", fcl_params, ctx);
+        bool hits = false;
+        for (double t = 0; t <= period && !hits; t += 0.02) {
+          checker->set_obstacle_poses(Scene(box).poses_at(t));
+          hits = checker->in_collision(q_start) || checker->in_collision(q_goal);
+        }
+        if (hits) continue;
+        obstacles.push_back(node.elements().front());
+        break;
+      }
+    }
+    ConfigNode scene = ConfigNode::make_map({}, "scene");
+    scene.set("obstacles", obstacles);
+    run.set("scene", scene);
+    RunOptions ro2;
+    char name[32];
+    std::snprintf(name, sizeof name, "run_%03d", i);
+    ro2.out_dir = out / name;
+    ro2.seed = seed + static_cast<std::uint64_t>(i);
+    ro2.quiet = true;
+    std::ofstream(out / (std::string(name) + ".yaml")) << run.to_yaml();
+    RunOutcome o;
+    try {
+      o = run_pipeline(run, ro2);
+    } catch (const Error& err) {
+      csv << i << "," << map.stem().string() << "," << count
+          << ",0,0,,,,,,,,,\"error: " << err.what() << "\"\n";
+      continue;
+    }
+    const nlohmann::json m = nlohmann::json::parse(o.metrics_json);
+    const nlohmann::json on = m.value("online", nlohmann::json::object());
+    const bool coll_free = m.value("collision_free", false);
+    const bool safe = on.value("safe_stop", false);
+    ok += o.success ? 1 : 0;
+    collisions += coll_free ? 0 : 1;
+    safe_stops += safe ? 1 : 0;
+    total_replans += on.value("replans", 0);
+    for (const auto& ev : on.value("events", nlohmann::json::array()))
+      if (ev.value("kind", "") == "replan") replan_times.push_back(ev.value("duration_s", 0.0));
+    if (m["min_clearance_m"].is_number()) clearances.push_back(m["min_clearance_m"].get<double>());
+    if (o.success) times_to_goal.push_back(m.value("execution_time_s", 0.0));
+    auto num = [](const nlohmann::json& j) {
+      return j.is_number() ? json_num(j.get<double>()) : std::string();
+    };
+    std::string msg = o.message;
+    std::replace(msg.begin(), msg.end(), '"', '\'');
+    csv << i << "," << map.stem().string() << "," << count << "," << (o.success ? 1 : 0) << ","
+        << (coll_free ? 1 : 0) << "," << num(m["min_clearance_m"]) << "," << on.value("replans", 0)
+        << "," << on.value("blocked", 0) << ","
+        << num(on.value("replan_time_median_s", nlohmann::json())) << ","
+        << num(on.value("replan_time_p99_s", nlohmann::json())) << "," << (safe ? 1 : 0) << ","
+        << (o.success ? json_num(m.value("execution_time_s", 0.0)) : "") << ","
+        << num(m["planning_time_s"]) << ",\"" << msg << "\"\n";
+    csv.flush();
+    std::cout << name << " " << map.stem().string() << " boxes=" << count << " "
+              << (o.success ? "success" : "FAILED") << (coll_free ? "" : " COLLISION")
+              << (safe ? " safe-stop" : "") << " replans=" << on.value("replans", 0) << "\n"
+              << std::flush;
+  }
+  std::ofstream js(out / "summary.json");
+  js << "{\n  \"experiment\": \"dynamic\",\n  \"config\": " << json_str(args.config)
+     << ",\n  \"seed\": " << seed << ",\n  \"runs\": " << runs << ",\n  \"success\": " << ok
+     << ",\n  \"collisions\": " << collisions << ",\n  \"safe_stops\": " << safe_stops
+     << ",\n  \"replans\": " << total_replans
+     << ",\n  \"replan_time_median_s\": " << json_num(percentile(replan_times, 0.5))
+     << ",\n  \"replan_time_p99_s\": " << json_num(percentile(replan_times, 0.99))
+     << ",\n  \"min_clearance_m\": "
+     << json_num(clearances.empty() ? 0.0 : *std::min_element(clearances.begin(), clearances.end()))
+     << ",\n  \"time_to_goal_median_s\": " << json_num(percentile(times_to_goal, 0.5)) << "\n}\n";
+  std::cout << "dynamic: " << ok << "/" << runs << " reached the goal, " << collisions
+            << " with a collision, " << safe_stops << " safe stops, " << total_replans
+            << " replans (median " << percentile(replan_times, 0.5) << " s)\n";
+  return collisions == 0 ? 0 : 4;
 }
 
 }  // namespace recede::cli

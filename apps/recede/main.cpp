@@ -69,7 +69,7 @@ int main(int argc, char** argv) {
 
   recede::cli::ExperimentArgs exp;
   auto* experiment = app.add_subcommand("experiment", "run a controller experiment (p2p: the paper's point-to-point test)");
-  experiment->add_option("kind", exp.kind, "experiment: p2p")->required();
+  experiment->add_option("kind", exp.kind, "experiment: p2p | dynamic")->required();
   experiment->add_option("config", exp.config, "experiment YAML, e.g. configs/experiments/p2p_200.yaml")->required();
   experiment->add_option("--out", exp.out_dir, "output folder (trials.csv, summary.json)");
   experiment->add_option("--pairs", exp.pairs, "number of start/goal pairs (overrides the config)");

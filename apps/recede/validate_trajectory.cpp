@@ -117,8 +117,11 @@ int validate_trajectory(const ValidateTrajectoryArgs& args) {
     throw ConfigError("validation resolution must be in (0, 0.1] rad", {args.config, 0, 0});
   if (vo.clearance_stride < 1)
     throw ConfigError("clearance stride must be >= 1", {args.config, 0, 0});
+  if (!fcl_params.has("narrow_phase"))  // independent of the planners' GJK: FCL's own
+    fcl_params.set("narrow_phase", ConfigNode::make_scalar("fcl", {}, ""));
   auto checker =
       Registry::instance().create<CollisionChecker>(Kind::kCollision, "fcl", fcl_params, context);
+  if (context.scene().dynamic()) vo.scene = &context.scene();  // moving obstacles: at each time
 
   const Trajectory traj = read_trajectory_csv(args.trajectory, robot.dof());
   if (traj.empty()) throw ConfigError("trajectory has no samples", {args.trajectory, 0, 0});

@@ -133,6 +133,7 @@ struct FclChecker::Model {
     std::string name;
     std::optional<convex::Convex> convex;  // primitives with the GJK narrow phase
     Pose X_WO_pose;
+    Eigen::Vector3d center_O;  // bounding-sphere centre, obstacle frame
   };
   std::vector<RobotGeom> robot_geoms;
   std::vector<ObstacleGeom> obstacles;
@@ -153,6 +154,8 @@ struct FclChecker::Scratch {
   std::vector<Pose> X_WG_self;  // unpadded self-collision copies' poses
   std::vector<fcl::CollisionObjectd> robot_objects;
   std::vector<fcl::CollisionObjectd> obstacle_objects;
+  std::vector<Pose> X_WO;                         // obstacles' current poses (moving obstacles)
+  std::vector<Eigen::Vector3d> obstacle_centers;  // their bounding-sphere centres, world frame
   std::vector<Eigen::Vector3d> centers;
   std::vector<fcl::CollisionObjectd> self_objects;  // only with separate unpadded geometry
   std::vector<Eigen::Vector3d> self_centers;
@@ -166,7 +169,11 @@ struct FclChecker::Scratch {
     robot_objects.reserve(m.robot_geoms.size());
     for (const auto& g : m.robot_geoms) robot_objects.emplace_back(g.geometry);
     obstacle_objects.reserve(m.obstacles.size());
-    for (const auto& o : m.obstacles) obstacle_objects.emplace_back(o.geometry, o.X_WO);
+    for (const auto& o : m.obstacles) {
+      obstacle_objects.emplace_back(o.geometry, o.X_WO);
+      X_WO.push_back(o.X_WO_pose);
+      obstacle_centers.push_back(o.center);
+    }
     centers.resize(m.robot_geoms.size());
     X_WG.resize(m.robot_geoms.size());
     X_WG_self.resize(m.unpadded_geoms.size());
@@ -228,7 +235,7 @@ FclChecker::FclChecker(const RobotModel& robot, const Scene& scene, const FclOpt
   for (const auto& o : scene.obstacles()) {
     Built b = make_geometry(o.shape, 0.0, options.occupancy_threshold, "obstacle '" + o.name + "'");
     model->obstacles.push_back({std::move(b.geometry), to_fcl(o.X_WO), o.X_WO * b.center, b.radius,
-                                o.name, gjk ? b.convex : std::nullopt, o.X_WO});
+                                o.name, gjk ? b.convex : std::nullopt, o.X_WO, b.center});
   }
   if (options.self_collision) {
     const auto& sg = model->self_geoms();
@@ -277,7 +284,22 @@ FclChecker::FclChecker(std::shared_ptr<const Model> model)
 FclChecker::~FclChecker() = default;
 
 std::unique_ptr<CollisionChecker> FclChecker::clone() const {
-  return std::unique_ptr<CollisionChecker>(new FclChecker(model_));  // private constructor
+  std::unique_ptr<FclChecker> c(new FclChecker(model_));  // private constructor
+  c->set_obstacle_poses(scratch_->X_WO);                  // a clone sees the current poses
+  return c;
+}
+
+void FclChecker::set_obstacle_poses(const std::vector<Pose>& X_WO) {
+  const Model& m = *model_;
+  Scratch& s = *scratch_;
+  if (X_WO.size() != m.obstacles.size())
+    throw PluginError("fcl: set_obstacle_poses got " + std::to_string(X_WO.size()) + " poses for " +
+                      std::to_string(m.obstacles.size()) + " obstacles");
+  for (std::size_t o = 0; o < X_WO.size(); ++o) {
+    s.X_WO[o] = X_WO[o];
+    s.obstacle_objects[o].setTransform(X_WO[o].R, X_WO[o].p);
+    s.obstacle_centers[o] = X_WO[o] * m.obstacles[o].center_O;
+  }
 }
 
 int FclChecker::num_robot_geometries() const {
@@ -331,9 +353,9 @@ bool FclChecker::in_collision(const JointVector& q) {
       const auto& ob = m.obstacles[o];
       if (ob.radius < 0) continue;
       const double r = g.radius + ob.radius;
-      if ((s.centers[i] - ob.center).squaredNorm() > r * r) continue;
+      if ((s.centers[i] - s.obstacle_centers[o]).squaredNorm() > r * r) continue;
       if (g.convex && ob.convex) {
-        if (convex::intersect(placed(*g.convex, s.X_WG[i]), placed(*ob.convex, ob.X_WO_pose)))
+        if (convex::intersect(placed(*g.convex, s.X_WG[i]), placed(*ob.convex, s.X_WO[o])))
           return true;
       } else if (pair_collides(s, s.robot_objects[i], s.obstacle_objects[o], g.margin)) {
         return true;
@@ -395,11 +417,11 @@ DistanceResult FclChecker::distance(const JointVector& q) {
     for (std::size_t o = 0; o < m.obstacles.size(); ++o) {
       const auto& ob = m.obstacles[o];
       if (ob.radius < 0) continue;
-      const double lb =
-          (s.centers[static_cast<std::size_t>(i)] - ob.center).norm() - g.radius - ob.radius;
+      const double lb = (s.centers[static_cast<std::size_t>(i)] - s.obstacle_centers[o]).norm() -
+                        g.radius - ob.radius;
       consider(s.robot_objects[static_cast<std::size_t>(i)], s.obstacle_objects[o], i,
                nr + static_cast<int>(o), lb, g.margin, g.convex,
-               s.X_WG[static_cast<std::size_t>(i)], ob.convex, ob.X_WO_pose);
+               s.X_WG[static_cast<std::size_t>(i)], ob.convex, s.X_WO[o]);
     }
   }
   const auto& sg = m.self_geoms();

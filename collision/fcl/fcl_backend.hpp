@@ -53,6 +53,9 @@ class FclChecker final : public CollisionChecker {
   bool motion_valid(const JointVector& q0, const JointVector& q1, double resolution_rad) override;
   std::unique_ptr<CollisionChecker> clone() const override;
   std::string body_name(int body) const override;
+  /// Moves the obstacles of this object (clones made later copy the current poses): transforms
+  /// and culling spheres are updated, nothing is rebuilt.
+  void set_obstacle_poses(const std::vector<Pose>& X_WO) override;
   int num_robot_geometries() const;
   int num_self_pairs() const;
   /// Per joint i (q order): an upper bound r_i on the distance of any (padded) robot point moved

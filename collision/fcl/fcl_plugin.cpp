@@ -62,8 +62,8 @@ RECEDE_PLUGIN(fcl,
               (recede::PluginInfo{
                   .kind = recede::Kind::kCollision,
                   .name = "fcl",
-                  .version = "1.2.0",
+                  .version = "1.3.0",
                   .description = "FCL 0.7: primitives, meshes and OctoMap octrees; self-collision",
-                  .capabilities = "distance,self_collision,meshes,octree,padding",
+                  .capabilities = "distance,self_collision,meshes,octree,padding,moving_obstacles",
                   .schema = &schema,
                   .create = &create}))

@@ -4,6 +4,7 @@
 #include <stdexcept>
 
 #include <recede/collision.hpp>
+#include <recede/error.hpp>
 #include <recede/context.hpp>
 #include <recede/controller.hpp>
 #include <recede/planner.hpp>
@@ -16,6 +17,11 @@ namespace recede {
 
 PluginObject::~PluginObject() = default;
 CollisionChecker::~CollisionChecker() = default;
+void CollisionChecker::set_obstacle_poses(const std::vector<Pose>& X_WO) {
+  (void)X_WO;
+  throw PluginError(
+      "this collision backend does not support moving obstacles (capability 'moving_obstacles')");
+}
 Planner::~Planner() = default;
 Controller::~Controller() = default;
 Simulator::~Simulator() = default;

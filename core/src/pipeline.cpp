@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 
 #include <nlohmann/json.hpp>
 
@@ -20,15 +21,18 @@
 #include <recede/trajectory.hpp>
 #include <recede/validator.hpp>
 
+#include "online.hpp"
+
 namespace recede {
 
 namespace fs = std::filesystem;
 
 namespace {
 
-const std::vector<std::string> kTopKeys = {
-    "schema", "name",    "description", "seed",      "plugin_paths", "robot",     "scene",
-    "task",   "planner", "controller",  "collision", "simulator",    "execution", "validation"};
+const std::vector<std::string> kTopKeys = {"schema",       "name",       "description", "seed",
+                                           "plugin_paths", "robot",      "scene",       "task",
+                                           "planner",      "controller", "collision",   "simulator",
+                                           "execution",    "validation", "online"};
 
 class StderrLogger final : public Logger {
  public:
@@ -130,6 +134,7 @@ struct Setup {
   int clearance_stride = 10;
   Stage scene_stage, collision, planner, controller, simulator, validation_collision;
   bool scene_from_plugin = false;
+  online::Settings online;  ///< used when the scene has moving obstacles
 };
 
 Setup read_setup(const ConfigNode& config, const RunOptions* options) {
@@ -228,6 +233,35 @@ Setup read_setup(const ConfigNode& config, const RunOptions* options) {
     const std::string path = s.validation_collision.params.path();
     s.validation_collision.params.set(
         "narrow_phase", ConfigNode::make_scalar("fcl", config.mark(), path + ".narrow_phase"));
+  }
+  if (const ConfigNode* o = config.find("online")) {
+    o->require_keys_in({"lookahead_s", "check_period_s", "check_resolution_rad", "replan_budget_s",
+                        "retry_period_s", "safety_margin_m", "stop_policy"},
+                       "'online'");
+    auto positive = [&](const char* key, double& out, double max) {
+      if (const ConfigNode* v = o->find(key)) {
+        out = v->as_double();
+        if (!(out > 0) || out > max)
+          v->fail(std::string(key) + " must be in (0, " + std::to_string(max) + "]");
+      }
+    };
+    positive("lookahead_s", s.online.lookahead_s, 10.0);
+    positive("check_period_s", s.online.check_period_s, 1.0);
+    positive("check_resolution_rad", s.online.check_resolution_rad, 0.1);
+    positive("replan_budget_s", s.online.replan_budget_s, 60.0);
+    positive("retry_period_s", s.online.retry_period_s, 10.0);
+    if (const ConfigNode* v = o->find("safety_margin_m")) {
+      s.online.safety_margin_m = v->as_double();
+      if (!(s.online.safety_margin_m >= 0) || s.online.safety_margin_m > 0.5)
+        v->fail("safety_margin_m must be in [0, 0.5]");
+    }
+    if (const ConfigNode* v = o->find("stop_policy")) {
+      s.online.stop_policy = v->scalar();
+      if (s.online.stop_policy != "brake")
+        v->fail("stop_policy '" + s.online.stop_policy +
+                "' is not known (brake: decelerate to rest at the jerk/acceleration limits, then "
+                "replan)");
+    }
   }
   if (const ConfigNode* v = config.find("validation")) {
     if (const ConfigNode* x = v->find("resolution_rad")) {
@@ -386,6 +420,13 @@ RunOutcome run_pipeline(const ConfigNode& config, const RunOptions& options) {
     return out;
   };
 
+  if (s.scene.dynamic())
+    for (const Stage* st : {&s.collision, &s.validation_collision})
+      if (!registry.find(Kind::kCollision, st->plugin).has_capability("moving_obstacles"))
+        throw PluginError("the scene has moving obstacles but collision plugin '" + st->plugin +
+                              "' does not declare the 'moving_obstacles' capability",
+                          st->plugin);
+
   // Start and goal must be collision-free (checked by the validator's independent checker too).
   auto colliding_pair = [&](CollisionChecker& c, const JointVector& q) {
     const DistanceResult d = c.distance(q);
@@ -403,6 +444,191 @@ RunOutcome run_pipeline(const ConfigNode& config, const RunOptions& options) {
   if (checker->in_collision(s.goal))
     return finish(false,
                   "the goal configuration is in collision" + colliding_pair(*checker, s.goal));
+
+  // Everything after execution: metrics, the independent validation, the verdict.
+  auto conclude = [&](ControlStatus status, long k, long max_steps, long settle_steps,
+                      const std::vector<double>& step_times, double controller_time,
+                      const std::string& running_message) -> RunOutcome {
+    const int n = robot.dof();
+    if (status == ControlStatus::kRunning && k == max_steps) {
+      const JointState& x = simulator->state();
+      trajectory.push_back(
+          {static_cast<double>(k) * s.control_period_s, x.q, x.qd, x.qdd, JointVector::Zero(n)});
+    }
+    if (!trajectory.empty()) trajectory.back().jerk.setZero();
+    const JointState& xf = simulator->state();
+    const double final_error = (xf.q - s.goal).cwiseAbs().maxCoeff();
+    const double final_speed = xf.qd.cwiseAbs().maxCoeff();
+    m["controller_time_s"] = controller_time;
+    m["execution_time_s"] = trajectory.empty() ? 0.0 : trajectory.back().t_s;
+    m["final_error_rad"] = final_error;
+    m["final_speed_rad_s"] = final_speed;
+    m["settle_time_s"] = static_cast<double>(settle_steps) * s.control_period_s;
+    m["controller"] = {{"status", to_string(status)},
+                       {"message", controller->message()},
+                       {"steps", step_times.size()},
+                       {"step_time_median_s", percentile(step_times, 0.5)},
+                       {"step_time_p99_s", percentile(step_times, 0.99)},
+                       {"step_time_max_s", percentile(step_times, 1.0)}};
+    nlohmann::json events = nlohmann::json::array();
+    for (const auto& e : simulator->events())
+      events.push_back({{"t_s", e.t_s},
+                        {"kind", e.kind},
+                        {"joint", e.joint},
+                        {"value", e.value},
+                        {"limit", e.limit}});
+    m["simulator_events"] = events;
+
+    // 3. Independent validation of what was executed.
+    ValidationOptions vo;
+    vo.resolution_rad = s.validation_resolution_rad;
+    vo.clearance_stride = s.clearance_stride;
+    if (s.scene.dynamic()) vo.scene = &s.scene;  // obstacles where they were at each time
+    const auto t_val = Clock::now();
+    const ValidationReport report =
+        validate_trajectory(trajectory, robot.limits(), *validator_checker, vo);
+    m["validation"] = {{"plugin", s.validation_collision.plugin},
+                       {"resolution_rad", vo.resolution_rad},
+                       {"configurations_checked", report.configurations_checked},
+                       {"within_limits", report.within_limits},
+                       {"first_violation", report.first_violation},
+                       {"time_s", std::chrono::duration<double>(Clock::now() - t_val).count()}};
+    m["collision_free"] = report.collision_free;
+    m["max_limit_violation"] = report.max_limit_violation;
+    m["min_clearance_m"] = json_number(report.min_clearance_m);
+
+    if (status == ControlStatus::kFailed)
+      return finish(false,
+                    "controller '" + s.controller.plugin + "' failed: " + controller->message());
+    if (status == ControlStatus::kRunning)
+      return finish(false, running_message.empty()
+                               ? "the goal was not reached within max_duration_s = " +
+                                     std::to_string(s.max_duration_s)
+                               : running_message);
+    if (final_error > s.goal_tolerance_rad || final_speed > s.goal_velocity_tolerance)
+      return finish(false, "not converged: final error " + std::to_string(final_error) +
+                               " rad, speed " + std::to_string(final_speed) + " rad/s");
+    if (!report.collision_free)
+      return finish(false, "the executed trajectory collides: " + report.first_violation);
+    if (!report.within_limits)
+      return finish(false, "the executed trajectory violates limits: " + report.first_violation);
+    return finish(true, "goal reached");
+  };
+
+  if (s.scene.dynamic()) {
+    // Moving obstacles: the online loop (core/src/online.cpp, docs/online.md).
+    // Static obstacles and self-collision: the planning backend as configured (checked once per
+    // query). Moving obstacles: the same backend over them alone, with padding_m +
+    // safety_margin_m, at sample times over a window (online::SweptChecker).
+    std::vector<Obstacle> moving, fixed;
+    for (const auto& o : s.scene.obstacles())
+      (o.motion.type != ObstacleMotion::Type::kStatic ? moving : fixed).push_back(o);
+    const Scene moving_scene(moving), static_scene(fixed);
+    RunContext moving_context(robot, moving_scene, s.seed, logger);
+    RunContext static_context(robot, static_scene, s.seed, logger);
+    const ParamSchema schema = registry.schema(Kind::kCollision, s.collision.plugin);
+    ConfigNode watch_params = s.collision.params;
+    bool has_padding = false;
+    for (const auto& spec : schema.specs()) {
+      has_padding = has_padding || spec.name == "padding_m";
+      if (spec.name == "self_collision")
+        watch_params.set("self_collision", ConfigNode::make_scalar("false", {}, ""));
+    }
+    if (s.online.safety_margin_m > 0) {
+      if (!has_padding)
+        throw PluginError(
+            "online.safety_margin_m needs a 'padding_m' parameter in collision "
+            "plugin '" +
+                s.collision.plugin + "' (set safety_margin_m: 0 to run without)",
+            s.collision.plugin);
+      const Params p = validate_params(schema, s.collision.params, s.collision.plugin);
+      std::ostringstream v;
+      v.precision(17);
+      v << p.get_real("padding_m") + s.online.safety_margin_m;
+      watch_params.set("padding_m",
+                       ConfigNode::make_scalar(v.str(), config.mark(), "online.safety_margin_m"));
+    }
+    auto watch_checker = registry.create<CollisionChecker>(Kind::kCollision, s.collision.plugin,
+                                                           watch_params, moving_context);
+    double vmax = 0;
+    for (const auto& o : moving) vmax = std::max(vmax, o.max_speed_m_s());
+    // Obstacle samples close enough that the margin covers the motion between them.
+    const double sample_dt = std::min(0.05, s.online.safety_margin_m > 0 && vmax > 0
+                                                ? 2 * s.online.safety_margin_m / vmax
+                                                : 0.01);
+    online::SweptChecker watch(*watch_checker, moving_scene, sample_dt);
+    auto static_checker = registry.create<CollisionChecker>(Kind::kCollision, s.collision.plugin,
+                                                            s.collision.params, static_context);
+    online::CombinedChecker plan_checker(static_checker->clone(), watch);
+    simulator->reset(JointState::at_rest(s.start), 0.0);
+    online::LoopInput in;
+    in.planner = planner.get();
+    in.controller = controller.get();
+    in.simulator = simulator.get();
+    in.plan_checker = &plan_checker;
+    in.watch = &watch;
+    in.limits = &robot.limits();
+    in.start = s.start;
+    in.goal = s.goal;
+    in.control_period_s = s.control_period_s;
+    in.max_steps = static_cast<long>(std::ceil(s.max_duration_s / s.control_period_s));
+    in.seed = s.seed;
+    in.first_plan_budget_s = s.planning_time_s;
+    in.settings = s.online;
+    const online::LoopResult lr = online::run(in, trajectory);
+    nlohmann::json ev = nlohmann::json::array();
+    std::vector<double> replan_times;
+    for (const auto& e : lr.events) {
+      ev.push_back({{"t_s", e.t_s},
+                    {"kind", e.kind},
+                    {"detail", e.detail},
+                    {"duration_s", e.duration_s},
+                    {"ok", e.ok}});
+      if (e.kind == "replan") replan_times.push_back(e.duration_s);
+    }
+    m["planning_time_s"] = lr.first_plan_time_s;
+    m["online"] = {{"replans", lr.replans},
+                   {"blocked", std::count_if(lr.events.begin(), lr.events.end(),
+                                             [](const auto& e) { return e.kind == "blocked"; })},
+                   {"replan_time_median_s", json_number(percentile(replan_times, 0.5))},
+                   {"replan_time_p99_s", json_number(percentile(replan_times, 0.99))},
+                   {"safe_stop", lr.safe_stop},
+                   {"lookahead_s", s.online.lookahead_s},
+                   {"replan_budget_s", s.online.replan_budget_s},
+                   {"safety_margin_m", s.online.safety_margin_m},
+                   {"obstacle_sample_dt_s", sample_dt},
+                   {"events", ev}};
+    if (!options.out_dir.empty()) {
+      fs::create_directories(options.out_dir);
+      std::ofstream csv(options.out_dir / "events.csv");
+      csv << "t_s,kind,ok,duration_s,detail\n";
+      for (const auto& e : lr.events)
+        csv << e.t_s << "," << e.kind << "," << (e.ok ? 1 : 0) << "," << e.duration_s << ",\""
+            << e.detail << "\"\n";
+    }
+    long settle_steps = 0;  // the kinematic and dynamic hold is the same as the static path's
+    ControlStatus status = lr.status;
+    if (status == ControlStatus::kFinished) {
+      const int n = robot.dof();
+      const Command hold{JointVector::Zero(n), JointVector::Zero(n), s.goal, JointVector::Zero(n),
+                         JointVector::Zero(n)};
+      const auto max_settle = static_cast<long>(std::ceil(s.settle_time_s / s.control_period_s));
+      auto settled = [&] {
+        const JointState& x = simulator->state();
+        return (x.q - s.goal).cwiseAbs().maxCoeff() <= s.goal_tolerance_rad &&
+               x.qd.cwiseAbs().maxCoeff() <= s.goal_velocity_tolerance;
+      };
+      while (!settled() && settle_steps < max_settle) {
+        simulator->step(hold, s.control_period_s);
+        ++settle_steps;
+        const JointState& x = simulator->state();
+        trajectory.push_back({static_cast<double>(lr.steps + settle_steps) * s.control_period_s,
+                              x.q, x.qd, x.qdd, simulator->applied_jerk()});
+      }
+    }
+    return conclude(status, lr.steps, in.max_steps, settle_steps, lr.step_times_s,
+                    lr.controller_time_s, lr.message);
+  }
 
   // 1. Plan.
   PlanningProblem problem{s.start, s.goal, checker.get(), &robot.limits(), s.seed};
@@ -481,66 +707,7 @@ RunOutcome run_pipeline(const ConfigNode& config, const RunOptions& options) {
                             x.qdd, simulator->applied_jerk()});
     }
   }
-  if (status == ControlStatus::kRunning && k == max_steps) {
-    const JointState& x = simulator->state();
-    trajectory.push_back(
-        {static_cast<double>(k) * s.control_period_s, x.q, x.qd, x.qdd, JointVector::Zero(n)});
-  }
-  if (!trajectory.empty()) trajectory.back().jerk.setZero();
-  const JointState& xf = simulator->state();
-  const double final_error = (xf.q - s.goal).cwiseAbs().maxCoeff();
-  const double final_speed = xf.qd.cwiseAbs().maxCoeff();
-  m["controller_time_s"] = controller_time;
-  m["execution_time_s"] = trajectory.empty() ? 0.0 : trajectory.back().t_s;
-  m["final_error_rad"] = final_error;
-  m["final_speed_rad_s"] = final_speed;
-  m["settle_time_s"] = static_cast<double>(settle_steps) * s.control_period_s;
-  m["controller"] = {{"status", to_string(status)},
-                     {"message", controller->message()},
-                     {"steps", step_times.size()},
-                     {"step_time_median_s", percentile(step_times, 0.5)},
-                     {"step_time_p99_s", percentile(step_times, 0.99)},
-                     {"step_time_max_s", percentile(step_times, 1.0)}};
-  nlohmann::json events = nlohmann::json::array();
-  for (const auto& e : simulator->events())
-    events.push_back({{"t_s", e.t_s},
-                      {"kind", e.kind},
-                      {"joint", e.joint},
-                      {"value", e.value},
-                      {"limit", e.limit}});
-  m["simulator_events"] = events;
-
-  // 3. Independent validation of what was executed.
-  ValidationOptions vo;
-  vo.resolution_rad = s.validation_resolution_rad;
-  vo.clearance_stride = s.clearance_stride;
-  const auto t_val = Clock::now();
-  const ValidationReport report =
-      validate_trajectory(trajectory, robot.limits(), *validator_checker, vo);
-  m["validation"] = {{"plugin", s.validation_collision.plugin},
-                     {"resolution_rad", vo.resolution_rad},
-                     {"configurations_checked", report.configurations_checked},
-                     {"within_limits", report.within_limits},
-                     {"first_violation", report.first_violation},
-                     {"time_s", std::chrono::duration<double>(Clock::now() - t_val).count()}};
-  m["collision_free"] = report.collision_free;
-  m["max_limit_violation"] = report.max_limit_violation;
-  m["min_clearance_m"] = json_number(report.min_clearance_m);
-
-  if (status == ControlStatus::kFailed)
-    return finish(false,
-                  "controller '" + s.controller.plugin + "' failed: " + controller->message());
-  if (status == ControlStatus::kRunning)
-    return finish(false, "the goal was not reached within max_duration_s = " +
-                             std::to_string(s.max_duration_s));
-  if (final_error > s.goal_tolerance_rad || final_speed > s.goal_velocity_tolerance)
-    return finish(false, "not converged: final error " + std::to_string(final_error) +
-                             " rad, speed " + std::to_string(final_speed) + " rad/s");
-  if (!report.collision_free)
-    return finish(false, "the executed trajectory collides: " + report.first_violation);
-  if (!report.within_limits)
-    return finish(false, "the executed trajectory violates limits: " + report.first_violation);
-  return finish(true, "goal reached");
+  return conclude(status, k, max_steps, settle_steps, step_times, controller_time, "");
 }
 
 }  // namespace recede

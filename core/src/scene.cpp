@@ -1,4 +1,9 @@
+#include <algorithm>
+#include <cmath>
+#include <limits>
 #include <stdexcept>
+
+#include <Eigen/Geometry>
 
 #include <recede/config.hpp>
 #include <recede/scene.hpp>
@@ -7,6 +12,69 @@ namespace recede {
 
 Scene::Scene(std::vector<Obstacle> obstacles) : obstacles_(std::move(obstacles)) {}
 void Scene::add(Obstacle obstacle) { obstacles_.push_back(std::move(obstacle)); }
+
+bool Scene::dynamic() const noexcept {
+  return std::any_of(obstacles_.begin(), obstacles_.end(), [](const Obstacle& o) {
+    return o.motion.type != ObstacleMotion::Type::kStatic;
+  });
+}
+
+std::vector<Pose> Scene::poses_at(double t_s) const {
+  std::vector<Pose> out;
+  out.reserve(obstacles_.size());
+  for (const auto& o : obstacles_) out.push_back(o.pose_at(t_s));
+  return out;
+}
+
+Pose Obstacle::pose_at(double t_s) const {
+  switch (motion.type) {
+    case ObstacleMotion::Type::kStatic:
+      return X_WO;
+    case ObstacleMotion::Type::kConstantVelocity:
+      return {X_WO.R, X_WO.p + motion.velocity_m_s * t_s};
+    case ObstacleMotion::Type::kWaypoints: {
+      const auto& w = motion.waypoints;
+      if (w.size() == 1) return w.front().X_WO;
+      const double t0 = w.front().t_s, t1 = w.back().t_s;
+      double t = t_s;
+      if (motion.cyclic && t1 > t0)
+        t = t0 + std::fmod(std::fmod(t - t0, t1 - t0) + (t1 - t0), t1 - t0);
+      if (t <= t0) return w.front().X_WO;
+      if (t >= t1) return w.back().X_WO;
+      const auto it = std::upper_bound(w.begin(), w.end(), t,
+                                       [](double v, const TimedPose& p) { return v < p.t_s; });
+      const TimedPose& b = *it;
+      const TimedPose& a = *(it - 1);
+      const double u = (t - a.t_s) / (b.t_s - a.t_s);
+      const Eigen::Quaterniond qa(a.X_WO.R), qb(b.X_WO.R);
+      return {qa.slerp(u, qb).toRotationMatrix(), a.X_WO.p + u * (b.X_WO.p - a.X_WO.p)};
+    }
+  }
+  return X_WO;
+}
+
+double Obstacle::max_speed_m_s() const {
+  // Translation speed plus rotation rate times the bounding radius of the shape.
+  double radius = 0.5 * shape.size.norm() + shape.radius + 0.5 * shape.length;
+  if (shape.type == ShapeType::kMesh || shape.type == ShapeType::kOctree) radius = 10.0;
+  switch (motion.type) {
+    case ObstacleMotion::Type::kStatic:
+      return 0.0;
+    case ObstacleMotion::Type::kConstantVelocity:
+      return motion.velocity_m_s.norm();
+    case ObstacleMotion::Type::kWaypoints: {
+      double v = 0.0;
+      const auto& w = motion.waypoints;
+      for (std::size_t i = 1; i < w.size(); ++i) {
+        const double dt = w[i].t_s - w[i - 1].t_s;
+        const double angle = Eigen::AngleAxisd(w[i - 1].X_WO.R.transpose() * w[i].X_WO.R).angle();
+        v = std::max(v, ((w[i].X_WO.p - w[i - 1].X_WO.p).norm() + angle * radius) / dt);
+      }
+      return v;
+    }
+  }
+  return 0.0;
+}
 
 namespace {
 Eigen::Vector3d vec3(const ConfigNode& n) {
@@ -22,9 +90,10 @@ std::vector<Obstacle> parse_obstacles(const ConfigNode& sequence) {
   if (!sequence.is_sequence()) sequence.fail("obstacles must be a sequence");
   for (const ConfigNode& o : sequence.elements()) {
     if (!o.is_map()) o.fail("each obstacle must be a map");
-    o.require_keys_in({"name", "type", "size", "radius", "length", "position", "orientation_xyzw",
-                       "mesh", "file", "scale", "source_aabb", "note"},
-                      "an obstacle");
+    o.require_keys_in(
+        {"name", "type", "size", "radius", "length", "position", "orientation_xyzw", "mesh", "file",
+         "scale", "source_aabb", "note", "velocity_m_s", "waypoints", "cyclic"},
+        "an obstacle");
     Obstacle ob;
     ob.name = o.has("name") ? o.at("name").scalar() : "obstacle_" + std::to_string(out.size());
     const std::string type = o.at("type").scalar();
@@ -65,6 +134,51 @@ std::vector<Obstacle> parse_obstacles(const ConfigNode& sequence) {
       }
     } else {
       ob.X_WO.p = p;
+    }
+    if (o.has("velocity_m_s") && o.has("waypoints"))
+      o.at("waypoints").fail("an obstacle moves either with velocity_m_s or along waypoints");
+    if (const ConfigNode* v = o.find("velocity_m_s")) {
+      ob.motion.type = ObstacleMotion::Type::kConstantVelocity;
+      ob.motion.velocity_m_s = vec3(*v);
+    }
+    if (const ConfigNode* c = o.find("cyclic")) {
+      if (!o.has("waypoints")) c->fail("cyclic needs waypoints");
+      ob.motion.cyclic = c->as_bool();
+    }
+    if (const ConfigNode* ws = o.find("waypoints")) {
+      if (!ws->is_sequence() || ws->size() == 0)
+        ws->fail("waypoints must be a non-empty sequence of {t_s, position, orientation_xyzw}");
+      ob.motion.type = ObstacleMotion::Type::kWaypoints;
+      for (const ConfigNode& w : ws->elements()) {
+        if (!w.is_map()) w.fail("each waypoint must be a map {t_s, position, orientation_xyzw}");
+        w.require_keys_in({"t_s", "position", "orientation_xyzw"}, "a waypoint");
+        TimedPose tp;
+        tp.t_s = w.at("t_s").as_double();
+        tp.X_WO = ob.X_WO;
+        if (const ConfigNode* wp = w.find("position")) tp.X_WO.p = vec3(*wp);
+        if (const ConfigNode* q = w.find("orientation_xyzw")) {
+          const std::vector<double> v = q->as_double_vector();
+          if (v.size() != 4) q->fail("expected a quaternion [x, y, z, w]");
+          try {
+            tp.X_WO = Pose::from_position_quaternion(tp.X_WO.p, v[0], v[1], v[2], v[3]);
+          } catch (const std::invalid_argument& e) {
+            q->fail(e.what());
+          }
+        }
+        if (!ob.motion.waypoints.empty() && !(tp.t_s > ob.motion.waypoints.back().t_s))
+          w.at("t_s").fail("waypoint times must be strictly increasing (" + std::to_string(tp.t_s) +
+                           " after " + std::to_string(ob.motion.waypoints.back().t_s) + ")");
+        ob.motion.waypoints.push_back(tp);
+      }
+      if (o.has("position"))
+        o.at("position").fail("a waypoint obstacle takes its positions from `waypoints`");
+      const auto& w = ob.motion.waypoints;
+      if (ob.motion.cyclic && ((w.back().X_WO.p - w.front().X_WO.p).norm() > 1e-9 ||
+                               (w.back().X_WO.R - w.front().X_WO.R).norm() > 1e-9))
+        ws->fail(
+            "cyclic waypoints must end at the pose they start from (list A, B, A for a "
+            "back-and-forth motion)");
+      ob.X_WO = ob.pose_at(0.0);
     }
     out.push_back(std::move(ob));
   }

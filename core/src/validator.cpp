@@ -3,6 +3,7 @@
 #include <sstream>
 
 #include <recede/collision.hpp>
+#include <recede/scene.hpp>
 #include <recede/validator.hpp>
 
 namespace recede {
@@ -40,6 +41,10 @@ ValidationReport validate_trajectory(const Trajectory& trajectory, const JointLi
     throw std::invalid_argument("validation resolution must be > 0");
   ValidationReport r;
   r.min_clearance_m = std::numeric_limits<double>::infinity();
+  const bool moving = options.scene != nullptr && options.scene->dynamic();
+  auto move_to = [&](double t) {
+    if (moving) checker.set_obstacle_poses(options.scene->poses_at(t));
+  };
   for (std::size_t k = 0; k < trajectory.size(); ++k) {
     const TrajectorySample& s = trajectory[k];
     std::string what;
@@ -61,6 +66,7 @@ ValidationReport validate_trajectory(const Trajectory& trajectory, const JointLi
     for (int i = 0; i < sub; ++i) {
       const double a = static_cast<double>(i) / sub;
       const JointVector q = i == 0 ? s.q : JointVector(s.q + a * (trajectory[k + 1].q - s.q));
+      move_to(s.t_s + a * (k + 1 < trajectory.size() ? trajectory[k + 1].t_s - s.t_s : 0.0));
       ++r.configurations_checked;
       if (checker.in_collision(q)) {
         if (r.collision_free) {
@@ -68,7 +74,10 @@ ValidationReport validate_trajectory(const Trajectory& trajectory, const JointLi
           const double t =
               s.t_s + a * (k + 1 < trajectory.size() ? trajectory[k + 1].t_s - s.t_s : 0.0);
           r.first_collision_t_s = t;
-          r.first_violation = "collision at t=" + std::to_string(t) + " s";
+          const DistanceResult d = checker.distance(q);
+          r.first_violation = "collision at t=" + std::to_string(t) + " s (" +
+                              checker.body_name(d.body_a) + " and " + checker.body_name(d.body_b) +
+                              ", distance " + std::to_string(d.distance_m) + " m)";
         }
         r.min_clearance_m = std::min(r.min_clearance_m, 0.0);
       }
@@ -76,6 +85,7 @@ ValidationReport validate_trajectory(const Trajectory& trajectory, const JointLi
     if (options.compute_clearance &&
         (k % static_cast<std::size_t>(std::max(1, options.clearance_stride)) == 0 ||
          k + 1 == trajectory.size())) {
+      move_to(s.t_s);
       r.min_clearance_m = std::min(r.min_clearance_m, checker.distance(s.q).distance_m);
     }
   }

@@ -31,3 +31,9 @@ recede_bad_input(scene_negative_size 2 "bad_scene_size\\.yaml:[0-9]+:[0-9]+.*pos
 recede_bad_input(unknown_subcommand 2 "" frobnicate)
 recede_bad_input(plugin_info_unknown 3 "no plugin named 'fclx'.*did you mean 'fcl'" plugins fclx)
 recede_bad_input(bad_schema_version 2 "unsupported config schema 7" validate ${DEFAULT} --set schema=7)
+# Moving obstacles (issue 10).
+set(DYNAMIC ${PROJECT_SOURCE_DIR}/configs/experiments/dynamic_slide.yaml)
+recede_bad_input(dynamic_times_not_increasing 2 "dynamic_bad_times\\.yaml:10:[0-9]+: key 'obstacles\\[0\\]\\.waypoints\\[2\\]\\.t_s'.*strictly increasing" validate ${DYNAMIC} --set scene.params.file=${BAD}/dynamic_bad_times.yaml)
+recede_bad_input(dynamic_lookahead_zero 2 "key 'online.lookahead_s'.*lookahead_s must be in \\(0" validate ${DYNAMIC} --set online.lookahead_s=0)
+recede_bad_input(dynamic_stop_policy 2 "key 'online.stop_policy'.*not known" validate ${DYNAMIC} --set online.stop_policy=pray)
+recede_bad_input(dynamic_backend_without_moving_obstacles 3 "moving obstacles but collision plugin 'spheres'.*moving_obstacles" run ${DYNAMIC} --set collision.plugin=spheres --set collision.params={} --set collision.params.model=${PROJECT_SOURCE_DIR}/configs/robots/panda/spheres.yaml --set collision.params.self_collision=false --out ${CMAKE_CURRENT_BINARY_DIR}/bad_dyn_spheres --quiet)

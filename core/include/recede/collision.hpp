@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <recede/plugin.hpp>
 #include <recede/types.hpp>
@@ -35,6 +36,11 @@ class CollisionChecker : public PluginObject {
   virtual std::unique_ptr<CollisionChecker> clone() const = 0;
   /// Name of a body index from DistanceResult ("panda_link3/0", "obstacle:box1").
   virtual std::string body_name(int body) const = 0;
+  /// Moves the scene's obstacles to the poses X_WO (base frame, in Scene::obstacles() order)
+  /// without rebuilding the model; only this object changes (existing clones keep their poses,
+  /// later clones copy the current ones). Backends with the
+  /// "moving_obstacles" capability implement it; the default throws PluginError.
+  virtual void set_obstacle_poses(const std::vector<Pose>& X_WO);
   /// Number of in_collision evaluations so far (including those inside motion_valid).
   std::uint64_t checks() const noexcept { return checks_; }
 

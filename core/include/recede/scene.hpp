@@ -1,6 +1,7 @@
 #pragma once
 // Scene: obstacles in the robot base frame W. A value type; collision backends build their own
-// acceleration structures from it.
+// acceleration structures from it. Obstacles may move (ObstacleMotion): Scene::poses_at(t) gives
+// their poses at time t [s] since the start of the run; X_WO is the pose at t = 0.
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -11,10 +12,33 @@ namespace recede {
 
 class ConfigNode;
 
+/// A pose at a time [s] (base frame).
+struct TimedPose {
+  double t_s = 0.0;
+  Pose X_WO;
+};
+
+/// How an obstacle moves. kConstantVelocity: X_WO translated by velocity_m_s * t. kWaypoints:
+/// position interpolated linearly and orientation by slerp between waypoints with strictly
+/// increasing t_s; before the first / after the last the end pose holds, or with `cyclic` the
+/// motion repeats with period t_last - t_first.
+struct ObstacleMotion {
+  enum class Type { kStatic, kConstantVelocity, kWaypoints };
+  Type type = Type::kStatic;
+  Eigen::Vector3d velocity_m_s = Eigen::Vector3d::Zero();
+  std::vector<TimedPose> waypoints;
+  bool cyclic = false;
+};
+
 struct Obstacle {
   std::string name;
   Shape shape;
-  Pose X_WO;  ///< pose of the obstacle's centre frame in the base frame
+  Pose X_WO;  ///< pose of the obstacle's centre frame in the base frame (at t = 0 when moving)
+  ObstacleMotion motion;
+  /// Pose at time t_s [s] (X_WO when static).
+  Pose pose_at(double t_s) const;
+  /// Upper bound on the speed of any point of the obstacle [m/s] (0 when static).
+  double max_speed_m_s() const;
 };
 
 class Scene final {
@@ -24,6 +48,10 @@ class Scene final {
   const std::vector<Obstacle>& obstacles() const noexcept { return obstacles_; }
   void add(Obstacle obstacle);
   bool empty() const noexcept { return obstacles_.empty(); }
+  /// True when any obstacle moves.
+  bool dynamic() const noexcept;
+  /// Every obstacle's pose at t_s [s], in obstacles() order.
+  std::vector<Pose> poses_at(double t_s) const;
 
  private:
   std::vector<Obstacle> obstacles_;
@@ -33,6 +61,8 @@ class Scene final {
 ///   - {name: a, type: box, size: [x,y,z], position: [x,y,z], orientation_xyzw: [0,0,0,1]}
 ///   - {type: cylinder|capsule, radius: r, length: l, ...}, {type: sphere, radius: r, ...}
 ///   - {type: mesh, mesh: file.stl, scale: [1,1,1], ...}
+/// Moving obstacles add `velocity_m_s: [vx, vy, vz]`, or `waypoints: [{t_s: 0, position: [...],
+/// orientation_xyzw: [...]}, ...]` (strictly increasing t_s) with optional `cyclic: true`.
 /// Errors are ConfigErrors at the offending key.
 std::vector<Obstacle> parse_obstacles(const ConfigNode& sequence);
 

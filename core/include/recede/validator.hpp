@@ -11,12 +11,16 @@
 namespace recede {
 
 class CollisionChecker;
+class Scene;
 
 struct ValidationOptions {
   double resolution_rad = 0.005;
   double limit_tolerance_rel = 1e-9;  ///< relative tolerance on every limit
   bool compute_clearance = true;      ///< min distance along the trajectory (slower)
   int clearance_stride = 1;           ///< distance every Nth sample
+  /// A scene with moving obstacles: before each check the checker's obstacles are set to their
+  /// poses at that time (the checker needs set_obstacle_poses). Not owned; null = static.
+  const Scene* scene = nullptr;
 };
 
 struct ValidationReport {
