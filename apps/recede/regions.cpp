@@ -348,7 +348,9 @@ int experiment_command(const RegionsArgs& a) {
       const fs::path rfile = fs::absolute(dir / "regions.yaml");
       regions::save_regions(rfile, g.result.set);
       ConfigNode c = cfg;
-      c.set("planner", parse_yaml("plugin: none\n", "<regions experiment>"));
+      c.set("planner",
+            parse_yaml("plugin: region_chain\nparams: {regions_file: \"" + rfile.string() + "\"}\n",
+                       "<regions experiment>"));
       ConfigNode ctrl = parse_yaml(
           "plugin: mpc.convex_regions\nparams: {regions_file: \"" + rfile.string() + "\"}\n",
           "<regions experiment>");

@@ -14,7 +14,7 @@ task:
   start: [-0.7854, 0.0, 0.0, -1.5708, 0.0, 1.5708, 0.7854]
   goal: [1.0654, 0.6283, 0.0, -1.0472, 0.0, 1.5708, 0.7854]   # as configs/maps/map1.yaml
 collision: {plugin: fcl, params: {padding_m: 0.0}}   # as configs/maps (the map goal is < 1 cm from the box)
-planner: {plugin: none}
+planner: {plugin: region_chain, params: {regions_file: ../regions/map1.yaml}}   # the chain as a path
 controller:
   plugin: mpc.convex_regions
   params: {regions_file: ../regions/map1.yaml, horizon: 20, recalc_period_s: 0.02, admm_eps: 1.0e-5,

@@ -19,6 +19,8 @@ target_link_libraries(recede_convex_mpc PUBLIC recede_regions PRIVATE recede_qp 
                       recede_warnings)
 set_target_properties(recede_convex_mpc PROPERTIES POSITION_INDEPENDENT_CODE ON)
 recede_add_plugin(NAME convex_regions SOURCES src/convex_mpc_plugin.cpp LIBRARIES recede_convex_mpc)
+# planner region_chain: the region chain as a path (the planner for mpc.convex_regions)
+recede_add_plugin(NAME region_chain SOURCES src/region_chain_planner.cpp LIBRARIES recede_regions)
 
 if(RECEDE_BUILD_TESTS)
   add_executable(recede_convex_mpc_test test/convex_mpc_test.cpp)
@@ -39,7 +41,8 @@ if(RECEDE_BUILD_TESTS)
     list(GET parts 2 expect)
     add_test(NAME convex_regions.bad_input.${name}
              COMMAND recede run ${_cfg} --quiet --out ${CMAKE_CURRENT_BINARY_DIR}/bad_${name}
-                     --set controller.params.regions_file=${CMAKE_CURRENT_SOURCE_DIR}/test/${file})
+                     --set controller.params.regions_file=${CMAKE_CURRENT_SOURCE_DIR}/test/${file}
+                     --set planner.params.regions_file=${CMAKE_CURRENT_SOURCE_DIR}/test/${file})
     set_tests_properties(convex_regions.bad_input.${name} PROPERTIES
                          PASS_REGULAR_EXPRESSION "${expect}")
   endforeach()

@@ -1,1 +1,0 @@
-recede_add_plugin(NAME none SOURCES none_planner.cpp)
