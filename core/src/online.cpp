@@ -277,6 +277,7 @@ LoopResult run(const LoopInput& in, Trajectory& trajectory) {
     }
     trajectory.push_back({t, x.q, x.qd, x.qdd, cmd.jerk_begin});
     in.simulator->step(cmd, dt);
+    if (in.record_applied_jerk) trajectory.back().jerk = in.simulator->applied_jerk();
   }
   r.steps = k;
   if (r.status != ControlStatus::kFinished) {

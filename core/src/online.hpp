@@ -80,6 +80,7 @@ struct LoopInput {
   double control_period_s = 1e-3;
   long max_steps = 0;
   std::uint64_t seed = 0;
+  bool record_applied_jerk = false;   ///< dynamic simulators: record the simulated jerk
   double first_plan_budget_s = 10.0;  ///< the planner's time_limit_s (before execution starts)
   Settings settings;
 };

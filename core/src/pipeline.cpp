@@ -383,6 +383,8 @@ RunOutcome run_pipeline(const ConfigNode& config, const RunOptions& options) {
                                                 s.controller.params, context);
   auto simulator =
       registry.create<Simulator>(Kind::kSimulator, s.simulator.plugin, s.simulator.params, context);
+  const bool dynamic_sim =
+      registry.find(Kind::kSimulator, s.simulator.plugin).has_capability("dynamic");
   auto validator_checker = registry.create<CollisionChecker>(
       Kind::kCollision, s.validation_collision.plugin, s.validation_collision.params, context);
 
@@ -574,6 +576,7 @@ RunOutcome run_pipeline(const ConfigNode& config, const RunOptions& options) {
     in.max_steps = static_cast<long>(std::ceil(s.max_duration_s / s.control_period_s));
     in.seed = s.seed;
     in.first_plan_budget_s = s.planning_time_s;
+    in.record_applied_jerk = dynamic_sim;
     in.settings = s.online;
     const online::LoopResult lr = online::run(in, trajectory);
     nlohmann::json ev = nlohmann::json::array();
@@ -686,6 +689,8 @@ RunOutcome run_pipeline(const ConfigNode& config, const RunOptions& options) {
     trajectory.push_back({t, x.q, x.qd, x.qdd, cmd.jerk_begin});
     if (status != ControlStatus::kRunning) break;
     simulator->step(cmd, s.control_period_s);
+    // A dynamic simulator's jerk is what the arm did (finite difference), not what was asked.
+    if (dynamic_sim) trajectory.back().jerk = simulator->applied_jerk();
   }
   // A dynamic simulator may still be moving when the controller is done: hold the goal (zero
   // jerk, goal references at rest) until the arm settles within tolerance or settle_time_s passes.
