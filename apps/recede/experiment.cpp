@@ -450,7 +450,9 @@ int dynamic_experiment(const ExperimentArgs& args) {
     }
     const nlohmann::json m = nlohmann::json::parse(o.metrics_json);
     const nlohmann::json on = m.value("online", nlohmann::json::object());
-    const bool coll_free = m.value("collision_free", false);
+    // A run that never executed (start/goal in collision) has no validation: not a collision.
+    const bool validated = m.contains("validation");
+    const bool coll_free = !validated || m.value("collision_free", false);
     const bool safe = on.value("safe_stop", false);
     ok += o.success ? 1 : 0;
     collisions += coll_free ? 0 : 1;

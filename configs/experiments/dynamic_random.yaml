@@ -9,7 +9,8 @@ name: dynamic_random
 seed: 10
 experiment:
   runs: 100
-  maps: [../maps/map1.yaml, ../maps/map2.yaml, ../maps/map3.yaml, ../maps/map4.yaml]
+  # map 1 as in configs/default.yaml (goal 1 cm clear of the box: maps/map1.yaml's touches it)
+  maps: [../default.yaml, ../maps/map2.yaml, ../maps/map3.yaml, ../maps/map4.yaml]
   boxes: [1, 3]
   box_size_m: [0.08, 0.15]
   speed_m_s: [0.1, 0.3]
