@@ -4,6 +4,7 @@
 // (missed collision: a safety defect); the reverse (conservative) is counted, not failed.
 // Distance sign, concurrent queries ("thread_safe" only) and clone() independence.
 #include <atomic>
+#include <random>
 #include <thread>
 
 #include <recede/conformance/common_suite.hpp>
@@ -112,6 +113,49 @@ inline CaseResult case_collision_clone(Harness& h) {
     if (copy->in_collision(qs[i]) != original[i]) return fail("clone disagrees at " + str(qs[i]));
   return pass("clone agrees on " + std::to_string(qs.size()) +
               " configurations after the original is gone");
+}
+
+/// "moving_obstacles": after set_obstacle_poses() the plugin agrees with a reference `fcl` built
+/// on a scene with the obstacles at those poses (no missed collision), and a clone made afterwards
+/// sees the moved obstacles. Without the capability, set_obstacle_poses() must throw PluginError.
+inline CaseResult case_collision_moving_obstacles(Harness& h) {
+  const Scene scene = reference_scene(SceneId::kBoxes);
+  auto subject = h.make<CollisionChecker>(h.default_params(), scene);
+  if (!h.subject().has_capability("moving_obstacles")) {
+    try {
+      subject->set_obstacle_poses(scene.poses_at(0.0));
+    } catch (const PluginError&) {
+      return skip("no 'moving_obstacles' capability (set_obstacle_poses refuses: correct)");
+    }
+    return fail("set_obstacle_poses() accepted poses without the 'moving_obstacles' capability");
+  }
+  std::mt19937 rng(17);
+  std::uniform_real_distribution<double> off(-0.25, 0.25);
+  int checked = 0, colliding = 0;
+  for (int trial = 0; trial < 4; ++trial) {
+    std::vector<Obstacle> moved = scene.obstacles();
+    std::vector<Pose> poses;
+    for (auto& o : moved) {
+      o.X_WO.p += Eigen::Vector3d(off(rng), off(rng), off(rng));
+      poses.push_back(o.X_WO);
+    }
+    subject->set_obstacle_poses(poses);
+    auto reference = h.reference_checker(Scene(moved));
+    std::unique_ptr<CollisionChecker> later_clone = subject->clone();
+    const auto qs = h.random_configurations(400, 500 + trial);
+    for (const auto& q : qs) {
+      const bool ref = reference->in_collision(q);
+      colliding += ref ? 1 : 0;
+      ++checked;
+      if (ref && !subject->in_collision(q))
+        return fail("missed a collision after set_obstacle_poses (trial " + std::to_string(trial) +
+                    ") at " + str(q));
+      if (ref && !later_clone->in_collision(q))
+        return fail("a clone made after set_obstacle_poses misses a collision at " + str(q));
+    }
+  }
+  return pass(std::to_string(checked) + " configurations over 4 moved scenes, " +
+              std::to_string(colliding) + " in collision");
 }
 
 /// Same configurations twice on two instances: same answers.

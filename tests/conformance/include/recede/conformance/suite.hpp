@@ -39,6 +39,7 @@ inline const std::vector<Case>& all_cases() {
       {"collision.distance_sign", false, Kind::kCollision, &case_collision_distance_sign},
       {"collision.thread_safe", false, Kind::kCollision, &case_collision_thread_safe},
       {"collision.clone", false, Kind::kCollision, &case_collision_clone},
+      {"collision.moving_obstacles", false, Kind::kCollision, &case_collision_moving_obstacles},
       {"collision.determinism", false, Kind::kCollision, &case_collision_determinism},
       {"scene.reference_files", false, Kind::kScene, &case_scene_reference_files},
       {"scene.malformed", false, Kind::kScene, &case_scene_malformed},
