@@ -224,7 +224,8 @@ LoopResult run(const LoopInput& in, Trajectory& trajectory) {
         start_at = planned_once ? t + cfg.replan_budget_s : t;
         mode = Mode::kHolding;
       } else {
-        next_plan_t = t + std::max(cfg.retry_period_s, dt);
+        // The failed attempt used the budget (the arm held meanwhile): retry after it.
+        next_plan_t = t + std::max({budget, cfg.retry_period_s, dt});
       }
       planned_once = true;
     }
