@@ -78,6 +78,9 @@ struct ConvexRegionMpc::Impl {
   double t_stop_go = 0.0;
   std::string info, first_why;
   double max_exit = 0.0;  // largest distance outside the chain's regions [rad]
+  PluginPtr<CollisionChecker> checker;
+  int collision_stride = 5;
+  bool collided = false;
 
   // per solve scratch
   std::vector<int> assign;
@@ -482,6 +485,20 @@ struct ConvexRegionMpc::Impl {
                " s";
       if (!in_chain(x.q))
         return "the motion leaves the chain's regions at t = " + fmt((k + 1) * dt) + " s";
+      if (checker.get() != nullptr && (k + 1) % collision_stride == 0 &&
+          checker.get()->in_collision(x.q)) {
+        std::string where;
+        const Eigen::VectorXd v = x.q.head(n);
+        for (int r : chain.regions) {
+          const Polytope& p = set.regions[static_cast<std::size_t>(r)];
+          if (p.contains(v, 1e-6))
+            where += " " + p.name + " (collision fraction bound " +
+                     fmt(p.collision_fraction_bound) + ")";
+        }
+        collided = true;
+        return "the motion collides at t = " + fmt((k + 1) * dt) + " s inside region(s)" + where +
+               ": a region contains an obstacle";
+      }
     }
     // ADMM meets the terminal equality to its tolerance in hat units (h^2 qdd): the position and
     // velocity must be within terminal_tolerance, the acceleration within 100x that
@@ -583,18 +600,22 @@ struct ConvexRegionMpc::Impl {
     long k_f = std::max<long>(horizon, std::lround(t_f / dt));
     std::string why;
     first_why.clear();
+    collided = false;
+    long k_tried = k_f;
     int attempt = 0;
     if (opt.check_closed_loop) {
       for (; attempt < opt.max_time_attempts; ++attempt) {
+        k_tried = k_f;
         why = check(k_f);
         if (why.empty()) break;
         if (first_why.empty()) first_why = why;
+        if (collided) break;  // a longer T_F does not take an obstacle out of a region
         k_f = static_cast<long>(std::ceil(static_cast<double>(k_f) * 1.25));
       }
       if (!why.empty())
         throw TaskError(name + ": " + chain_text +
                         "; no final time passed the closed-loop check (last T_F = " +
-                        fmt(static_cast<double>(k_f) / 1.25 * dt) + " s: " + why + ")");
+                        fmt(static_cast<double>(k_tried) * dt) + " s: " + why + ")");
     }
     std::ostringstream os;
     os.precision(6);
@@ -656,6 +677,10 @@ std::optional<double> ConvexRegionMpc::planned_duration_s() const {
 }
 
 const std::vector<int>& ConvexRegionMpc::chain() const noexcept { return impl_->chain.regions; }
+void ConvexRegionMpc::set_collision_check(PluginPtr<CollisionChecker> checker, int stride) {
+  impl_->checker = std::move(checker);
+  impl_->collision_stride = std::max(1, stride);
+}
 const std::vector<double>& ConvexRegionMpc::solve_times_s() const noexcept {
   return impl_->solve_times;
 }

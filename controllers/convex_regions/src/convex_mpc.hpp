@@ -19,7 +19,9 @@
 
 #include <Eigen/Core>
 
+#include <recede/collision.hpp>
 #include <recede/controller.hpp>
+#include <recede/plugin.hpp>
 #include <recede/regions/polytope.hpp>
 
 namespace recede::regions {
@@ -64,6 +66,10 @@ class ConvexRegionMpc final : public Controller {
   std::optional<double> planned_duration_s() const override;
 
   const std::vector<int>& chain() const noexcept;
+  /// Optional: the closed-loop check in start() also collision-checks every `stride`-th 1 kHz
+  /// sample with this checker and refuses a T_F whose motion collides (the regions are only
+  /// probabilistically free), naming the regions that contain the colliding configuration.
+  void set_collision_check(PluginPtr<CollisionChecker> checker, int stride);
   /// Wall times of the live run's re-solves [s].
   const std::vector<double>& solve_times_s() const noexcept;
 

@@ -47,6 +47,10 @@ ParamSchema schema() {
   s.real("admm_eps", 1e-5, "", 1e-12, 1e-2, "ADMM: eps_abs = eps_rel");
   s.integer("admm_max_iter", 4000, 10, 10000000, "ADMM: iteration cap");
   s.boolean("admm_polish", true, "ADMM: solution polishing");
+  s.string("check_collision_plugin", "fcl",
+           "collision plugin (default parameters) that checks every collision_stride-th sample of "
+           "the closed loop in start(); empty = off (the regions are only probabilistically free)");
+  s.integer("collision_stride", 5, 1, 1000, "closed-loop samples between collision checks");
   s.real("terminal_tolerance", 5e-4, "", 1e-12, 1.0,
          "closed-loop check: accepted |x(T_F) - x_goal| (rad, rad/s, rad/s^2)");
   return s;
@@ -81,8 +85,14 @@ std::unique_ptr<recede::PluginObject> create(const Params& p, recede::Context& c
   if (!set.joint_names.empty() && set.joint_names != context.robot().joint_names())
     p.fail("regions_file",
            "the regions in '" + file.string() + "' are for other joints than the robot's");
-  return std::make_unique<recede::regions::ConvexRegionMpc>(o, std::move(set),
-                                                            "mpc.convex_regions");
+  auto c =
+      std::make_unique<recede::regions::ConvexRegionMpc>(o, std::move(set), "mpc.convex_regions");
+  const std::string& cp = p.get_string("check_collision_plugin");
+  if (!cp.empty())
+    c->set_collision_check(
+        context.make_collision(cp, recede::ConfigNode::make_map({}, "check_collision_params")),
+        static_cast<int>(p.get_int("collision_stride")));
+  return c;
 }
 
 }  // namespace
