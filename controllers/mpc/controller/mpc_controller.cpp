@@ -78,6 +78,11 @@ struct JerkMpcController::Impl {
   long m_track = 20;  // tracking: control steps per knot in the receding phase
   JointVector last_jerk;
   JointState scratch;
+  // nominal state feedback: the state the controller's own jerk leads to at control step nom_k
+  JointState nominal;
+  long nom_k = 0;
+  long n_resyncs = 0;
+  double max_dev = 0.0;
   long n_solves = 0, n_failed = 0;
   bool last_solved = false;
   JerkQpStatus last_status = JerkQpStatus::solved;
@@ -118,6 +123,10 @@ struct JerkMpcController::Impl {
     failure = MpcFailure::kNone;
     failure_k = -1;
     solve_index = 0;
+    nominal = start_state;
+    nom_k = 0;
+    n_resyncs = 0;
+    max_dev = 0.0;
     qp.reset_warm_start();
     admm_warm = false;
   }
@@ -299,8 +308,24 @@ struct JerkMpcController::Impl {
       hold(out);
       return ControlStatus::kFinished;
     }
+    const bool use_nominal = opt.state_feedback == MpcStateFeedback::kNominal;
+    if (use_nominal) {
+      // the nominal state belongs to step nom_k; a step out of sequence restarts it from x
+      double dev = 0.0;
+      for (int j = 0; j < n; ++j) dev = std::max(dev, std::abs(x.q[j] - nominal.q[j]));
+      if (k == nom_k) max_dev = std::max(max_dev, dev);
+      const bool resync = k != nom_k || (opt.resync_threshold_rad > 0 &&
+                                         dev > opt.resync_threshold_rad && k <= k_last);
+      if (resync) {
+        nominal = x;
+        nom_k = k;
+        if (k <= k_last) next_solve = k;  // re-plan from the new nominal state now
+        ++n_resyncs;
+      }
+    }
+    const JointState& xf = use_nominal ? nominal : x;
     if (k >= next_solve && k <= k_last) {
-      solve_at(k, x);
+      solve_at(k, xf);
       next_solve = k >= k_last ? LONG_MAX : std::min(k_last, (k / stride + 1) * stride);
     }
     if (!has_plan) {
@@ -311,12 +336,16 @@ struct JerkMpcController::Impl {
     }
     jerk_at(k, out.jerk_begin);
     jerk_at(k + 1, out.jerk_end);
-    scratch = x;
+    scratch = xf;
     integrate_linear_jerk(scratch, out.jerk_begin, out.jerk_end, dt);
     out.q_ref = scratch.q;
     out.qd_ref = scratch.qd;
     out.qdd_ref = scratch.qdd;
     last_jerk = out.jerk_end;
+    if (use_nominal) {
+      nominal = scratch;
+      nom_k = k + 1;
+    }
     return ControlStatus::kRunning;
   }
 
@@ -668,6 +697,10 @@ std::string JerkMpcController::message() const {
   if (m.started)
     s +=
         "; " + std::to_string(m.n_solves) + " re-solves, " + std::to_string(m.n_failed) + " failed";
+  if (m.started && m.opt.state_feedback == MpcStateFeedback::kNominal)
+    s += "; nominal state feedback: max |q - q_nominal| " + fmt(m.max_dev, 3) + " rad, " +
+         std::to_string(m.n_resyncs) + " re-syncs (threshold " + fmt(m.opt.resync_threshold_rad) +
+         " rad)";
   switch (m.failure) {
     case MpcFailure::kNone:
       break;
@@ -711,5 +744,7 @@ long JerkMpcController::failed_solves() const noexcept { return impl_->n_failed;
 double JerkMpcController::predicted_cost() const noexcept { return impl_->cost; }
 double JerkMpcController::final_time_lower_bound_s() const noexcept { return impl_->t_lower_bound; }
 bool JerkMpcController::last_step_solved() const noexcept { return impl_->last_solved; }
+long JerkMpcController::resyncs() const noexcept { return impl_->n_resyncs; }
+double JerkMpcController::max_deviation_rad() const noexcept { return impl_->max_dev; }
 
 }  // namespace recede::mpc

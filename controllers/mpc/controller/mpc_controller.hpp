@@ -34,6 +34,16 @@ namespace recede::mpc {
 
 enum class MpcMode { kPointToPoint, kTracking };
 enum class MpcSolver { kStructured, kAdmm };
+/// What the re-solves start from and what the Command's q_ref/qd_ref/qdd_ref are.
+///   kMeasured: each re-solve starts from the measured state; the references are the measured
+///              state advanced one period with the commanded jerk (carry no tracking information:
+///              only for simulators that integrate the jerk themselves, e.g. kinematic).
+///   kNominal:  the controller keeps its own nominal state (the triple integrator integrated
+///              exactly with the jerk it commands), re-solves from it and sends the nominal state
+///              at t + dt as the references, so a joint-level servo tracks the MPC's plan. It is
+///              re-synchronised to the measured state when |q_measured − q_nominal|∞ exceeds
+///              resync_threshold_rad (0: never) at a time a re-solve is still possible.
+enum class MpcStateFeedback { kMeasured, kNominal };
 
 /// Checked options (see mpc_plugin.cpp for the parameter schema, units and ranges).
 struct MpcOptions {
@@ -58,8 +68,10 @@ struct MpcOptions {
   double limit_margin_rel = 1e-2;  ///< QP velocity/acceleration bounds scaled by (1 − this)
   double position_margin_rad = 1e-4;  ///< QP position bounds tightened by this (see solve_at)
   double tracking_knot_s = 0.02;      ///< tracking: knot spacing of the receding phase [s]
-  bool check_final_time = true;       ///< p2p with final_time_s > 0: run the closed-loop check
-  int dump_qp_step = -1;              ///< index of the re-solve to write as JSON (-1: off)
+  MpcStateFeedback state_feedback = MpcStateFeedback::kNominal;
+  double resync_threshold_rad = 0.25;  ///< kNominal: re-sync above this deviation [rad]; 0 = never
+  bool check_final_time = true;        ///< p2p with final_time_s > 0: run the closed-loop check
+  int dump_qp_step = -1;               ///< index of the re-solve to write as JSON (-1: off)
   std::string dump_qp_file;
 };
 
@@ -95,6 +107,10 @@ class JerkMpcController final : public Controller {
   double final_time_lower_bound_s() const noexcept;
   /// True when the last step() re-solved the QP.
   bool last_step_solved() const noexcept;
+  /// kNominal: re-synchronisations of the nominal state to the measured one since start().
+  long resyncs() const noexcept;
+  /// kNominal: the largest |q_measured − q_nominal|∞ seen by step() since start() [rad].
+  double max_deviation_rad() const noexcept;
 
  private:
   struct Impl;

@@ -35,6 +35,15 @@ void common(ParamSchema& s, const char* q_default) {
   s.real("position_margin_rad", 1e-4, "rad", 0.0, 0.1,
          "QP position bounds tightened by this (the knots bound the motion between them only "
          "approximately); relaxed where the current or terminal state is closer to the limit");
+  s.choice("state_feedback", "nominal", {"nominal", "measured"},
+           "nominal: re-solve from the controller's own nominal state (the triple integrator "
+           "integrated with the commanded jerk) and send it at t + dt as q_ref/qd_ref/qdd_ref, so "
+           "a joint-level servo (simbody position modes) tracks the plan; measured: re-solve from "
+           "the measured state (references = one-step prediction from it: kinematic simulator "
+           "only)");
+  s.real("resync_threshold_rad", 0.25, "rad", 0.0, 10.0,
+         "state_feedback nominal: restart the nominal state from the measured one (and re-solve) "
+         "when max |q_measured - q_nominal| exceeds this while re-solves remain; 0 = never");
   s.real("feasibility_tol", 1e-9, "", 1e-14, 1e-3, "structured solver: bound tolerance (relative)");
   s.integer("max_iterations", 2000, 10, 1000000, "structured solver: active-set change cap");
   s.real("admm_eps", 1e-7, "", 1e-12, 1e-2, "ADMM: eps_abs = eps_rel");
@@ -159,6 +168,10 @@ recede::mpc::MpcOptions options_from(const Params& p, int n, recede::mpc::MpcMod
   o.final_time_resolution_s = p.get_real("final_time_resolution_s");
   o.final_time_max_s = p.get_real("final_time_max_s");
   o.check_final_time = p.get_bool("check_final_time");
+  o.state_feedback = p.get_string("state_feedback") == "measured"
+                         ? recede::mpc::MpcStateFeedback::kMeasured
+                         : recede::mpc::MpcStateFeedback::kNominal;
+  o.resync_threshold_rad = p.get_real("resync_threshold_rad");
   if (mode == recede::mpc::MpcMode::kTracking) {
     o.time_scale = p.get_real("time_scale");
     o.tracking_knot_s = p.get_real("tracking_knot_s");

@@ -1,5 +1,6 @@
 #include "mpc_controller.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -9,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include <recede/error.hpp>
+#include <recede/triple_integrator.hpp>
 
 #include "mpc_test_support.hpp"
 
@@ -270,6 +272,130 @@ TEST(MpcTracking, PathCostPrefersTheShorterPath) {
   ControlTask around = direct;
   around.path = {a, detour, b};
   EXPECT_LT(*c.path_cost(direct), *c.path_cost(around));
+}
+
+// A joint-level servo plant (unit inertia per joint, PD on the Command's references, substepped):
+// what the dynamic simulator's position modes do, without the dynamics.
+struct ServoRun {
+  JointState final_state;
+  double worst_ref_error = 0.0;  ///< max |q_ref(k) - q_nominal(k)| vs the exact jerk integral
+  ControlStatus status = ControlStatus::kRunning;
+};
+
+ServoRun run_servo(JerkMpcController& c, const ControlTask& task, bool use_velocity,
+                   bool frozen = false, double hold_s = 2.0) {
+  const double kp = 400.0, kd = 40.0, dt = task.control_period_s;
+  const int sub = 10;
+  ServoRun r;
+  JointState x = task.start, nominal = task.start;
+  Command cmd;
+  long k_done = -1;
+  for (long k = 0; k < 60000; ++k) {
+    const ControlStatus st = c.step(static_cast<double>(k) * dt, x, cmd);
+    r.status = st;
+    if (st == ControlStatus::kFailed) break;
+    if (st == ControlStatus::kFinished && k_done < 0) k_done = k;
+    if (k_done >= 0 && static_cast<double>(k - k_done) * dt >= hold_s) break;
+    if (st == ControlStatus::kRunning) {
+      integrate_linear_jerk(nominal, cmd.jerk_begin, cmd.jerk_end, dt);
+      r.worst_ref_error =
+          std::max(r.worst_ref_error, (cmd.q_ref - nominal.q).cwiseAbs().maxCoeff());
+    }
+    if (frozen) continue;
+    for (int i = 0; i < sub; ++i) {
+      const JointVector a =
+          kp * (cmd.q_ref - x.q) +
+          kd * ((use_velocity ? cmd.qd_ref : JointVector::Zero(x.q.size())) - x.qd);
+      x.qdd = a;
+      x.qd += a * (dt / sub);
+      x.q += x.qd * (dt / sub);
+    }
+  }
+  r.final_state = x;
+  return r;
+}
+
+// Nominal state feedback: the references are the exact integral of the commanded jerk (the
+// MPC's plan), so a PD servo follows the plan and ends at the goal; with measured feedback the
+// same position-only servo is a pure damper and the arm hardly moves (the bug of issue 7.4).
+TEST(MpcStateFeedback, NominalReferencesDriveAJointServoToTheGoal) {
+  const JointLimits L = panda_limits();
+  std::mt19937_64 rng(11);
+  const JointVector a = random_configuration(L, rng), b = random_configuration(L, rng);
+  for (const MpcMode mode : {MpcMode::kPointToPoint, MpcMode::kTracking}) {
+    for (const bool use_velocity : {false, true}) {
+      MpcOptions o = default_options(mode);
+      o.state_feedback = MpcStateFeedback::kNominal;
+      o.resync_threshold_rad = 0.0;
+      JerkMpcController c(o, "mpc");
+      const ControlTask task = p2p_task(L, a, b);
+      c.start(task);
+      const ServoRun r = run_servo(c, task, use_velocity);
+      EXPECT_EQ(r.status, ControlStatus::kFinished);
+      EXPECT_LT(r.worst_ref_error, 1e-9);
+      EXPECT_LT((r.final_state.q - b).cwiseAbs().maxCoeff(), 1e-3) << c.message();
+      EXPECT_EQ(c.resyncs(), 0);
+      EXPECT_GT(c.max_deviation_rad(), 0.0);
+      EXPECT_NE(c.message().find("nominal state feedback"), std::string::npos);
+    }
+  }
+  MpcOptions o = default_options(MpcMode::kPointToPoint);
+  o.state_feedback = MpcStateFeedback::kMeasured;
+  JerkMpcController c(o, "mpc");
+  const ControlTask task = p2p_task(L, a, b);
+  c.start(task);
+  const JointState before = task.start;
+  const ServoRun r = run_servo(c, task, false, false, 0.0);
+  // the motion ends (T_F) with the arm still far from the goal: it moved < 20% of the way
+  EXPECT_GT((r.final_state.q - b).cwiseAbs().maxCoeff(),
+            0.8 * (before.q - b).cwiseAbs().maxCoeff());
+}
+
+// On the exact kinematic model the measured and the nominal state coincide: both modes give the
+// identical closed loop.
+TEST(MpcStateFeedback, KinematicClosedLoopIsTheSameInBothModes) {
+  const JointLimits L = panda_limits();
+  std::mt19937_64 rng(12);
+  const JointVector a = random_configuration(L, rng), b = random_configuration(L, rng);
+  MpcOptions o = default_options(MpcMode::kTracking);
+  o.state_feedback = MpcStateFeedback::kMeasured;
+  JerkMpcController cm(o, "mpc");
+  o.state_feedback = MpcStateFeedback::kNominal;
+  JerkMpcController cn(o, "mpc");
+  const ControlTask task = p2p_task(L, a, b);
+  cm.start(task);
+  cn.start(task);
+  const testing::ClosedLoop rm = run_closed_loop(cm, task), rn = run_closed_loop(cn, task);
+  expect_exact_arrival(rn, b);
+  EXPECT_EQ(rm.steps, rn.steps);
+  EXPECT_EQ((rm.final_state.q - rn.final_state.q).cwiseAbs().maxCoeff(), 0.0);
+  EXPECT_EQ(cn.resyncs(), 0);
+  EXPECT_EQ(cn.max_deviation_rad(), 0.0);
+}
+
+// A blocked arm (the measured state never moves): the nominal state is re-synchronised to it
+// when the deviation exceeds resync_threshold_rad, never with threshold 0.
+TEST(MpcStateFeedback, ResynchronisesAboveTheThreshold) {
+  const JointLimits L = panda_limits();
+  JointVector a = JointVector::Zero(7), b = JointVector::Zero(7);
+  a << 0.0, 0.0, 0.0, -1.5, 0.0, 1.5, 0.0;
+  b = a;
+  b[0] = 1.5;
+  for (const double thr : {0.0, 0.1}) {
+    MpcOptions o = default_options(MpcMode::kPointToPoint);
+    o.resync_threshold_rad = thr;
+    JerkMpcController c(o, "mpc");
+    const ControlTask task = p2p_task(L, a, b);
+    c.start(task);
+    const ServoRun r = run_servo(c, task, true, /*frozen=*/true, 0.0);
+    EXPECT_NE(r.status, ControlStatus::kFailed) << c.message();
+    if (thr == 0.0) {
+      EXPECT_EQ(c.resyncs(), 0);
+      EXPECT_GT(c.max_deviation_rad(), 1.0);
+    } else {
+      EXPECT_GT(c.resyncs(), 0) << c.message();
+    }
+  }
 }
 
 }  // namespace
