@@ -6,6 +6,9 @@
 # or all maps and modes with the table: simulators/simbody/tools/control_modes_table.py.
 extends: ../maps/map1.yaml
 name: control_modes_map1
+# Controller: the map's mpc.tracking with its default state_feedback: nominal (it re-solves from
+# its own nominal state and sends that state at t + dt as q_ref/qd_ref/qdd_ref, which the joint
+# controller tracks; docs/mpc.md). Not set here so that --set controller.plugin=scurve still works.
 # No planning margin: map 1's goal is in collision with padding_m 0.005 (the box is that close),
 # so the executed path of the dynamic arm may touch the box (see docs/simbody.md).
 simulator:

@@ -6,6 +6,9 @@
 # or all maps and modes with the table: simulators/simbody/tools/control_modes_table.py.
 extends: ../maps/map4.yaml
 name: control_modes_map4
+# Controller: the map's mpc.tracking with its default state_feedback: nominal (it re-solves from
+# its own nominal state and sends that state at t + dt as q_ref/qd_ref/qdd_ref, which the joint
+# controller tracks; docs/mpc.md). Not set here so that --set controller.plugin=scurve still works.
 # 1 cm planning margin: with none, every mode's executed path (tracking error 1-100 mrad) touched
 # an obstacle somewhere (the kinematic run of the same path is collision-free).
 collision: {plugin: fcl, params: {padding_m: 0.01}}
