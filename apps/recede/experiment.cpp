@@ -165,7 +165,8 @@ int experiment(const ExperimentArgs& args) {
   std::ofstream csv(fs::path(args.out_dir) / "trials.csv");
   csv << "trial,status,converged,final_time_s,lower_bound_s,error_q_rad,error_qd_rad_s,error_qdd_"
          "rad_s2,"
-         "max_violation,sim_events,solve_steps,solve_median_s,solve_max_s,start_time_s,message\n";
+         "max_violation,sim_events,solve_steps,solve_median_s,solve_max_s,start_time_s,"
+         "initial_error_rad,message\n";
   std::mt19937_64 rng(seed);
   std::vector<double> solve_times, step_times, final_times;
   int converged = 0, refused = 0;
@@ -247,8 +248,8 @@ int experiment(const ExperimentArgs& args) {
         << json_num(tf) << "," << json_num(lb) << "," << json_num(err_q) << "," << json_num(err_qd)
         << "," << json_num(err_qdd) << "," << json_num(violation) << "," << events << ","
         << trial_solves.size() << "," << json_num(percentile(trial_solves, 0.5)) << ","
-        << json_num(percentile(trial_solves, 1.0)) << "," << json_num(start_time) << ",\"" << msg
-        << "\"\n";
+        << json_num(percentile(trial_solves, 1.0)) << "," << json_num(start_time) << ","
+        << json_num((b - a).cwiseAbs().maxCoeff()) << ",\"" << msg << "\"\n";
   }
   const double wall = std::chrono::duration<double>(Clock::now() - t_all).count();
   std::ostringstream js;

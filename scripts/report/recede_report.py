@@ -239,6 +239,18 @@ def report_p2p(d, label, out, figures, tables):
     ax.grid(alpha=0.3, which="both")
     save(fig, out, label + "_final_error", figures,
          "%s: final position/velocity/acceleration error of every trial (paper Fig. 4)" % label)
+    if "initial_error_rad" in rows[0]:  # paper Figs. 3-4: initial vs final error of every pair
+        fig, ax = plt.subplots()
+        ax.semilogy([fnum(r["initial_error_rad"]) for r in rows],
+                    [max(fnum(r["error_q_rad"]) or 1e-17, 1e-17) for r in rows], "o", ms=3)
+        ax.axhline(1e-3, color="k", ls="--", lw=0.8, label="tolerance 1e-3")
+        ax.set_xlabel("initial error |q_goal - q_start| (inf-norm) [rad]")
+        ax.set_ylabel("final error |q - q_goal| (inf-norm) [rad]")
+        ax.set_title("%s: initial vs final error, %d/%d converged" % (label, conv, len(rows)))
+        ax.legend(fontsize=8)
+        ax.grid(alpha=0.3, which="both")
+        save(fig, out, label + "_initial_vs_final", figures,
+             "%s: initial vs final position error of every pair (paper Figs. 3-4)" % label)
     fig, ax = plt.subplots()
     lb = [fnum(r["lower_bound_s"]) for r in rows]
     tf = [fnum(r["final_time_s"]) for r in rows]

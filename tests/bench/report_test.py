@@ -40,6 +40,7 @@ for m in ("mode_a", "mode_b"):
 out = os.path.join(WORK, "report")
 p = run([RECEDE, "report", rd, p2p, sweep, modes, "--out", out])
 expected = ["run_joints", "run_limit_use", "run_error", "run_clearance", "p2p_final_error",
+            "p2p_initial_vs_final",
             "p2p_final_time", "sweep_planning_time", "sweep_success", "modes_modes",
             "modes_modes_joint1"]
 page = open(os.path.join(out, "index.html")).read()
