@@ -162,7 +162,7 @@ V closest_tetrahedron(Simplex& s, bool& inside) {
   inside = !flat;
   double best = std::numeric_limits<double>::infinity();
   V best_v = V::Zero();
-  Simplex best_s;
+  Simplex best_s = s;
   for (const auto& f : faces) {
     const V a = s.p[f[0]], b = s.p[f[1]], c = s.p[f[2]], d = s.p[f[3]];
     const V n = (b - a).cross(c - a);
@@ -261,7 +261,8 @@ struct Face {
 /// Penetration depth of the cores (the origin is inside their difference). Fixed-size buffers;
 /// on overflow it returns the best bound found so far (a lower bound on the depth).
 double epa(const Difference& M, Simplex s) {
-  std::array<V, kEpaVerts> P{};
+  std::array<V, kEpaVerts> P;
+  P.fill(V::Zero());  // (quiets -Wmaybe-uninitialized; negligible next to EPA's iterations)
   int np = 0;
   for (int i = 0; i < s.n; ++i) P[np++] = s.p[i];
   if (np == 1) return 0.0;  // the origin is a support point: on the boundary
