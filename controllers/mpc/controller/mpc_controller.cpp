@@ -81,7 +81,8 @@ struct JerkMpcController::Impl {
   // nominal state feedback: the state the controller's own jerk leads to at control step nom_k
   JointState nominal;
   long nom_k = 0;
-  long n_resyncs = 0;
+  long n_resyncs = 0, n_resync_failed = 0;
+  JointState nominal_backup;
   double max_dev = 0.0;
   long n_solves = 0, n_failed = 0;
   bool last_solved = false;
@@ -125,7 +126,8 @@ struct JerkMpcController::Impl {
     solve_index = 0;
     nominal = start_state;
     nom_k = 0;
-    n_resyncs = 0;
+    n_resyncs = n_resync_failed = 0;
+    nominal_backup = start_state;
     max_dev = 0.0;
     qp.reset_warm_start();
     admm_warm = false;
@@ -309,25 +311,44 @@ struct JerkMpcController::Impl {
       return ControlStatus::kFinished;
     }
     const bool use_nominal = opt.state_feedback == MpcStateFeedback::kNominal;
+    double dev = 0.0;
     if (use_nominal) {
       // the nominal state belongs to step nom_k; a step out of sequence restarts it from x
-      double dev = 0.0;
       for (int j = 0; j < n; ++j) dev = std::max(dev, std::abs(x.q[j] - nominal.q[j]));
-      if (k == nom_k) max_dev = std::max(max_dev, dev);
-      const bool resync = k != nom_k || (opt.resync_threshold_rad > 0 &&
-                                         dev > opt.resync_threshold_rad && k <= k_last);
-      if (resync) {
+      if (k == nom_k) {
+        max_dev = std::max(max_dev, dev);
+      } else {
         nominal = x;
         nom_k = k;
+        dev = 0.0;
         if (k <= k_last) next_solve = k;  // re-plan from the new nominal state now
         ++n_resyncs;
       }
     }
-    const JointState& xf = use_nominal ? nominal : x;
     if (k >= next_solve && k <= k_last) {
-      solve_at(k, xf);
+      bool solved = false;
+      if (use_nominal && opt.resync_threshold_rad > 0 && dev > opt.resync_threshold_rad) {
+        // re-sync at a re-solve time: keep it only if the QP from the measured state is feasible,
+        // else go on with the nominal plan (a failed attempt is not counted as a failed re-solve)
+        nominal_backup = nominal;
+        nominal = x;
+        const long failed_before = n_failed, fail_k_before = last_fail_k;
+        if (solve_at(k, nominal)) {
+          solved = true;
+          ++n_resyncs;
+        } else {
+          nominal = nominal_backup;
+          n_failed = failed_before;
+          last_fail_k = fail_k_before;
+          qp.reset_warm_start();  // the failed attempt must not steer the next solve
+          admm_warm = false;
+          ++n_resync_failed;
+        }
+      }
+      if (!solved) solve_at(k, use_nominal ? nominal : x);
       next_solve = k >= k_last ? LONG_MAX : std::min(k_last, (k / stride + 1) * stride);
     }
+    const JointState& xf = use_nominal ? nominal : x;
     if (!has_plan) {
       failure = MpcFailure::kSolveFailed;
       failure_k = k;
@@ -699,8 +720,8 @@ std::string JerkMpcController::message() const {
         "; " + std::to_string(m.n_solves) + " re-solves, " + std::to_string(m.n_failed) + " failed";
   if (m.started && m.opt.state_feedback == MpcStateFeedback::kNominal)
     s += "; nominal state feedback: max |q - q_nominal| " + fmt(m.max_dev, 3) + " rad, " +
-         std::to_string(m.n_resyncs) + " re-syncs (threshold " + fmt(m.opt.resync_threshold_rad) +
-         " rad)";
+         std::to_string(m.n_resyncs) + " re-syncs, " + std::to_string(m.n_resync_failed) +
+         " refused (infeasible QP) (threshold " + fmt(m.opt.resync_threshold_rad) + " rad)";
   switch (m.failure) {
     case MpcFailure::kNone:
       break;

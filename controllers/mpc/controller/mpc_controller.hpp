@@ -42,7 +42,9 @@ enum class MpcSolver { kStructured, kAdmm };
 ///              exactly with the jerk it commands), re-solves from it and sends the nominal state
 ///              at t + dt as the references, so a joint-level servo tracks the MPC's plan. It is
 ///              re-synchronised to the measured state when |q_measured − q_nominal|∞ exceeds
-///              resync_threshold_rad (0: never) at a time a re-solve is still possible.
+///              resync_threshold_rad (0: never) at a re-solve time, if the QP from the measured
+///              state is feasible (else the nominal plan goes on); a step out of sequence always
+///              restarts the nominal state from the measured one.
 enum class MpcStateFeedback { kMeasured, kNominal };
 
 /// Checked options (see mpc_plugin.cpp for the parameter schema, units and ranges).
@@ -69,9 +71,9 @@ struct MpcOptions {
   double position_margin_rad = 1e-4;  ///< QP position bounds tightened by this (see solve_at)
   double tracking_knot_s = 0.02;      ///< tracking: knot spacing of the receding phase [s]
   MpcStateFeedback state_feedback = MpcStateFeedback::kNominal;
-  double resync_threshold_rad = 0.25;  ///< kNominal: re-sync above this deviation [rad]; 0 = never
-  bool check_final_time = true;        ///< p2p with final_time_s > 0: run the closed-loop check
-  int dump_qp_step = -1;               ///< index of the re-solve to write as JSON (-1: off)
+  double resync_threshold_rad = 0.0;  ///< kNominal: re-sync above this deviation [rad]; 0 = never
+  bool check_final_time = true;       ///< p2p with final_time_s > 0: run the closed-loop check
+  int dump_qp_step = -1;              ///< index of the re-solve to write as JSON (-1: off)
   std::string dump_qp_file;
 };
 

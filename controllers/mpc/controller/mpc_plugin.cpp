@@ -41,9 +41,11 @@ void common(ParamSchema& s, const char* q_default) {
            "a joint-level servo (simbody position modes) tracks the plan; measured: re-solve from "
            "the measured state (references = one-step prediction from it: kinematic simulator "
            "only)");
-  s.real("resync_threshold_rad", 0.25, "rad", 0.0, 10.0,
+  s.real("resync_threshold_rad", 0.0, "rad", 0.0, 10.0,
          "state_feedback nominal: restart the nominal state from the measured one (and re-solve) "
-         "when max |q_measured - q_nominal| exceeds this while re-solves remain; 0 = never");
+         "at a re-solve time when max |q_measured - q_nominal| exceeds this and the QP from the "
+         "measured state is feasible; 0 = never (default: on simbody a threshold below the "
+         "servo's lag destabilised the run, docs/mpc.md)");
   s.real("feasibility_tol", 1e-9, "", 1e-14, 1e-3, "structured solver: bound tolerance (relative)");
   s.integer("max_iterations", 2000, 10, 1000000, "structured solver: active-set change cap");
   s.real("admm_eps", 1e-7, "", 1e-12, 1e-2, "ADMM: eps_abs = eps_rel");

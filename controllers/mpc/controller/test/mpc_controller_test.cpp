@@ -383,6 +383,7 @@ TEST(MpcStateFeedback, ResynchronisesAboveTheThreshold) {
   b[0] = 1.5;
   for (const double thr : {0.0, 0.1}) {
     MpcOptions o = default_options(MpcMode::kPointToPoint);
+    o.final_time_s = 3.0;  // slack: a re-planned motion from the start still fits
     o.resync_threshold_rad = thr;
     JerkMpcController c(o, "mpc");
     const ControlTask task = p2p_task(L, a, b);
