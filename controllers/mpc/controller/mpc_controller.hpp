@@ -4,7 +4,7 @@
 // Model: per joint x = (q [rad], q̇ [rad/s], q̈ [rad/s²]), input jerk [rad/s³], first-order hold
 // (jerk linear between knots). Each re-solve (every recalc_period_s, on the control grid) solves
 //   min Σ_{k=1..N} (x_k − r_k)ᵀ Q (x_k − r_k) + Σ_{k=0..N} u_kᵀ R u_k
-//   s.t. FOH dynamics from the measured state, u_0 = the jerk applied now (continuity),
+//   s.t. FOH dynamics from the nominal or measured state (state_feedback), u_0 = the jerk now,
 //        x_N = x_goal (hard, linked through the dynamics), box limits on q, q̇, q̈ at every knot
 //        and on the jerk at every input (the robot's limits),
 // with a shrinking horizon h = (T_F − t_k)/N, N fixed; r_k = x_goal (point_to_point) or the
