@@ -517,6 +517,30 @@ RunOutcome run_pipeline(const ConfigNode& config, const RunOptions& options) {
     return finish(true, "goal reached");
   };
 
+  // A dynamic simulator may still be moving when the controller is done: hold the goal (zero
+  // jerk, goal references at rest) until the arm settles within tolerance or settle_time_s passes.
+  // `k` is the step the controller finished at; returns the number of settle steps.
+  auto settle = [&](long k) {
+    const int n = robot.dof();
+    const Command hold{JointVector::Zero(n), JointVector::Zero(n), s.goal, JointVector::Zero(n),
+                       JointVector::Zero(n)};
+    const auto max_settle = static_cast<long>(std::ceil(s.settle_time_s / s.control_period_s));
+    auto settled = [&] {
+      const JointState& x = simulator->state();
+      return (x.q - s.goal).cwiseAbs().maxCoeff() <= s.goal_tolerance_rad &&
+             x.qd.cwiseAbs().maxCoeff() <= s.goal_velocity_tolerance;
+    };
+    long steps = 0;
+    while (!settled() && steps < max_settle) {
+      simulator->step(hold, s.control_period_s);
+      ++steps;
+      const JointState& x = simulator->state();
+      trajectory.push_back({static_cast<double>(k + steps) * s.control_period_s, x.q, x.qd, x.qdd,
+                            simulator->applied_jerk()});
+    }
+    return steps;
+  };
+
   if (s.scene.dynamic()) {
     // Moving obstacles: the online loop (core/src/online.cpp, docs/online.md).
     // Static obstacles and self-collision: the planning backend as configured (checked once per
@@ -609,26 +633,8 @@ RunOutcome run_pipeline(const ConfigNode& config, const RunOptions& options) {
         csv << e.t_s << "," << e.kind << "," << (e.ok ? 1 : 0) << "," << e.duration_s << ",\""
             << e.detail << "\"\n";
     }
-    long settle_steps = 0;  // the kinematic and dynamic hold is the same as the static path's
-    ControlStatus status = lr.status;
-    if (status == ControlStatus::kFinished) {
-      const int n = robot.dof();
-      const Command hold{JointVector::Zero(n), JointVector::Zero(n), s.goal, JointVector::Zero(n),
-                         JointVector::Zero(n)};
-      const auto max_settle = static_cast<long>(std::ceil(s.settle_time_s / s.control_period_s));
-      auto settled = [&] {
-        const JointState& x = simulator->state();
-        return (x.q - s.goal).cwiseAbs().maxCoeff() <= s.goal_tolerance_rad &&
-               x.qd.cwiseAbs().maxCoeff() <= s.goal_velocity_tolerance;
-      };
-      while (!settled() && settle_steps < max_settle) {
-        simulator->step(hold, s.control_period_s);
-        ++settle_steps;
-        const JointState& x = simulator->state();
-        trajectory.push_back({static_cast<double>(lr.steps + settle_steps) * s.control_period_s,
-                              x.q, x.qd, x.qdd, simulator->applied_jerk()});
-      }
-    }
+    const ControlStatus status = lr.status;
+    const long settle_steps = status == ControlStatus::kFinished ? settle(lr.steps) : 0;
     return conclude(status, lr.steps, in.max_steps, settle_steps, lr.step_times_s,
                     lr.controller_time_s, lr.message);
   }
@@ -692,26 +698,7 @@ RunOutcome run_pipeline(const ConfigNode& config, const RunOptions& options) {
     // A dynamic simulator's jerk is what the arm did (finite difference), not what was asked.
     if (dynamic_sim) trajectory.back().jerk = simulator->applied_jerk();
   }
-  // A dynamic simulator may still be moving when the controller is done: hold the goal (zero
-  // jerk, goal references at rest) until the arm settles within tolerance or settle_time_s passes.
-  long settle_steps = 0;
-  if (status == ControlStatus::kFinished) {
-    const Command hold{JointVector::Zero(n), JointVector::Zero(n), s.goal, JointVector::Zero(n),
-                       JointVector::Zero(n)};
-    const auto max_settle = static_cast<long>(std::ceil(s.settle_time_s / s.control_period_s));
-    auto settled = [&] {
-      const JointState& x = simulator->state();
-      return (x.q - s.goal).cwiseAbs().maxCoeff() <= s.goal_tolerance_rad &&
-             x.qd.cwiseAbs().maxCoeff() <= s.goal_velocity_tolerance;
-    };
-    while (!settled() && settle_steps < max_settle) {
-      simulator->step(hold, s.control_period_s);
-      ++settle_steps;
-      const JointState& x = simulator->state();
-      trajectory.push_back({static_cast<double>(k + settle_steps) * s.control_period_s, x.q, x.qd,
-                            x.qdd, simulator->applied_jerk()});
-    }
-  }
+  const long settle_steps = status == ControlStatus::kFinished ? settle(k) : 0;
   return conclude(status, k, max_steps, settle_steps, step_times, controller_time, "");
 }
 
