@@ -20,7 +20,7 @@ planner:
 controller: {plugin: mpc.tracking, params: {time_scale: 0.8}}
 simulator: {plugin: kinematic}
 online:
-  lookahead_s: 1.0          # the remaining path is checked against obstacles over [t, t + 1 s]
+  lookahead_s: 0.5          # shorter than the box's approach: the first plan does not see it, a replan must
   check_period_s: 0.01      # every 10 control periods
   replan_budget_s: 0.3      # planner time limit per replan; the arm holds this long (simulated)
   retry_period_s: 0.1
