@@ -6,6 +6,7 @@
 #include <random>
 #include <regex>
 #include <sstream>
+#include <unistd.h>
 
 #include <gtest/gtest.h>
 
@@ -22,8 +23,10 @@ namespace {
 
 namespace fs = std::filesystem;
 
+// A folder per test process: ctest -j runs the tests of this binary in parallel processes, which
+// must not rewrite each other's files (a shared folder made EveryFormatLoadsTheSameBox flaky).
 fs::path tmp(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / "recede_mesh_test";
+  const fs::path d = fs::temp_directory_path() / ("recede_mesh_test_" + std::to_string(::getpid()));
   fs::create_directories(d);
   return d / name;
 }

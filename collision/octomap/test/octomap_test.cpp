@@ -2,6 +2,7 @@
 #include <random>
 #include <regex>
 #include <sstream>
+#include <unistd.h>  // getpid: a folder per test process (ctest -j)
 
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
@@ -23,7 +24,8 @@ namespace {
 namespace fs = std::filesystem;
 
 fs::path tmp(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / "recede_octomap_test";
+  const fs::path d =
+      fs::temp_directory_path() / ("recede_octomap_test_" + std::to_string(::getpid()));
   fs::create_directories(d);
   return d / name;
 }

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <unistd.h>  // getpid: a folder per test process (ctest -j)
 
 #include <gtest/gtest.h>
 
@@ -47,7 +48,8 @@ RobotModel planar_arm() { return RobotModel::from_urdf_string(kPlanarUrdf, "plan
 bool panda_available() { return fs::exists(fs::path(kPandaDir) / "panda.urdf"); }
 
 RobotModel panda() {
-  const fs::path dir = fs::temp_directory_path() / "recede_planner_tests";
+  const fs::path dir =
+      fs::temp_directory_path() / ("recede_planner_tests_" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const fs::path limits = dir / "panda_limits.yaml";
   {
@@ -110,7 +112,6 @@ void scan_plugins() {
 }
 
 void TestLogger::log(LogLevel, std::string_view message) { lines.emplace_back(message); }
-
 
 ConfigNode yaml(const std::string& text) {
   if (text.empty()) return ConfigNode::make_map(SourceMark{"<test>", 0, 0}, "params");
