@@ -19,6 +19,7 @@ if(RECEDE_BUILD_TESTS)
     controller/test/mpc_test_support.cpp
     controller/test/mpc_alloc_test.cpp)
   target_link_libraries(recede_mpc_alloc_test PRIVATE recede_mpc_controller GTest::gtest_main recede_warnings)
+  target_include_directories(recede_mpc_alloc_test PRIVATE "${PROJECT_SOURCE_DIR}/tests/support")
   gtest_discover_tests(recede_mpc_alloc_test DISCOVERY_TIMEOUT 60)
 
   # The reduced paper experiment (20 pairs instead of 200): every pair converged, no violation.

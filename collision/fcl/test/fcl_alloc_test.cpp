@@ -14,21 +14,11 @@
 #include <recede/robot_model.hpp>
 #include <recede/scene.hpp>
 
+#include "count_new.hpp"  // this binary's global operator new counts
 #include "fcl_backend.hpp"
 
-namespace {
-std::atomic<long> g_allocations{0};
-}
-void* operator new(std::size_t n) {
-  ++g_allocations;
-  if (void* p = std::malloc(n ? n : 1)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t n) { return operator new(n); }
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
+using recede::test_support::g_counting;
+using recede::test_support::g_new_calls;
 
 namespace recede::collision {
 namespace {
@@ -58,14 +48,15 @@ TEST(FclAlloc, QueriesDoNotAllocate) {
   b << 1.0, 0.3, 0.5, -1.5, 0.4, 2.0, 0.0;
   (void)c.in_collision(a);  // warm-up
   (void)c.motion_valid(a, b, 0.01);
-  const long before = g_allocations.load();
+  g_counting = true;
+  const long before = g_new_calls.load();
   int hits = 0;
   for (int k = 0; k < 200; ++k) {
     const JointVector q = a + (b - a) * (k / 199.0);
     hits += c.in_collision(q) ? 1 : 0;
   }
   EXPECT_TRUE(c.motion_valid(a, b, 0.005));
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(g_new_calls.load() - before, 0);
   EXPECT_EQ(hits, 0);
   EXPECT_GE(c.checks(), 400u);
 }
@@ -113,7 +104,8 @@ TEST(FclAlloc, NarrowPhaseQueriesDoNotAllocate) {
   }
   (void)c.in_collision(qs[0]);  // warm-up
   (void)c.distance(qs[0]);
-  const long before = g_allocations.load();
+  g_counting = true;
+  const long before = g_new_calls.load();
   int hits = 0, penetrating = 0, separated = 0;
   for (const auto& q : qs) {
     hits += c.in_collision(q) ? 1 : 0;
@@ -121,7 +113,7 @@ TEST(FclAlloc, NarrowPhaseQueriesDoNotAllocate) {
     (d < 0 ? penetrating : separated) += 1;
   }
   for (std::size_t k = 1; k < 40; ++k) (void)c.motion_valid(qs[k - 1], qs[k], 0.01);
-  EXPECT_EQ(g_allocations.load() - before, 0);
+  EXPECT_EQ(g_new_calls.load() - before, 0);
   EXPECT_GT(hits, 30);         // the narrow phase ran and found contacts ...
   EXPECT_GT(penetrating, 30);  // ... EPA ran ...
   EXPECT_GT(separated, 10);    // ... and GJK distances
@@ -135,9 +127,10 @@ TEST(FclAlloc, FclNarrowPhaseAllocatesWhichIsWhyItIsNotTheDefault) {
   JointVector q(7);
   q << 0, -0.785, 0, -2.356, 0, 1.571, 0.785;
   (void)c.distance(q);
-  const long before = g_allocations.load();
+  g_counting = true;
+  const long before = g_new_calls.load();
   (void)c.distance(q);
-  EXPECT_GT(g_allocations.load() - before, 0);
+  EXPECT_GT(g_new_calls.load() - before, 0);
 }
 
 }  // namespace

@@ -24,6 +24,7 @@ add_executable(recede_qp_test
   test/x_ref_test.cpp
 )
 target_link_libraries(recede_qp_test PRIVATE recede_qp GTest::gtest GTest::gtest_main)
+target_include_directories(recede_qp_test PRIVATE "${PROJECT_SOURCE_DIR}/tests/support")  # count_new.hpp
 if(TARGET recede_warnings)
   target_link_libraries(recede_qp_test PRIVATE recede_warnings)
 endif()

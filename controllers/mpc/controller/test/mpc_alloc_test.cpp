@@ -9,45 +9,12 @@
 
 #include <recede/triple_integrator.hpp>
 
+#include "count_new.hpp"  // this binary's global operator new counts
 #include "mpc_controller.hpp"
 #include "mpc_test_support.hpp"
 
-namespace {
-std::atomic<long> g_new_calls{0};  // test-only counter
-std::atomic<bool> g_counting{false};
-
-void* counted_alloc(std::size_t size) {
-  if (g_counting.load(std::memory_order_relaxed)) g_new_calls.fetch_add(1);
-  if (size == 0) size = 1;
-  void* p = std::malloc(size);
-  if (!p) throw std::bad_alloc();
-  return p;
-}
-void* counted_alloc_aligned(std::size_t size, std::align_val_t al) {
-  if (g_counting.load(std::memory_order_relaxed)) g_new_calls.fetch_add(1);
-  const std::size_t a = static_cast<std::size_t>(al);
-  void* p = std::aligned_alloc(a, (size + a - 1) / a * a);
-  if (!p) throw std::bad_alloc();
-  return p;
-}
-}  // namespace
-
-void* operator new(std::size_t size) { return counted_alloc(size); }
-void* operator new[](std::size_t size) { return counted_alloc(size); }
-void* operator new(std::size_t size, std::align_val_t al) {
-  return counted_alloc_aligned(size, al);
-}
-void* operator new[](std::size_t size, std::align_val_t al) {
-  return counted_alloc_aligned(size, al);
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete[](void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t) noexcept { std::free(p); }
-void operator delete(void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::align_val_t) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept { std::free(p); }
+using recede::test_support::g_counting;
+using recede::test_support::g_new_calls;
 
 namespace recede::mpc {
 namespace {
