@@ -41,7 +41,8 @@ class QuietLogger final : public Logger {
 
 class ExperimentContext final : public Context {
  public:
-  ExperimentContext(const RobotModel& robot, std::uint64_t seed) : robot_(robot), seed_(seed) {}
+  ExperimentContext(const RobotModel& robot, std::uint64_t seed, Scene scene = {})
+      : robot_(robot), scene_(std::move(scene)), seed_(seed) {}
   const RobotModel& robot() const override { return robot_; }
   const Scene& scene() const override { return scene_; }
   std::uint64_t seed() const override { return seed_; }
@@ -289,20 +290,6 @@ int experiment(const ExperimentArgs& args) {
 namespace recede::cli {
 namespace {
 
-class SceneContext final : public Context {
- public:
-  SceneContext(const RobotModel& robot, Scene scene) : robot_(robot), scene_(std::move(scene)) {}
-  const RobotModel& robot() const override { return robot_; }
-  const Scene& scene() const override { return scene_; }
-  std::uint64_t seed() const override { return 1; }
-  Logger& logger() override { return logger_; }
-
- private:
-  const RobotModel& robot_;
-  Scene scene_;
-  QuietLogger logger_;
-};
-
 std::pair<double, double> range_of(const ConfigNode& e, const char* key, double lo, double hi) {
   const ConfigNode* v = e.find(key);
   if (v == nullptr) return {lo, hi};
@@ -418,7 +405,7 @@ int dynamic_experiment(const ExperimentArgs& args) {
         const std::vector<Obstacle> box = parse_obstacles(node);
         ConfigNode fcl_params = ConfigNode::make_map({}, "");
         fcl_params.set("padding_m", ConfigNode::make_scalar(std::to_string(clearance), {}, ""));
-        SceneContext ctx(robot, Scene(box));
+        ExperimentContext ctx(robot, 1, Scene(box));
         auto checker =
             Registry::instance().create<CollisionChecker>(Kind::kCollision, "fcl", fcl_params, ctx);
         bool hits = false;
