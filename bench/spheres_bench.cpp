@@ -3,8 +3,9 @@
 //   spheres_single / spheres_batch : reference-Panda covering sphere model (59 spheres)
 //   fcl_meshes                      : the reference Panda's collision meshes (FCL BVHs)
 //   fcl_primitives / spheres_project_batch : the project's primitive Panda and its sphere model
+//   spheres_motion_batched / _samples : motion_valid on short edges, batched vs sample by sample
 // Run (medians, as in docs/spheres.md; quote CPU time and the `uptime` load):
-//   build/bench/recede_spheres_bench --benchmark_repetitions=5
+//   build-spheres/bench/recede_spheres_bench --benchmark_repetitions=5
 //   --benchmark_report_aggregates_only=true --benchmark_min_time=0.2
 // The "per_config" counter is seconds per configuration (batched: per iteration 64 of them).
 #include <random>
@@ -114,6 +115,52 @@ void fcl(benchmark::State& state, const recede::RobotModel& robot, bool meshes) 
 void BM_fcl_meshes(benchmark::State& state) { fcl(state, reference_panda(), true); }
 void BM_fcl_primitives(benchmark::State& state) { fcl(state, project_panda(), false); }
 
+// motion_valid on random short edges (free start, random direction, 0.1-0.5 rad long, 0.005 rad
+// resolution: 21-101 samples), the same 256 edges per scene for both: batched = the spheres
+// override (8 samples per kernel call, any-lane exit), samples = the core's default (one double
+// in_collision per sample, bisection order). "per_edge" = seconds per motion_valid call.
+struct Edges {
+  std::vector<JointVector> q0, q1;
+  int valid = 0;
+};
+Edges short_edges(const recede::RobotModel& robot, recede::collision::SpheresChecker& c) {
+  std::mt19937_64 rng(99);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  Edges e;
+  for (const JointVector& q : configurations(robot)) {
+    if (e.q0.size() == 256) break;
+    if (c.in_collision(q)) continue;
+    JointVector d(robot.dof());
+    for (int j = 0; j < robot.dof(); ++j) d[j] = u(rng);
+    const double len = 0.3 + 0.2 * u(rng);
+    e.q0.push_back(q);
+    e.q1.push_back(q + d * (len / d.norm()));
+    e.valid += c.motion_valid(e.q0.back(), e.q1.back(), 0.005);
+  }
+  return e;
+}
+void motion(benchmark::State& state, bool batched) {
+  const auto robot = reference_panda();
+  auto o = ref_model();
+  o.batched_motion = batched;
+  recede::collision::SpheresChecker c(robot, scene(static_cast<int>(state.range(0))), o);
+  const Edges e = short_edges(robot, c);
+  const std::size_t n = e.q0.size();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(c.motion_valid(e.q0[i], e.q1[i], 0.005));
+    i = i + 1 == n ? 0 : i + 1;
+  }
+  state.counters["per_edge"] = benchmark::Counter(
+      1, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.SetLabel(std::string(kScenes[state.range(0)]) + " " + std::to_string(e.valid) + "/" +
+                 std::to_string(n) + " valid");
+}
+void BM_spheres_motion_batched(benchmark::State& state) { motion(state, true); }
+void BM_spheres_motion_samples(benchmark::State& state) { motion(state, false); }
+
+BENCHMARK(BM_spheres_motion_batched)->DenseRange(0, 2);
+BENCHMARK(BM_spheres_motion_samples)->DenseRange(0, 2);
 BENCHMARK(BM_spheres_single)->DenseRange(0, 2);
 BENCHMARK(BM_spheres_batch)->DenseRange(0, 2);
 BENCHMARK(BM_spheres_project_batch)->DenseRange(0, 2);

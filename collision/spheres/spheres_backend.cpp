@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <stdexcept>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -48,6 +49,7 @@ struct SpheresChecker::Model {
   kernel::ModelData<double> md;
   kernel::ModelData<float> mf;
   bool avx2 = false;
+  bool batched_motion = true;
 
   explicit Model(const RobotModel& r) : robot(r) {}
 
@@ -688,6 +690,7 @@ SpheresChecker::SpheresChecker(const RobotModel& robot, const Scene& scene,
   m->md.static_hit = static_hit(m->d.ksphere);
   m->mf.static_hit = static_hit(m->f.ksphere);
   m->avx2 = !options.portable_kernel && kernel::avx2_available();
+  m->batched_motion = options.batched_motion;
   model_ = std::move(m);
 }
 
@@ -715,6 +718,94 @@ void SpheresChecker::in_collision_batch(const JointVector* qs, int count, bool* 
     else
       kernel::check_batch_generic(model_->mf, ptr, n, out + base);
   }
+}
+
+namespace {
+// Sample indices 0..n of a motion check in bisection order: both endpoints, then every odd
+// multiple of top, top / 2, ..., 1 below n (top = the largest power of two below n), each once:
+// the order of motion_valid_discrete, so coarse samples come first.
+class BisectionOrder {
+ public:
+  explicit BisectionOrder(long n) : n_(n) {
+    while (top_ * 2 < n_) top_ *= 2;
+    step_ = top_;
+    i_ = step_;
+  }
+  bool next(long& index) {
+    if (phase_ < 2) {
+      index = phase_++ == 0 ? 0 : n_;
+      return true;
+    }
+    while (step_ >= 1) {
+      if (i_ < n_) {
+        index = i_;
+        i_ += 2 * step_;
+        return true;
+      }
+      step_ /= 2;
+      i_ = step_;
+    }
+    return false;
+  }
+
+ private:
+  long n_;
+  long top_ = 1;
+  long step_ = 1;
+  long i_ = 1;
+  int phase_ = 0;
+};
+}  // namespace
+
+bool SpheresChecker::motion_valid(const JointVector& q0, const JointVector& q1,
+                                  double resolution_rad) {
+  if (!(resolution_rad > 0.0))
+    throw std::invalid_argument("motion_valid: resolution_rad must be > 0");
+  const Model& m = *model_;
+  RECEDE_DEMAND(q0.size() == m.dof && q1.size() == m.dof, "spheres: q has the wrong size");
+  if (!m.batched_motion) return motion_valid_discrete(*this, q0, q1, resolution_rad);
+  const double span = (q1 - q0).cwiseAbs().maxCoeff();
+  if (!std::isfinite(span) || span / resolution_rad > 1e9)
+    return motion_valid_discrete(*this, q0, q1, resolution_rad);
+  const auto segments = static_cast<long>(std::ceil(span / resolution_rad));
+  constexpr int W = kernel::kLanes;
+  const int dof = m.dof;
+  double buf[W][kMaxDof];
+  const double* lane[W];
+  int count = 0;
+  // One block: the float kernel with the any-lane exit; a flagged block is decided in double,
+  // flagged lanes first (batch-only hits, within the float slack of contact, are free there).
+  auto block_hits = [&]() {
+    for (int l = count; l < W; ++l) lane[l] = lane[count - 1];
+    for (int l = 0; l < count; ++l) count_check();
+    const unsigned bits = m.avx2 ? kernel::check_block_any_avx2(m.mf, lane)
+                                 : kernel::check_block_any_generic(m.mf, lane);
+    if (bits == 0) return false;
+    for (int pass = 0; pass < 2; ++pass)
+      for (int l = 0; l < count; ++l)
+        if ((((bits >> l) & 1u) != 0) == (pass == 0) && kernel::check_one(m.md, lane[l]))
+          return true;
+    return false;
+  };
+  BisectionOrder order(segments <= 1 ? 1 : segments);
+  long i = 0;
+  while (order.next(i)) {
+    double* q = buf[count];
+    if (i == 0) {
+      for (int j = 0; j < dof; ++j) q[j] = q0[j];
+    } else if (i == segments || segments <= 1) {
+      for (int j = 0; j < dof; ++j) q[j] = q1[j];
+    } else {  // as motion_valid_discrete: q0 + (q1 - q0) * (i / segments)
+      const double t = static_cast<double>(i) / static_cast<double>(segments);
+      for (int j = 0; j < dof; ++j) q[j] = q0[j] + (q1[j] - q0[j]) * t;
+    }
+    lane[count] = q;
+    if (++count == W) {
+      if (block_hits()) return false;
+      count = 0;
+    }
+  }
+  return count == 0 || !block_hits();
 }
 
 DistanceResult SpheresChecker::distance(const JointVector& q) {

@@ -33,6 +33,9 @@ struct SpheresOptions {
   std::vector<std::pair<std::string, std::string>> extra_allowed_pairs;
   /// Use the portable batch kernel even where the CPU has AVX2+FMA (tests compare the two).
   bool portable_kernel = false;
+  /// motion_valid through the batched kernel (false: the core's sample-by-sample default, for
+  /// comparisons; the verdicts are identical).
+  bool batched_motion = true;
 };
 
 class SpheresChecker final : public CollisionChecker {
@@ -51,6 +54,13 @@ class SpheresChecker final : public CollisionChecker {
   /// build). Conservative w.r.t. in_collision: radii are inflated by kFloatSlack_m to absorb
   /// rounding. out[i] = qs[i] in collision. Precondition: every qs[i].size() == dof.
   void in_collision_batch(const JointVector* qs, int count, bool* out);
+  /// The CollisionChecker contract (every sample q0 + (q1 - q0) i / n, i = 0..n, n =
+  /// ceil(max_j |q1_j - q0_j| / resolution_rad), the same samples as motion_valid_discrete),
+  /// batched: the samples go kLanes per block in bisection order (endpoints, midpoint, quarters,
+  /// ...) through the float kernel, which stops at the first colliding lane; a flagged block is
+  /// confirmed sample by sample in double. So the verdict equals that of in_collision on every
+  /// sample. Throws std::invalid_argument for resolution_rad <= 0.
+  bool motion_valid(const JointVector& q0, const JointVector& q1, double resolution_rad) override;
   /// Signed distance between robot spheres and obstacle primitives / non-allowed robot spheres
   /// (negative = penetration depth of the sphere).
   DistanceResult distance(const JointVector& q) override;

@@ -17,6 +17,9 @@ recede::ParamSchema schema() {
   s.string("extra_allowed_pairs", "",
            "comma-separated LINK_A:LINK_B pairs not checked for self-collision (a relaxation "
            "for covering models fatter than the SRDF assumed)");
+  s.boolean("batched_motion", true,
+            "motion checks 8 samples per kernel call (false: one double check per sample, the "
+            "same verdicts; for comparisons)");
   return s;
 }
 
@@ -26,6 +29,7 @@ std::unique_ptr<recede::PluginObject> create(const recede::Params& p, recede::Co
   o.padding_m = p.get_real("padding_m");
   o.self_collision = p.get_bool("self_collision");
   o.allow_missing_links = p.get_bool("allow_missing_links");
+  o.batched_motion = p.get_bool("batched_motion");
   const std::string& pairs = p.get_string("extra_allowed_pairs");
   std::size_t start = 0;
   while (start < pairs.size()) {

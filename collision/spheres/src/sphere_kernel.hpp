@@ -84,6 +84,12 @@ void check_batch_generic(const ModelData<float>& m, const double* const* qs, int
                          bool* out) noexcept;
 void check_batch_avx2(const ModelData<float>& m, const double* const* qs, int count,
                       bool* out) noexcept;
+/// One block of exactly kLanes configurations (qs[0..kLanes), each dof values; repeat a pointer
+/// to pad), float, that stops as soon as any lane collides: returns 0 when every lane is free,
+/// else a nonzero lane mask (bit l: lane l in collision; lanes not yet decided at the exit are 0).
+/// A lane reported free is free by check_one (float slack, see SpheresChecker::kFloatSlack_m).
+unsigned check_block_any_generic(const ModelData<float>& m, const double* const* qs) noexcept;
+unsigned check_block_any_avx2(const ModelData<float>& m, const double* const* qs) noexcept;
 /// True when this CPU runs the AVX2+FMA kernel (and it was compiled in).
 bool avx2_available() noexcept;
 

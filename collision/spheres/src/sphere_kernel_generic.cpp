@@ -13,4 +13,8 @@ void check_batch_generic(const ModelData<float>& m, const double* const* qs, int
   run_batch(m, qs, count, out);
 }
 
+unsigned check_block_any_generic(const ModelData<float>& m, const double* const* qs) noexcept {
+  return run_block_any(m, qs);
+}
+
 }  // namespace recede::collision::kernel

@@ -321,8 +321,9 @@ inline Mt<T> table_lookup(const ModelData<T>& m, const double* const* qs, int t,
 // One block of configurations. Moving links are posed one by one (links on fixed joints reuse
 // their owner's frame); each link's spheres are tested against the scene (scene AABB, then the
 // link's bounding sphere per obstacle, then its spheres) and against already-posed non-allowed
-// links; stops once every lane collides.
-template <class T>
+// links; stops once every lane collides (kAny: once any lane collides, the "is some lane in
+// collision" question of a motion check; then the mask is a subset of the colliding lanes).
+template <class T, bool kAny = false>
 Mt<T> run_block(const ModelData<T>& m, const double* const* qs) {
   using L = Lanes<T>;
   using V = Vt<T>;
@@ -437,6 +438,7 @@ Mt<T> run_block(const ModelData<T>& m, const double* const* qs) {
         group_vs_kind<T, vs_sphere<T>>(m, s, i, fi, g, ng, 2, m.sph, 4, hit);
         group_vs_kind<T, vs_capsule<T>>(m, s, i, fi, g, ng, 3, m.cap, 8, hit);
       }
+      if (kAny && L::any(hit)) return hit;
     }
     for (int p = m.self_begin[i]; p < m.self_begin[i + 1]; ++p) {
       const int a = m.self_pairs[2 * p], b = m.self_pairs[2 * p + 1];
@@ -467,8 +469,9 @@ Mt<T> run_block(const ModelData<T>& m, const double* const* qs) {
         for (int kb = m.sphere_begin[b]; kb < m.sphere_begin[b + 1]; ++kb)
           hit = hit | sphere_pair<T>(s.S[ka], ra, s.S[kb], m.sphere[4 * kb + 3]);
       }
+      if (kAny && L::any(hit)) return hit;
     }
-    if (L::all(hit)) return hit;
+    if (kAny ? L::any(hit) : L::all(hit)) return hit;
   }
   return hit;
 }
@@ -480,6 +483,15 @@ inline void run_batch(const ModelData<float>& m, const double* const* qs, int co
     const I8 hit = run_block<float>(m, lane_q);
     for (int l = 0; l < kLanes && base + l < count; ++l) out[base + l] = hit[l] != 0;
   }
+}
+
+// One block of exactly kLanes configurations with the any-lane exit: bit l set = lane l flagged
+// (0 = every lane free; nonzero = at least one lane in collision, not necessarily all of them).
+inline unsigned run_block_any(const ModelData<float>& m, const double* const* qs) {
+  const I8 hit = run_block<float, true>(m, qs);
+  unsigned bits = 0;
+  for (int l = 0; l < kLanes; ++l) bits |= static_cast<unsigned>(hit[l] != 0) << l;
+  return bits;
 }
 
 }  // namespace

@@ -424,5 +424,136 @@ TEST(SpheresAgreement, SelfPairTablesAreExact) {
   EXPECT_LT(hits, 1900);
 }
 
+// ------------------------------------------------------------------------- batched motion check
+// The reference: every sample of the CollisionChecker::motion_valid contract through the single
+// (double) in_collision, in index order.
+bool motion_by_samples(CollisionChecker& c, const JointVector& q0, const JointVector& q1,
+                       double resolution_rad) {
+  const double span = (q1 - q0).cwiseAbs().maxCoeff();
+  const auto n = std::max(1L, static_cast<long>(std::ceil(span / resolution_rad)));
+  for (long i = 0; i <= n; ++i) {
+    const JointVector q =
+        i == 0   ? q0
+        : i == n ? q1
+                 : JointVector(q0 + (q1 - q0) * (static_cast<double>(i) / static_cast<double>(n)));
+    if (c.in_collision(q)) return false;
+  }
+  return true;
+}
+
+// Random edges in MBM scenes: a free start (so verdicts are mixed), a random direction, length
+// drawn from short planner edges (0.1-0.5 rad) and long path edges (up to 2.5 rad).
+struct Edge {
+  JointVector q0, q1;
+  double resolution_rad;
+};
+std::vector<Edge> random_edges(const RobotModel& robot, CollisionChecker& c, int count,
+                               std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const double kRes[] = {0.005, 0.005, 0.005, 0.001, 0.02, 0.3};  // 0.3: 1-2 segments
+  std::vector<Edge> out;
+  const auto starts = random_configurations(robot, 40 * count, seed + 1);
+  for (const JointVector& q0 : starts) {
+    if (static_cast<int>(out.size()) == count) break;
+    if (c.in_collision(q0)) continue;
+    JointVector d(robot.dof());
+    for (int j = 0; j < robot.dof(); ++j) d[j] = u(rng);
+    const double len = out.size() % 4 == 3 ? 0.5 + 2.0 * (u(rng) + 1) : 0.3 + 0.2 * u(rng);
+    Edge e{q0, JointVector(q0 + d * (len / d.norm())), kRes[out.size() % 6]};
+    if (out.size() % 50 == 7) e.q1 = e.q0;  // zero-length edges too
+    out.push_back(e);
+  }
+  return out;
+}
+
+TEST(SpheresMotion, BatchedEqualsSampleLoop) {
+  const RobotModel robot = reference_panda();
+  SpheresOptions so;
+  so.model = std::string(RECEDE_SPHERES_DIR) + "/models/panda_reference_spheres.yaml";
+  SpheresOptions po = so;
+  po.portable_kernel = true;
+  for (const std::string family :
+       {"bookshelf_small", "cage", "table_pick", "box", "bookshelf_thin"}) {
+    const Scene scene = mbm_scene(family, 1);
+    SpheresChecker c(robot, scene, so);
+    SpheresChecker portable(robot, scene, po);
+    auto clone = c.clone();
+    int invalid = 0;
+    const auto edges = random_edges(robot, c, 1500, 17);
+    ASSERT_EQ(edges.size(), 1500u) << family;
+    for (const Edge& e : edges) {
+      const bool ref = motion_by_samples(c, e.q0, e.q1, e.resolution_rad);
+      invalid += !ref;
+      EXPECT_EQ(c.motion_valid(e.q0, e.q1, e.resolution_rad), ref)
+          << family << " " << e.q0.transpose() << " -> " << e.q1.transpose() << " @ "
+          << e.resolution_rad;
+      EXPECT_EQ(portable.motion_valid(e.q0, e.q1, e.resolution_rad), ref) << family << " portable";
+      EXPECT_EQ(clone->motion_valid(e.q1, e.q0, e.resolution_rad),
+                motion_by_samples(c, e.q1, e.q0, e.resolution_rad))
+          << family << " reversed";
+      EXPECT_EQ(motion_valid_discrete(c, e.q0, e.q1, e.resolution_rad), ref) << family;
+    }
+    std::printf("[motion] %s_0001: %zu edges, %d invalid\n", family.c_str(), edges.size(), invalid);
+    EXPECT_GT(invalid, 100) << family << ": the edges exercise collisions";
+    EXPECT_LT(invalid, 1400) << family;
+  }
+}
+
+// No edge that FCL on the reference meshes (same samples) finds in collision is valid for the
+// covering spheres.
+TEST(SpheresMotion, NoFalseFreeEdgesVsFclMeshes) {
+  const RobotModel robot = reference_panda();
+  SpheresOptions so;
+  so.model = std::string(RECEDE_SPHERES_DIR) + "/models/panda_reference_spheres.yaml";
+  for (const std::string family : {"bookshelf_small", "cage", "table_pick"}) {
+    const Scene scene = mbm_scene(family, 1);
+    SpheresChecker c(robot, scene, so);
+    FclOptions fo;
+    fo.use_meshes = true;
+    FclChecker fcl(robot, scene, fo);
+    int fcl_invalid = 0, false_free = 0;
+    for (const Edge& e : random_edges(robot, fcl, 300, 23)) {
+      const double res = std::max(e.resolution_rad, 0.005);
+      const bool f = fcl.motion_valid(e.q0, e.q1, res);
+      const bool s = c.motion_valid(e.q0, e.q1, res);
+      fcl_invalid += !f;
+      false_free += !f && s;
+    }
+    std::printf("[motion] %s_0001 vs fcl meshes: 300 edges, fcl invalid %d, false-free %d\n",
+                family.c_str(), fcl_invalid, false_free);
+    EXPECT_EQ(false_free, 0) << family;
+    EXPECT_GT(fcl_invalid, 20) << family;
+  }
+}
+
+TEST(SpheresMotion, BadInputsAndStaticHit) {
+  const RobotModel robot = reference_panda();
+  SpheresOptions so;
+  so.model = std::string(RECEDE_SPHERES_DIR) + "/models/panda_reference_spheres.yaml";
+  SpheresChecker c(robot, mbm_scene("cage", 1), so);
+  JointVector ready(7);
+  ready << 0, -0.785, 0, -2.356, 0, 1.571, 0.785;
+  EXPECT_THROW(c.motion_valid(ready, ready, 0.0), std::invalid_argument);
+  EXPECT_THROW(c.motion_valid(ready, ready, -1.0), std::invalid_argument);
+  EXPECT_THROW(c.motion_valid(ready, JointVector::Zero(6), 0.01), std::logic_error);
+  EXPECT_TRUE(c.motion_valid(ready, ready, 0.005));
+  const std::uint64_t before = c.checks();
+  JointVector q1 = ready;
+  q1[0] += 0.1;  // 20 segments, 21 samples
+  const bool ok = c.motion_valid(ready, q1, 0.005);
+  EXPECT_EQ(ok, motion_by_samples(c, ready, q1, 0.005));
+  if (ok) {
+    EXPECT_GE(c.checks() - before, 21u);  // every sample counted
+  }
+  // An obstacle around the base: every configuration collides (static_hit in both kernels).
+  std::vector<Obstacle> obs(1);
+  obs[0].name = "engulf";
+  obs[0].shape.type = ShapeType::kSphere;
+  obs[0].shape.radius = 0.05;
+  SpheresChecker engulfed(robot, Scene(obs), so);
+  EXPECT_FALSE(engulfed.motion_valid(ready, q1, 0.005));
+}
+
 }  // namespace
 }  // namespace recede::collision
