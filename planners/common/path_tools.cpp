@@ -29,9 +29,9 @@ void add_postprocess_params(ParamSchema& schema, int default_shortcut_iterations
                  "random shortcut attempts on the found path (seeded, motion-checked; 0 = none)");
   schema.boolean("simplify", default_simplify,
                  "remove redundant waypoints (collinear, or skippable by a valid straight edge)");
-  schema.real("final_check_resolution_rad", 0.001, "rad", 1e-5, 0.1,
+  schema.real("final_check_resolution_rad", kValidatorResolutionRad, "rad", 1e-5, 0.1,
               "every edge of the returned path is re-checked at the finer of this and "
-              "resolution_rad");
+              "resolution_rad (default: the independent validator's 0.005 rad)");
 }
 
 PostProcessOptions read_postprocess_params(const Params& params, double resolution_rad) {
@@ -145,17 +145,41 @@ int shortcut(Path& path, CollisionChecker& checker, double resolution_rad, int i
 }
 
 bool path_valid(const Path& path, CollisionChecker& checker, double resolution_rad, int* bad_edge) {
-  if (path.size() == 1) {
-    const bool ok = !checker.in_collision(path.front());
-    if (!ok && bad_edge != nullptr) *bad_edge = 0;
-    return ok;
+  auto fail = [bad_edge](std::size_t edge) {
+    if (bad_edge != nullptr) *bad_edge = static_cast<int>(edge);
+    return false;
+  };
+  if (path.empty()) return true;
+  // 1. Every waypoint (an edge's endpoints are part of its motion check).
+  for (std::size_t i = 0; i < path.size(); ++i)
+    if (checker.in_collision(path[i])) return fail(i == 0 ? 0 : i - 1);
+  if (path.size() == 1) return true;
+  // 2. Coarse to fine over the whole path: the bisection levels of every edge's grid (the grid
+  // motion_valid samples: ceil(span / resolution_rad) segments) with a step of at least
+  // kCoarseSegments segments, all edges level by level, so a collision anywhere on the path is
+  // usually found after a few queries instead of after the valid edges before it.
+  constexpr long kCoarseSegments = 8;
+  std::vector<long> segments(path.size() - 1);
+  long top = 1;
+  for (std::size_t e = 0; e + 1 < path.size(); ++e) {
+    const double span = (path[e + 1] - path[e]).cwiseAbs().maxCoeff();
+    segments[e] = std::max(1L, static_cast<long>(std::ceil(span / resolution_rad)));
+    while (top * 2 < segments[e]) top *= 2;
   }
-  for (std::size_t i = 1; i < path.size(); ++i) {
-    if (!checker.motion_valid(path[i - 1], path[i], resolution_rad)) {
-      if (bad_edge != nullptr) *bad_edge = static_cast<int>(i - 1);
-      return false;
+  JointVector q(path.front().size());
+  for (long step = top; step >= kCoarseSegments; step /= 2) {
+    for (std::size_t e = 0; e + 1 < path.size(); ++e) {
+      const JointVector& a = path[e];
+      const JointVector d = path[e + 1] - a;
+      for (long i = step; i < segments[e]; i += 2 * step) {
+        q = a + d * (static_cast<double>(i) / static_cast<double>(segments[e]));
+        if (checker.in_collision(q)) return fail(e);
+      }
     }
   }
+  // 3. The verdict: the backend's own motion check of every edge at the full resolution.
+  for (std::size_t i = 1; i < path.size(); ++i)
+    if (!checker.motion_valid(path[i - 1], path[i], resolution_rad)) return fail(i - 1);
   return true;
 }
 

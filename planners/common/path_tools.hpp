@@ -22,6 +22,11 @@ std::uint64_t mix_seed(std::uint64_t problem_seed, std::uint64_t offset) noexcep
 /// Euclidean joint-space length of a path [rad].
 double path_length(const Path& path);
 
+/// The resolution of the independent validator (`recede run`, `recede bench`) [rad]: the default
+/// final re-check resolution, so a path that passes it passes the validator's check with the
+/// same backend (same samples: ceil(span / resolution) segments per edge, endpoints included).
+inline constexpr double kValidatorResolutionRad = 0.005;
+
 /// Post-processing options, read from the common parameters (see add_postprocess_params).
 struct PostProcessOptions {
   int shortcut_iterations = 100;  ///< random shortcut attempts (0 = none)
@@ -29,7 +34,7 @@ struct PostProcessOptions {
   double resolution_rad = 0.005;  ///< motion-check resolution of new edges [rad]
   /// Resolution of the final re-check of every edge of the returned path [rad]; the finer of
   /// this and resolution_rad is used.
-  double final_check_resolution_rad = 0.001;
+  double final_check_resolution_rad = kValidatorResolutionRad;
 };
 
 /// Adds `shortcut_iterations`, `simplify` and `final_check_resolution_rad` to a schema (the
@@ -58,8 +63,11 @@ int shortcut(Path& path, CollisionChecker& checker, double resolution_rad, int i
              std::mt19937_64& rng, const Termination* termination = nullptr,
              double confirm_resolution_rad = 0.0);
 
-/// True when every edge passes checker.motion_valid at resolution_rad. On failure *bad_edge (if
-/// given) receives the index of the first failing edge.
+/// True when every edge passes checker.motion_valid at resolution_rad (the verdict is exactly
+/// that). Order, so a bad edge is found early: every waypoint first, then the coarse bisection
+/// levels of all edges' sample grids (steps of >= 8 samples) across the whole path, then each
+/// edge's motion_valid. On failure *bad_edge (if given) receives the index of a failing edge (the
+/// first one found, not necessarily the lowest index).
 bool path_valid(const Path& path, CollisionChecker& checker, double resolution_rad,
                 int* bad_edge = nullptr);
 

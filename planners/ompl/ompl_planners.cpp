@@ -439,8 +439,9 @@ ParamSchema make_schema(Allocator alloc, const std::string& plugin) {
          "OMPL goal threshold; the exact goal is then appended with a motion check");
   s.integer("shortcut_iterations", 0, 0, 1e7,
             "recede random shortcutting after OMPL (seeded, motion-checked; 0 = none)");
-  s.real("final_check_resolution_rad", 0.001, "rad", 1e-5, 0.1,
-         "every edge of the returned path is re-checked at the finer of this and resolution_rad");
+  s.real("final_check_resolution_rad", kValidatorResolutionRad, "rad", 1e-5, 0.1,
+         "every edge of the returned path is re-checked at the finer of this and resolution_rad "
+         "(default: the independent validator's 0.005 rad)");
   s.choice("ompl_log_level", "warn", {"debug", "info", "warn", "error", "none"},
            "OMPL console log level (process-wide)");
   std::vector<ParamSpec> specs;
@@ -656,6 +657,10 @@ class OmplPlanner final : public Planner {
     // Optimised edges graze obstacles between coarse samples: simplify at the final resolution,
     // within the time left after the re-check's reserve (never "at least once").
     motion->set_resolution(fine);
+    // The unsimplified path is kept: if the simplified one fails the final re-check (e.g. the
+    // simplifier was cut off by its deadline mid-way), the raw search result is tried instead.
+    const og::PathGeometric raw = path;
+    bool simplified = false;
     if (simplifier) {
       const double budget =
           std::min(o_.simplify_time_s, limit - term.elapsed_s() - final_reserve_s - 0.02 * limit);
@@ -663,39 +668,51 @@ class OmplPlanner final : public Planner {
         motion_deadline.set(term.elapsed_s() + budget);
         simplifier->simplify(path, ob::timedPlannerTerminationCondition(budget), false);
         motion_deadline.clear();
+        simplified = true;
       }
     }
     const double t_simplify1 = term.elapsed_s();
     r.stats["time_simplify_s"] = t_simplify1 - t_search1;
-    Path out;
-    out.reserve(path.getStateCount() + 2);
-    for (std::size_t i = 0; i < path.getStateCount(); ++i)
-      out.push_back(to_joint(path.getState(i), dof));
     CollisionChecker& checker = *problem.checker;
-    // Exact endpoints: replace a bit-different copy, or connect (motion-checked) a near one.
-    auto attach = [&](bool front) -> bool {
-      const JointVector& want = front ? problem.start : problem.goal;
-      JointVector& have = front ? out.front() : out.back();
-      if ((have - want).cwiseAbs().maxCoeff() <= 1e-12) {
-        have = want;
-        return true;
+    // OMPL's states as a recede path with the exact endpoints: a bit-different copy is replaced,
+    // a near one is connected (motion-checked). Empty when that fails.
+    auto to_recede = [&](const og::PathGeometric& g) -> Path {
+      Path out;
+      out.reserve(g.getStateCount() + 2);
+      for (std::size_t i = 0; i < g.getStateCount(); ++i)
+        out.push_back(to_joint(g.getState(i), dof));
+      if (out.empty()) return out;
+      for (const bool front : {true, false}) {
+        const JointVector& want = front ? problem.start : problem.goal;
+        JointVector& have = front ? out.front() : out.back();
+        if ((have - want).cwiseAbs().maxCoeff() <= 1e-12) {
+          have = want;
+          continue;
+        }
+        if (!checker.motion_valid(front ? want : have, front ? have : want, o_.resolution_rad))
+          return {};
+        if (front)
+          out.insert(out.begin(), want);
+        else
+          out.push_back(want);
       }
-      if (!checker.motion_valid(front ? want : have, front ? have : want, o_.resolution_rad))
-        return false;
-      if (front)
-        out.insert(out.begin(), want);
-      else
-        out.push_back(want);
-      return true;
+      return out;
     };
-    if (out.empty() || !attach(true) || !attach(false)) {
+    Path out = to_recede(path);
+    if (out.empty() && simplified) out = to_recede(raw);
+    if (out.empty()) {
       r.status = PlanStatus::kInfeasible;
       r.message += "; the OMPL path could not be joined to the exact start/goal";
       return r;
     }
     std::mt19937_64 rng(mix_seed(seed, 0x5eedULL));
     // recede's optional shortcutting stops in time for the re-check (which always runs).
-    const bool ok = postprocess(out, checker, o_.post, rng, &term, &r.stats);
+    bool ok = postprocess(out, checker, o_.post, rng, &term, &r.stats);
+    if (!ok && simplified) {
+      out = to_recede(raw);
+      ok = !out.empty() && path_valid(out, checker, fine);
+      r.stats["final_check_used_raw_path"] = ok ? 1.0 : 0.0;
+    }
     r.stats["time_postprocess_s"] = term.elapsed_s() - t_simplify1;
     if (!ok) {
       r.status = PlanStatus::kInfeasible;

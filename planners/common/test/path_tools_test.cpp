@@ -93,3 +93,79 @@ TEST(PathTools, PostprocessWithAnExpiredBudgetStillRunsTheFinalCheck) {
 
 }  // namespace
 }  // namespace recede::planners
+
+namespace recede::planners {
+namespace {
+
+// path_valid's verdict is exactly "every edge passes motion_valid", whatever order it checks in,
+// and the edge it reports fails motion_valid.
+TEST(PathTools, PathValidCoarseToFineKeepsTheMotionValidVerdict) {
+  const RobotModel robot = testing::planar_arm();
+  const Scene scene = testing::wall_scene();
+  auto checker = testing::make_checker(robot, scene);
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-2.5, 2.5);
+  int valid = 0, invalid = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    Path p;
+    const int n = 2 + trial % 4;
+    for (int i = 0; i < n; ++i) p.push_back(q({u(rng), 0.3 * u(rng), 0.3 * u(rng)}));
+    bool want = true;
+    for (std::size_t i = 1; i < p.size(); ++i)
+      want = want && checker->motion_valid(p[i - 1], p[i], 0.005);
+    int bad = -1;
+    const bool got = path_valid(p, *checker, 0.005, &bad);
+    ASSERT_EQ(got, want) << "trial " << trial;
+    if (!got) {
+      ASSERT_GE(bad, 0);
+      ASSERT_LT(bad, static_cast<int>(p.size()) - 1);
+      EXPECT_FALSE(checker->motion_valid(p[static_cast<std::size_t>(bad)],
+                                         p[static_cast<std::size_t>(bad) + 1], 0.005));
+    }
+    (want ? valid : invalid)++;
+  }
+  EXPECT_GT(valid, 10);
+  EXPECT_GT(invalid, 10);
+}
+
+// A long valid path whose last edge crosses the wall: the coarse pass over the whole path finds
+// it before the fine samples of the valid edges (counted checks, not time).
+TEST(PathTools, PathValidFindsALateBadEdgeEarly) {
+  const RobotModel robot = testing::planar_arm();
+  const Scene scene = testing::wall_scene();
+  auto checker = testing::make_checker(robot, scene);
+  Path p;
+  for (int i = 0; i <= 8; ++i) p.push_back(q({-1.5 - 0.1 * (i % 2), 2.5 - 0.3 * i, 0}));
+  p.push_back(q({-1.5, 0, 0}));
+  p.push_back(q({1.5, 0, 0}));  // through the wall (the extended arm sweeps x in [0.7, 1.0])
+  ASSERT_FALSE(checker->motion_valid(p[p.size() - 2], p.back(), 0.005));
+  double valid_samples = 0;
+  for (std::size_t i = 1; i + 1 < p.size(); ++i) {
+    ASSERT_TRUE(checker->motion_valid(p[i - 1], p[i], 0.005)) << i;
+    valid_samples += fine_check_samples(Path{p[i - 1], p[i]}, 0.005);
+  }
+  const std::uint64_t before = checker->checks();
+  int bad = -1;
+  EXPECT_FALSE(path_valid(p, *checker, 0.005, &bad));
+  EXPECT_EQ(bad, static_cast<int>(p.size()) - 2);
+  EXPECT_LT(static_cast<double>(checker->checks() - before), 0.5 * valid_samples);
+}
+
+TEST(PathTools, FinalCheckDefaultsToTheValidatorResolution) {
+  EXPECT_DOUBLE_EQ(PostProcessOptions{}.final_check_resolution_rad, 0.005);
+  const RobotModel robot = testing::planar_arm();
+  const Scene scene;
+  auto checker = testing::make_checker(robot, scene);
+  Path p = {q({0, 0, 0}), q({0.5, 1.0, 0}), q({1.0, 0, 0})};
+  std::mt19937_64 rng(1);
+  std::map<std::string, double> stats;
+  ASSERT_TRUE(postprocess(p, *checker, PostProcessOptions{}, rng, nullptr, &stats));
+  EXPECT_DOUBLE_EQ(stats.at("final_check_resolution_rad"), 0.005);
+  PostProcessOptions fine;
+  fine.final_check_resolution_rad = 0.001;
+  ASSERT_TRUE(postprocess(p, *checker, fine, rng, nullptr, &stats));
+  EXPECT_DOUBLE_EQ(stats.at("final_check_resolution_rad"), 0.001);
+}
+
+}  // namespace
+}  // namespace recede::planners

@@ -136,7 +136,7 @@ Setup make_setup(RobotModel robot, Scene scene) {
 }
 
 void expect_solution(const PlanResult& result, const PlanningProblem& problem,
-                     const RobotModel& robot, const Scene& scene) {
+                     const RobotModel& robot, const Scene& scene, double resolution_rad) {
   ASSERT_EQ(result.status, PlanStatus::kSolved) << result.message;
   ASSERT_GE(result.path.size(), 2u);
   EXPECT_TRUE(result.path.front() == problem.start) << "first waypoint is not the start exactly";
@@ -145,8 +145,8 @@ void expect_solution(const PlanResult& result, const PlanningProblem& problem,
   for (std::size_t i = 0; i < result.path.size(); ++i) {
     EXPECT_TRUE(robot.limits().contains(result.path[i])) << "waypoint " << i << " outside limits";
     if (i > 0) {
-      EXPECT_TRUE(fresh->motion_valid(result.path[i - 1], result.path[i], 0.001))
-          << "edge " << i - 1 << " collides at 0.001 rad";
+      EXPECT_TRUE(fresh->motion_valid(result.path[i - 1], result.path[i], resolution_rad))
+          << "edge " << i - 1 << " collides at " << resolution_rad << " rad";
     }
   }
 }

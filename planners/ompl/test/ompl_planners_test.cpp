@@ -96,6 +96,25 @@ INSTANTIATE_TEST_SUITE_P(Planners, OmplWall,
                          ::testing::Values("RRTConnect", "BITstar", "PRM", "KPIECE1", "RRT",
                                            "RRTstar", "EST", "SBL", "LBKPIECE1", "pRRT"));
 
+// BITstar's own ParamSet has stop_on_each_solution_improvement (OMPL returns from solve() at its
+// first solution and at each improvement; recede calls solve() once): the bench's BITstar rows
+// use it, so they measure the time to BITstar's first solution, not the whole time limit.
+TEST(Ompl, BitstarStopsAtItsFirstSolutionWithItsOwnParameter) {
+  testing::scan_plugins();
+  const ParamSchema b = Registry::instance().schema(Kind::kPlanner, "ompl.BITstar");
+  const ParamSpec* stop = b.find("stop_on_each_solution_improvement");
+  ASSERT_NE(stop, nullptr);
+  EXPECT_EQ(stop->type, ParamType::kBool);
+  EXPECT_EQ(stop->default_value, "false");
+  auto s = testing::make_setup(testing::planar_arm(), testing::wall_scene());
+  testing::TestContext ctx(s.robot, s.scene);
+  auto planner =
+      ctx.make_planner("ompl.BITstar", testing::yaml("stop_on_each_solution_improvement: true"));
+  const auto problem = s.problem(q({1.2, 0, 0}), q({-1.2, 0, 0}));
+  const PlanResult r = planner->plan(problem, Termination(20.0));
+  testing::expect_solution(r, problem, s.robot, s.scene);
+}
+
 TEST(Ompl, InvalidEndpointsAndSealedGoal) {
   testing::scan_plugins();
   auto s = testing::make_setup(testing::planar_arm(), testing::sealed_scene());
