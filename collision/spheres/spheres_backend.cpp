@@ -50,6 +50,10 @@ struct SpheresChecker::Model {
   kernel::ModelData<float> mf;
   bool avx2 = false;
   bool batched_motion = true;
+  bool certify = true;        // interval certificates in motion_valid (no prismatic joint)
+  std::vector<double> lever;  // per link: see the constructor (0 for non-moving links)
+  // Per self pair: the moving frames whose joints change the pair's distance (bit f).
+  std::vector<std::uint64_t> pair_frames;
 
   explicit Model(const RobotModel& r) : robot(r) {}
 
@@ -632,7 +636,8 @@ SpheresChecker::SpheresChecker(const RobotModel& robot, const Scene& scene,
                             Vec(m->d.ksphere[u], m->d.ksphere[u + 1], m->d.ksphere[u + 2]).norm() +
                                 std::max(m->d.ksphere[u + 3], double(m->f.ksphere[u + 3])));
         }
-      const double reach_m = reach[static_cast<std::size_t>(f)] + extent;
+      // (+ kMaxInflation_m: motion_valid's interval certificates inflate the spheres)
+      const double reach_m = reach[static_cast<std::size_t>(f)] + extent + kernel::kMaxInflation_m;
       for (int kt = 0; kt < kernel::kNearKinds; ++kt) {
         const int t = kt == 4 ? 0 : kt;  // kind 4: z-aligned boxes, from the box array
         const auto& v = prims(m->d, t);
@@ -659,6 +664,33 @@ SpheresChecker::SpheresChecker(const RobotModel& robot, const Scene& scene,
          {lo.x() - pad, lo.y() - pad, lo.z() - pad, hi.x() + pad, hi.y() + pad, hi.z() + pad});
   }
   build_pair_tables(*m, robot, X_fold);
+  // Lever arms: a sphere centre carried (directly or through later joints) by moving frame f is
+  // at most lever[f] from f's origin, which lies on f's joint axis: the chain of joint offsets
+  // from f to the sphere's frame plus |c| (double radii; configuration independent).
+  m->lever.assign(static_cast<std::size_t>(nl), 0.0);
+  for (int k = 0; k < static_cast<int>(m->sphere_link.size()); ++k) {
+    const auto u = 4 * static_cast<std::size_t>(k);
+    const double c =
+        Vec(m->d.ksphere[u], m->d.ksphere[u + 1], m->d.ksphere[u + 2]).norm() * (1 + 1e-9);
+    double chain = 0.0;
+    for (int g = m->owner[static_cast<std::size_t>(m->sphere_link[static_cast<std::size_t>(k)])];
+         g >= 0; g = m->fk_parent[static_cast<std::size_t>(g)]) {
+      auto& l = m->lever[static_cast<std::size_t>(g)];
+      l = std::max(l, chain + c);
+      chain += X_fold[static_cast<std::size_t>(g)].p.norm() * (1 + 1e-9);
+    }
+  }
+  // A joint above both links of a pair rotates their difference vector without changing its
+  // length, so only the frames above one link but not the other move a pair apart or together.
+  auto ancestors = [&](int link) {
+    std::uint64_t bits = 0;
+    for (int g = m->owner[static_cast<std::size_t>(link)]; g >= 0;
+         g = m->fk_parent[static_cast<std::size_t>(g)])
+      bits |= std::uint64_t{1} << g;
+    return bits;
+  };
+  for (std::size_t p = 0; p < m->self_pairs.size(); p += 2)
+    m->pair_frames.push_back(ancestors(m->self_pairs[p]) ^ ancestors(m->self_pairs[p + 1]));
   m->md = m->view(m->d, nl);
   m->mf = m->view(m->f, nl);
   // World-fixed spheres against the scene and against each other (static pairs), exactly in
@@ -690,11 +722,15 @@ SpheresChecker::SpheresChecker(const RobotModel& robot, const Scene& scene,
   m->md.static_hit = static_hit(m->d.ksphere);
   m->mf.static_hit = static_hit(m->f.ksphere);
   m->avx2 = !options.portable_kernel && kernel::avx2_available();
+  pair_inflate_.assign(m->pair_frames.size(), 0.0f);
   m->batched_motion = options.batched_motion;
+  m->certify = options.interval_certificates &&
+               std::find(m->kind.begin(), m->kind.end(), int(kernel::kPrismatic)) == m->kind.end();
   model_ = std::move(m);
 }
 
-SpheresChecker::SpheresChecker(std::shared_ptr<const Model> model) : model_(std::move(model)) {}
+SpheresChecker::SpheresChecker(std::shared_ptr<const Model> model)
+    : model_(std::move(model)), pair_inflate_(model_->pair_frames.size()) {}
 SpheresChecker::~SpheresChecker() = default;
 
 bool SpheresChecker::in_collision(const JointVector& q) {
@@ -757,6 +793,9 @@ class BisectionOrder {
 };
 }  // namespace
 
+static_assert(SpheresChecker::kCertifyInflation_m * (1 + 1e-6) + 1e-7 <= kernel::kMaxInflation_m,
+              "certificates inflate beyond the obstacle pruning margin");
+
 bool SpheresChecker::motion_valid(const JointVector& q0, const JointVector& q1,
                                   double resolution_rad) {
   if (!(resolution_rad > 0.0))
@@ -770,41 +809,114 @@ bool SpheresChecker::motion_valid(const JointVector& q0, const JointVector& q1,
   const auto segments = static_cast<long>(std::ceil(span / resolution_rad));
   constexpr int W = kernel::kLanes;
   const int dof = m.dof;
+  // Sample i of the contract, exactly as motion_valid_discrete computes it.
+  auto sample = [&](long i, double* q) {
+    if (i == 0) {
+      for (int j = 0; j < dof; ++j) q[j] = q0[j];
+    } else if (i >= segments) {
+      for (int j = 0; j < dof; ++j) q[j] = q1[j];
+    } else {  // q0 + (q1 - q0) * (i / segments)
+      const double t = static_cast<double>(i) / static_cast<double>(segments);
+      for (int j = 0; j < dof; ++j) q[j] = q0[j] + (q1[j] - q0[j]) * t;
+    }
+  };
   double buf[W][kMaxDof];
   const double* lane[W];
   int count = 0;
-  // One block: the float kernel with the any-lane exit; a flagged block is decided in double,
-  // flagged lanes first (batch-only hits, within the float slack of contact, are free there).
+  // One block of exact samples: the float kernel with the any-lane exit; a flagged block is
+  // decided in double, flagged lanes first (batch-only hits, within the float slack of contact,
+  // are free there).
   auto block_hits = [&]() {
     for (int l = count; l < W; ++l) lane[l] = lane[count - 1];
     for (int l = 0; l < count; ++l) count_check();
     const unsigned bits = m.avx2 ? kernel::check_block_any_avx2(m.mf, lane)
                                  : kernel::check_block_any_generic(m.mf, lane);
+    count = 0;
     if (bits == 0) return false;
     for (int pass = 0; pass < 2; ++pass)
-      for (int l = 0; l < count; ++l)
+      for (int l = 0; l < W; ++l)
         if ((((bits >> l) & 1u) != 0) == (pass == 0) && kernel::check_one(m.md, lane[l]))
           return true;
     return false;
   };
+  auto add_sample = [&](long i) {  // true: a sample is in collision
+    sample(i, buf[count]);
+    lane[count] = buf[count];
+    return ++count == W && block_hits();
+  };
+  // Interval certificates: between samples c and i every sphere centre moves at most
+  // |i - c| * D, D = sum_f lever_f |q1 - q0|_f / segments (lever_f bounds its distance from
+  // joint f's axis). So centre sample c free with every radius inflated by h D certifies the
+  // 2h + 1 samples around it (obstacle gaps shrink by <= h D, self-pair gaps by <= 2 h D); a
+  // failed certificate only sends its samples to the exact check. Same verdict either way.
+  long h = 0;
+  double per_sample_m = 0.0;
+  double frame_m[kernel::kMaxLinks];  // per frame: its share of per_sample_m
+  if (m.certify && segments >= 16) {
+    for (int f = 0; f < static_cast<int>(m.lever.size()); ++f) {
+      frame_m[f] = 0.0;
+      if (m.lever[static_cast<std::size_t>(f)] > 0)
+        frame_m[f] = m.lever[static_cast<std::size_t>(f)] *
+                     std::abs(q1[m.dof_index[static_cast<std::size_t>(f)]] -
+                              q0[m.dof_index[static_cast<std::size_t>(f)]]) /
+                     static_cast<double>(segments);
+      per_sample_m += frame_m[f];
+    }
+    h = per_sample_m > 0 ? static_cast<long>(kCertifyInflation_m / per_sample_m) : segments;
+    h = std::min({h, segments / 4, 256L});
+  }
+  if (h >= 2) {
+    kernel::ModelData<float> wide = m.mf;
+    wide.inflate_m = static_cast<float>(static_cast<double>(h) * per_sample_m * (1 + 1e-6) + 1e-7);
+    for (std::size_t p = 0; p < m.pair_frames.size(); ++p) {
+      double rel = 0.0;
+      for (std::uint64_t bits = m.pair_frames[p]; bits != 0; bits &= bits - 1)
+        rel += frame_m[__builtin_ctzll(bits)];
+      pair_inflate_[p] = static_cast<float>(static_cast<double>(h) * rel * (1 + 1e-6) + 1e-7);
+    }
+    wide.pair_inflate = pair_inflate_.data();
+    const long w = 2 * h + 1;
+    const long intervals = segments / w + 1;  // interval k: samples k w .. min(k w + 2h, n)
+    double cbuf[W][kMaxDof];
+    const double* clane[W];
+    long ck[W];
+    bool free_lane[W];
+    int cn = 0;
+    auto certify_block = [&]() {  // true: a sample is in collision
+      for (int l = cn; l < W; ++l) clane[l] = clane[cn - 1];
+      for (int l = 0; l < cn; ++l) count_check();
+      bool hit_lane[W];
+      if (m.avx2)
+        kernel::check_batch_avx2(wide, clane, W, hit_lane);
+      else
+        kernel::check_batch_generic(wide, clane, W, hit_lane);
+      for (int l = 0; l < cn; ++l) free_lane[l] = !hit_lane[l];
+      const int n = cn;
+      cn = 0;
+      for (int l = 0; l < n; ++l) {
+        if (free_lane[l]) continue;
+        const long lo = ck[l] * w, hi = std::min(lo + 2 * h, segments);
+        for (long i = lo; i <= hi; ++i)
+          if (add_sample(i)) return true;
+      }
+      return false;
+    };
+    BisectionOrder order(intervals - 1);
+    long k = 0;
+    while (order.next(k)) {
+      const long lo = k * w, hi = std::min(lo + 2 * h, segments);
+      sample((lo + hi) / 2, cbuf[cn]);
+      clane[cn] = cbuf[cn];
+      ck[cn] = k;
+      if (++cn == W && certify_block()) return false;
+    }
+    if (cn > 0 && certify_block()) return false;
+    return count == 0 || !block_hits();
+  }
   BisectionOrder order(segments <= 1 ? 1 : segments);
   long i = 0;
-  while (order.next(i)) {
-    double* q = buf[count];
-    if (i == 0) {
-      for (int j = 0; j < dof; ++j) q[j] = q0[j];
-    } else if (i == segments || segments <= 1) {
-      for (int j = 0; j < dof; ++j) q[j] = q1[j];
-    } else {  // as motion_valid_discrete: q0 + (q1 - q0) * (i / segments)
-      const double t = static_cast<double>(i) / static_cast<double>(segments);
-      for (int j = 0; j < dof; ++j) q[j] = q0[j] + (q1[j] - q0[j]) * t;
-    }
-    lane[count] = q;
-    if (++count == W) {
-      if (block_hits()) return false;
-      count = 0;
-    }
-  }
+  while (order.next(i))
+    if (add_sample(i)) return false;
   return count == 0 || !block_hits();
 }
 

@@ -36,6 +36,9 @@ struct SpheresOptions {
   /// motion_valid through the batched kernel (false: the core's sample-by-sample default, for
   /// comparisons; the verdicts are identical).
   bool batched_motion = true;
+  /// motion_valid certifies runs of consecutive samples at once when their spheres move little
+  /// (see kCertifyInflation_m); false: every sample through the kernel. Same verdicts.
+  bool interval_certificates = true;
 };
 
 class SpheresChecker final : public CollisionChecker {
@@ -78,12 +81,16 @@ class SpheresChecker final : public CollisionChecker {
   /// Added to every radius in the double kernel when a joint rotation was rounded to a signed
   /// permutation (entries within 1e-9 of 0 / +-1, e.g. URDF rpy 1.57079632679) [m].
   static constexpr double kSnapSlack_m = 1e-9;
+  /// motion_valid: largest sphere inflation of an interval certificate [m] (<= the kernel's
+  /// kMaxInflation_m).
+  static constexpr double kCertifyInflation_m = 0.01;
 
  private:
   struct Model;
   explicit SpheresChecker(std::shared_ptr<const Model> model);
   static void build_pair_tables(Model& m, const RobotModel& robot, const std::vector<Pose>& X_fold);
   std::shared_ptr<const Model> model_;
+  std::vector<float> pair_inflate_;  // motion_valid scratch: per self pair [m]
 };
 
 }  // namespace recede::collision

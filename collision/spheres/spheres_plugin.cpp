@@ -20,6 +20,9 @@ recede::ParamSchema schema() {
   s.boolean("batched_motion", true,
             "motion checks 8 samples per kernel call (false: one double check per sample, the "
             "same verdicts; for comparisons)");
+  s.boolean("interval_certificates", true,
+            "motion checks certify runs of fine samples at once with inflated spheres (false: "
+            "every sample through the kernel; the same verdicts; for comparisons)");
   return s;
 }
 
@@ -30,6 +33,7 @@ std::unique_ptr<recede::PluginObject> create(const recede::Params& p, recede::Co
   o.self_collision = p.get_bool("self_collision");
   o.allow_missing_links = p.get_bool("allow_missing_links");
   o.batched_motion = p.get_bool("batched_motion");
+  o.interval_certificates = p.get_bool("interval_certificates");
   const std::string& pairs = p.get_string("extra_allowed_pairs");
   std::size_t start = 0;
   while (start < pairs.size()) {

@@ -75,7 +75,15 @@ struct ModelData {
   const T* cyl = nullptr;  ///< 8 each: centre, unit axis, radius, half length
   int num_cap = 0;
   const T* cap = nullptr;  ///< 8 each: centre, unit axis, radius, half length of the segment
+  /// Added to every robot sphere and bound radius in the obstacle tests [m] (0: the model as
+  /// is). When > 0 the pair tables are not used; obstacles were pruned with kMaxInflation_m to
+  /// spare, so inflate_m must not exceed it.
+  T inflate_m = 0;
+  /// Per self pair: added to the pair's radius sum [m] (nullptr: 0); set with inflate_m.
+  const T* pair_inflate = nullptr;
 };
+/// Largest inflate_m the reachability pruning allows for [m].
+inline constexpr double kMaxInflation_m = 0.02;
 
 /// One configuration (q: dof values), double precision, exact tests, early exit on the first hit.
 bool check_one(const ModelData<double>& m, const double* q) noexcept;

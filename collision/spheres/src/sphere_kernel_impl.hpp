@@ -281,13 +281,13 @@ template <class T, Mt<T> (*Test)(const Vt<T>*, T, const T*)>
 inline void group_vs(const ModelData<T>& m, Scratch<T>& s, int f, const int* g, int ng, const T* d,
                      Mt<T>& hit) {
   using L = Lanes<T>;
-  if (ng > 1 && !L::any(L::andnot(Test(s.G[f], m.gbound[4 * f + 3], d), hit))) return;
+  if (ng > 1 && !L::any(L::andnot(Test(s.G[f], m.gbound[4 * f + 3] + m.inflate_m, d), hit))) return;
   for (int j = 0; j < ng; ++j) {
     const int link = g[j];
-    if (!L::any(L::andnot(Test(s.B[link], m.bound[4 * link + 3], d), hit))) continue;
+    if (!L::any(L::andnot(Test(s.B[link], m.bound[4 * link + 3] + m.inflate_m, d), hit))) continue;
     ensure_placed(m, s, link);
     for (int k = m.sphere_begin[link]; k < m.sphere_begin[link + 1]; ++k)
-      hit = hit | Test(s.S[k], m.sphere[4 * k + 3], d);
+      hit = hit | Test(s.S[k], m.sphere[4 * k + 3] + m.inflate_m, d);
   }
 }
 
@@ -430,7 +430,7 @@ Mt<T> run_block(const ModelData<T>& m, const double* const* qs) {
       const int ng = ge - gb;
       const T* box = m.gaabb + 6 * i;
       const Vt<T>* C = ng > 1 ? s.G[fi] : s.B[i];
-      const T r = ng > 1 ? m.gbound[4 * fi + 3] : m.bound[4 * i + 3];
+      const T r = (ng > 1 ? m.gbound[4 * fi + 3] : m.bound[4 * i + 3]) + m.inflate_m;
       if (L::any(L::andnot(vs_aabb<T>(C, r, box, box + 3), hit))) {
         group_vs_kind<T, vs_zbox<T>>(m, s, i, fi, g, ng, 4, m.box, 15, hit);
         group_vs_kind<T, vs_box<T>>(m, s, i, fi, g, ng, 0, m.box, 15, hit);
@@ -442,8 +442,10 @@ Mt<T> run_block(const ModelData<T>& m, const double* const* qs) {
     }
     for (int p = m.self_begin[i]; p < m.self_begin[i + 1]; ++p) {
       const int a = m.self_pairs[2 * p], b = m.self_pairs[2 * p + 1];
-      const T rb = m.bound[4 * b + 3];
-      const int t = m.pair_table[p];
+      // Self pairs grow by the pair's relative motion bound (certificates), not by inflate_m.
+      const T pinf = m.pair_inflate != nullptr ? m.pair_inflate[p] : T(0);
+      const T rb = m.bound[4 * b + 3] + pinf;
+      const int t = m.pair_inflate != nullptr ? -1 : m.pair_table[p];  // tables: exact q only
       if (t >= 0) {  // decided by a table except in undecided lanes
         if (!s.table_done[t]) {
           s.table_done[t] = true;
@@ -455,7 +457,8 @@ Mt<T> run_block(const ModelData<T>& m, const double* const* qs) {
       if (m.gbound[4 * fb + 3] > 0) {  // frame fb carries several links
         if (s.gate_of[a] != fb) {      // a's bound vs all of them, once per block
           s.gate_of[a] = fb;
-          s.gate[a] = sphere_pair<T>(s.B[a], m.bound[4 * a + 3], s.G[fb], m.gbound[4 * fb + 3]);
+          s.gate[a] =
+              sphere_pair<T>(s.B[a], m.bound[4 * a + 3], s.G[fb], m.gbound[4 * fb + 3] + pinf);
         }
         if (!L::any(L::andnot(s.gate[a], hit))) continue;
       }
@@ -467,7 +470,7 @@ Mt<T> run_block(const ModelData<T>& m, const double* const* qs) {
         if (!L::any(L::andnot(sphere_pair<T>(s.S[ka], ra, s.B[b], rb), hit)))
           continue;  // this sphere is clear of link b's bounding sphere
         for (int kb = m.sphere_begin[b]; kb < m.sphere_begin[b + 1]; ++kb)
-          hit = hit | sphere_pair<T>(s.S[ka], ra, s.S[kb], m.sphere[4 * kb + 3]);
+          hit = hit | sphere_pair<T>(s.S[ka], ra, s.S[kb], m.sphere[4 * kb + 3] + pinf);
       }
       if (kAny && L::any(hit)) return hit;
     }

@@ -527,6 +527,52 @@ TEST(SpheresMotion, NoFalseFreeEdgesVsFclMeshes) {
   }
 }
 
+// Interval certificates (fine resolutions) against every sample through the kernel: the same
+// verdicts, on near-contact edges too (edges that end just inside an obstacle), and fewer
+// kernel evaluations (so the certificates are exercised).
+TEST(SpheresMotion, IntervalCertificatesKeepVerdicts) {
+  const RobotModel robot = reference_panda();
+  SpheresOptions so;
+  so.model = std::string(RECEDE_SPHERES_DIR) + "/models/panda_reference_spheres.yaml";
+  SpheresOptions plain = so;
+  plain.interval_certificates = false;
+  for (const std::string family : {"bookshelf_small", "cage", "table_pick"}) {
+    const Scene scene = mbm_scene(family, 1);
+    SpheresChecker c(robot, scene, so);
+    SpheresChecker p(robot, scene, plain);
+    SpheresChecker probe(robot, scene, plain);
+    int invalid = 0, near_contact = 0;
+    for (Edge e : random_edges(robot, c, 600, 31)) {
+      for (const double res : {0.001, 0.002}) {
+        // Bisect the edge towards its first colliding sample (at 0.01 rad): end just past it or
+        // just before it (a prefix that grazes it).
+        if (!motion_by_samples(probe, e.q0, e.q1, 0.01)) {
+          double lo = 0, hi = 1;
+          for (int it = 0; it < 20; ++it) {
+            const double mid = 0.5 * (lo + hi);
+            (motion_by_samples(probe, e.q0, JointVector(e.q0 + (e.q1 - e.q0) * mid), 0.01) ? lo
+                                                                                           : hi) =
+                mid;
+          }
+          e.q1 = e.q0 + (e.q1 - e.q0) * (near_contact % 2 == 0 ? hi : lo);
+          ++near_contact;
+        }
+        const bool ref = p.motion_valid(e.q0, e.q1, res);
+        invalid += !ref;
+        EXPECT_EQ(c.motion_valid(e.q0, e.q1, res), ref)
+            << family << " " << e.q0.transpose() << " -> " << e.q1.transpose() << " @ " << res;
+      }
+    }
+    std::printf(
+        "[motion] %s_0001 certificates: %d edge checks invalid (%d near contact), "
+        "kernel samples %llu vs %llu without\n",
+        family.c_str(), invalid, near_contact, static_cast<unsigned long long>(c.checks()),
+        static_cast<unsigned long long>(p.checks()));
+    EXPECT_GT(invalid, 50) << family;
+    EXPECT_LT(c.checks(), p.checks()) << family << ": certificates never used";
+  }
+}
+
 TEST(SpheresMotion, BadInputsAndStaticHit) {
   const RobotModel robot = reference_panda();
   SpheresOptions so;
