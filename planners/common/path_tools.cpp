@@ -29,9 +29,9 @@ void add_postprocess_params(ParamSchema& schema, int default_shortcut_iterations
                  "random shortcut attempts on the found path (seeded, motion-checked; 0 = none)");
   schema.boolean("simplify", default_simplify,
                  "remove redundant waypoints (collinear, or skippable by a valid straight edge)");
-  schema.real("final_check_resolution_rad", kValidatorResolutionRad, "rad", 1e-5, 0.1,
+  schema.real("final_check_resolution_rad", kDefaultFinalCheckResolutionRad, "rad", 1e-5, 0.1,
               "every edge of the returned path is re-checked at the finer of this and "
-              "resolution_rad (default: the independent validator's 0.005 rad)");
+              "resolution_rad (0.005 = the independent validator's: 2-3x cheaper on meshes)");
 }
 
 PostProcessOptions read_postprocess_params(const Params& params, double resolution_rad) {

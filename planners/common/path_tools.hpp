@@ -22,10 +22,14 @@ std::uint64_t mix_seed(std::uint64_t problem_seed, std::uint64_t offset) noexcep
 /// Euclidean joint-space length of a path [rad].
 double path_length(const Path& path);
 
-/// The resolution of the independent validator (`recede run`, `recede bench`) [rad]: the default
-/// final re-check resolution, so a path that passes it passes the validator's check with the
-/// same backend (same samples: ceil(span / resolution) segments per edge, endpoints included).
+/// The resolution of the independent validator (`recede run`, `recede bench`) [rad]: a path that
+/// passes a final re-check at it passes the validator's check with the same backend (same
+/// samples: ceil(span / resolution) segments per edge, endpoints included).
 inline constexpr double kValidatorResolutionRad = 0.005;
+/// The default final re-check resolution [rad]: finer than the validator's, as fine as the
+/// conformance suite's independent check of planner paths (SuiteOptions::fine_resolution_rad),
+/// which a re-check at 0.005 rad fails (rrt on planner.wall: an edge grazing between samples).
+inline constexpr double kDefaultFinalCheckResolutionRad = 0.001;
 
 /// Post-processing options, read from the common parameters (see add_postprocess_params).
 struct PostProcessOptions {
@@ -34,7 +38,7 @@ struct PostProcessOptions {
   double resolution_rad = 0.005;  ///< motion-check resolution of new edges [rad]
   /// Resolution of the final re-check of every edge of the returned path [rad]; the finer of
   /// this and resolution_rad is used.
-  double final_check_resolution_rad = kValidatorResolutionRad;
+  double final_check_resolution_rad = kDefaultFinalCheckResolutionRad;
 };
 
 /// Adds `shortcut_iterations`, `simplify` and `final_check_resolution_rad` to a schema (the

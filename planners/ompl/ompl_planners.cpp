@@ -439,9 +439,9 @@ ParamSchema make_schema(Allocator alloc, const std::string& plugin) {
          "OMPL goal threshold; the exact goal is then appended with a motion check");
   s.integer("shortcut_iterations", 0, 0, 1e7,
             "recede random shortcutting after OMPL (seeded, motion-checked; 0 = none)");
-  s.real("final_check_resolution_rad", kValidatorResolutionRad, "rad", 1e-5, 0.1,
+  s.real("final_check_resolution_rad", kDefaultFinalCheckResolutionRad, "rad", 1e-5, 0.1,
          "every edge of the returned path is re-checked at the finer of this and resolution_rad "
-         "(default: the independent validator's 0.005 rad)");
+         "(0.005 = the independent validator's: 2-3x cheaper on meshes)");
   s.choice("ompl_log_level", "warn", {"debug", "info", "warn", "error", "none"},
            "OMPL console log level (process-wide)");
   std::vector<ParamSpec> specs;

@@ -151,8 +151,8 @@ TEST(PathTools, PathValidFindsALateBadEdgeEarly) {
   EXPECT_LT(static_cast<double>(checker->checks() - before), 0.5 * valid_samples);
 }
 
-TEST(PathTools, FinalCheckDefaultsToTheValidatorResolution) {
-  EXPECT_DOUBLE_EQ(PostProcessOptions{}.final_check_resolution_rad, 0.005);
+TEST(PathTools, FinalCheckResolutionDefaultAndValidatorSetting) {
+  EXPECT_DOUBLE_EQ(PostProcessOptions{}.final_check_resolution_rad, 0.001);
   const RobotModel robot = testing::planar_arm();
   const Scene scene;
   auto checker = testing::make_checker(robot, scene);
@@ -160,11 +160,11 @@ TEST(PathTools, FinalCheckDefaultsToTheValidatorResolution) {
   std::mt19937_64 rng(1);
   std::map<std::string, double> stats;
   ASSERT_TRUE(postprocess(p, *checker, PostProcessOptions{}, rng, nullptr, &stats));
-  EXPECT_DOUBLE_EQ(stats.at("final_check_resolution_rad"), 0.005);
-  PostProcessOptions fine;
-  fine.final_check_resolution_rad = 0.001;
-  ASSERT_TRUE(postprocess(p, *checker, fine, rng, nullptr, &stats));
   EXPECT_DOUBLE_EQ(stats.at("final_check_resolution_rad"), 0.001);
+  PostProcessOptions validator;
+  validator.final_check_resolution_rad = kValidatorResolutionRad;
+  ASSERT_TRUE(postprocess(p, *checker, validator, rng, nullptr, &stats));
+  EXPECT_DOUBLE_EQ(stats.at("final_check_resolution_rad"), 0.005);
 }
 
 }  // namespace

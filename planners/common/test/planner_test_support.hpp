@@ -2,7 +2,7 @@
 // Test helpers for the planner plugins: a planar 3R arm (links 0.5, 0.4, 0.3 m along x, joints
 // about z, box links 0.05 m thick), scenes built for it, the Panda reference model, a Context
 // that creates plugins through the registry, and a solution checker that re-checks every edge
-// with a separate FclChecker (at the validator's 0.005 rad unless told otherwise).
+// with a separate FclChecker (at 0.001 rad unless told otherwise).
 #include <filesystem>
 #include <memory>
 #include <ostream>
@@ -88,9 +88,9 @@ struct Setup {
 Setup make_setup(RobotModel robot, Scene scene);
 
 /// gtest assertions: solved, endpoints bit-exact, waypoints inside the limits, every edge valid
-/// for a separate FclChecker at resolution_rad (default: the validator's 0.005 rad, the planners'
-/// default final re-check resolution).
+/// for a separate FclChecker at resolution_rad (default 0.001 rad, the planners' default final
+/// re-check resolution).
 void expect_solution(const PlanResult& result, const PlanningProblem& problem,
-                     const RobotModel& robot, const Scene& scene, double resolution_rad = 0.005);
+                     const RobotModel& robot, const Scene& scene, double resolution_rad = 0.001);
 
 }  // namespace recede::planners::testing
