@@ -3,7 +3,8 @@
 //   spheres_single / spheres_batch : reference-Panda covering sphere model (59 spheres)
 //   fcl_meshes                      : the reference Panda's collision meshes (FCL BVHs)
 //   fcl_primitives / spheres_project_batch : the project's primitive Panda and its sphere model
-//   spheres_motion_batched / _samples : motion_valid on short edges, batched vs sample by sample
+//   spheres_motion_* : motion_valid on short edges: batched (+ interval certificates at 0.001
+//                      rad) vs the core's sample-by-sample default
 // Run (medians, as in docs/spheres.md; quote CPU time and the `uptime` load):
 //   build-spheres/bench/recede_spheres_bench --benchmark_repetitions=5
 //   --benchmark_report_aggregates_only=true --benchmark_min_time=0.2
@@ -139,28 +140,37 @@ Edges short_edges(const recede::RobotModel& robot, recede::collision::SpheresChe
   }
   return e;
 }
-void motion(benchmark::State& state, bool batched) {
+void motion(benchmark::State& state, bool batched, double resolution_rad, bool certificates) {
   const auto robot = reference_panda();
   auto o = ref_model();
   o.batched_motion = batched;
+  o.interval_certificates = certificates;
   recede::collision::SpheresChecker c(robot, scene(static_cast<int>(state.range(0))), o);
   const Edges e = short_edges(robot, c);
   const std::size_t n = e.q0.size();
   std::size_t i = 0;
   for (auto _ : state) {
-    benchmark::DoNotOptimize(c.motion_valid(e.q0[i], e.q1[i], 0.005));
+    benchmark::DoNotOptimize(c.motion_valid(e.q0[i], e.q1[i], resolution_rad));
     i = i + 1 == n ? 0 : i + 1;
   }
   state.counters["per_edge"] = benchmark::Counter(
       1, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
   state.SetLabel(std::string(kScenes[state.range(0)]) + " " + std::to_string(e.valid) + "/" +
-                 std::to_string(n) + " valid");
+                 std::to_string(n) + " valid at 0.005");
 }
-void BM_spheres_motion_batched(benchmark::State& state) { motion(state, true); }
-void BM_spheres_motion_samples(benchmark::State& state) { motion(state, false); }
+// 0.005 rad (the planners' edge resolution; certificates need >= 2 samples per cm of motion,
+// so they rarely apply here) and 0.001 rad (the final re-check's resolution).
+void BM_spheres_motion_batched(benchmark::State& state) { motion(state, true, 0.005, true); }
+void BM_spheres_motion_samples(benchmark::State& state) { motion(state, false, 0.005, false); }
+void BM_spheres_motion_fine_certified(benchmark::State& state) { motion(state, true, 0.001, true); }
+void BM_spheres_motion_fine_batched(benchmark::State& state) { motion(state, true, 0.001, false); }
+void BM_spheres_motion_fine_samples(benchmark::State& state) { motion(state, false, 0.001, false); }
 
 BENCHMARK(BM_spheres_motion_batched)->DenseRange(0, 2);
 BENCHMARK(BM_spheres_motion_samples)->DenseRange(0, 2);
+BENCHMARK(BM_spheres_motion_fine_certified)->DenseRange(0, 2);
+BENCHMARK(BM_spheres_motion_fine_batched)->DenseRange(0, 2);
+BENCHMARK(BM_spheres_motion_fine_samples)->DenseRange(0, 2);
 BENCHMARK(BM_spheres_single)->DenseRange(0, 2);
 BENCHMARK(BM_spheres_batch)->DenseRange(0, 2);
 BENCHMARK(BM_spheres_project_batch)->DenseRange(0, 2);
