@@ -221,6 +221,24 @@ double add_brake(JointState x, double t_s, const JointLimits& limits, double dt,
   return t_s;
 }
 
+// Brakes from x with brake_command on the triple integrator, appending the states after x to
+// `out` until at rest and `out` holds at least min_size states (the brake continues at rest, as
+// the loop executes it).
+void brake_states(JointState x, const JointLimits& limits, double dt, std::size_t min_size,
+                  std::vector<JointState>& out) {
+  Command c;
+  for (int i = 0; i < 100000 && (!at_rest(x) || out.size() < min_size); ++i) {
+    brake_command(x, limits, dt, c);
+    integrate_linear_jerk(x, c.jerk_begin, c.jerk_end, dt);
+    out.push_back(x);
+  }
+}
+
+double max_jump(const JointState& a, const JointState& b) {
+  return std::max({(a.q - b.q).cwiseAbs().maxCoeff(), (a.qd - b.qd).cwiseAbs().maxCoeff(),
+                   (a.qdd - b.qdd).cwiseAbs().maxCoeff()});
+}
+
 // Duration of a rest-to-rest straight move under quintic time scaling at 90 % of the limits.
 double straight_move_time(const JointVector& d, const JointLimits& limits) {
   double T = 0;
@@ -285,7 +303,7 @@ std::string fmt(const char* f, double a, double b = 0.0) {
 }  // namespace
 
 LoopResult run(const LoopInput& in, Trajectory& trajectory) {
-  enum class Mode { kStopped, kHolding, kTracking, kBraking, kEscaping };
+  enum class Mode { kStopped, kHolding, kTracking, kBraking, kEscaping, kCommitted };
   if (!in.shadow || !in.timed || !in.static_checker || !in.exact_checker)
     throw std::invalid_argument(
         "online::run needs a shadow controller, a timed and a static checker");
@@ -301,12 +319,16 @@ LoopResult run(const LoopInput& in, Trajectory& trajectory) {
   bool moved = false;  // execution has started
   bool planned_once = false, force_check = false, warned = false, stream_broken = false;
   std::string stream_error;
+  std::string last_reason = "first plan";  // why the arm stopped (the reason of a replan at rest)
   const long check_stride = std::max(1L, std::lround(cfg.check_period_s / dt));
   const int n = static_cast<int>(in.start.size());
   Command cmd{JointVector::Zero(n), JointVector::Zero(n), in.start, JointVector::Zero(n),
               JointVector::Zero(n)};
   auto event = [&](double t, std::string kind, std::string detail, double wall, bool ok) {
-    r.events.push_back({t, std::move(kind), std::move(detail), wall, ok});
+    Event e;
+    e.t_s = t, e.kind = std::move(kind), e.detail = std::move(detail), e.duration_s = wall;
+    e.ok = ok;
+    r.events.push_back(std::move(e));
   };
   auto since = [](Clock::time_point t0) {
     return std::chrono::duration<double>(Clock::now() - t0).count();
@@ -321,6 +343,10 @@ LoopResult run(const LoopInput& in, Trajectory& trajectory) {
     Command cmd;
     bool finished = true;
   } pred;
+  // Sized: controllers write the command's coefficients (JointVector has inline storage, so an
+  // empty command would keep size 0 and the rollout would integrate mismatched vectors).
+  pred.cmd = Command{JointVector::Zero(n), JointVector::Zero(n), in.start, JointVector::Zero(n),
+                     JointVector::Zero(n)};
   auto extend = [&](double until_s) {
     while (!pred.finished && pred.t0 + static_cast<double>(pred.x.size() - 1) * dt < until_s) {
       const double local = static_cast<double>(pred.x.size() - 1) * dt;
@@ -375,12 +401,13 @@ LoopResult run(const LoopInput& in, Trajectory& trajectory) {
     }
     return hit;
   };
-  auto decide = [&](double t, const JointState& x, std::string& why) {
+  enum class Decision { kClear, kFallback, kBrakeClear, kBrakeEscape, kUnclear };
+  auto decide = [&](double t, const JointState& x, std::string& why, long& j, double& hit_c) {
     const double until = t + cfg.lookahead_s;
     TimedMotion cont(res);
-    const long j = add_continue(t, x, cfg.lookahead_s, cont);
-    const double hit_c = in.timed->first_hit(cont.samples(), t, until);
-    if (!std::isfinite(hit_c)) return true;
+    j = add_continue(t, x, cfg.lookahead_s, cont);
+    hit_c = in.timed->first_hit(cont.samples(), t, until);
+    if (!std::isfinite(hit_c)) return Decision::kClear;
     const auto last = static_cast<long>(pred.x.size()) - 1;
     for (double delta = cfg.check_period_s; delta < hit_c - t; delta *= 2) {
       const long jd = std::min(last, j + std::lround(delta / dt));
@@ -391,7 +418,11 @@ LoopResult run(const LoopInput& in, Trajectory& trajectory) {
         fb.add(t + static_cast<double>(i - j) * dt, pred.x[static_cast<std::size_t>(i)].q);
       add_brake(pred.x[static_cast<std::size_t>(jd)], t + static_cast<double>(jd - j) * dt, limits,
                 dt, fb);
-      if (!std::isfinite(brake_hit(fb, t, until))) return true;
+      if (!std::isfinite(brake_hit(fb, t, until))) {
+        why = fmt("contact predicted at t = %.3f s: continuing (continue %.3f s then brake: clear)",
+                  hit_c, static_cast<double>(jd - j) * dt);
+        return Decision::kFallback;
+      }
       if (jd == last) break;
     }
     TimedMotion br(0.5 * res);
@@ -400,14 +431,241 @@ LoopResult run(const LoopInput& in, Trajectory& trajectory) {
     const double hit_b = brake_hit(br, t, until);
     if (!std::isfinite(hit_b)) {
       why = fmt("contact predicted at t = %.3f s: braking (clear)", hit_c);
-      return false;
+      return Decision::kBrakeClear;
     }
     if (hit_b >= t_rest + cfg.escape_budget_s + 0.2 || hit_b >= hit_c) {
       why = fmt("contact predicted at t = %.3f s, braked at t = %.3f s: braking, then escape",
                 hit_c, hit_b);
-      return false;
+      return Decision::kBrakeEscape;
     }
     why = fmt("contact predicted at t = %.3f s, braked at t = %.3f s: continuing", hit_c, hit_b);
+    return Decision::kUnclear;
+  };
+
+  // Replanning from the moving state. The committed motion: the longest continue-on-the-old-path
+  // (check_period_s * 2^i, before the predicted contact) then brake, or brake now, that is clear
+  // over the look-ahead (time-indexed, and the static scene unpadded). The handover at
+  // t_h = t + replan_budget_s from that motion's state x(t_h); the new plan (reconnect to the
+  // old path + shortcut, else the planner) is accepted before t_h only when its predicted motion
+  // from x(t_h) is clear and the attempt took no more wall time than the budget.
+  struct Commit {
+    long k0 = 0;                // step of x[0]
+    long cont = 0;              // steps tracking the old path (the controller) before braking
+    long handover = 0;          // step (from k0) of the handover
+    std::vector<JointState> x;  // the committed motion's states at k0 + i
+    bool accepted = false;
+    Path path;
+    Prediction old_pred;  // restored when the arm goes on tracking the old path
+  } commit;
+  int moving_failures = 0;   // consecutive failed moving replans on the current path
+  double eval_wall_s = 0.0;  // wall time of the last accepted plan check (start + rollout)
+  // Candidate committed motions, fastest at t_h first: continue on the old path for c steps
+  // (c = h, h/2, h/4, ... down to one check period, before the predicted contact) or none, then
+  // brake; each clear (time-indexed, and the static scene unpadded) over the motion and a hold at
+  // its end for the look-ahead (so the fallback ends at rest where the arm can replan).
+  struct Candidate {
+    long cont = 0;
+    std::vector<JointState> x;
+  };
+  auto build_commits = [&](double t, const JointState& x, long j, double hit_c, long h) {
+    std::vector<Candidate> out;
+    const auto last = static_cast<long>(pred.x.size()) - 1;
+    std::vector<long> conts;
+    const long c_max = std::min(h, last - j);
+    for (int i = 0; i < 8; ++i) {  // c_max, 7/8 c_max, ..., 1/8 c_max
+      const long c = c_max * (8 - i) / 8;
+      if (c >= 1 && static_cast<double>(c) * dt < hit_c - t && (conts.empty() || conts.back() != c))
+        conts.push_back(c);
+    }
+    conts.push_back(0);
+    for (const long c : conts) {
+      Candidate cand{c, {x}};
+      for (long i = 1; i <= c; ++i) cand.x.push_back(pred.x[static_cast<std::size_t>(j + i)]);
+      brake_states(cand.x.back(), limits, dt, static_cast<std::size_t>(h + 1), cand.x);
+      TimedMotion fb(0.5 * res);
+      for (std::size_t i = 0; i < cand.x.size(); ++i)
+        fb.add(t + static_cast<double>(i) * dt, cand.x[i].q);
+      const double until = t + static_cast<double>(cand.x.size()) * dt + cfg.lookahead_s;
+      if (!std::isfinite(brake_hit(fb, t, until))) out.push_back(std::move(cand));
+    }
+    return out;
+  };
+  // Greedy shortcut: from each kept waypoint straight to the farthest one reachable.
+  auto edge_ok = [&](const JointVector& a, const JointVector& b) {
+    return in.plan_checker->motion_valid(a, b, 0.5 * res);
+  };
+  auto shortcut = [&](Path& p, const Termination& term) {
+    Path out{p.front()};
+    std::size_t a = 0;
+    while (a + 1 < p.size()) {
+      std::size_t b = p.size() - 1;
+      while (b > a + 1 && (term.expired() || !edge_ok(p[a], p[b]))) --b;
+      out.push_back(p[b]);
+      a = b;
+    }
+    p = std::move(out);
+  };
+  // Returns false when no committed motion is clear (the loop then brakes or continues as
+  // before); else the loop executes commit.x until t_h, where commit.accepted decides.
+  auto moving_replan = [&](long k, double t, const JointState& x, long j, double hit_c,
+                           const std::string& why) {
+    const long h = std::max(1L, std::lround(cfg.replan_budget_s / dt));
+    const auto t0 = Clock::now();
+    std::vector<Candidate> cands = build_commits(t, x, j, hit_c, h);
+    if (cands.empty()) return false;
+    const Termination term(cfg.replan_budget_s);
+    const double t_h = t + static_cast<double>(h) * dt;
+    commit.k0 = k;
+    commit.handover = h;
+    commit.accepted = false;
+    commit.old_pred = pred;
+    last_reason = why;
+    std::string detail, warm, tried;
+    auto x_h_of = [&](const Candidate& c) -> const JointState& {
+      return c.x[static_cast<std::size_t>(h)];
+    };
+    // The new plan from x_h: controller started from exactly x_h, its whole predicted motion
+    // clear of the static scene and the robot (unpadded), and of the moving obstacles from t_h
+    // over the look-ahead (time-indexed, timing margin counted from now).
+    auto evaluate = [&](Path p, const JointState& x_h) {
+      p.front() = x_h.q;
+      const ControlTask task{x_h, p, in.limits, dt};
+      try {
+        in.shadow->start(task);
+      } catch (const TaskError& e) {
+        detail = std::string("controller refused: ") + e.what();
+        return false;
+      }
+      pred.t0 = t_h;
+      pred.x.assign(1, x_h);
+      pred.sim = x_h;
+      pred.finished = false;
+      extend(static_cast<double>(in.max_steps) * dt);
+      std::string bodies;
+      const double hs = static_hit(t_h, bodies);
+      if (std::isfinite(hs)) {
+        detail =
+            fmt("the predicted motion touches the static scene or the robot at t = %.3f s: ", hs) +
+            bodies;
+        return false;
+      }
+      TimedMotion mo(res);
+      add_continue(t_h, x_h, cfg.lookahead_s, mo);
+      const double hm = in.timed->first_hit(mo.samples(), t, t_h + cfg.lookahead_s);
+      if (std::isfinite(hm)) {
+        detail = fmt("the predicted motion meets a moving obstacle at t = %.3f s", hm);
+        return false;
+      }
+      commit.path = std::move(p);
+      return true;
+    };
+    // One geometric path from the fastest candidate's x(t_h); the slower candidates reuse it
+    // (their position at t_h joined to its second waypoint when that edge is valid): the
+    // controller may refuse a fast moving start.
+    auto try_path = [&](const Path& p) {
+      for (Candidate& c : cands) {
+        if (term.expired()) {
+          detail = "the budget ran out before the plan was checked";
+          return false;
+        }
+        const JointState& x_h = x_h_of(c);
+        if (&c != &cands.front() && !edge_ok(x_h.q, p[1])) continue;
+        const auto tq = Clock::now();
+        const bool evok = evaluate(p, x_h);
+        if (evok) eval_wall_s = since(tq);
+        if (!evok) tried += fmt("[%.2f rad/s: ", x_h.qd.norm()) + detail.substr(0, 90) + "] ";
+        if (evok) {
+          commit.x = std::move(c.x);
+          commit.cont = c.cont;
+          return true;
+        }
+      }
+      return false;
+    };
+    const JointVector q_h = x_h_of(cands.front()).q;
+    // The planner sees the moving obstacles swept over the look-ahead from t_h (over one check
+    // period only when x(t_h) is inside that volume): the time-indexed check of the predicted
+    // motion decides, the window steers the planner.
+    in.watch->set_window(t_h, t_h + cfg.lookahead_s);
+    if (in.plan_checker->in_collision(q_h)) in.watch->set_window(t_h, t_h + cfg.check_period_s);
+    bool ok = false;
+    // Warm start: the latest old waypoint reachable by a valid straight edge whose rest of the old
+    // path is valid, then shortcut.
+    if (path.size() >= 2 && !in.plan_checker->in_collision(q_h)) {
+      std::size_t seg = 0;
+      double best = kInf;
+      for (std::size_t i = 0; i + 1 < path.size(); ++i) {
+        const double d = segment_distance(q_h, path[i], path[i + 1]);
+        if (d < best) best = d, seg = i;
+      }
+      Path cand;
+      for (std::size_t i = path.size() - 1; i > seg && !term.expired(); --i) {
+        if (i + 1 < path.size() && !edge_ok(path[i], path[i + 1])) break;
+        if (edge_ok(q_h, path[i])) {
+          cand.push_back(q_h);
+          cand.insert(cand.end(), path.begin() + static_cast<std::ptrdiff_t>(i), path.end());
+          break;
+        }
+      }
+      if (!cand.empty()) {
+        shortcut(cand, term);
+        warm = "reconnect";
+        ok = try_path(cand);
+        if (!ok) detail = "reconnect: " + detail;
+      }
+    }
+    if (!ok && !term.expired()) {
+      // Keep time for checking the plan (controller start + rollout): as the last check took,
+      // at first a quarter of the budget.
+      const double left =
+          cfg.replan_budget_s - term.elapsed_s() -
+          std::min(0.5 * cfg.replan_budget_s,
+                   eval_wall_s > 0 ? 1.2 * eval_wall_s : 0.25 * cfg.replan_budget_s);
+      PlanResult p = in.planner->plan({q_h, in.goal, in.plan_checker, in.limits,
+                                       in.seed + static_cast<std::uint64_t>(attempts++)},
+                                      Termination(left));
+      const std::string before = detail;
+      warm = "planner";
+      if (p.status == PlanStatus::kSolved && p.path.size() >= 2) {
+        ok = try_path(p.path);
+        if (!ok) detail = "planner: " + detail;
+      } else {
+        detail = std::string("planner: ") + to_string(p.status) +
+                 (p.message.empty() ? "" : ": " + p.message);
+      }
+      if (!before.empty()) detail = before + "; " + detail;
+    }
+    if (!ok) {
+      // The fallback: the candidate that brakes soonest (the loop's choice before this change).
+      commit.x = std::move(cands.back().x);
+      commit.cont = cands.back().cont;
+    }
+    const double wall = since(t0);
+    if (ok && wall > cfg.replan_budget_s) {
+      ok = false;
+      detail = fmt("over budget (%.3f s wall > %.3f s)", wall, cfg.replan_budget_s);
+    } else if (ok) {
+      detail = std::string("solved, takes over at t_h") +
+               (warm == "reconnect" ? " (old path reconnected)" : "");
+    } else if (term.expired() && detail.empty()) {
+      detail = "no plan within the budget";
+    }
+    if (warm.empty()) warm = "none";
+    if (!tried.empty()) detail += "; handovers refused: " + tried;
+    commit.accepted = ok;
+    ++r.replans;
+    ++r.replans_moving;
+    r.plan_times_s.push_back(wall);
+    moving_failures = ok ? 0 : moving_failures + 1;
+    const JointState& x_h = commit.x[static_cast<std::size_t>(h)];
+    Event e;
+    e.t_s = t, e.kind = "replan", e.detail = detail, e.duration_s = wall, e.ok = ok;
+    e.reason = why;
+    e.from_state = at_rest(x_h) ? "rest" : "moving";
+    e.warm_start = warm;
+    e.handover_t_s = t_h;
+    e.handover_speed_rad_s = x_h.qd.norm();
+    r.events.push_back(std::move(e));
     return true;
   };
 
@@ -416,6 +674,8 @@ LoopResult run(const LoopInput& in, Trajectory& trajectory) {
   // replan budget and the look-ahead; the shortest clear one, else the one hit latest.
   Move escape_move;
   long escape_k0 = 0;
+  double escape_until = 0.0;
+  bool escape_warned = false;
   auto escape = [&](double t, const JointState& x, double hit_rest, bool padded_start,
                     std::string& why) {
     std::vector<JointVector> targets;
@@ -517,7 +777,13 @@ LoopResult run(const LoopInput& in, Trajectory& trajectory) {
       try {
         if (in.update_scene(t)) {
           event(t, "scene_update", "the static scene changed", since(t0), true);
-          if (mode == Mode::kTracking) {
+          if (mode == Mode::kCommitted) {
+            // The committed motion and the new plan were checked on the old scene: brake.
+            event(t, "blocked", "the static scene changed during a replan from the moving state",
+                  since(t0), false);
+            last_reason = "the static scene changed";
+            mode = Mode::kBraking;
+          } else if (mode == Mode::kTracking) {
             std::string bodies;
             const auto j = static_cast<std::size_t>(std::clamp(
                 std::lround((t - pred.t0) / dt), 0L, static_cast<long>(pred.x.size()) - 1));
@@ -528,6 +794,7 @@ LoopResult run(const LoopInput& in, Trajectory& trajectory) {
                   fmt("the updated scene is in the predicted motion at t = %.3f s: ", hit) + bodies,
                   since(t0), false);
               mode = Mode::kBraking;
+              last_reason = "the updated scene is in the predicted motion";
             }
           } else if (mode == Mode::kHolding) {
             mode = Mode::kStopped;  // planned on the old scene: plan again
@@ -538,7 +805,8 @@ LoopResult run(const LoopInput& in, Trajectory& trajectory) {
         stream_broken = true;
         stream_error = e.what();
         event(t, "stream_failed", stream_error, since(t0), false);
-        if (mode == Mode::kTracking || mode == Mode::kHolding) mode = Mode::kBraking;
+        if (mode == Mode::kTracking || mode == Mode::kHolding || mode == Mode::kCommitted)
+          mode = Mode::kBraking;
       }
     }
     if (stream_broken && mode == Mode::kStopped) break;  // at rest: stop safely
@@ -564,6 +832,9 @@ LoopResult run(const LoopInput& in, Trajectory& trajectory) {
         if (go) {
           ++r.escapes;
           escape_k0 = k;
+          escape_warned = false;
+          escape_until = t + static_cast<double>(escape_move.jerk.size()) * dt +
+                         cfg.replan_budget_s + cfg.lookahead_s;
           mode = Mode::kEscaping;
           moved = true;
         }
@@ -603,6 +874,14 @@ LoopResult run(const LoopInput& in, Trajectory& trajectory) {
       event(t, planned_once ? "replan" : "plan",
             std::string(to_string(p.status)) + (p.message.empty() ? "" : ": " + p.message), wall,
             ok);
+      if (planned_once) {
+        Event& e = r.events.back();
+        e.reason = last_reason;
+        e.from_state = "rest";
+        e.warm_start = "planner";
+        e.handover_t_s = t + cfg.replan_budget_s;
+        e.handover_speed_rad_s = 0.0;
+      }
       if (ok) {
         path = std::move(p.path);
         path.front() = x.q;
@@ -644,6 +923,7 @@ LoopResult run(const LoopInput& in, Trajectory& trajectory) {
           t_started = t;  // controllers count time from their start()
           mode = Mode::kTracking;
           force_check = true;
+          moving_failures = 0;
         }
       } catch (const TaskError& e) {
         event(t, "controller_refused", e.what(), 0.0, false);
@@ -651,15 +931,76 @@ LoopResult run(const LoopInput& in, Trajectory& trajectory) {
         next_plan_t = t + cfg.retry_period_s;
       }
     }
+    if (mode == Mode::kCommitted && k - commit.k0 == commit.handover) {
+      // The handover time t_h: the new plan takes over from exactly the committed state x(t_h).
+      const JointState& xh = commit.x[static_cast<std::size_t>(commit.handover)];
+      if (commit.accepted) {
+        const double jump = max_jump(x, xh);
+        Event e;
+        e.t_s = t, e.kind = "handover", e.ok = false;
+        e.handover_t_s = t;
+        e.handover_speed_rad_s = x.qd.norm();
+        e.handover_jump = jump;
+        e.from_state = at_rest(xh) ? "rest" : "moving";
+        if (jump <= 1e-9) {
+          try {
+            in.controller->start({xh, commit.path, in.limits, dt});
+            path = commit.path;
+            t_started = t;
+            mode = Mode::kTracking;
+            force_check = true;
+            moved = true;
+            ++r.handovers_moving;
+            e.ok = true;
+            e.detail =
+                fmt("the new plan takes over at %.3f rad/s (state jump %.2g)", x.qd.norm(), jump);
+          } catch (const TaskError& err) {
+            e.detail = std::string("controller refused: ") + err.what();
+          }
+        } else {
+          e.detail = fmt("the arm is not at the committed state (jump %.3g): not taken over", jump);
+        }
+        r.events.push_back(std::move(e));
+      }
+      if (mode == Mode::kCommitted) {
+        // Not taken over: go on with the committed motion (tracking the old path while it still
+        // does, the decision re-checks it), else brake to rest and replan there.
+        pred = std::move(commit.old_pred);
+        pred.finished = true;  // the shadow now holds another task; the prediction is complete
+        if (commit.handover < commit.cont) {
+          mode = Mode::kTracking;
+          force_check = true;
+        } else {
+          mode = Mode::kBraking;
+        }
+      }
+    }
     if (mode == Mode::kTracking && (force_check || k % check_stride == 0)) {
       force_check = false;
       std::string why;
       const auto t0 = Clock::now();
-      const bool go_on = decide(t, x, why);
-      if (!go_on) {
+      long j = 0;
+      double hit_c = kInf;
+      const Decision d = decide(t, x, why, j, hit_c);
+      const bool go_on =
+          d == Decision::kClear || d == Decision::kFallback || d == Decision::kUnclear;
+      if ((d == Decision::kFallback || d == Decision::kBrakeClear) && cfg.moving_replan &&
+          moving_failures < 3) {
+        if (d == Decision::kBrakeClear) event(t, "blocked", why, since(t0), false);
+        if (moving_replan(k, t, x, j, hit_c, why)) {
+          mode = Mode::kCommitted;
+          warned = false;
+        } else if (d == Decision::kBrakeClear) {
+          mode = Mode::kBraking;
+          last_reason = why;
+        }
+      } else if (!go_on) {
         event(t, "blocked", why, since(t0), false);
         mode = Mode::kBraking;
+        last_reason = why;
         warned = false;
+      } else if (d == Decision::kFallback) {
+        warned = false;  // continuing: a clear fallback exists; the next check re-decides
       } else if (!why.empty() && !warned) {
         event(t, "unclear", why, since(t0), false);
         warned = true;
@@ -667,7 +1008,10 @@ LoopResult run(const LoopInput& in, Trajectory& trajectory) {
         warned = false;
       }
     }
-    if (mode == Mode::kTracking) {
+    // The committed motion of a moving replan tracks the old path for its first `cont` steps.
+    bool controlled =
+        mode == Mode::kTracking || (mode == Mode::kCommitted && k - commit.k0 < commit.cont);
+    if (controlled) {
       const auto t0 = Clock::now();
       const ControlStatus st = in.controller->step(t - t_started, x, cmd);
       const double step_time = since(t0);
@@ -682,6 +1026,42 @@ LoopResult run(const LoopInput& in, Trajectory& trajectory) {
       if (st == ControlStatus::kFailed) {
         event(t, "controller_failed", in.controller->message(), 0.0, false);
         mode = Mode::kBraking;
+        last_reason = "the controller failed";
+        controlled = false;
+      }
+    }
+    if (mode == Mode::kEscaping && k > escape_k0 && k % check_stride == 0) {
+      // Re-check the rest of the escape (time-indexed, and the static scene unpadded: a streamed
+      // scene may have changed); no longer clear -> brake, unless braking is hit earlier.
+      const auto i0 = static_cast<std::size_t>(k - escape_k0);
+      if (i0 < escape_move.q.size()) {
+        const auto t0 = Clock::now();
+        TimedMotion mo(res);
+        for (std::size_t s = i0; s < escape_move.q.size(); ++s)
+          mo.add(t + static_cast<double>(s - i0) * dt, escape_move.q[s]);
+        const double hit = brake_hit(mo, t, escape_until);
+        if (std::isfinite(hit)) {
+          TimedMotion br(0.5 * res);
+          br.add(t, x.q);
+          add_brake(x, t, limits, dt, br);
+          const double hit_b = brake_hit(br, t, escape_until);
+          if (hit_b > hit) {
+            event(t, "blocked",
+                  fmt("the escape motion is no longer clear (contact at t = %.3f s): braking (",
+                      hit) +
+                      (std::isfinite(hit_b) ? fmt("hit at t = %.3f s)", hit_b) : "clear)"),
+                  since(t0), false);
+            last_reason = "the escape motion was no longer clear";
+            mode = Mode::kBraking;
+          } else if (!escape_warned) {
+            event(t, "unclear",
+                  fmt("the escape motion is no longer clear (contact at t = %.3f s), braking is "
+                      "hit earlier: continuing",
+                      hit),
+                  since(t0), false);
+            escape_warned = true;
+          }
+        }
       }
     }
     if (mode == Mode::kEscaping) {
@@ -696,7 +1076,7 @@ LoopResult run(const LoopInput& in, Trajectory& trajectory) {
           next_plan_t = t;
         }
       }
-    } else if (mode != Mode::kTracking) {
+    } else if (!controlled) {
       brake_command(x, limits, dt, cmd);
       if (mode == Mode::kBraking && at_rest(x)) {
         event(t, "stopped", "at rest, replanning", 0.0, true);

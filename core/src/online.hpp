@@ -2,6 +2,7 @@
 // Internal to the core: the online loop for scenes with moving obstacles (see docs/online.md).
 // Times are simulated seconds since the start of execution; obstacles follow Scene::poses_at(t).
 #include <functional>
+#include <limits>
 #include <memory>
 #include <string>
 #include <vector>
@@ -28,6 +29,10 @@ struct Settings {
   /// against the obstacles over [t + tau - e, t + tau + e], e = timing_margin * tau [s/s].
   double timing_margin = 0.05;
   double escape_budget_s = 0.05;  ///< the search for an escape motion; the arm holds meanwhile
+  /// When the predicted rest of the motion becomes invalid while a clear fallback exists, plan
+  /// from the state x(t + replan_budget_s) of that committed fallback (hand over while moving)
+  /// instead of braking to rest first.
+  bool moving_replan = true;
 };
 
 /// Copies of a checker with the obstacles at their poses at sample times over a window
@@ -140,10 +145,19 @@ class CombinedChecker final : public CollisionChecker {
 /// One recorded event of the online loop.
 struct Event {
   double t_s = 0.0;
-  std::string kind;         ///< plan, blocked, stopped, controller_failed, safe_stop
-  std::string detail;       ///< reason / result
+  std::string kind;         ///< plan, replan, handover, blocked, stopped, escape, safe_stop, ...
+  std::string detail;       ///< result
   double duration_s = 0.0;  ///< wall time of a plan/replan
   bool ok = true;
+  // Replans only (empty / NaN otherwise):
+  std::string reason;      ///< why the replan started
+  std::string from_state;  ///< "moving" (planned from the committed motion's x(t_h)) or "rest"
+  std::string warm_start;  ///< "reconnect" (old path reconnected + shortcut) or "planner"
+  double handover_t_s = std::numeric_limits<double>::quiet_NaN();  ///< when the plan takes over
+  double handover_speed_rad_s = std::numeric_limits<double>::quiet_NaN();  ///< |qd(t_h)|
+  /// handover events: max |x - x(t_h)| over q, qd, qdd between the arm and the state the new
+  /// controller was started from (0 = exactly continuous)
+  double handover_jump = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct LoopInput {
@@ -177,8 +191,10 @@ struct LoopResult {
   std::vector<double> step_times_s;
   double controller_time_s = 0.0;
   std::vector<Event> events;
-  int replans = 0;  ///< plans after the first
-  int escapes = 0;  ///< escape motions executed (the rest pose was about to be hit)
+  int replans = 0;           ///< plans after the first
+  int escapes = 0;           ///< escape motions executed (the rest pose was about to be hit)
+  int replans_moving = 0;    ///< replans from the moving state (attempted)
+  int handovers_moving = 0;  ///< of which taken over at t_h
   std::vector<double> plan_times_s;
   bool safe_stop = false;  ///< ended at rest without a valid plan
   double first_plan_time_s = 0.0;

@@ -237,10 +237,10 @@ Setup read_setup(const ConfigNode& config, const RunOptions* options) {
         "narrow_phase", ConfigNode::make_scalar("fcl", config.mark(), path + ".narrow_phase"));
   }
   if (const ConfigNode* o = config.find("online")) {
-    o->require_keys_in(
-        {"lookahead_s", "check_period_s", "check_resolution_rad", "replan_budget_s",
-         "retry_period_s", "safety_margin_m", "stop_policy", "timing_margin", "escape_budget_s"},
-        "'online'");
+    o->require_keys_in({"lookahead_s", "check_period_s", "check_resolution_rad", "replan_budget_s",
+                        "retry_period_s", "safety_margin_m", "stop_policy", "timing_margin",
+                        "escape_budget_s", "moving_replan"},
+                       "'online'");
     auto positive = [&](const char* key, double& out, double max) {
       if (const ConfigNode* v = o->find(key)) {
         out = v->as_double();
@@ -263,6 +263,14 @@ Setup read_setup(const ConfigNode& config, const RunOptions* options) {
       s.online.safety_margin_m = v->as_double();
       if (!(s.online.safety_margin_m >= 0) || s.online.safety_margin_m > 0.5)
         v->fail("safety_margin_m must be in [0, 0.5]");
+    }
+    if (const ConfigNode* v = o->find("moving_replan")) {
+      const std::string b = v->scalar();
+      if (b != "true" && b != "false")
+        v->fail(
+            "moving_replan must be true or false (replan from the moving state, or only at "
+            "rest)");
+      s.online.moving_replan = b == "true";
     }
     if (const ConfigNode* v = o->find("stop_policy")) {
       s.online.stop_policy = v->scalar();
@@ -705,15 +713,28 @@ RunOutcome run_pipeline(const ConfigNode& config, const RunOptions& options) {
     nlohmann::json ev = nlohmann::json::array();
     std::vector<double> replan_times;
     for (const auto& e : lr.events) {
-      ev.push_back({{"t_s", e.t_s},
-                    {"kind", e.kind},
-                    {"detail", e.detail},
-                    {"duration_s", e.duration_s},
-                    {"ok", e.ok}});
+      nlohmann::json j = {{"t_s", e.t_s},
+                          {"kind", e.kind},
+                          {"detail", e.detail},
+                          {"duration_s", e.duration_s},
+                          {"ok", e.ok}};
+      if (!e.reason.empty()) j["reason"] = e.reason;
+      if (!e.from_state.empty()) j["from_state"] = e.from_state;
+      if (!e.warm_start.empty()) j["warm_start"] = e.warm_start;
+      if (std::isfinite(e.handover_t_s)) j["handover_t_s"] = e.handover_t_s;
+      if (std::isfinite(e.handover_speed_rad_s))
+        j["speed_at_handover_rad_s"] = e.handover_speed_rad_s;
+      if (std::isfinite(e.handover_jump)) j["handover_jump"] = e.handover_jump;
+      ev.push_back(std::move(j));
       if (e.kind == "replan") replan_times.push_back(e.duration_s);
     }
+    const int replans_rest = lr.replans - lr.replans_moving;
     m["planning_time_s"] = lr.first_plan_time_s;
     m["online"] = {{"replans", lr.replans},
+                   {"replans_moving", lr.replans_moving},
+                   {"replans_rest", replans_rest},
+                   {"handovers_moving", lr.handovers_moving},
+                   {"moving_replan", s.online.moving_replan},
                    {"escapes", lr.escapes},
                    {"blocked", std::count_if(lr.events.begin(), lr.events.end(),
                                              [](const auto& e) { return e.kind == "blocked"; })},
@@ -729,10 +750,18 @@ RunOutcome run_pipeline(const ConfigNode& config, const RunOptions& options) {
     if (!options.out_dir.empty()) {
       fs::create_directories(options.out_dir);
       std::ofstream csv(options.out_dir / "events.csv");
-      csv << "t_s,kind,ok,duration_s,detail\n";
+      csv << "t_s,kind,ok,duration_s,detail,reason,from_state,warm_start,handover_t_s,"
+             "speed_at_handover_rad_s,handover_jump\n";
+      auto opt = [](double v) {
+        std::ostringstream o;
+        if (std::isfinite(v)) o << v;
+        return o.str();
+      };
       for (const auto& e : lr.events)
         csv << e.t_s << "," << e.kind << "," << (e.ok ? 1 : 0) << "," << e.duration_s << ",\""
-            << e.detail << "\"\n";
+            << e.detail << "\",\"" << e.reason << "\"," << e.from_state << "," << e.warm_start
+            << "," << opt(e.handover_t_s) << "," << opt(e.handover_speed_rad_s) << ","
+            << opt(e.handover_jump) << "\n";
     }
     const ControlStatus status = lr.status;
     const long settle_steps = status == ControlStatus::kFinished ? settle(lr.steps) : 0;

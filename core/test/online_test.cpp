@@ -3,18 +3,26 @@
 #include "../src/online.hpp"
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include <gtest/gtest.h>
 
 #include <recede/collision.hpp>
 #include <recede/config.hpp>
+#include <recede/controller.hpp>
 #include <recede/error.hpp>
 #include <recede/joint_limits.hpp>
+#include <recede/planner.hpp>
 #include <recede/scene.hpp>
+#include <recede/simulator.hpp>
+#include <recede/trajectory.hpp>
+#include <recede/triple_integrator.hpp>
 
 namespace recede {
 namespace {
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
 
 std::vector<Obstacle> parse(const std::string& yaml) {
   return parse_obstacles(parse_yaml(yaml, "<test>"));
@@ -214,6 +222,181 @@ TEST(OnlineTimedCheck, TimingMarginGrowsWithTimeAhead) {
   // With 0.3 s of timing error per second ahead, the arm may be there until 0.675 + 0.2 s.
   online::TimedChecker margin(base, crossing_scene(), 0.01, 0.3);
   EXPECT_TRUE(std::isfinite(margin.first_hit(m, 0.0, 2.0)));
+}
+
+// ---------------------------------------------------------------------------------------------
+// Replanning from the moving state, on a toy world: the point robot of PointChecker (q = x, y),
+// a triple integrator, a controller that steers to the path's waypoints in turn (poles at -p,
+// jerk clamped), a planner that goes straight or around one via point (instant: the budget is
+// never the question here). A sphere slides onto the straight path at y = 0.3 and stays.
+
+class ToyTriple final : public Simulator {
+ public:
+  void reset(const JointState& x0, double t0_s) override { x_ = x0, t_ = t0_s; }
+  void step(const Command& c, double dt_s) override {
+    integrate_linear_jerk(x_, c.jerk_begin, c.jerk_end, dt_s);
+    t_ += dt_s;
+    jerk_ = c.jerk_end;
+  }
+  const JointState& state() const override { return x_; }
+  double time_s() const override { return t_; }
+  const std::vector<SimEvent>& events() const override { return events_; }
+  JointVector applied_jerk() const override { return jerk_; }
+
+ private:
+  JointState x_;
+  double t_ = 0;
+  JointVector jerk_;
+  std::vector<SimEvent> events_;
+};
+
+class WaypointController final : public Controller {
+ public:
+  void start(const ControlTask& task) override {
+    if (task.path.size() < 2) throw TaskError("toy: a path needs two waypoints");
+    path_ = task.path;
+    jerk_max_ = task.limits->jerk();
+    dt_ = task.control_period_s;
+    i_ = 1;
+  }
+  ControlStatus step(double, const JointState& x, Command& out) noexcept override {
+    if (i_ + 1 < path_.size() && (path_[i_] - x.q).norm() < 0.05) ++i_;
+    const JointVector e = path_[i_] - x.q;
+    const bool last = i_ + 1 == path_.size();
+    JointVector jerk = kP * kP * kP * e - 3 * kP * kP * x.qd - 3 * kP * x.qdd;
+    jerk = jerk.cwiseMax(-jerk_max_).cwiseMin(jerk_max_);
+    out.jerk_begin = jerk;
+    out.jerk_end = jerk;
+    JointState r = x;
+    integrate_linear_jerk(r, jerk, jerk, dt_);
+    out.q_ref = r.q, out.qd_ref = r.qd, out.qdd_ref = r.qdd;
+    if (last && e.norm() < 1e-4 && x.qd.norm() < 1e-3 && x.qdd.norm() < 1e-2)
+      return ControlStatus::kFinished;
+    return ControlStatus::kRunning;
+  }
+
+ private:
+  static constexpr double kP = 2.5;
+  Path path_;
+  JointVector jerk_max_;
+  double dt_ = 1e-3;
+  std::size_t i_ = 1;
+};
+
+class ViaPlanner final : public Planner {
+ public:
+  int calls = 0;
+  PlanResult plan(const PlanningProblem& p, const Termination&) override {
+    ++calls;
+    PlanResult r;
+    if (p.checker->in_collision(p.start)) {
+      r.status = PlanStatus::kInvalidStart;
+      return r;
+    }
+    if (p.checker->motion_valid(p.start, p.goal, 0.005)) {
+      r.status = PlanStatus::kSolved;
+      r.path = {p.start, p.goal};
+      return r;
+    }
+    for (const double vx : {0.6, -0.6}) {
+      JointVector via(2);
+      via << vx, 0.3;
+      if (p.checker->motion_valid(p.start, via, 0.005) &&
+          p.checker->motion_valid(via, p.goal, 0.005)) {
+        r.status = PlanStatus::kSolved;
+        r.path = {p.start, via, p.goal};
+        return r;
+      }
+    }
+    r.status = PlanStatus::kTimeout;
+    return r;
+  }
+};
+
+TEST(OnlineMovingReplan, HandsOverFromTheMovingStateContinuouslyAndReachesTheGoal) {
+  const Scene scene(parse(R"(
+- name: slider
+  type: sphere
+  radius: 0.1
+  waypoints:
+    - {t_s: 0.0, position: [1.5, 0.3, 0]}
+    - {t_s: 0.8, position: [1.5, 0.3, 0]}
+    - {t_s: 1.4, position: [0.0, 0.3, 0]}
+)"));
+  const int n = 2;
+  const JointLimits limits(JointVector::Constant(n, -3), JointVector::Constant(n, 3),
+                           JointVector::Constant(n, 2), JointVector::Constant(n, 10),
+                           JointVector::Constant(n, 100));
+  const PointChecker moving_base(1), empty(0);
+  online::SweptChecker watch(moving_base, scene, 0.01);
+  online::TimedChecker timed(moving_base, scene, 0.01, 0.05);
+  PointChecker static_checker(0), exact_checker(0);
+  online::CombinedChecker plan_checker(empty.clone(), watch);
+  ViaPlanner planner;
+  WaypointController controller, shadow;
+  ToyTriple sim;
+  online::LoopInput in;
+  in.planner = &planner;
+  in.controller = &controller;
+  in.shadow = &shadow;
+  in.simulator = &sim;
+  in.plan_checker = &plan_checker;
+  in.static_checker = &static_checker;
+  in.exact_checker = &exact_checker;
+  in.watch = &watch;
+  in.timed = &timed;
+  in.limits = &limits;
+  in.start = JointVector::Zero(n);
+  in.start << 0.0, -1.0;
+  in.goal = JointVector::Zero(n);
+  in.goal << 0.0, 1.0;
+  in.control_period_s = 1e-3;
+  in.max_steps = 15000;
+  in.first_plan_budget_s = 1.0;
+  in.settings.lookahead_s = 1.0;
+  in.settings.replan_budget_s = 0.2;
+  in.settings.retry_period_s = 0.2;
+  sim.reset(JointState::at_rest(in.start), 0.0);
+  Trajectory traj;
+  const online::LoopResult r = online::run(in, traj);
+
+  std::string log;
+  for (const auto& e : r.events)
+    log += std::to_string(e.t_s) + " " + e.kind + " " + e.detail + " | " + e.reason + "\n";
+  ASSERT_EQ(r.status, ControlStatus::kFinished) << r.message << "\n" << log;
+  EXPECT_NEAR((traj.back().q - in.goal).norm(), 0.0, 1e-3);
+  // A replan from the moving state was accepted and taken over while moving.
+  ASSERT_GE(r.replans_moving, 1) << log;
+  ASSERT_GE(r.handovers_moving, 1) << log;
+  const online::Event* handover = nullptr;
+  for (const auto& e : r.events)
+    if (e.kind == "handover" && e.ok) handover = &e;
+  ASSERT_NE(handover, nullptr);
+  EXPECT_EQ(handover->from_state, "moving");
+  EXPECT_GT(handover->handover_speed_rad_s, 0.1);
+  // State-continuous: the new controller started from exactly the arm's state, and the executed
+  // samples around t_h follow the triple integrator with the commanded jerk (no jump).
+  EXPECT_LE(handover->handover_jump, 1e-9);
+  const auto kh = static_cast<std::size_t>(std::lround(handover->t_s / in.control_period_s));
+  ASSERT_LT(kh + 5, traj.size());
+  ASSERT_NEAR(traj[kh].t_s, handover->t_s, 1e-9);
+  for (std::size_t k = kh - 5; k < kh + 5; ++k) {
+    JointState x{traj[k].q, traj[k].qd, traj[k].qdd};
+    integrate_linear_jerk(x, traj[k].jerk, traj[k].jerk, in.control_period_s);
+    EXPECT_LE((x.q - traj[k + 1].q).cwiseAbs().maxCoeff(), 1e-12) << k;
+    EXPECT_LE((x.qd - traj[k + 1].qd).cwiseAbs().maxCoeff(), 1e-12) << k;
+    EXPECT_LE((x.qdd - traj[k + 1].qdd).cwiseAbs().maxCoeff(), 1e-12) << k;
+    EXPECT_LE(traj[k].jerk.cwiseAbs().maxCoeff(), 100 * (1 + 1e-12)) << k;
+  }
+  // Independent check: every executed sample against the sphere where it was at that time.
+  double clearance = kInfinity;
+  for (const auto& s : traj) {
+    const Eigen::Vector3d p = scene.poses_at(s.t_s).front().p;
+    clearance = std::min(clearance, (p - Eigen::Vector3d(s.q[0], s.q[1], 0)).norm() - 0.1);
+  }
+  EXPECT_GT(clearance, 0.0);
+  // The moving replan went through the planner (the straight line is blocked for good).
+  EXPECT_GE(planner.calls, 2);
 }
 
 }  // namespace
