@@ -281,6 +281,10 @@ struct Row {
   bool success = false, collision_free = false;
   double exec_s = std::nan(""), length = std::nan(""), plan_control_s = std::nan("");
   double solve_med = std::nan(""), solve_p99 = std::nan(""), clearance = std::nan("");
+  /// refinement (mpc.convex_regions): faces added, check/cut rounds, wall time, the largest
+  /// estimated collision fraction of the chain's regions after it
+  double cuts = std::nan(""), refine_iterations = std::nan(""), refine_s = std::nan("");
+  double fraction = std::nan("");
   std::string message;
 };
 
@@ -306,6 +310,10 @@ Row run_one(const ConfigNode& cfg, const fs::path& out, const std::string& probl
       const std::string msg = m["controller"].value("message", "");
       row.solve_med = parse_after(msg, "solve_time_median_s=");
       row.solve_p99 = parse_after(msg, "solve_time_p99_s=");
+      row.cuts = parse_after(msg, "refine_cuts=");
+      row.refine_iterations = parse_after(msg, "refine_iterations=");
+      row.refine_s = parse_after(msg, "refine_time_s=");
+      row.fraction = parse_after(msg, "chain_collision_fraction_max=");
       if (!std::isfinite(row.solve_med)) {  // other controllers: per control step
         row.solve_med = json_num(m["controller"], "step_time_median_s");
         row.solve_p99 = json_num(m["controller"], "step_time_p99_s");
@@ -314,6 +322,13 @@ Row run_one(const ConfigNode& cfg, const fs::path& out, const std::string& probl
     row.length = executed_length(out / "trajectory.csv", dof);
   } catch (const Error& e) {
     row.message = e.what();
+  }
+  if (!std::isfinite(row.cuts)) {  // a refusal names its cuts: "refinement failed (..., N cuts"
+    const auto p = row.message.find("refinement failed (");
+    if (p != std::string::npos) {
+      const auto c = row.message.find(", ", p);
+      if (c != std::string::npos) row.cuts = std::atof(row.message.c_str() + c + 2);
+    }
   }
   return row;
 }
@@ -434,7 +449,8 @@ int experiment_command(const RegionsArgs& a) {
   std::ofstream csv(out / "results.csv");
   csv << "problem,family,method,regions,region_time_s,coverage,connected,success,collision_free,"
          "execution_time_s,path_length_rad,plan_control_time_s,solve_median_s,solve_p99_s,"
-         "min_clearance_m,message\n";
+         "min_clearance_m,refine_cuts,refine_iterations,refine_time_s,chain_collision_fraction_est,"
+         "message\n";
   for (const Row& r : rows) {
     std::string msg = r.message;
     for (char& ch : msg)
@@ -443,13 +459,16 @@ int experiment_command(const RegionsArgs& a) {
         << num(r.region_time_s, 6) << "," << num(r.coverage, 6) << "," << r.connected << ","
         << r.success << "," << r.collision_free << "," << num(r.exec_s, 6) << ","
         << num(r.length, 6) << "," << num(r.plan_control_s, 6) << "," << num(r.solve_med, 6) << ","
-        << num(r.solve_p99, 6) << "," << num(r.clearance, 6) << ",\"" << msg << "\"\n";
+        << num(r.solve_p99, 6) << "," << num(r.clearance, 6) << "," << num(r.cuts, 6) << ","
+        << num(r.refine_iterations, 6) << "," << num(r.refine_s, 6) << "," << num(r.fraction, 6)
+        << ",\"" << msg << "\"\n";
   }
   // results.md
   std::ofstream md(out / "results.md");
   md << "| problem | method | regions | region time [s] | coverage | success | collision-free "
         "| execution [s] | path [rad] | plan+control [s] | solve median / p99 [ms] | min "
-        "clearance [mm] |\n|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+        "clearance [mm] | cuts / rounds | refine [s] | est. collision fraction |\n"
+        "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const Row& r : rows)
     md << "| " << r.problem << " | " << r.method << " | "
        << (r.method.rfind("regions", 0) == 0 ? std::to_string(r.regions) : "-") << " | "
@@ -457,7 +476,9 @@ int experiment_command(const RegionsArgs& a) {
        << (r.success ? "yes" : "no") << " | " << (r.collision_free ? "yes" : "no") << " | "
        << num(r.exec_s, 3) << " | " << num(r.length, 3) << " | " << num(r.plan_control_s, 3)
        << " | " << num(1e3 * r.solve_med, 3) << " / " << num(1e3 * r.solve_p99, 3) << " | "
-       << num(1e3 * r.clearance, 3) << " |\n";
+       << num(1e3 * r.clearance, 3) << " | " << num(r.cuts, 3) << " / "
+       << num(r.refine_iterations, 3) << " | " << num(r.refine_s, 3) << " | " << num(r.fraction, 3)
+       << " |\n";
   // per family and method
   md << "\n| family | method | problems | solved | regions (mean) | region time (mean) [s] | "
         "coverage (mean) |\n|---|---|---|---|---|---|---|\n";

@@ -22,7 +22,7 @@ regions:
   interior_margin_rad: 0.01
   seed_path_planner: ompl.RRTConnect
   seed_path_step_rad: 0.2
-  seed_path_time_s: 10.0
+  seed_path_time_s: 30.0
 convex: {horizon: 20, recalc_period_s: 0.02, admm_eps: 1.0e-5, max_time_attempts: 2}
 baseline: true
 problems:

@@ -1,6 +1,6 @@
 # Convex regions of joint space (IRIS-ZO-style growth, coverage, YAML files, region graph) and the
 # controller mpc.convex_regions (jerk-model MPC with region constraints, ADMM).
-add_library(recede_regions STATIC src/polytope.cpp src/iris.cpp src/region_graph.cpp)
+add_library(recede_regions STATIC src/polytope.cpp src/iris.cpp src/region_graph.cpp src/refine.cpp)
 target_include_directories(recede_regions PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(recede_regions PUBLIC recede_core PRIVATE recede_qp recede_warnings)
 set_target_properties(recede_regions PROPERTIES POSITION_INDEPENDENT_CODE ON)

@@ -14,6 +14,7 @@
 #include <recede/mpc/ipm_qp.hpp>
 #include <recede/mpc/jerk_qp.hpp>
 #include <recede/mpc/qp_io.hpp>
+#include <recede/regions/refine.hpp>
 #include <recede/regions/region_graph.hpp>
 #include <recede/triple_integrator.hpp>
 
@@ -54,6 +55,7 @@ struct ConvexRegionMpc::Impl {
   int n = 0, horizon = 0;
   double dt = 1e-3;
   JointVector goal;
+  JointVector goal_qp;  // the goal moved goal_limit_margin_rad inside the position limits
   JointState start_state;
   bool started = false;
   RegionChain chain;
@@ -83,6 +85,31 @@ struct ConvexRegionMpc::Impl {
   PluginPtr<CollisionChecker> checker;
   int collision_stride = 5;
   bool collided = false;
+  // refinement (start()): the last collision found by a check and what the cut may use
+  std::unique_ptr<RegionGraph> graph;
+  RefineStats rstats;
+  Eigen::VectorXd hit_q;  // the first collision of the last check
+  double hit_t = 0.0;
+  bool hit_in_plan = false;
+  // every colliding stretch of the last check (its first colliding configuration and time), so
+  // one simulation yields all the cuts it can (at most kMaxHits)
+  std::vector<std::pair<Eigen::VectorXd, double>> hits;
+  bool in_hit = false;
+  static constexpr std::size_t kMaxHits = 24;
+  std::vector<Eigen::VectorXd> trace;       // checked free configurations of the last check
+  std::vector<Eigen::VectorXd> plan_knots;  // the first plan's knot positions (free up to hit)
+  std::vector<double> plan_knot_t;
+  long plan_checks = 0;
+  std::string refine_text;
+  double chain_fraction_max = std::nan("");
+  // limit rows between knots: (interval, tau, joint, 1 = velocity / 2 = acceleration)
+  struct LimRow {
+    int iota;
+    double tau;
+    int j;
+    int kind;
+  };
+  std::vector<LimRow> lim_rows;
 
   // per solve scratch
   std::vector<int> assign;
@@ -130,6 +157,88 @@ struct ConvexRegionMpc::Impl {
     t[count++] = {form.input_index(iota, j), t3 / 6.0 - t4 / 24.0};
     t[count++] = {form.input_index(iota + 1, j), t4 / 24.0};
     return constant;
+  }
+
+  // Terms of h*qd (kind 1) or h^2*qdd (kind 2) of joint j at fraction tau of interval iota.
+  double deriv_terms(int iota, double tau, int j, int kind, Term* t, int& count) const {
+    count = 0;
+    const double h = prob.h_s;
+    double constant = 0.0;
+    if (kind == 1) {
+      if (iota == 0) {
+        constant = h * prob.x0(n + j) + tau * h * h * prob.x0(2 * n + j);
+      } else {
+        t[count++] = {form.state_index(iota, n + j), 1.0};
+        t[count++] = {form.state_index(iota, 2 * n + j), tau};
+      }
+      t[count++] = {form.input_index(iota, j), tau * tau / 2 - tau * tau * tau / 6};
+      t[count++] = {form.input_index(iota + 1, j), tau * tau * tau / 6};
+    } else {
+      if (iota == 0)
+        constant = h * h * prob.x0(2 * n + j);
+      else
+        t[count++] = {form.state_index(iota, 2 * n + j), 1.0};
+      t[count++] = {form.input_index(iota, j), tau - tau * tau / 2};
+      t[count++] = {form.input_index(iota + 1, j), tau * tau / 2};
+    }
+    return constant;
+  }
+  double eval_deriv(const Eigen::VectorXd& v, int iota, double tau, int j, int kind) const {
+    Term t[5];
+    int c = 0;
+    double s = deriv_terms(iota, tau, j, kind, t, c);
+    for (int i = 0; i < c; ++i) s += t[i].coef * v(t[i].var);
+    return s;
+  }
+  double lim_bound(int j, int kind) const {
+    const double h = prob.h_s;
+    return kind == 1 ? h * prob.qd_max(j) : h * h * prob.qdd_max(j);
+  }
+  // Adds a row at every extremum of velocity / acceleration inside an interval that exceeds its
+  // bound (exact extrema of the FOH motion: acceleration is quadratic, velocity cubic in tau).
+  bool add_limit_rows(const Eigen::VectorXd& v) {
+    bool added = false;
+    for (int iota = 0; iota < horizon; ++iota)
+      for (int j = 0; j < n; ++j) {
+        const double a0 = eval_deriv(v, iota, 0.0, j, 2);
+        const double u0 = v(form.input_index(iota, j)), u1 = v(form.input_index(iota + 1, j));
+        double taus[3] = {0.0, 0.0, 0.0};
+        int nt = 0;
+        // acceleration: d/dtau = (1 - tau) u0 + tau u1
+        if (u0 != u1) {
+          const double ts = u0 / (u0 - u1);
+          if (ts > 1e-6 && ts < 1 - 1e-6) taus[nt++] = ts;
+        }
+        for (int i = 0; i < nt; ++i) {
+          const double val = eval_deriv(v, iota, taus[i], j, 2);
+          if (std::abs(val) > lim_bound(j, 2) * (1 + 1e-7)) {
+            lim_rows.push_back({iota, taus[i], j, 2});
+            added = true;
+          }
+        }
+        // velocity: d/dtau = a0 + tau u0 + tau^2 (u1 - u0) / 2
+        nt = 0;
+        const double qa = 0.5 * (u1 - u0), qb = u0, qc = a0;
+        if (std::abs(qa) < 1e-300) {
+          if (qb != 0.0) taus[nt++] = -qc / qb;
+        } else {
+          const double disc = qb * qb - 4 * qa * qc;
+          if (disc >= 0) {
+            const double sq = std::sqrt(disc);
+            taus[nt++] = (-qb + sq) / (2 * qa);
+            taus[nt++] = (-qb - sq) / (2 * qa);
+          }
+        }
+        for (int i = 0; i < nt; ++i) {
+          if (!(taus[i] > 1e-6 && taus[i] < 1 - 1e-6)) continue;
+          const double val = eval_deriv(v, iota, taus[i], j, 1);
+          if (std::abs(val) > lim_bound(j, 1) * (1 + 1e-7)) {
+            lim_rows.push_back({iota, taus[i], j, 1});
+            added = true;
+          }
+        }
+      }
+    return added;
   }
 
   Eigen::VectorXd eval_point(const Eigen::VectorXd& v, int iota, double tau) const {
@@ -221,7 +330,7 @@ struct ConvexRegionMpc::Impl {
     double r = p.b(f) - delta;
     const int m = static_cast<int>(chain.regions.size());
     if (segment == seg) r = std::max(r, std::min(p.b(f), p.a.row(f).dot(q0)));
-    if (segment == m - 1) r = std::max(r, std::min(p.b(f), p.a.row(f).dot(goal.head(n))));
+    if (segment == m - 1) r = std::max(r, std::min(p.b(f), p.a.row(f).dot(goal_qp.head(n))));
     return r;
   }
 
@@ -249,8 +358,8 @@ struct ConvexRegionMpc::Impl {
       prob.x0(n + j) = x.qd[j];
       prob.x0(2 * n + j) = x.qdd[j];
       prob.u0(j) = last_jerk[j];
-      prob.q_min(j) = std::min({limits.lower()[j] + mg, x.q[j], goal[j]});
-      prob.q_max(j) = std::max({limits.upper()[j] - mg, x.q[j], goal[j]});
+      prob.q_min(j) = std::min({limits.lower()[j] + mg, x.q[j], goal_qp[j]});
+      prob.q_max(j) = std::max({limits.upper()[j] - mg, x.q[j], goal_qp[j]});
     }
     const Eigen::VectorXd q0 = x.q.head(n);
     if (!assign_knots(q0, k)) return false;
@@ -280,7 +389,8 @@ struct ConvexRegionMpc::Impl {
                chain.regions[static_cast<std::size_t>(points[p].segment)])])
         if (poly.b(f) - poly.a.row(f).dot(ref) < 0.3) use[p][static_cast<std::size_t>(f)] = 1;
     }
-    for (int round = 0; round < 8; ++round) {
+    lim_rows.clear();
+    for (int round = 0; round < 12; ++round) {
       trip.clear();
       for (int c = 0; c < form.qp.a.outerSize(); ++c)
         for (Eigen::SparseMatrix<double>::InnerIterator it(form.qp.a, c); it; ++it)
@@ -304,6 +414,20 @@ struct ConvexRegionMpc::Impl {
           ++row;
         }
       }
+      const int region_rows = row - m0;
+      std::vector<double> lower_lim;
+      for (const LimRow& lr : lim_rows) {
+        const double constant = deriv_terms(lr.iota, lr.tau, lr.j, lr.kind, t, cnt);
+        for (int i = 0; i < cnt; ++i) trip.emplace_back(row, t[i].var, t[i].coef);
+        double bound = lim_bound(lr.j, lr.kind);
+        if (lr.iota == 0)  // never tighter than what the measured state already forces
+          bound = std::max(
+              bound,
+              std::abs(eval_deriv(Eigen::VectorXd::Zero(nv), 0, 0.0, lr.j, lr.kind)) * (1 + 1e-9));
+        lower_lim.push_back(-bound - constant);
+        upper.push_back(bound - constant);
+        ++row;
+      }
       mpc::SparseQp qp;
       qp.p = form.qp.p;
       qp.q = form.qp.q;
@@ -314,7 +438,8 @@ struct ConvexRegionMpc::Impl {
       qp.l.head(m0) = form.qp.l;
       qp.u.head(m0) = form.qp.u;
       for (int r = m0; r < row; ++r) {
-        qp.l(r) = -mpc::kAdmmInfinity;
+        qp.l(r) = r - m0 < region_rows ? -mpc::kAdmmInfinity
+                                       : lower_lim[static_cast<std::size_t>(r - m0 - region_rows)];
         qp.u(r) = upper[static_cast<std::size_t>(r - m0)];
       }
       if (opt.qp_solver == "ipm") {
@@ -376,6 +501,7 @@ struct ConvexRegionMpc::Impl {
             added = true;
           }
       }
+      if (opt.limits_between_knots && add_limit_rows(ares.x)) added = true;
       if (!added) {
         mpc::jerk_solution_from_standard_form(form, ares.x, prob.x0, au, ax);
         for (int j = 0; j < n; ++j) {
@@ -390,7 +516,7 @@ struct ConvexRegionMpc::Impl {
         return true;
       }
     }
-    last_detail = "region constraints still violated after 8 constraint-generation rounds";
+    last_detail = "region or limit rows still violated after 12 constraint-generation rounds";
     return false;
   }
 
@@ -443,7 +569,7 @@ struct ConvexRegionMpc::Impl {
   void hold(Command& out) const {
     out.jerk_begin.setZero(n);
     out.jerk_end.setZero(n);
-    out.q_ref = goal;
+    out.q_ref = goal_qp;
     out.qd_ref.setZero(n);
     out.qdd_ref.setZero(n);
   }
@@ -485,10 +611,103 @@ struct ConvexRegionMpc::Impl {
 
   /// Closed loop on the exact kinematic model; "" when it reaches the goal within the limits,
   /// every QP solved and every sample inside the chain's regions.
+  // Dense collision check of the piecewise-linear motion q_last -> q (every
+  // check_resolution_rad); records the first configuration of every colliding stretch in `hits`
+  // (the first one also in hit_q / hit_t) and goes on. True: something in this piece collides.
+  bool dense_hit(Eigen::VectorXd& q_last, const Eigen::VectorXd& q, double t_s, bool force) {
+    const double len = (q - q_last).cwiseAbs().maxCoeff();
+    const double res = opt.check_resolution_rad;
+    if (!force && len < res) return false;
+    const int steps = std::max(1, static_cast<int>(std::ceil(len / res)));
+    bool any = false;
+    for (int i = 1; i <= steps; ++i) {
+      const Eigen::VectorXd y = q_last + (q - q_last) * (static_cast<double>(i) / steps);
+      ++plan_checks;
+      JointVector v = y;
+      if (checker.get()->in_collision(v)) {
+        any = true;
+        if (!in_hit && hits.size() < kMaxHits) {
+          if (hits.empty()) {
+            hit_q = y;
+            hit_t = t_s;
+          }
+          hits.emplace_back(y, t_s);
+        }
+        in_hit = true;
+        collided = true;
+      } else {
+        in_hit = false;
+      }
+    }
+    if (!any) trace.push_back(q);
+    q_last = q;
+    return any;
+  }
+  std::string hits_text() const {
+    return std::to_string(hits.size()) + " colliding stretch(es), the first at t = " + fmt(hit_t) +
+           " s inside region(s)" + where_text(hit_q);
+  }
+
+  std::string where_text(const Eigen::VectorXd& v) const {
+    std::string where;
+    const double tol = (opt.use_region_margin ? set.margin_rad : 0.0) + opt.region_tolerance_rad;
+    for (int r : chain.regions) {
+      const Polytope& p = set.regions[static_cast<std::size_t>(r)];
+      if (p.depth(v) >= -tol)
+        where += " " + p.name + " (collision fraction bound " + fmt(p.collision_fraction_bound) +
+                 ", depth " + fmt(p.depth(v), 3) + " rad)";
+    }
+    return where.empty() ? " none" : where;
+  }
+
+  // The first plan (open loop, 1 kHz, exact FOH integration) checked densely: "" when free.
+  std::string check_plan() {
+    plan_knots.clear();
+    plan_knot_t.clear();
+    for (int i = 0; i <= horizon; ++i) {
+      plan_knots.push_back(ax.col(i).head(n));
+      plan_knot_t.push_back(static_cast<double>(k_final) * dt * i / horizon);
+    }
+    JointState s = start_state;
+    JointVector j0(n), j1(n);
+    Eigen::VectorXd q_last = s.q.head(n);
+    for (long k = 0; k < k_final; ++k) {
+      jerk_at(k, j0);
+      jerk_at(k + 1, j1);
+      integrate_linear_jerk(s, j0, j1, dt);
+      dense_hit(q_last, s.q.head(n), (k + 1) * dt, k + 1 == k_final);
+    }
+    if (hits.empty()) return "";
+    hit_in_plan = true;
+    return "the planned motion collides: " + hits_text();
+  }
+
   std::string check(long k_f) {
     live = false;
     begin_run(k_f);
     JointState x = start_state;
+    trace.clear();
+    hits.clear();
+    in_hit = false;
+    hit_in_plan = false;
+    collided = false;
+    const bool dense = checker.get() != nullptr;
+    auto collision_first = [&](std::string why) {  // cuts before T_F retries
+      return hits.empty()
+                 ? why
+                 : "the motion collides: " + hits_text() + ": a region contains an obstacle";
+    };
+    Eigen::VectorXd q_last = x.q.head(n);
+    if (dense) {
+      JointVector v = x.q;
+      ++plan_checks;
+      if (checker.get()->in_collision(v)) {
+        hit_q = q_last;
+        collided = true;
+        return "the start is in collision";
+      }
+      trace.push_back(q_last);
+    }
     Command cmd{JointVector::Zero(n), JointVector::Zero(n), JointVector::Zero(n),
                 JointVector::Zero(n), JointVector::Zero(n)};
     for (long k = 0; k < k_f; ++k) {
@@ -496,45 +715,183 @@ struct ConvexRegionMpc::Impl {
       // a failed re-solve plays on the previous plan, which satisfies every constraint to T_F
       // (counted and reported); only "no plan at all" fails here, the rest is checked below
       if (st == ControlStatus::kFailed)
-        return "the QP at t = " + fmt(static_cast<double>(last_fail_k) * dt) + " s failed (" +
-               last_detail + ")";
+        return collision_first("the QP at t = " + fmt(static_cast<double>(last_fail_k) * dt) +
+                               " s failed (" + last_detail + ")");
+      if (k == 0 && dense) {  // the planned motion first: one QP instead of the whole loop
+        const std::string w = check_plan();
+        if (!w.empty()) return w;
+        trace.clear();
+        trace.push_back(start_state.q.head(n));
+      }
       for (int j = 0; j < n; ++j)
         if (std::max(std::abs(cmd.jerk_begin[j]), std::abs(cmd.jerk_end[j])) >
             limits.jerk()[j] * (1 + 1e-9))
-          return "jerk limit of joint " + std::to_string(j + 1) + " at t = " + fmt(k * dt) + " s";
+          return collision_first("jerk limit of joint " + std::to_string(j + 1) +
+                                 " at t = " + fmt(k * dt) + " s");
       integrate_linear_jerk(x, cmd.jerk_begin, cmd.jerk_end, dt);
       const double v = limits.worst_violation(x);
       if (!(v <= 1e-9))
-        return "a limit is exceeded (relative " + fmt(v, 3) + ") at t = " + fmt((k + 1) * dt) +
-               " s";
+        return collision_first("a limit is exceeded (relative " + fmt(v, 3) +
+                               ") at t = " + fmt((k + 1) * dt) + " s");
       if (!in_chain(x.q))
-        return "the motion leaves the chain's regions at t = " + fmt((k + 1) * dt) + " s";
-      if (checker.get() != nullptr && (k + 1) % collision_stride == 0 &&
-          checker.get()->in_collision(x.q)) {
-        std::string where;
-        const Eigen::VectorXd v = x.q.head(n);
-        for (int r : chain.regions) {
-          const Polytope& p = set.regions[static_cast<std::size_t>(r)];
-          if (p.contains(v, 1e-6))
-            where += " " + p.name + " (collision fraction bound " +
-                     fmt(p.collision_fraction_bound) + ")";
-        }
-        collided = true;
-        return "the motion collides at t = " + fmt((k + 1) * dt) + " s inside region(s)" + where +
-               ": a region contains an obstacle";
-      }
+        return collision_first("the motion leaves the chain's regions at t = " + fmt((k + 1) * dt) +
+                               " s");
+      if (dense) dense_hit(q_last, x.q.head(n), (k + 1) * dt, k + 1 == k_f);
     }
+    if (!hits.empty()) return collision_first("");
     // ADMM meets the terminal equality to its tolerance in hat units (h^2 qdd): the position and
     // velocity must be within terminal_tolerance, the acceleration within 100x that
     double term = 0.0, term_a = 0.0;
     for (int j = 0; j < n; ++j) {
-      term = std::max({term, std::abs(x.q[j] - goal[j]), std::abs(x.qd[j])});
+      term = std::max({term, std::abs(x.q[j] - goal_qp[j]), std::abs(x.qd[j])});
       term_a = std::max(term_a, std::abs(x.qdd[j]));
     }
     if (!(term <= opt.terminal_tolerance) || !(term_a <= 100 * opt.terminal_tolerance))
       return "misses the goal by " + fmt(term, 3) + " (rad, rad/s), " + fmt(term_a, 3) +
              " rad/s^2 at T_F";
     return "";
+  }
+
+  RefineOptions ropt;
+
+  void refine_fail(const std::string& what) const {
+    throw TaskError(name + ": refinement failed (" + to_string(rstats.status) + ", " +
+                    std::to_string(rstats.cuts) + " cuts, " + std::to_string(rstats.regrown) +
+                    " regions regrown, " + std::to_string(rstats.iterations) + " iterations, " +
+                    fmt(rstats.elapsed_s(), 3) + " s): " + what);
+  }
+
+  // Chain (refined at its segments when refinement is on) and what depends on it.
+  void derive_chain() {
+    const Eigen::VectorXd s0 = start_state.q.head(n), g0 = goal.head(n);
+    if (checker.get() != nullptr && opt.refine) {
+      const RefineStatus st =
+          refine_chain(*checker.get(), set, *graph, s0, g0, ropt, chain, rstats);
+      if (st == RefineStatus::kNoChain && rstats.cuts == 0)
+        throw TaskError(name + ": " + chain.message);
+      if (st != RefineStatus::kCollisionFree) refine_fail(rstats.message);
+    } else {
+      chain = graph->shortest_chain(s0, g0);
+      if (!chain.found) throw TaskError(name + ": " + chain.message);
+    }
+    active_faces.assign(set.regions.size(), {});
+    for (std::size_t r = 0; r < set.regions.size(); ++r) {
+      const Polytope& p = set.regions[r];
+      for (int f = 0; f < p.faces(); ++f) {
+        int nz = 0, jj = -1;
+        for (int j = 0; j < n; ++j)
+          if (p.a(f, j) != 0.0) {
+            ++nz;
+            jj = j;
+          }
+        const bool limit_face =
+            nz == 1 && ((p.a(f, jj) > 0 && p.b(f) >= limits.upper()[jj] - 1e-12) ||
+                        (p.a(f, jj) < 0 && p.b(f) >= -limits.lower()[jj] - 1e-12));
+        if (!limit_face) active_faces[r].push_back(f);
+      }
+    }
+    std::ostringstream cs;
+    cs.precision(6);
+    cs << "chain";
+    for (int r : chain.regions) {
+      const Polytope& p = set.regions[static_cast<std::size_t>(r)];
+      cs << " " << p.name << "(faces " << p.faces() << ", collision fraction < "
+         << (p.collision_fraction_bound >= 0 ? fmt(p.collision_fraction_bound)
+                                             : "uncertified/refined")
+         << ")";
+    }
+    cs << ", chain length " << chain.length_rad << " rad";
+    chain_text = cs.str();
+    t_stop_go = 0.0;
+    for (std::size_t i = 0; i + 1 < chain.waypoints.size(); ++i)
+      t_stop_go += sync_time(chain.waypoints[i], chain.waypoints[i + 1]);
+  }
+  std::string chain_text;
+
+  // Cuts the last collision (hit_q) out of every chain region that may hold it; false when no
+  // region could be cut (then rstats says why).
+  bool refine_at_hit() {
+    ++rstats.iterations;
+    const std::string where = (hit_in_plan ? "the planned motion" : "the closed loop") +
+                              std::string(" collides: ") + hits_text();
+    if (rstats.cuts >= opt.refine_max_cuts) {
+      rstats.status = RefineStatus::kCutLimit;
+      rstats.message = where + " (max_cuts reached)";
+      return false;
+    }
+    if (rstats.elapsed_s() >= opt.refine_time_limit_s) {
+      rstats.status = RefineStatus::kTimeLimit;
+      rstats.message = where + " (time limit reached)";
+      return false;
+    }
+    const double tol = (opt.use_region_margin ? set.margin_rad : 0.0) + opt.region_tolerance_rad;
+    const Eigen::VectorXd s0 = start_state.q.head(n), g0 = goal.head(n);
+    int cut = 0;
+    // free plan knots (kept inside when possible)
+    std::vector<Eigen::VectorXd> free_knots;
+    for (const auto& kq : plan_knots) {
+      JointVector v = kq;
+      ++rstats.checks;
+      if (!checker.get()->in_collision(v)) free_knots.push_back(kq);
+    }
+    for (const auto& [hq, ht] : hits) {
+      if (rstats.cuts >= opt.refine_max_cuts) break;
+      cut += cut_hit(hq, free_knots, s0, g0, tol);
+    }
+    if (cut == 0) {
+      rstats.status = RefineStatus::kCannotCut;
+      rstats.message = where + ": no chain region holding it could be cut";
+      return false;
+    }
+    rstats.message = where;
+    return true;
+  }
+
+  // Cuts hit_q out of the chain regions that may hold it; the number of faces added.
+  int cut_hit(const Eigen::VectorXd& hq, const std::vector<Eigen::VectorXd>& free_knots,
+              const Eigen::VectorXd& s0, const Eigen::VectorXd& g0, double tol) {
+    int cut = 0;
+    for (std::size_t ci = 0; ci < chain.regions.size(); ++ci) {
+      const int r = chain.regions[ci];
+      Polytope& p = set.regions[static_cast<std::size_t>(r)];
+      if (p.depth(hq) < -tol) continue;
+      // free points of r: its seed, its chain waypoints, free plan knots and free samples of the
+      // motion at least 0.05 rad from the collision (nearer ones give a cut across the motion)
+      std::vector<Eigen::VectorXd> cand{p.seed}, must, keep;
+      for (std::size_t w = 0; w < chain.waypoints.size(); ++w)
+        if ((w == ci || w == ci + 1) && p.contains(chain.waypoints[w])) {
+          cand.push_back(chain.waypoints[w]);
+          must.push_back(chain.waypoints[w]);
+        }
+      if (p.contains(s0)) must.push_back(s0);
+      if (p.contains(g0)) must.push_back(g0);
+      std::vector<std::pair<double, Eigen::VectorXd>> near;
+      for (const auto& kq : free_knots) {
+        if (!p.contains(kq)) continue;
+        keep.push_back(kq);
+        const double d = (kq - hq).cwiseAbs().maxCoeff();
+        if (d >= 0.05) near.emplace_back(d, kq);
+      }
+      for (std::size_t i = 0; i < trace.size(); i += 10)
+        if (p.contains(trace[i])) {
+          keep.push_back(trace[i]);
+          const double d = (trace[i] - hq).cwiseAbs().maxCoeff();
+          if (d >= 0.05) near.emplace_back(d, trace[i]);
+        }
+      std::stable_sort(near.begin(), near.end(),
+                       [](const auto& a, const auto& b) { return a.first < b.first; });
+      for (std::size_t i = 0; i < near.size() && i < 3; ++i) cand.push_back(near[i].second);
+      std::vector<const Polytope*> nbs;
+      if (ci > 0) nbs.push_back(&set.regions[static_cast<std::size_t>(chain.regions[ci - 1])]);
+      if (ci + 1 < chain.regions.size())
+        nbs.push_back(&set.regions[static_cast<std::size_t>(chain.regions[ci + 1])]);
+      if (cut_region(*checker.get(), p, hq, cand, must, keep, ropt, &rstats.checks, nbs)) {
+        ++cut;
+        ++rstats.cuts;
+        graph->update_region(r);
+      }
+    }
+    return cut;
   }
 
   void start(const ControlTask& task) {
@@ -557,47 +914,41 @@ struct ConvexRegionMpc::Impl {
         throw TaskError(name + ": region '" + r.name + "' has dimension " +
                         std::to_string(r.dim()) + " but the robot has " + std::to_string(n) +
                         " joints");
-    // graph and chain
-    RegionGraph graph(set, opt.interior_margin_rad);
-    chain = graph.shortest_chain(start_state.q.head(n), goal.head(n));
-    if (!chain.found) throw TaskError(name + ": " + chain.message);
-    active_faces.assign(set.regions.size(), {});
-    for (std::size_t r = 0; r < set.regions.size(); ++r) {
-      const Polytope& p = set.regions[r];
-      for (int f = 0; f < p.faces(); ++f) {
-        int nz = 0, jj = -1;
-        for (int j = 0; j < n; ++j)
-          if (p.a(f, j) != 0.0) {
-            ++nz;
-            jj = j;
-          }
-        const bool limit_face =
-            nz == 1 && ((p.a(f, jj) > 0 && p.b(f) >= limits.upper()[jj] - 1e-12) ||
-                        (p.a(f, jj) < 0 && p.b(f) >= -limits.lower()[jj] - 1e-12));
-        if (!limit_face) active_faces[r].push_back(f);
-      }
-    }
+    // graph and chain (refined at the chain's segments when a checker is set)
     qdd_norm = limits.acceleration().head(n).norm();
-    std::string chain_text;
-    {
-      std::ostringstream cs;
-      cs.precision(6);
-      cs << "chain";
-      for (int r : chain.regions) {
-        const Polytope& p = set.regions[static_cast<std::size_t>(r)];
-        cs << " " << p.name << "(faces " << p.faces() << ", collision fraction < "
-           << (p.collision_fraction_bound >= 0 ? fmt(p.collision_fraction_bound) : "uncertified")
-           << ")";
-      }
-      cs << ", chain length " << chain.length_rad << " rad";
-      chain_text = cs.str();
-    }
+    rstats = RefineStats{};
+    plan_checks = 0;
+    ropt = RefineOptions{};
+    ropt.resolution_rad = opt.check_resolution_rad;
+    ropt.margin_rad = set.margin_rad;
+    ropt.interior_margin_rad = opt.interior_margin_rad;
+    ropt.max_cuts = opt.refine_max_cuts;
+    ropt.time_limit_s = opt.refine_time_limit_s;
+    ropt.max_regrow = opt.refine_max_regrow;
+    ropt.grow.margin_rad = set.margin_rad;
+    ropt.grow.epsilon = 0.05;
+    for (const Polytope& p : set.regions)  // the certificate the file's regions were grown with
+      if (p.collision_fraction_bound > 0)
+        ropt.grow.epsilon = std::min(ropt.grow.epsilon, p.collision_fraction_bound);
+    ropt.lower = limits.lower().head(n);
+    ropt.upper = limits.upper().head(n);
+    graph = std::make_unique<RegionGraph>(set, opt.interior_margin_rad);
+    derive_chain();
     // QP
     prob.n_joints = n;
     prob.horizon = horizon;
     prob.x0 = Eigen::VectorXd::Zero(3 * n);
     prob.x_goal = Eigen::VectorXd::Zero(3 * n);
-    prob.x_goal.head(n) = goal.head(n);
+    // A goal on a position limit (MBM box_0001: joint 2 = 1.7628 = its upper limit) makes the
+    // bound active at T_F and the terminal equality's last 1e-9 an overshoot past the limit; the
+    // QP aims at the goal moved goal_limit_margin_rad inside (far below terminal_tolerance).
+    goal_qp = goal;
+    for (int j = 0; j < n; ++j) {
+      const double lo = limits.lower()[j], hi = limits.upper()[j];
+      const double m = std::min(opt.goal_limit_margin_rad, 0.25 * (hi - lo));
+      goal_qp[j] = std::clamp(goal[j], lo + m, hi - m);
+    }
+    prob.x_goal.head(n) = goal_qp.head(n);
     prob.q_min = limits.lower().head(n);
     prob.q_max = limits.upper().head(n);
     prob.qd_max = (1.0 - opt.limit_margin_rel) * limits.velocity().head(n);
@@ -617,9 +968,6 @@ struct ConvexRegionMpc::Impl {
     last_jerk = JointVector::Zero(n);
     plan_u = Eigen::MatrixXd::Zero(n, horizon + 1);
     // final time
-    t_stop_go = 0.0;
-    for (std::size_t i = 0; i + 1 < chain.waypoints.size(); ++i)
-      t_stop_go += sync_time(chain.waypoints[i], chain.waypoints[i + 1]);
     double t_f = opt.final_time_s > 0 ? opt.final_time_s : opt.time_factor * t_stop_go;
     long k_f = std::max<long>(horizon, std::lround(t_f / dt));
     std::string why;
@@ -628,24 +976,66 @@ struct ConvexRegionMpc::Impl {
     long k_tried = k_f;
     int attempt = 0;
     if (opt.check_closed_loop) {
-      for (; attempt < opt.max_time_attempts; ++attempt) {
+      while (attempt < opt.max_time_attempts) {
         k_tried = k_f;
         why = check(k_f);
         if (why.empty()) break;
         if (first_why.empty()) first_why = why;
-        if (collided) break;  // a longer T_F does not take an obstacle out of a region
-        k_f = static_cast<long>(std::ceil(static_cast<double>(k_f) * 1.25));
+        if (collided) {
+          // a longer T_F does not take an obstacle out of a region: cut it out, re-derive the
+          // chain (refined at its segments) and check again from its own T_F
+          if (!opt.refine) break;
+          if (!refine_at_hit()) refine_fail(rstats.message);
+          derive_chain();
+          t_f = opt.final_time_s > 0 ? opt.final_time_s : opt.time_factor * t_stop_go;
+          k_f = std::max<long>(horizon, std::lround(t_f / dt));
+          attempt = 0;
+          continue;
+        }
+        ++attempt;
+        if (attempt < opt.max_time_attempts)
+          k_f = static_cast<long>(std::ceil(static_cast<double>(k_f) * 1.25));
       }
       if (!why.empty())
-        throw TaskError(name + ": " + chain_text +
-                        "; no final time passed the closed-loop check (last T_F = " +
-                        fmt(static_cast<double>(k_tried) * dt) + " s: " + why + ")");
+        throw TaskError(
+            name + ": " + chain_text + "; no final time passed the closed-loop check (last T_F = " +
+            fmt(static_cast<double>(k_tried) * dt) + " s: " + why + ")" +
+            (rstats.cuts > 0 ? "; refinement: " + std::to_string(rstats.cuts) + " cuts" : ""));
+    }
+    rstats.status = RefineStatus::kCollisionFree;
+    rstats.time_s = rstats.elapsed_s();
+    // the estimated collision fraction of the regions used (fresh hit-and-run samples)
+    chain_fraction_max = std::nan("");
+    std::string fractions;
+    if (checker.get() != nullptr && opt.collision_fraction_samples > 0) {
+      chain_fraction_max = 0.0;
+      for (int r : chain.regions) {
+        const Polytope& p = set.regions[static_cast<std::size_t>(r)];
+        const double f =
+            estimate_collision_fraction(*checker.get(), p, opt.collision_fraction_samples,
+                                        0x5eedULL + static_cast<std::uint64_t>(r));
+        if (std::isfinite(f)) chain_fraction_max = std::max(chain_fraction_max, f);
+        fractions += " " + p.name + " " + fmt(f, 3);
+      }
+    }
+    if (checker.get() == nullptr) {
+      refine_text = "refinement: off (no collision checker)";
+    } else {
+      std::ostringstream rs;
+      rs.precision(6);
+      rs << "refinement: refine_cuts=" << rstats.cuts << " refine_iterations=" << rstats.iterations
+         << " refine_regrown=" << rstats.regrown << " refine_time_s=" << rstats.time_s
+         << " refine_checks=" << rstats.checks + plan_checks
+         << " chain_collision_fraction_max=" << chain_fraction_max << " (estimated, "
+         << opt.collision_fraction_samples << " samples per region:" << fractions << ")";
+      if (rstats.cuts > 0) rs << ", last cut for: " << rstats.message;
+      refine_text = rs.str();
     }
     std::ostringstream os;
     os.precision(6);
     os << chain_text << ", stop-and-go " << t_stop_go << " s, T_F = " << k_f * dt << " s ("
        << attempt << " x 1.25" << (first_why.empty() ? "" : ", first check: " + first_why)
-       << "), N = " << horizon;
+       << "), N = " << horizon << "; " << refine_text;
     info = os.str();
     live = true;
     begin_run(k_f);
@@ -708,6 +1098,7 @@ std::optional<double> ConvexRegionMpc::planned_duration_s() const {
 }
 
 const std::vector<int>& ConvexRegionMpc::chain() const noexcept { return impl_->chain.regions; }
+const RegionSet& ConvexRegionMpc::regions() const noexcept { return impl_->set; }
 void ConvexRegionMpc::set_collision_check(PluginPtr<CollisionChecker> checker, int stride) {
   impl_->checker = std::move(checker);
   impl_->collision_stride = std::max(1, stride);

@@ -54,6 +54,22 @@ struct ConvexMpcOptions {
   int admm_max_iter = 4000;
   bool admm_polish = true;
   double terminal_tolerance = 5e-4;
+  /// The QP's goal is moved this far inside the position limits when it lies on one [rad].
+  double goal_limit_margin_rad = 1e-5;
+  /// Counterexample-guided refinement (needs set_collision_check): the chain's segments, the
+  /// first QP's planned motion and the simulated closed loop are collision-checked every
+  /// check_resolution_rad; a collision inside a chain region cuts that region
+  /// (recede/regions/refine.hpp), the chain is re-derived and the checks re-run, up to
+  /// refine_max_cuts faces / refine_time_limit_s. Off: a collision refuses the task.
+  bool refine = true;
+  int refine_max_cuts = 60;
+  int refine_max_regrow = 8;  ///< regions grown when a cut loses the chain (refine.hpp)
+  double refine_time_limit_s = 60.0;
+  double check_resolution_rad = 0.005;
+  int collision_fraction_samples = 200;  ///< per chain region, for the report
+  /// Velocity / acceleration rows at the extremal points between knots (lazy, exact extrema of
+  /// the FOH motion), so the limits hold between knots, not only at them.
+  bool limits_between_knots = true;
 };
 
 class ConvexRegionMpc final : public Controller {
@@ -68,10 +84,12 @@ class ConvexRegionMpc final : public Controller {
   std::optional<double> planned_duration_s() const override;
 
   const std::vector<int>& chain() const noexcept;
-  /// Optional: the closed-loop check in start() also collision-checks every `stride`-th 1 kHz
-  /// sample with this checker and refuses a T_F whose motion collides (the regions are only
-  /// probabilistically free), naming the regions that contain the colliding configuration.
+  /// Optional: the checks in start() collision-check the chain, the first plan and the closed
+  /// loop every check_resolution_rad with this checker (refining the regions, see `refine`);
+  /// `stride` is kept for compatibility and unused.
   void set_collision_check(PluginPtr<CollisionChecker> checker, int stride);
+  /// The regions after refinement (start() cuts its own copy).
+  const RegionSet& regions() const noexcept;
   /// Wall times of the live run's re-solves [s].
   const std::vector<double>& solve_times_s() const noexcept;
 

@@ -53,7 +53,26 @@ ParamSchema schema() {
   s.string("check_collision_plugin", "fcl",
            "collision plugin (default parameters) that checks every collision_stride-th sample of "
            "the closed loop in start(); empty = off (the regions are only probabilistically free)");
-  s.integer("collision_stride", 5, 1, 1000, "closed-loop samples between collision checks");
+  s.integer("collision_stride", 5, 1, 1000,
+            "unused (kept for old configs): the checks step by check_resolution_rad");
+  s.real("check_resolution_rad", 0.005, "rad", 1e-5, 0.5,
+         "collision checks of the chain segments, the first plan and the closed loop in start() "
+         "are at most this far apart (max-norm)");
+  s.boolean("refine", true,
+            "counterexample-guided refinement: a collision found by those checks cuts the chain "
+            "region holding it (a separating face through the collision boundary) and the chain "
+            "is re-derived and re-checked, instead of refusing the task");
+  s.integer("refine_max_cuts", 60, 0, 100000, "refinement: cap on added faces");
+  s.real("refine_time_limit_s", 60.0, "s", 0.0, 3600.0, "refinement: wall-time cap");
+  s.integer("refine_max_regrow", 8, 0, 1000,
+            "refinement: regions grown (IRIS-ZO growth) at the last free configuration before a "
+            "collision when a cut loses the start-goal chain");
+  s.real("goal_limit_margin_rad", 1e-5, "rad", 0.0, 1e-2,
+         "the QP's goal is moved this far inside the position limits when it lies on one");
+  s.integer("collision_fraction_samples", 200, 0, 1000000,
+            "hit-and-run samples per chain region for the reported collision-fraction estimate");
+  s.boolean("limits_between_knots", true,
+            "velocity/acceleration rows at the exact extrema of the motion between knots (lazy)");
   s.real("terminal_tolerance", 5e-4, "", 1e-12, 1.0,
          "closed-loop check: accepted |x(T_F) - x_goal| (rad, rad/s, rad/s^2)");
   return s;
@@ -83,6 +102,14 @@ std::unique_ptr<recede::PluginObject> create(const Params& p, recede::Context& c
   o.admm_max_iter = static_cast<int>(p.get_int("admm_max_iter"));
   o.admm_polish = p.get_bool("admm_polish");
   o.terminal_tolerance = p.get_real("terminal_tolerance");
+  o.check_resolution_rad = p.get_real("check_resolution_rad");
+  o.refine = p.get_bool("refine");
+  o.refine_max_cuts = static_cast<int>(p.get_int("refine_max_cuts"));
+  o.refine_time_limit_s = p.get_real("refine_time_limit_s");
+  o.refine_max_regrow = static_cast<int>(p.get_int("refine_max_regrow"));
+  o.goal_limit_margin_rad = p.get_real("goal_limit_margin_rad");
+  o.collision_fraction_samples = static_cast<int>(p.get_int("collision_fraction_samples"));
+  o.limits_between_knots = p.get_bool("limits_between_knots");
   const std::filesystem::path file = p.get_path("regions_file");
   if (file.empty()) p.fail("regions_file", "a region file is required");
   recede::regions::RegionSet set = recede::regions::load_regions(file, context.robot().dof());

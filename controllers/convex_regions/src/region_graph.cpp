@@ -45,7 +45,8 @@ bool intersection_point(const Polytope& p, const Polytope& q, double margin_rad,
   return true;
 }
 
-RegionGraph::RegionGraph(const RegionSet& set, double interior_margin_rad) : set_(&set) {
+RegionGraph::RegionGraph(const RegionSet& set, double interior_margin_rad)
+    : set_(&set), margin_rad_(interior_margin_rad) {
   const auto& rs = set.regions;
   for (std::size_t i = 0; i < rs.size(); ++i)
     for (std::size_t j = i + 1; j < rs.size(); ++j) {
@@ -53,6 +54,26 @@ RegionGraph::RegionGraph(const RegionSet& set, double interior_margin_rad) : set
       if (intersection_point(rs[i], rs[j], interior_margin_rad, 0.5 * (rs[i].seed + rs[j].seed), x))
         edges_.push_back({static_cast<int>(i), static_cast<int>(j), x});
     }
+}
+
+void RegionGraph::update_region(int r) {
+  const auto& rs = set_->regions;
+  if (r < 0 || r >= static_cast<int>(rs.size())) return;
+  edges_.erase(std::remove_if(edges_.begin(), edges_.end(),
+                              [r](const RegionEdge& e) { return e.i == r || e.j == r; }),
+               edges_.end());
+  for (int k = 0; k < static_cast<int>(rs.size()); ++k) {
+    if (k == r) continue;
+    const int i = std::min(k, r), j = std::max(k, r);
+    Eigen::VectorXd x;
+    const auto& pi = rs[static_cast<std::size_t>(i)];
+    const auto& pj = rs[static_cast<std::size_t>(j)];
+    if (intersection_point(pi, pj, margin_rad_, 0.5 * (pi.seed + pj.seed), x))
+      edges_.push_back({i, j, x});
+  }
+  std::sort(edges_.begin(), edges_.end(), [](const RegionEdge& a, const RegionEdge& b) {
+    return a.i < b.i || (a.i == b.i && a.j < b.j);
+  });
 }
 
 std::vector<int> RegionGraph::components() const {

@@ -8,6 +8,7 @@
 
 #include <gtest/gtest.h>
 
+#include <recede/collision.hpp>
 #include <recede/error.hpp>
 #include <recede/joint_limits.hpp>
 #include <recede/triple_integrator.hpp>
@@ -91,6 +92,110 @@ TEST_P(ConvexMpcSolver, GoesAroundTheCornerInsideTheRegions) {
   EXPECT_NE(c.message().find(std::string("qp_solver ") + GetParam()), std::string::npos);
 }
 INSTANTIATE_TEST_SUITE_P(Solvers, ConvexMpcSolver, ::testing::Values("ipm", "admm"));
+
+/// 2-D point robot among discs (centre x, y, radius).
+class DiscWorld final : public CollisionChecker {
+ public:
+  explicit DiscWorld(std::vector<Eigen::Vector3d> discs) : discs_(std::move(discs)) {}
+  bool in_collision(const JointVector& q) override {
+    count_check();
+    for (const auto& d : discs_)
+      if (std::hypot(q[0] - d.x(), q[1] - d.y()) < d.z()) return true;
+    return false;
+  }
+  DistanceResult distance(const JointVector& q) override {
+    double m = 1e9;
+    for (const auto& d : discs_) m = std::min(m, std::hypot(q[0] - d.x(), q[1] - d.y()) - d.z());
+    return {m, 0, 1};
+  }
+  std::unique_ptr<CollisionChecker> clone() const override {
+    return std::make_unique<DiscWorld>(discs_);
+  }
+  std::string body_name(int body) const override { return body == 0 ? "point" : "disc"; }
+
+ private:
+  std::vector<Eigen::Vector3d> discs_;
+};
+
+PluginPtr<CollisionChecker> discs(std::vector<Eigen::Vector3d> d) {
+  return PluginPtr<CollisionChecker>(std::make_unique<DiscWorld>(std::move(d)), nullptr, "discs");
+}
+
+// A disc inside the bottom region, near the inner corner the motion cuts: the region "contains
+// an obstacle". With refinement the controller cuts it out (chain segments, the first plan, the
+// closed loop) and the executed closed loop is collision-free, in the refined regions, at the
+// goal; the refined regions still contain their seeds, the start and the goal.
+TEST(ConvexMpc, RefinementCutsTheObstacleOutOfTheMotion) {
+  const JointLimits l = toy_limits();
+  const std::vector<Eigen::Vector3d> d{Eigen::Vector3d(0.3, -0.6, 0.08)};
+  ConvexMpcOptions o;
+  o.interior_margin_rad = 0.02;
+  o.recalc_period_s = 0.05;
+  RegionSet set = l_shape();
+  set.margin_rad = 0.01;
+  set.regions[0].seed = v2(0.25, -0.95);
+  ConvexRegionMpc c(o, set, "mpc.convex_regions");
+  c.set_collision_check(discs(d), 1);
+  const ControlTask t = task(l, v2(-0.8, -0.8), v2(0.8, 0.8));
+  ASSERT_NO_THROW(c.start(t)) << c.message();
+  const std::string msg = c.message();
+  std::cerr << msg << "\n";
+  ASSERT_NE(msg.find("refine_cuts="), std::string::npos) << msg;
+  EXPECT_GE(std::atoi(msg.c_str() + msg.find("refine_cuts=") + 12), 1) << msg;
+  const RegionSet& r = c.regions();
+  EXPECT_GT(r.regions[0].faces(), 4);
+  for (const Polytope& p : r.regions) EXPECT_TRUE(p.contains(p.seed)) << p.name;
+  EXPECT_TRUE(r.regions[0].contains(v2(-0.8, -0.8)));
+  EXPECT_TRUE(r.regions[1].contains(v2(0.8, 0.8)));
+  DiscWorld w(d);
+  JointState x = t.start;
+  Command cmd;
+  ControlStatus st = ControlStatus::kRunning;
+  int collisions = 0;
+  double worst = 0;
+  for (long k = 0; k < 20000 && st == ControlStatus::kRunning; ++k) {
+    st = c.step(k * 1e-3, x, cmd);
+    if (st != ControlStatus::kRunning) break;
+    integrate_linear_jerk(x, cmd.jerk_begin, cmd.jerk_end, 1e-3);
+    if (w.in_collision(x.q)) ++collisions;
+    worst = std::max(worst, l.worst_violation(x));
+  }
+  EXPECT_EQ(st, ControlStatus::kFinished) << c.message();
+  EXPECT_EQ(collisions, 0) << c.message();
+  EXPECT_LE(worst, 1e-9);
+  EXPECT_LT((x.q - JointVector(v2(0.8, 0.8))).cwiseAbs().maxCoeff(), 1e-4);
+}
+
+// An obstacle no cut can take out (it covers the only way from the start's region to the goal's)
+// and a cut cap of 0: a TaskError naming the refinement status, never a crash or a motion.
+TEST(ConvexMpc, RefinementThatCannotSucceedIsAClearError) {
+  const JointLimits l = toy_limits();
+  ConvexMpcOptions o;
+  o.interior_margin_rad = 0.02;
+  {
+    ConvexRegionMpc c(o, l_shape(), "mpc.convex_regions");
+    // covers the whole overlap of the two regions
+    c.set_collision_check(discs({Eigen::Vector3d(0.75, -0.75, 0.4)}), 1);
+    try {
+      c.start(task(l, v2(-0.8, -0.8), v2(0.8, 0.8)));
+      FAIL() << c.message();
+    } catch (const TaskError& e) {
+      EXPECT_NE(std::string(e.what()).find("refinement failed"), std::string::npos) << e.what();
+    }
+  }
+  {
+    o.refine_max_cuts = 0;
+    ConvexRegionMpc c(o, l_shape(), "mpc.convex_regions");
+    c.set_collision_check(discs({Eigen::Vector3d(0.3, -0.6, 0.08)}), 1);
+    try {
+      c.start(task(l, v2(-0.8, -0.8), v2(0.8, 0.8)));
+      FAIL() << c.message();
+    } catch (const TaskError& e) {
+      EXPECT_NE(std::string(e.what()).find("refinement failed (cut_limit"), std::string::npos)
+          << e.what();
+    }
+  }
+}
 
 TEST(ConvexMpc, BadInputIsAClearError) {
   const JointLimits l = toy_limits();

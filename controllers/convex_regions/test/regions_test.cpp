@@ -10,6 +10,7 @@
 #include <recede/collision.hpp>
 #include <recede/error.hpp>
 #include <recede/regions/iris.hpp>
+#include <recede/regions/refine.hpp>
 #include <recede/regions/region_graph.hpp>
 #include <recede/robot_model.hpp>
 #include <recede/scene.hpp>
@@ -52,6 +53,97 @@ Eigen::VectorXd v2(double x, double y) {
 }
 
 const Eigen::VectorXd kLo = v2(-1, -1), kHi = v2(1, 1);
+
+// Two boxes whose chain segment from the start to their intersection point runs through a disc
+// inside the left box (a region that contains an obstacle): refinement cuts the left box so that
+// every chain segment is collision-free, keeps the start inside and the region a polytope.
+RegionSet two_boxes() {
+  RegionSet s;
+  s.regions.push_back(box_polytope(v2(-1, -1), v2(0.2, 1), "left"));
+  s.regions.push_back(box_polytope(v2(-0.2, -1), v2(1, 1), "right"));
+  s.regions[0].seed = v2(-0.6, -0.6);
+  s.regions[1].seed = v2(0.6, -0.6);
+  s.margin_rad = 0.02;
+  return s;
+}
+
+TEST(Refine, CutsTheObstacleOutOfTheChain) {
+  DiscWorld w({Eigen::Vector3d(-0.4, 0.1, 0.15)});
+  RegionSet s = two_boxes();
+  const Eigen::VectorXd start = v2(-0.8, 0.8), goal = v2(0.8, 0.8);
+  {  // before: the chain's first segment collides
+    const RegionGraph g(s, 0.01);
+    const RegionChain c = g.shortest_chain(start, goal);
+    ASSERT_TRUE(c.found);
+    Eigen::VectorXd hit;
+    EXPECT_TRUE(first_collision(w, c.waypoints[0], c.waypoints[1], 0.005, hit));
+  }
+  const double before = estimate_collision_fraction(w, s.regions[0], 400, 7);
+  EXPECT_GT(before, 0.0);
+  RefineOptions o;
+  o.margin_rad = s.margin_rad;
+  RegionChain c;
+  RefineStats st;
+  const RefineStatus status = refine_chain(w, s, start, goal, o, c, st);
+  ASSERT_EQ(status, RefineStatus::kCollisionFree) << st.message;
+  EXPECT_GE(st.cuts, 1);
+  EXPECT_GT(s.regions[0].faces(), 4);
+  ASSERT_TRUE(c.found);
+  Eigen::VectorXd hit;
+  for (std::size_t i = 0; i + 1 < c.waypoints.size(); ++i) {
+    EXPECT_FALSE(first_collision(w, c.waypoints[i], c.waypoints[i + 1], 0.001, hit)) << i;
+    // each segment lies in its (convex) region
+    const Polytope& p = s.regions[static_cast<std::size_t>(c.regions[i])];
+    for (double t = 0; t <= 1.0; t += 0.05)
+      EXPECT_TRUE(p.contains(c.waypoints[i] + t * (c.waypoints[i + 1] - c.waypoints[i]), 1e-9));
+  }
+  EXPECT_TRUE(s.regions[0].contains(start));
+  EXPECT_TRUE(s.regions[1].contains(goal));
+  for (const Polytope& p : s.regions) EXPECT_TRUE(p.contains(p.seed));
+  EXPECT_LT(s.regions[0].collision_fraction_bound, 0);  // the growth certificate is dropped
+  // the left region no longer holds the disc's centre, and less of the disc
+  EXPECT_FALSE(s.regions[0].contains(v2(-0.4, 0.1)));
+  EXPECT_LT(estimate_collision_fraction(w, s.regions[0], 400, 7), before);
+}
+
+TEST(Refine, CutKeepsTheFreePointsItCan) {
+  DiscWorld w({Eigen::Vector3d(0.5, 0.5, 0.1)});
+  Polytope p = box_polytope(kLo, kHi, "box");
+  p.seed = v2(0, 0);
+  const std::vector<Eigen::VectorXd> knots{v2(-0.5, 0.5), v2(0.5, -0.5), v2(0.2, 0.2)};
+  RefineOptions o;
+  ASSERT_TRUE(cut_region(w, p, v2(0.5, 0.5), {p.seed, knots[2]}, {}, knots, o));
+  EXPECT_EQ(p.faces(), 5);
+  EXPECT_FALSE(p.contains(v2(0.5, 0.5)));
+  for (const auto& k : knots) EXPECT_TRUE(p.contains(k)) << k.transpose();
+  EXPECT_TRUE(p.contains(p.seed));
+  // a "collision" with no free candidate inside the region cannot be cut
+  Polytope q = box_polytope(kLo, kHi, "box");
+  o.probe_radius_rad = 0.0;  // only the given candidate
+  EXPECT_FALSE(cut_region(w, q, v2(0.5, 0.5), {v2(0.5, 0.52)}, {}, {}, o));
+  EXPECT_EQ(q.faces(), 4);
+}
+
+TEST(Refine, ImpossibleRefinementEndsWithAStatus) {
+  // one convex region holds start and goal, the disc sits on the straight line between them:
+  // no cut can keep both, so the chain is lost (kNoChain), never a crash or a silent success
+  DiscWorld w({Eigen::Vector3d(0.0, 0.0, 0.2)});
+  RegionSet s;
+  s.regions.push_back(box_polytope(kLo, kHi, "box"));
+  s.regions[0].seed = v2(-0.8, 0.0);
+  RefineOptions o;
+  RegionChain c;
+  RefineStats st;
+  EXPECT_EQ(refine_chain(w, s, v2(-0.8, 0), v2(0.8, 0), o, c, st), RefineStatus::kNoChain);
+  EXPECT_FALSE(st.message.empty());
+  // and a cap: no cuts allowed
+  RegionSet s2 = two_boxes();
+  DiscWorld w2({Eigen::Vector3d(-0.4, 0.1, 0.15)});
+  o.max_cuts = 0;
+  RefineStats st2;
+  EXPECT_EQ(refine_chain(w2, s2, v2(-0.8, 0.8), v2(0.8, 0.8), o, c, st2), RefineStatus::kCutLimit);
+  EXPECT_NE(st2.message.find("collides"), std::string::npos) << st2.message;
+}
 
 TEST(Regions, CertificateSampleCount) {
   EXPECT_EQ(certificate_samples(0.01, 0.05), 300);  // ln 20 / 0.01 = 299.6

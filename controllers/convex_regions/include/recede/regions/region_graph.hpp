@@ -34,6 +34,9 @@ class RegionGraph final {
   /// Tests every pair (F_i + F_j rows, n variables each).
   RegionGraph(const RegionSet& set, double interior_margin_rad = 1e-3);
   const std::vector<RegionEdge>& edges() const noexcept { return edges_; }
+  /// Recomputes the edges of region r (after its polytope changed, e.g. a refinement cut);
+  /// edges stay sorted by (i, j) as the constructor leaves them.
+  void update_region(int r);
   /// Connected components of the region graph (component id per region).
   std::vector<int> components() const;
   /// Chain from `start` to `goal` (both must lie in some region, with tol_rad).
@@ -42,6 +45,7 @@ class RegionGraph final {
 
  private:
   const RegionSet* set_;
+  double margin_rad_ = 1e-3;
   std::vector<RegionEdge> edges_;
 };
 
