@@ -38,5 +38,6 @@ online:
   retry_period_s: 0.1
   safety_margin_m: 0.02
   stop_policy: brake
+  moving_replan: true       # replan from the moving state (docs/online.md); false: brake to rest first
 execution: {control_period_s: 0.001, max_duration_s: 20.0, goal_tolerance_rad: 1.0e-3}
 validation: {collision: {plugin: fcl}, resolution_rad: 0.005, clearance_stride: 20}

@@ -22,9 +22,10 @@ simulator: {plugin: kinematic}
 online:
   lookahead_s: 0.5          # shorter than the box's approach: the first plan does not see it, a replan must
   check_period_s: 0.01      # every 10 control periods
-  replan_budget_s: 0.3      # planner time limit per replan; the arm holds this long (simulated)
+  replan_budget_s: 0.3      # wall-time limit per replan; the new plan takes over this much later (simulated)
   retry_period_s: 0.1
   safety_margin_m: 0.02     # added to padding_m for the online checks and replans
   stop_policy: brake
+  moving_replan: true       # replan from the moving state (docs/online.md); false: brake to rest first
 execution: {control_period_s: 0.001, max_duration_s: 20.0, goal_tolerance_rad: 1.0e-3}
 validation: {collision: {plugin: fcl}, resolution_rad: 0.005, clearance_stride: 20}
