@@ -661,7 +661,7 @@ LoopResult run(const LoopInput& in, Trajectory& trajectory) {
     Event e;
     e.t_s = t, e.kind = "replan", e.detail = detail, e.duration_s = wall, e.ok = ok;
     e.reason = why;
-    e.from_state = at_rest(x_h) ? "rest" : "moving";
+    e.from_state = "moving";  // started while moving; the speed at t_h says how it ends
     e.warm_start = warm;
     e.handover_t_s = t_h;
     e.handover_speed_rad_s = x_h.qd.norm();
@@ -941,7 +941,7 @@ LoopResult run(const LoopInput& in, Trajectory& trajectory) {
         e.handover_t_s = t;
         e.handover_speed_rad_s = x.qd.norm();
         e.handover_jump = jump;
-        e.from_state = at_rest(xh) ? "rest" : "moving";
+        e.from_state = "moving";
         if (jump <= 1e-9) {
           try {
             in.controller->start({xh, commit.path, in.limits, dt});

@@ -150,8 +150,10 @@ struct Event {
   double duration_s = 0.0;  ///< wall time of a plan/replan
   bool ok = true;
   // Replans only (empty / NaN otherwise):
-  std::string reason;      ///< why the replan started
-  std::string from_state;  ///< "moving" (planned from the committed motion's x(t_h)) or "rest"
+  std::string reason;  ///< why the replan started
+  /// "moving": started while the arm moved, planned from the committed motion's x(t_h) (which
+  /// may be at rest: see handover_speed_rad_s); "rest": braked to rest first
+  std::string from_state;
   std::string warm_start;  ///< "reconnect" (old path reconnected + shortcut) or "planner"
   double handover_t_s = std::numeric_limits<double>::quiet_NaN();  ///< when the plan takes over
   double handover_speed_rad_s = std::numeric_limits<double>::quiet_NaN();  ///< |qd(t_h)|
