@@ -460,7 +460,7 @@ LoopResult run(const LoopInput& in, Trajectory& trajectory) {
   int moving_failures = 0;   // consecutive failed moving replans on the current path
   double eval_wall_s = 0.0;  // wall time of the last accepted plan check (start + rollout)
   // Candidate committed motions, fastest at t_h first: continue on the old path for c steps
-  // (c = h, h/2, h/4, ... down to one check period, before the predicted contact) or none, then
+  // (c = h + one check period, h, 7/8 h, ..., 1/8 h, before the predicted contact) or none, then
   // brake; each clear (time-indexed, and the static scene unpadded) over the motion and a hold at
   // its end for the look-ahead (so the fallback ends at rest where the arm can replan).
   struct Candidate {
@@ -471,6 +471,10 @@ LoopResult run(const LoopInput& in, Trajectory& trajectory) {
     std::vector<Candidate> out;
     const auto last = static_cast<long>(pred.x.size()) - 1;
     std::vector<long> conts;
+    // First: continue one check period past t_h, then brake. When the replan fails, the arm is
+    // still on the old path at t_h and goes on tracking it (the decision re-checks it then).
+    if (h + check_stride <= last - j && static_cast<double>(h + check_stride) * dt < hit_c - t)
+      conts.push_back(h + check_stride);
     const long c_max = std::min(h, last - j);
     for (int i = 0; i < 8; ++i) {  // c_max, 7/8 c_max, ..., 1/8 c_max
       const long c = c_max * (8 - i) / 8;
@@ -507,12 +511,15 @@ LoopResult run(const LoopInput& in, Trajectory& trajectory) {
   };
   // Returns false when no committed motion is clear (the loop then brakes or continues as
   // before); else the loop executes commit.x until t_h, where commit.accepted decides.
+  // may_continue: the decision would go on tracking (case 2); then a committed motion that is at
+  // rest by t_h is not worth it (the loop continues and re-decides, as before).
   auto moving_replan = [&](long k, double t, const JointState& x, long j, double hit_c,
-                           const std::string& why) {
+                           const std::string& why, bool may_continue) {
     const long h = std::max(1L, std::lround(cfg.replan_budget_s / dt));
     const auto t0 = Clock::now();
     std::vector<Candidate> cands = build_commits(t, x, j, hit_c, h);
     if (cands.empty()) return false;
+    if (may_continue && at_rest(cands.front().x[static_cast<std::size_t>(h)])) return false;
     const Termination term(cfg.replan_budget_s);
     const double t_h = t + static_cast<double>(h) * dt;
     commit.k0 = k;
@@ -583,6 +590,7 @@ LoopResult run(const LoopInput& in, Trajectory& trajectory) {
       return false;
     };
     const JointVector q_h = x_h_of(cands.front()).q;
+    const double planned_speed = x_h_of(cands.front()).qd.norm();
     // The planner sees the moving obstacles swept over the look-ahead from t_h (over one check
     // period only when x(t_h) is inside that volume): the time-indexed check of the predicted
     // motion decides, the window steers the planner.
@@ -636,9 +644,11 @@ LoopResult run(const LoopInput& in, Trajectory& trajectory) {
       if (!before.empty()) detail = before + "; " + detail;
     }
     if (!ok) {
-      // The fallback: the candidate that brakes soonest (the loop's choice before this change).
-      commit.x = std::move(cands.back().x);
-      commit.cont = cands.back().cont;
+      // The fallback: continue past t_h when that is clear (at t_h the loop goes on tracking the
+      // old path as before), else the candidate that brakes soonest.
+      Candidate& f = cands.front().cont > h ? cands.front() : cands.back();
+      commit.x = std::move(f.x);
+      commit.cont = f.cont;
     }
     const double wall = since(t0);
     if (ok && wall > cfg.replan_budget_s) {
@@ -664,7 +674,8 @@ LoopResult run(const LoopInput& in, Trajectory& trajectory) {
     e.from_state = "moving";  // started while moving; the speed at t_h says how it ends
     e.warm_start = warm;
     e.handover_t_s = t_h;
-    e.handover_speed_rad_s = x_h.qd.norm();
+    // accepted: |qd(t_h)| of the handover; else of the state the path was planned from
+    e.handover_speed_rad_s = ok ? x_h.qd.norm() : planned_speed;
     r.events.push_back(std::move(e));
     return true;
   };
@@ -987,7 +998,7 @@ LoopResult run(const LoopInput& in, Trajectory& trajectory) {
       if ((d == Decision::kFallback || d == Decision::kBrakeClear) && cfg.moving_replan &&
           moving_failures < 3) {
         if (d == Decision::kBrakeClear) event(t, "blocked", why, since(t0), false);
-        if (moving_replan(k, t, x, j, hit_c, why)) {
+        if (moving_replan(k, t, x, j, hit_c, why, d == Decision::kFallback)) {
           mode = Mode::kCommitted;
           warned = false;
         } else if (d == Decision::kBrakeClear) {
