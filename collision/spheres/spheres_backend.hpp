@@ -6,7 +6,8 @@
 // non-allowed link pairs. Conservative: never "free" where a robot sphere overlaps an obstacle.
 // Queries pose links one at a time (FK only as far as needed) and stop on the first hit.
 // Threading: the model is immutable and shared by clones; queries keep their scratch on the
-// stack. One object per thread (the base class's check counter is not atomic); clone() is cheap.
+// stack, except motion_valid's per-pair inflation array (one per object). One object per thread
+// (that array and the base class's check counter are not shared-safe); clone() is cheap.
 // No Eigen/Dense, FCL or octomap types in this header.
 #include <filesystem>
 #include <memory>
