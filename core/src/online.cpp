@@ -582,7 +582,7 @@ LoopResult run(const LoopInput& in, Trajectory& trajectory) {
         if (evok) eval_wall_s = since(tq);
         if (!evok) tried += fmt("[%.2f rad/s: ", x_h.qd.norm()) + detail.substr(0, 90) + "] ";
         if (evok) {
-          commit.x = std::move(c.x);
+          commit.x = c.x;  // a copy: an over-budget attempt falls back to another candidate
           commit.cont = c.cont;
           return true;
         }
@@ -643,15 +643,16 @@ LoopResult run(const LoopInput& in, Trajectory& trajectory) {
       }
       if (!before.empty()) detail = before + "; " + detail;
     }
-    if (!ok) {
+    const double wall = since(t0);
+    const bool over = ok && wall > cfg.replan_budget_s;
+    if (!ok || over) {
       // The fallback: continue past t_h when that is clear (at t_h the loop goes on tracking the
       // old path as before), else the candidate that brakes soonest.
       Candidate& f = cands.front().cont > h ? cands.front() : cands.back();
       commit.x = std::move(f.x);
       commit.cont = f.cont;
     }
-    const double wall = since(t0);
-    if (ok && wall > cfg.replan_budget_s) {
+    if (over) {
       ok = false;
       detail = fmt("over budget (%.3f s wall > %.3f s)", wall, cfg.replan_budget_s);
     } else if (ok) {
