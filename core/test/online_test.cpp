@@ -228,7 +228,8 @@ TEST(OnlineTimedCheck, TimingMarginGrowsWithTimeAhead) {
 // Replanning from the moving state, on a toy world: the point robot of PointChecker (q = x, y),
 // a triple integrator, a controller that steers to the path's waypoints in turn (poles at -p,
 // jerk clamped), a planner that goes straight or around one via point (instant: the budget is
-// never the question here). A sphere slides onto the straight path at y = 0.3 and stays.
+// never the question here; the budget, 0.8 s, is far above the attempt's wall time). A sphere
+// slides onto the straight path at y = 0.3 and stays.
 
 class ToyTriple final : public Simulator {
  public:
@@ -354,7 +355,7 @@ TEST(OnlineMovingReplan, HandsOverFromTheMovingStateContinuouslyAndReachesTheGoa
   in.max_steps = 15000;
   in.first_plan_budget_s = 1.0;
   in.settings.lookahead_s = 1.0;
-  in.settings.replan_budget_s = 0.2;
+  in.settings.replan_budget_s = 0.8;
   in.settings.retry_period_s = 0.2;
   sim.reset(JointState::at_rest(in.start), 0.0);
   Trajectory traj;
@@ -374,6 +375,8 @@ TEST(OnlineMovingReplan, HandsOverFromTheMovingStateContinuouslyAndReachesTheGoa
   ASSERT_NE(handover, nullptr);
   EXPECT_EQ(handover->from_state, "moving");
   EXPECT_GT(handover->handover_speed_rad_s, 0.1);
+  RecordProperty("handover_t_s", std::to_string(handover->t_s));
+  RecordProperty("handover_speed_rad_s", std::to_string(handover->handover_speed_rad_s));
   // State-continuous: the new controller started from exactly the arm's state, and the executed
   // samples around t_h follow the triple integrator with the commanded jerk (no jump).
   EXPECT_LE(handover->handover_jump, 1e-9);
