@@ -17,7 +17,7 @@ regions:
   target_coverage: 0.9
   coverage_samples: 300
   time_budget_s: 60.0
-  max_regions: 40
+  max_regions: 80
   stop_when_connected: true
   interior_margin_rad: 0.01
   seed_path_planner: ompl.RRTConnect

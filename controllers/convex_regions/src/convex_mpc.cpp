@@ -68,6 +68,7 @@ struct ConvexRegionMpc::Impl {
   mpc::AdmmSettings settings;
   mpc::AdmmResult ares;             ///< the last QP solution (either solver)
   std::vector<int> ipm_iterations;  ///< per interior-point solve (message statistics)
+  long qp_solves = 0;               ///< QPs solved in the live run (constraint-generation rounds)
   Eigen::MatrixXd au, ax, plan_u;
 
   long k_final = 0, k_last = 0, stride = 20, next_solve = 0, plan_k0 = 0, plan_span = 1;
@@ -389,7 +390,9 @@ struct ConvexRegionMpc::Impl {
                chain.regions[static_cast<std::size_t>(points[p].segment)])])
         if (poly.b(f) - poly.a.row(f).dot(ref) < 0.3) use[p][static_cast<std::size_t>(f)] = 1;
     }
-    lim_rows.clear();
+    // limit rows persist across re-solves (they were needed at these interval fractions; the
+    // limits must hold everywhere, so they stay valid): fewer constraint-generation rounds
+    if (lim_rows.size() > static_cast<std::size_t>(4 * horizon * n)) lim_rows.clear();
     for (int round = 0; round < 12; ++round) {
       trip.clear();
       for (int c = 0; c < form.qp.a.outerSize(); ++c)
@@ -452,6 +455,7 @@ struct ConvexRegionMpc::Impl {
         // MBM needed > 80 for its first QP with 1,775 region rows)
         ist.max_iter = live ? 80 : 300;
         const mpc::IpmResult r = mpc::solve_ipm(qp, ist);
+        if (live) ++qp_solves;
         ipm_iterations.push_back(r.iterations);
         if (r.status != mpc::IpmStatus::solved) {
           last_detail = std::string("interior point: ") + mpc::to_string(r.status) + " after " +
@@ -544,12 +548,14 @@ struct ConvexRegionMpc::Impl {
     seg = 0;
     switch_seg = -1;
     n_solves = n_failed = outside_samples = 0;
+    qp_solves = 0;
     max_exit = 0.0;
     failed = false;
     last_fail_k = -1;
     ares = mpc::AdmmResult{};
     solve_times.clear();
     ipm_iterations.clear();
+    lim_rows.clear();
   }
 
   // Largest depth of q in a chain region (< 0: outside every one by that much) [rad].
@@ -992,6 +998,14 @@ struct ConvexRegionMpc::Impl {
           attempt = 0;
           continue;
         }
+        if (why.rfind("the QP at t = 0 s failed", 0) == 0 && horizon < 2 * opt.horizon) {
+          // the first QP itself fails (long chains: map 4's 5 regions in 20 knots): more knots
+          // before a longer T_F (at most 2x the configured horizon)
+          horizon = std::min(2 * opt.horizon, (3 * horizon + 1) / 2);
+          prob.horizon = horizon;
+          plan_u = Eigen::MatrixXd::Zero(n, horizon + 1);
+          continue;
+        }
         ++attempt;
         if (attempt < opt.max_time_attempts)
           k_f = static_cast<long>(std::ceil(static_cast<double>(k_f) * 1.25));
@@ -1081,7 +1095,9 @@ std::string ConvexRegionMpc::message() const {
   if (!m.ipm_iterations.empty()) {
     const auto [lo, hi] = std::minmax_element(m.ipm_iterations.begin(), m.ipm_iterations.end());
     s += "; qp_solver ipm, " + std::to_string(*lo) + "-" + std::to_string(*hi) +
-         " iterations per QP";
+         " iterations per QP, " +
+         fmt(m.n_solves > 0 ? static_cast<double>(m.qp_solves) / m.n_solves : 0.0, 3) +
+         " QPs per re-solve";
   } else {
     s += "; qp_solver " + m.opt.qp_solver;
   }

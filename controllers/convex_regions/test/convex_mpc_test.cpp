@@ -166,6 +166,42 @@ TEST(ConvexMpc, RefinementCutsTheObstacleOutOfTheMotion) {
   EXPECT_LT((x.q - JointVector(v2(0.8, 0.8))).cwiseAbs().maxCoeff(), 1e-4);
 }
 
+// A small disc inside the bottom region that the chain's segments miss (5.5 cm) but the MPC's
+// motion (which bows below the chain there) would clip: the first plan / closed-loop check finds
+// it, the cut takes it out, the executed motion is collision-free.
+TEST(ConvexMpc, RefinementCutsWhereTheMotionRuns) {
+  const JointLimits l = toy_limits();
+  const std::vector<Eigen::Vector3d> d{Eigen::Vector3d(0.1, -0.665, 0.035)};
+  ConvexMpcOptions o;
+  o.interior_margin_rad = 0.02;
+  o.recalc_period_s = 0.05;
+  RegionSet set = l_shape();
+  set.margin_rad = 0.01;
+  ConvexRegionMpc c(o, set, "mpc.convex_regions");
+  c.set_collision_check(discs(d), 1);
+  const ControlTask t = task(l, v2(-0.8, -0.8), v2(0.8, 0.8));
+  ASSERT_NO_THROW(c.start(t)) << c.message();
+  const std::string msg = c.message();
+  std::cerr << msg << "\n";
+  DiscWorld w(d);
+  JointState x = t.start;
+  Command cmd;
+  ControlStatus st = ControlStatus::kRunning;
+  int collisions = 0;
+  for (long k = 0; k < 20000 && st == ControlStatus::kRunning; ++k) {
+    st = c.step(k * 1e-3, x, cmd);
+    if (st != ControlStatus::kRunning) break;
+    integrate_linear_jerk(x, cmd.jerk_begin, cmd.jerk_end, 1e-3);
+    if (w.in_collision(x.q)) ++collisions;
+  }
+  EXPECT_EQ(st, ControlStatus::kFinished) << c.message();
+  EXPECT_EQ(collisions, 0) << c.message();
+  ASSERT_NE(msg.find("refine_cuts="), std::string::npos) << msg;
+  EXPECT_GE(std::atoi(msg.c_str() + msg.find("refine_cuts=") + 12), 1) << msg;
+  EXPECT_NE(msg.find("motion collides"), std::string::npos) << msg;  // plan or closed loop
+  for (const Polytope& p : c.regions().regions) EXPECT_TRUE(p.contains(p.seed)) << p.name;
+}
+
 // An obstacle no cut can take out (it covers the only way from the start's region to the goal's)
 // and a cut cap of 0: a TaskError naming the refinement status, never a crash or a motion.
 TEST(ConvexMpc, RefinementThatCannotSucceedIsAClearError) {
