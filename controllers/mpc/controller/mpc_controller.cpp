@@ -100,6 +100,7 @@ struct JerkMpcController::Impl {
   std::vector<JointVector> ref_j;
   long k_ref = 0;
   double used_time_scale = 1.0;
+  double ref_lead_s = 0.0;  // moving start: the lead-in dropped from the reference's start [s]
 
   // results of start()
   double cost = 0.0;
@@ -581,10 +582,54 @@ struct JerkMpcController::Impl {
     scratch = JointState::at_rest(JointVector::Zero(n));
   }
 
+  // Moving start: the speed of the start velocity along the first segment (rad/s along the unit
+  // direction u in joint space) is matched by a lead-in: the first segment is extended backwards
+  // by the distance a rest-to-rest S-curve needs to reach that speed (same scaled limits as the
+  // S-curve), and the reference starts where it passes the path's first waypoint again. The
+  // reference is still a rest-to-rest S-curve (within the scaled limits); the off-tangent part of
+  // the start velocity and any acceleration mismatch are left to the MPC, which starts from the
+  // true full state (u_0 = 0: the acceleration is continuous at t = 0). Returns the lead-in
+  // distance [rad] (0: from rest) and sets virtual_start / dir.
+  double lead_in(const ControlTask& task, double time_scale, JointVector& virtual_start,
+                 JointVector& dir, std::size_t& next) const {
+    const JointVector& p0 = task.path.front();
+    next = 1;
+    while (next < task.path.size() && (task.path[next] - p0).norm() <= 1e-12) ++next;
+    if (next >= task.path.size() || task.start.qd.norm() <= 1e-9) return 0.0;
+    dir = (task.path[next] - p0) / (task.path[next] - p0).norm();
+    double vt = task.start.qd.dot(dir);
+    if (!(vt > 1e-9)) return 0.0;
+    double v = std::numeric_limits<double>::infinity(), a = v, jm = v, room = v;
+    for (int i = 0; i < n; ++i) {
+      const double di = std::abs(dir[i]);
+      if (di < 1e-15) continue;
+      v = std::min(v, time_scale * limits.velocity()[i] / di);
+      a = std::min(a, time_scale * time_scale * limits.acceleration()[i] / di);
+      jm = std::min(jm, time_scale * time_scale * time_scale * limits.jerk()[i] / di);
+      // how far back along -dir the extension may go inside the position limits
+      room = std::min(
+          room, dir[i] > 0 ? (p0[i] - limits.lower()[i]) / di : (limits.upper()[i] - p0[i]) / di);
+    }
+    vt = std::min(vt, v);
+    const double t_up = vt * jm >= a * a ? vt / a + a / jm : 2.0 * std::sqrt(vt / jm);
+    const double lead = std::min(0.5 * vt * t_up, std::max(0.0, room * (1.0 - 1e-9)));
+    if (!(lead > 1e-12)) return 0.0;
+    virtual_start = p0 - lead * dir;
+    return lead;
+  }
+
   void build_reference(const ControlTask& task, double time_scale) {
     control::SCurveController sc(time_scale);
     ControlTask rt = task;
-    rt.start = JointState::at_rest(task.path.front());
+    JointVector virtual_start, dir;
+    std::size_t next = 1;
+    const double lead = lead_in(task, time_scale, virtual_start, dir, next);
+    if (lead > 0) {
+      rt.path.assign(1, virtual_start);
+      rt.path.insert(rt.path.end(), task.path.begin() + static_cast<std::ptrdiff_t>(next),
+                     task.path.end());
+    }
+    rt.start = JointState::at_rest(rt.path.front());
     sc.start(rt);
     ref_x.clear();
     ref_j.clear();
@@ -599,6 +644,17 @@ struct JerkMpcController::Impl {
     }
     // the exact end point (the scurve plan lands on the goal up to rounding)
     ref_x.back() = JointState::at_rest(goal);
+    if (lead > 0) {
+      // drop the lead-in: start at the first sample at or past the path's first waypoint
+      std::size_t skip = 0;
+      while (skip + 1 < ref_j.size() && (ref_x[skip].q - virtual_start).dot(dir) < lead - 1e-12)
+        ++skip;
+      ref_x.erase(ref_x.begin(), ref_x.begin() + static_cast<std::ptrdiff_t>(skip));
+      ref_j.erase(ref_j.begin(), ref_j.begin() + static_cast<std::ptrdiff_t>(skip));
+      ref_lead_s = static_cast<double>(skip) * dt;
+    } else {
+      ref_lead_s = 0.0;
+    }
     k_ref = static_cast<long>(ref_j.size());
     ref_j.push_back(JointVector::Zero(n));
   }
@@ -675,7 +731,11 @@ struct JerkMpcController::Impl {
                         ": cannot track the path within the limits (last attempt, time_scale " +
                         fmt(used_time_scale) + ": " + fail.why + ")");
       os << "T_F = " << k_f * dt << " s (reference timing at time_scale " << used_time_scale << ", "
-         << task.path.size() << " waypoints)";
+         << task.path.size() << " waypoints";
+      if (ref_lead_s > 0)
+        os << "; moving start at " << task.start.qd.norm() << " rad/s: reference from "
+           << ref_lead_s << " s into the lead-in profile";
+      os << ")";
     }
     cost = pass.cost;
     os << ", N = " << horizon << ", closed-loop cost " << cost;

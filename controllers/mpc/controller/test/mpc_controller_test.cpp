@@ -258,6 +258,64 @@ TEST(MpcTracking, FollowsMultiWaypointPathsCloselyAndArrivesExactly) {
   std::printf("tracking: worst deviation from the path polyline %.3g rad\n", worst_dev);
 }
 
+// A moving start along the path (0.5-1 rad/s along the first segment, some acceleration): the
+// controller accepts, the reference starts at that speed (no slower than from rest), the closed
+// loop stays within the limits, stays near the path and arrives; the first command continues the
+// start state's acceleration (jerk within its limit).
+TEST(MpcTracking, StartsFromAMovingStateOnThePath) {
+  const JointLimits L = panda_limits();
+  std::mt19937_64 rng(7);
+  for (int trial = 0; trial < 3; ++trial) {
+    ControlTask task;
+    task.limits = &L;
+    task.control_period_s = 1e-3;
+    JointVector q = random_configuration(L, rng);
+    // keep the first waypoint away from the limits so the lead-in is not cut short
+    for (int i = 0; i < 7; ++i) q[i] = std::clamp(q[i], L.lower()[i] + 0.3, L.upper()[i] - 0.3);
+    task.path.push_back(q);
+    for (int w = 0; w < 2; ++w) {
+      JointVector next = q;
+      for (int i = 0; i < 7; ++i)
+        next[i] = std::clamp(q[i] + std::uniform_real_distribution<double>(-0.8, 0.8)(rng),
+                             L.lower()[i], L.upper()[i]);
+      task.path.push_back(next);
+      q = next;
+    }
+    const JointVector u = (task.path[1] - task.path[0]).normalized();
+    const double speed = 0.5 + 0.25 * trial;  // 0.5, 0.75, 1.0 rad/s along the path
+    task.start = JointState::at_rest(task.path.front());
+    JerkMpcController rest(default_options(MpcMode::kTracking, 20, 1000.0, 1.0, 1e-3, 1e-6),
+                           "mpc.tracking");
+    rest.start(task);
+    const double t_rest = *rest.planned_duration_s();
+    task.start.qd = speed * u;
+    task.start.qdd = 0.5 * u;
+    SCOPED_TRACE("trial " + std::to_string(trial) + ", " + std::to_string(speed) + " rad/s");
+    JerkMpcController c(default_options(MpcMode::kTracking, 20, 1000.0, 1.0, 1e-3, 1e-6),
+                        "mpc.tracking");
+    ASSERT_NO_THROW(c.start(task));
+    EXPECT_THAT(c.message(), ::testing::HasSubstr("moving start"));
+    // the acceleration mismatch (0.5 rad/s² against the lead-in's) may make the first attempt
+    // overshoot a limit between knots and fall back to a lower time_scale: still not much slower
+    EXPECT_LE(*c.planned_duration_s(), 1.25 * t_rest) << c.message() << " / " << rest.message();
+    Command first{JointVector::Zero(7), JointVector::Zero(7), JointVector::Zero(7),
+                  JointVector::Zero(7), JointVector::Zero(7)};
+    ASSERT_EQ(c.step(0.0, task.start, first), ControlStatus::kRunning);
+    for (int i = 0; i < 7; ++i) {
+      EXPECT_LE(std::abs(first.jerk_begin[i]), L.jerk()[i] * (1 + 1e-9));
+      EXPECT_LE(std::abs(first.jerk_end[i]), L.jerk()[i] * (1 + 1e-9));
+      EXPECT_LE(std::abs(first.qdd_ref[i] - task.start.qdd[i]), L.jerk()[i] * 1e-3 * (1 + 1e-9));
+      EXPECT_NEAR(first.qd_ref[i], task.start.qd[i], 1e-3 * L.acceleration()[i]);
+    }
+    c.start(task);
+    const testing::ClosedLoop r = run_closed_loop(c, task);
+    expect_exact_arrival(r, task.path.back());
+    EXPECT_LT(r.max_path_deviation_rad, 2e-2);
+    std::printf("moving start %.2f rad/s: T_F %.3f s (from rest %.3f s), deviation %.3g rad\n",
+                speed, r.duration_s, t_rest, r.max_path_deviation_rad);
+  }
+}
+
 TEST(MpcTracking, PathCostPrefersTheShorterPath) {
   const JointLimits L = panda_limits();
   JointVector a = JointVector::Zero(7), b = JointVector::Zero(7), detour = JointVector::Zero(7);
