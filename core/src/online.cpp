@@ -515,12 +515,13 @@ LoopResult run(const LoopInput& in, Trajectory& trajectory) {
   // rest by t_h is not worth it (the loop continues and re-decides, as before).
   auto moving_replan = [&](long k, double t, const JointState& x, long j, double hit_c,
                            const std::string& why, bool may_continue) {
-    const long h = std::max(1L, std::lround(cfg.replan_budget_s / dt));
+    const double budget_s = cfg.moving_budget_s();
+    const long h = std::max(1L, std::lround(budget_s / dt));
     const auto t0 = Clock::now();
     std::vector<Candidate> cands = build_commits(t, x, j, hit_c, h);
     if (cands.empty()) return false;
     if (may_continue && at_rest(cands.front().x[static_cast<std::size_t>(h)])) return false;
-    const Termination term(cfg.replan_budget_s);
+    const Termination term(budget_s);
     const double t_h = t + static_cast<double>(h) * dt;
     commit.k0 = k;
     commit.handover = h;
@@ -626,9 +627,8 @@ LoopResult run(const LoopInput& in, Trajectory& trajectory) {
       // Keep time for checking the plan (controller start + rollout): as the last check took,
       // at first a quarter of the budget.
       const double left =
-          cfg.replan_budget_s - term.elapsed_s() -
-          std::min(0.5 * cfg.replan_budget_s,
-                   eval_wall_s > 0 ? 1.2 * eval_wall_s : 0.25 * cfg.replan_budget_s);
+          budget_s - term.elapsed_s() -
+          std::min(0.5 * budget_s, eval_wall_s > 0 ? 1.2 * eval_wall_s : 0.25 * budget_s);
       PlanResult p = in.planner->plan({q_h, in.goal, in.plan_checker, in.limits,
                                        in.seed + static_cast<std::uint64_t>(attempts++)},
                                       Termination(left));
@@ -644,7 +644,7 @@ LoopResult run(const LoopInput& in, Trajectory& trajectory) {
       if (!before.empty()) detail = before + "; " + detail;
     }
     const double wall = since(t0);
-    const bool over = ok && wall > cfg.replan_budget_s;
+    const bool over = ok && wall > budget_s;
     if (!ok || over) {
       // The fallback: continue past t_h when that is clear (at t_h the loop goes on tracking the
       // old path as before), else the candidate that brakes soonest.
@@ -654,7 +654,7 @@ LoopResult run(const LoopInput& in, Trajectory& trajectory) {
     }
     if (over) {
       ok = false;
-      detail = fmt("over budget (%.3f s wall > %.3f s)", wall, cfg.replan_budget_s);
+      detail = fmt("over budget (%.3f s wall > %.3f s)", wall, budget_s);
     } else if (ok) {
       detail = std::string("solved, takes over at t_h") +
                (warm == "reconnect" ? " (old path reconnected)" : "");

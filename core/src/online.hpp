@@ -33,6 +33,12 @@ struct Settings {
   /// from the state x(t + replan_budget_s) of that committed fallback (hand over while moving)
   /// instead of braking to rest first.
   bool moving_replan = true;
+  /// Budget of a replan from the moving state (t_h = t + this); 0 = replan_budget_s. A shorter
+  /// budget than the at-rest replan's lets the arm still move at t_h with a look-ahead of ~1 s.
+  double moving_replan_budget_s = 0.0;
+  double moving_budget_s() const {
+    return moving_replan_budget_s > 0 ? moving_replan_budget_s : replan_budget_s;
+  }
 };
 
 /// Copies of a checker with the obstacles at their poses at sample times over a window

@@ -239,7 +239,7 @@ Setup read_setup(const ConfigNode& config, const RunOptions* options) {
   if (const ConfigNode* o = config.find("online")) {
     o->require_keys_in({"lookahead_s", "check_period_s", "check_resolution_rad", "replan_budget_s",
                         "retry_period_s", "safety_margin_m", "stop_policy", "timing_margin",
-                        "escape_budget_s", "moving_replan"},
+                        "escape_budget_s", "moving_replan", "moving_replan_budget_s"},
                        "'online'");
     auto positive = [&](const char* key, double& out, double max) {
       if (const ConfigNode* v = o->find(key)) {
@@ -254,6 +254,7 @@ Setup read_setup(const ConfigNode& config, const RunOptions* options) {
     positive("replan_budget_s", s.online.replan_budget_s, 60.0);
     positive("retry_period_s", s.online.retry_period_s, 10.0);
     positive("escape_budget_s", s.online.escape_budget_s, 10.0);
+    positive("moving_replan_budget_s", s.online.moving_replan_budget_s, 60.0);
     if (const ConfigNode* v = o->find("timing_margin")) {
       s.online.timing_margin = v->as_double();
       if (!(s.online.timing_margin >= 0) || s.online.timing_margin > 1)
@@ -735,6 +736,7 @@ RunOutcome run_pipeline(const ConfigNode& config, const RunOptions& options) {
                    {"replans_rest", replans_rest},
                    {"handovers_moving", lr.handovers_moving},
                    {"moving_replan", s.online.moving_replan},
+                   {"moving_replan_budget_s", s.online.moving_budget_s()},
                    {"escapes", lr.escapes},
                    {"blocked", std::count_if(lr.events.begin(), lr.events.end(),
                                              [](const auto& e) { return e.kind == "blocked"; })},
