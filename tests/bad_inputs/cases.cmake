@@ -37,6 +37,7 @@ recede_bad_input(dynamic_times_not_increasing 2 "dynamic_bad_times\\.yaml:10:[0-
 recede_bad_input(dynamic_lookahead_zero 2 "key 'online.lookahead_s'.*lookahead_s must be in \\(0" validate ${DYNAMIC} --set online.lookahead_s=0)
 recede_bad_input(dynamic_stop_policy 2 "key 'online.stop_policy'.*not known" validate ${DYNAMIC} --set online.stop_policy=pray)
 recede_bad_input(dynamic_moving_replan_not_bool 2 "key 'online\\.moving_replan'.*must be true or false" validate ${DYNAMIC} --set online.moving_replan=maybe)
+recede_bad_input(dynamic_moving_budget_zero 2 "key 'online\\.moving_replan_budget_s'.*must be in \\(0" validate ${DYNAMIC} --set online.moving_replan_budget_s=0)
 recede_bad_input(dynamic_backend_without_moving_obstacles 3 "moving obstacles but collision plugin 'spheres'.*moving_obstacles" run ${DYNAMIC} --set collision.plugin=spheres --set collision.params={} --set collision.params.model=${PROJECT_SOURCE_DIR}/configs/robots/panda/spheres.yaml --set collision.params.self_collision=false --out ${CMAKE_CURRENT_BINARY_DIR}/bad_dyn_spheres --quiet)
 set(OCTOSTREAM ${PROJECT_SOURCE_DIR}/configs/experiments/dynamic_octomap.yaml)
 set(OCTOFRAMES ${PROJECT_SOURCE_DIR}/configs/scenes/dynamic_octomap)
