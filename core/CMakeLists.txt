@@ -10,6 +10,7 @@ add_library(recede_core SHARED
   src/params.cpp
   src/pipeline.cpp
   src/online.cpp
+  src/preflight.cpp
   src/registry.cpp
   src/robot_model.cpp
   src/scene.cpp

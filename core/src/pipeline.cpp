@@ -5,6 +5,7 @@
 #include <deque>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include <nlohmann/json.hpp>
@@ -24,6 +25,7 @@
 #include <recede/validator.hpp>
 
 #include "online.hpp"
+#include "preflight.hpp"
 
 namespace recede {
 
@@ -131,7 +133,9 @@ struct Setup {
   double max_duration_s = 60.0;
   double goal_tolerance_rad = 1e-3;
   double goal_velocity_tolerance = 1e-3;
-  double settle_time_s = 2.0;  ///< after the controller finishes, hold the goal this long at most
+  double settle_time_s = 2.0;   ///< after the controller finishes, hold the goal this long at most
+  bool preflight_check = true;  ///< check the controller's predicted motion before executing it
+  int preflight_replans = 2;    ///< new plans (new seeds) after a predicted collision
   double validation_resolution_rad = 0.005;
   int clearance_stride = 10;
   Stage scene_stage, collision, planner, controller, simulator, validation_collision;
@@ -199,9 +203,10 @@ Setup read_setup(const ConfigNode& config, const RunOptions* options) {
   s.simulator = read_stage(config, "simulator", "kinematic");
 
   if (const ConfigNode* e = config.find("execution")) {
-    e->require_keys_in({"control_period_s", "max_duration_s", "goal_tolerance_rad",
-                        "goal_velocity_tolerance_rad_s", "settle_time_s"},
-                       "'execution'");
+    e->require_keys_in(
+        {"control_period_s", "max_duration_s", "goal_tolerance_rad",
+         "goal_velocity_tolerance_rad_s", "settle_time_s", "preflight_check", "preflight_replans"},
+        "'execution'");
     auto positive = [&](const char* key, double& out) {
       if (const ConfigNode* v = e->find(key)) {
         out = v->as_double();
@@ -215,6 +220,12 @@ Setup read_setup(const ConfigNode& config, const RunOptions* options) {
     if (const ConfigNode* v = e->find("settle_time_s")) {
       s.settle_time_s = v->as_double();
       if (!(s.settle_time_s >= 0)) v->fail("settle_time_s must be >= 0");
+    }
+    if (const ConfigNode* v = e->find("preflight_check")) s.preflight_check = v->as_bool();
+    if (const ConfigNode* v = e->find("preflight_replans")) {
+      const std::int64_t r = v->as_int();
+      if (r < 0 || r > 100) v->fail("preflight_replans must be in [0, 100]");
+      s.preflight_replans = static_cast<int>(r);
     }
   }
   s.validation_collision.plugin = "fcl";
@@ -773,28 +784,78 @@ RunOutcome run_pipeline(const ConfigNode& config, const RunOptions& options) {
 
   // 1. Plan.
   PlanningProblem problem{s.start, s.goal, checker.get(), &robot.limits(), s.seed};
-  const auto t_plan = Clock::now();
-  PlanResult plan = planner->plan(problem, Termination(s.planning_time_s));
-  const double planning_time = std::chrono::duration<double>(Clock::now() - t_plan).count();
-  m["planning_time_s"] = planning_time;
-  m["plan"] = {{"status", to_string(plan.status)},
-               {"waypoints", plan.path.size()},
-               {"collision_checks", plan.collision_checks},
-               {"message", plan.message}};
-  for (const auto& [k, v] : plan.stats) m["plan"]["stats"][k] = json_number(v);
-  if (plan.status != PlanStatus::kSolved)
-    return finish(false, std::string("planner '") + s.planner.plugin + "' returned " +
-                             to_string(plan.status) +
-                             (plan.message.empty() ? "" : ": " + plan.message));
-  if (plan.path.size() < 2 || (plan.path.front() - s.start).cwiseAbs().maxCoeff() > 1e-9 ||
-      (plan.path.back() - s.goal).cwiseAbs().maxCoeff() > 1e-9)
-    return finish(false, "planner '" + s.planner.plugin +
-                             "' returned a path that does not start at the start and "
-                             "end at the goal");
-  double path_length = 0;
-  for (std::size_t i = 1; i < plan.path.size(); ++i)
-    path_length += (plan.path[i] - plan.path[i - 1]).norm();
-  m["plan"]["path_length_rad"] = path_length;
+  PlanResult plan;
+  double planning_time = 0.0;
+  // Plans with problem.seed; returns an error message when the plan cannot be executed.
+  auto make_plan = [&]() -> std::optional<std::string> {
+    const auto t_plan = Clock::now();
+    plan = planner->plan(problem, Termination(s.planning_time_s));
+    planning_time += std::chrono::duration<double>(Clock::now() - t_plan).count();
+    m["planning_time_s"] = planning_time;
+    m["plan"] = {{"status", to_string(plan.status)},
+                 {"waypoints", plan.path.size()},
+                 {"collision_checks", plan.collision_checks},
+                 {"message", plan.message}};
+    for (const auto& [k, v] : plan.stats) m["plan"]["stats"][k] = json_number(v);
+    if (plan.status != PlanStatus::kSolved)
+      return std::string("planner '") + s.planner.plugin + "' returned " + to_string(plan.status) +
+             (plan.message.empty() ? "" : ": " + plan.message);
+    if (plan.path.size() < 2 || (plan.path.front() - s.start).cwiseAbs().maxCoeff() > 1e-9 ||
+        (plan.path.back() - s.goal).cwiseAbs().maxCoeff() > 1e-9)
+      return "planner '" + s.planner.plugin +
+             "' returned a path that does not start at the start and end at the goal";
+    double path_length = 0;
+    for (std::size_t i = 1; i < plan.path.size(); ++i)
+      path_length += (plan.path[i] - plan.path[i - 1]).norm();
+    m["plan"]["path_length_rad"] = path_length;
+    return std::nullopt;
+  };
+  if (auto error = make_plan()) return finish(false, *error);
+
+  // 1b. Preflight (docs/architecture.md): a second controller instance rolled out on the triple
+  // integrator, its motion checked against the scene without the planner's padding at the
+  // validator's resolution. A predicted collision means a new plan (new seed), never execution.
+  if (s.preflight_check) {
+    const auto t_pre = Clock::now();
+    ConfigNode exact_params = s.collision.params;
+    const ParamSchema collision_schema = registry.schema(Kind::kCollision, s.collision.plugin);
+    for (const auto& spec : collision_schema.specs())
+      if (spec.name == "padding_m")
+        exact_params.set("padding_m", ConfigNode::make_scalar("0", {}, "preflight"));
+    auto exact = registry.create<CollisionChecker>(Kind::kCollision, s.collision.plugin,
+                                                   exact_params, context);
+    auto shadow = registry.create<Controller>(Kind::kController, s.controller.plugin,
+                                              s.controller.params, context);
+    const auto max_steps = static_cast<long>(std::ceil(s.max_duration_s / s.control_period_s));
+    nlohmann::json rejected = nlohmann::json::array();
+    for (int attempt = 0;; ++attempt) {
+      const ControlTask pre{JointState::at_rest(s.start), plan.path, &robot.limits(),
+                            s.control_period_s};
+      preflight::Hit hit;
+      try {
+        hit = preflight::check_predicted_motion(*shadow, pre, *exact, s.validation_resolution_rad,
+                                                max_steps);
+      } catch (const TaskError&) {
+        break;  // the executing controller refuses the same task below, with the reason
+      }
+      if (!hit.collides) break;
+      rejected.push_back({{"seed", problem.seed}, {"t_s", hit.t_s}, {"bodies", hit.bodies}});
+      m["preflight"] = {{"rejected_plans", rejected},
+                        {"time_s", std::chrono::duration<double>(Clock::now() - t_pre).count()}};
+      if (attempt >= s.preflight_replans) {
+        std::ostringstream msg;
+        msg << "not executed: the controller's predicted motion collides for every one of "
+            << attempt + 1 << " plan(s) (first at t=" << rejected.front()["t_s"].get<double>()
+            << " s, " << hit.bodies << "); see execution.preflight_replans";
+        return finish(false, msg.str());
+      }
+      problem.seed = s.seed + static_cast<std::uint64_t>(attempt) + 1;
+      planner->clear();
+      if (auto error = make_plan()) return finish(false, *error + " (re-plan after preflight)");
+    }
+    m["preflight"] = {{"rejected_plans", rejected},
+                      {"time_s", std::chrono::duration<double>(Clock::now() - t_pre).count()}};
+  }
 
   // 2. Control + simulate.
   ControlTask task{JointState::at_rest(s.start), plan.path, &robot.limits(), s.control_period_s};

@@ -45,3 +45,6 @@ recede_bad_input(dynamic_octomap_missing_file 2 "frames_missing\\.yaml:4:[0-9]+:
 recede_bad_input(dynamic_octomap_stream_breaks 4 "stopped safely: the scene stream failed: .*t = 0\\.6 s is unreadable: .*broken\\.xyz:2" run ${OCTOSTREAM} --set scene.params.frames=${OCTOFRAMES}/frames_broken.yaml --out ${CMAKE_CURRENT_BINARY_DIR}/bad_dyn_stream --quiet)
 # simbody in torque mode with a controller that sends references only: a plugin error naming the mode
 recede_bad_input(simbody_torque_mode_without_torque 3 "simulator 'simbody': command_mode 'torque' needs a controller that commands joint torque" run ${PROJECT_SOURCE_DIR}/configs/experiments/control_modes.yaml --set simulator.params.command_mode=torque --out ${CMAKE_CURRENT_BINARY_DIR}/bad_torque_mode --quiet)
+# Preflight of static runs (the controller's predicted motion checked before execution).
+recede_bad_input(preflight_replans_negative 2 "key 'execution\\.preflight_replans'.*must be in \\[0, 100\\]" validate ${DEFAULT} --set execution.preflight_replans=-1)
+recede_bad_input(preflight_check_not_bool 2 "key 'execution\\.preflight_check'" validate ${DEFAULT} --set execution.preflight_check=perhaps)

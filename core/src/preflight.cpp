@@ -1,0 +1,63 @@
+#include "preflight.hpp"
+
+#include <recede/triple_integrator.hpp>
+
+namespace recede::preflight {
+
+Hit check_predicted_motion(Controller& controller, const ControlTask& task,
+                           CollisionChecker& checker, double resolution_rad, long max_steps) {
+  controller.start(task);
+  const auto n = task.start.q.size();
+  const double dt = task.control_period_s;
+  JointState x = task.start;
+  // Sized: controllers write into the command's vectors (inline storage keeps size 0 otherwise).
+  Command cmd{JointVector::Zero(n), JointVector::Zero(n), task.start.q, JointVector::Zero(n),
+              JointVector::Zero(n)};
+  Hit hit;
+  auto collides = [&](const JointVector& q, double t_s) {
+    ++hit.checked;
+    if (!checker.in_collision(q)) return false;
+    const DistanceResult d = checker.distance(q);
+    hit.collides = true;
+    hit.t_s = t_s;
+    hit.bodies = checker.body_name(d.body_a) + " and " + checker.body_name(d.body_b);
+    return true;
+  };
+  if (collides(x.q, 0.0)) return hit;
+  JointVector checked = x.q;  // the last checked configuration
+  JointVector current = x.q;  // the latest sample, not yet checked
+  double t_current = 0.0;
+  long k = 0;
+  for (; k < max_steps; ++k) {
+    const double t = static_cast<double>(k) * dt;
+    if (controller.step(t, x, cmd) != ControlStatus::kRunning) break;
+    integrate_linear_jerk(x, cmd.jerk_begin, cmd.jerk_end, dt);
+    const double t_next = t + dt;
+    if ((x.q - checked).cwiseAbs().maxCoeff() > resolution_rad) {
+      // Check the latest sample still within resolution of the last checked one.
+      if ((current - checked).cwiseAbs().maxCoeff() > 0.0) {
+        if (collides(current, t_current)) return hit;
+        checked = current;
+      }
+      // One step longer than the resolution: the straight segment at that resolution.
+      if ((x.q - checked).cwiseAbs().maxCoeff() > resolution_rad) {
+        ++hit.checked;
+        if (!checker.motion_valid(checked, x.q, resolution_rad)) {
+          if (collides(x.q, t_next)) return hit;
+          hit.collides = true;  // a sample between the two collides
+          hit.t_s = t_next;
+          hit.bodies = "(between samples)";
+          return hit;
+        }
+        checked = x.q;
+      }
+    }
+    current = x.q;
+    t_current = t_next;
+  }
+  hit.duration_s = static_cast<double>(k) * dt;
+  if ((current - checked).cwiseAbs().maxCoeff() > 0.0) collides(current, t_current);
+  return hit;
+}
+
+}  // namespace recede::preflight
