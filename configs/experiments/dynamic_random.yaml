@@ -23,6 +23,11 @@ pipeline:
     plugin: rrt
     time_limit_s: 5.0
     params: {bidirectional: true, step_size_rad: 0.3, resolution_rad: 0.005}
+  # moving_replan_budget_s 0.4 s < look-ahead 1.0 s: a replan from the moving state can hand over
+  # while the arm still moves (continue 0.4 s, then brake before the contact predicted up to 1 s
+  # ahead); an at-rest replan keeps 1.0 s (map 2's narrow passage needs it). Chosen from four
+  # (d) variants, docs/online.md.
   online: {lookahead_s: 1.0, check_period_s: 0.01, replan_budget_s: 1.0, retry_period_s: 0.1,
-           safety_margin_m: 0.02, stop_policy: brake}
+           safety_margin_m: 0.02, stop_policy: brake, moving_replan: true,
+           moving_replan_budget_s: 0.4}
   execution: {max_duration_s: 30.0}
