@@ -13,6 +13,8 @@
 #include <recede/joint_limits.hpp>
 #include <recede/triple_integrator.hpp>
 
+#include "disc_world.hpp"
+
 namespace {
 
 using namespace recede;
@@ -93,29 +95,7 @@ TEST_P(ConvexMpcSolver, GoesAroundTheCornerInsideTheRegions) {
 }
 INSTANTIATE_TEST_SUITE_P(Solvers, ConvexMpcSolver, ::testing::Values("ipm", "admm"));
 
-/// 2-D point robot among discs (centre x, y, radius).
-class DiscWorld final : public CollisionChecker {
- public:
-  explicit DiscWorld(std::vector<Eigen::Vector3d> discs) : discs_(std::move(discs)) {}
-  bool in_collision(const JointVector& q) override {
-    count_check();
-    for (const auto& d : discs_)
-      if (std::hypot(q[0] - d.x(), q[1] - d.y()) < d.z()) return true;
-    return false;
-  }
-  DistanceResult distance(const JointVector& q) override {
-    double m = 1e9;
-    for (const auto& d : discs_) m = std::min(m, std::hypot(q[0] - d.x(), q[1] - d.y()) - d.z());
-    return {m, 0, 1};
-  }
-  std::unique_ptr<CollisionChecker> clone() const override {
-    return std::make_unique<DiscWorld>(discs_);
-  }
-  std::string body_name(int body) const override { return body == 0 ? "point" : "disc"; }
-
- private:
-  std::vector<Eigen::Vector3d> discs_;
-};
+using recede::regions::testing::DiscWorld;
 
 PluginPtr<CollisionChecker> discs(std::vector<Eigen::Vector3d> d) {
   return PluginPtr<CollisionChecker>(std::make_unique<DiscWorld>(std::move(d)), nullptr, "discs");

@@ -15,6 +15,7 @@
 #include <recede/robot_model.hpp>
 #include <recede/scene.hpp>
 
+#include "disc_world.hpp"
 #include "fcl_backend.hpp"
 
 namespace {
@@ -22,29 +23,7 @@ namespace {
 using namespace recede;
 using namespace recede::regions;
 
-/// 2-D point robot among discs (centre x, y, radius).
-class DiscWorld final : public CollisionChecker {
- public:
-  explicit DiscWorld(std::vector<Eigen::Vector3d> discs) : discs_(std::move(discs)) {}
-  bool in_collision(const JointVector& q) override {
-    count_check();
-    for (const auto& d : discs_)
-      if (std::hypot(q[0] - d.x(), q[1] - d.y()) < d.z()) return true;
-    return false;
-  }
-  DistanceResult distance(const JointVector& q) override {
-    double m = 1e9;
-    for (const auto& d : discs_) m = std::min(m, std::hypot(q[0] - d.x(), q[1] - d.y()) - d.z());
-    return {m, 0, 1};
-  }
-  std::unique_ptr<CollisionChecker> clone() const override {
-    return std::make_unique<DiscWorld>(discs_);
-  }
-  std::string body_name(int body) const override { return body == 0 ? "point" : "disc"; }
-
- private:
-  std::vector<Eigen::Vector3d> discs_;
-};
+using recede::regions::testing::DiscWorld;
 
 Eigen::VectorXd v2(double x, double y) {
   Eigen::VectorXd v(2);
