@@ -306,6 +306,21 @@ Setup read_setup(const ConfigNode& config, const RunOptions* options) {
   return s;
 }
 
+/// The planning collision plugin's parameters for checking a controller's predicted motion:
+/// without padding (padding is the planner's margin for that motion's deviation, the validator
+/// has none) and, when the validator uses the same plugin, with its narrow phase (with fcl:
+/// GJK/EPA and libccd disagree on grazes).
+ConfigNode exact_collision_params(const Setup& s, const ParamSchema& schema) {
+  ConfigNode exact = s.collision.params;
+  for (const auto& spec : schema.specs()) {
+    if (spec.name == "padding_m") exact.set("padding_m", ConfigNode::make_scalar("0", {}, ""));
+    if (spec.name == "narrow_phase" && s.collision.plugin == s.validation_collision.plugin &&
+        s.validation_collision.params.has("narrow_phase"))
+      exact.set("narrow_phase", s.validation_collision.params.at("narrow_phase"));
+  }
+  return exact;
+}
+
 void check_stage(const Stage& st, Kind kind) {
   const ParamSchema schema = Registry::instance().schema(kind, st.plugin);
   (void)validate_params(schema, st.params, st.plugin);
@@ -657,15 +672,8 @@ RunOutcome run_pipeline(const ConfigNode& config, const RunOptions& options) {
     online::SwappableChecker plan_checker(PluginPtr<CollisionChecker>(
         std::make_unique<online::CombinedChecker>(static_checker.inner().clone(), watch),
         watch_checker.library(), "combined"));
-    // The controller's predicted motion is checked against the static scene without padding
-    // (as the validator does): padding is the planner's margin for that motion's deviation.
-    // With fcl, the validator's narrow phase (libccd): GJK/EPA and libccd disagree on grazes.
-    ConfigNode exact_params = s.collision.params;
-    if (has_padding) exact_params.set("padding_m", ConfigNode::make_scalar("0", {}, ""));
-    for (const auto& spec : schema.specs())
-      if (spec.name == "narrow_phase" && s.collision.plugin == s.validation_collision.plugin &&
-          s.validation_collision.params.has("narrow_phase"))
-        exact_params.set("narrow_phase", s.validation_collision.params.at("narrow_phase"));
+    // The controller's predicted motion is checked as the validator would check it.
+    const ConfigNode exact_params = exact_collision_params(s, schema);
     online::SwappableChecker exact_checker(registry.create<CollisionChecker>(
         Kind::kCollision, s.collision.plugin, exact_params, static_context));
     std::deque<Scene> stream_scenes;  // the contexts below refer to them
@@ -817,13 +825,9 @@ RunOutcome run_pipeline(const ConfigNode& config, const RunOptions& options) {
   // validator's resolution. A predicted collision means a new plan (new seed), never execution.
   if (s.preflight_check) {
     const auto t_pre = Clock::now();
-    ConfigNode exact_params = s.collision.params;
-    const ParamSchema collision_schema = registry.schema(Kind::kCollision, s.collision.plugin);
-    for (const auto& spec : collision_schema.specs())
-      if (spec.name == "padding_m")
-        exact_params.set("padding_m", ConfigNode::make_scalar("0", {}, "preflight"));
-    auto exact = registry.create<CollisionChecker>(Kind::kCollision, s.collision.plugin,
-                                                   exact_params, context);
+    auto exact = registry.create<CollisionChecker>(
+        Kind::kCollision, s.collision.plugin,
+        exact_collision_params(s, registry.schema(Kind::kCollision, s.collision.plugin)), context);
     auto shadow = registry.create<Controller>(Kind::kController, s.controller.plugin,
                                               s.controller.params, context);
     const auto max_steps = static_cast<long>(std::ceil(s.max_duration_s / s.control_period_s));
