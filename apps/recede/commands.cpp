@@ -1,5 +1,6 @@
 #include "commands.hpp"
 
+#include <algorithm>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -52,12 +53,18 @@ int plugins(const std::string& name, const std::vector<std::string>& paths) {
   registry.scan(extra);
   const std::vector<PluginRecord> all = registry.list();
   if (name.empty()) {
-    std::cout << std::left << std::setw(11) << "KIND" << std::setw(22) << "NAME" << std::setw(9)
-              << "VERSION" << std::setw(46) << "LIBRARY"
+    std::size_t nw = 22, lw = 46;  // column widths: the longest entry plus a space
+    for (const auto& r : all) {
+      nw = std::max(nw, r.name.size() + 1);
+      lw = std::max(lw, r.library.string().size() + 1);
+    }
+    const int name_w = static_cast<int>(nw), lib_w = static_cast<int>(lw);
+    std::cout << std::left << std::setw(11) << "KIND" << std::setw(name_w) << "NAME" << std::setw(9)
+              << "VERSION" << std::setw(lib_w) << "LIBRARY"
               << "DESCRIPTION\n";
     for (const auto& r : all)
-      std::cout << std::left << std::setw(11) << to_string(r.kind) << std::setw(22) << r.name
-                << std::setw(9) << r.version << std::setw(46) << r.library.string() << " "
+      std::cout << std::left << std::setw(11) << to_string(r.kind) << std::setw(name_w) << r.name
+                << std::setw(9) << r.version << std::setw(lib_w) << r.library.string()
                 << r.description << "\n";
     std::cout << all.size() << " plugins (recede " << RECEDE_VERSION_STRING << ", plugin ABI "
               << RECEDE_ABI_VERSION << ")\n";
@@ -74,9 +81,11 @@ int plugins(const std::string& name, const std::vector<std::string>& paths) {
               << "  parameters:\n";
     const ParamSchema schema = registry.schema(r.kind, r.name);
     if (schema.specs().empty()) std::cout << "    (none)\n";
+    std::size_t name_width = 24;  // the longest name plus a space, so columns never run together
+    for (const auto& s : schema.specs()) name_width = std::max(name_width, s.name.size() + 1);
     for (const auto& s : schema.specs()) {
-      std::cout << "    " << std::left << std::setw(24) << s.name << std::setw(8)
-                << to_string(s.type) << " default " << std::setw(12)
+      std::cout << "    " << std::left << std::setw(static_cast<int>(name_width)) << s.name
+                << std::setw(8) << to_string(s.type) << " default " << std::setw(12)
                 << (s.required                ? "(required)"
                     : s.default_value.empty() ? "\"\""
                                               : s.default_value)

@@ -10,12 +10,16 @@ KdTree::KdTree(int linear_threshold, int bucket_size)
 
 void KdTree::clear() {
   points_.clear();
+  flat_.clear();
   nodes_.clear();
+  dim_ = 0;
 }
 
 int KdTree::add(const JointVector& point) {
   const int index = size();
+  if (index == 0) dim_ = static_cast<int>(point.size());
   points_.push_back(point);
+  flat_.insert(flat_.end(), point.data(), point.data() + point.size());
   if (!nodes_.empty()) {
     insert(index);
   } else if (size() >= linear_threshold_) {
@@ -86,11 +90,30 @@ void KdTree::split_leaf(int n) {
   node.right = li + 1;
 }
 
-void KdTree::search(int n, const JointVector& q, int& best, double& best_d2) const {
+double KdTree::dist2(int i, const double* q, double bound) const {
+  const double* p = flat_.data() + static_cast<std::ptrdiff_t>(i) * dim_;
+  double d2 = 0.0;
+  int d = 0;
+  // Four terms at a time, then the bound test: a partial sum only grows.
+  for (; d + 4 <= dim_; d += 4) {
+    const double a = p[d] - q[d], b = p[d + 1] - q[d + 1], c = p[d + 2] - q[d + 2],
+                 e = p[d + 3] - q[d + 3];
+    d2 += (a * a + b * b) + (c * c + e * e);
+    if (d2 > bound) return d2;
+  }
+  for (; d < dim_; ++d) {
+    const double a = p[d] - q[d];
+    d2 += a * a;
+  }
+  return d2;
+}
+
+void KdTree::search(int n, const double* q, double rd, double* off, int& best,
+                    double& best_d2) const {
   const Node& node = nodes_[static_cast<std::size_t>(n)];
   if (node.split_dim < 0) {
     for (int i : node.bucket) {
-      const double d2 = (points_[static_cast<std::size_t>(i)] - q).squaredNorm();
+      const double d2 = dist2(i, q, best_d2);
       if (d2 < best_d2 || (d2 == best_d2 && i < best)) {
         best_d2 = d2;
         best = i;
@@ -98,20 +121,29 @@ void KdTree::search(int n, const JointVector& q, int& best, double& best_d2) con
     }
     return;
   }
-  const double diff = q[node.split_dim] - node.split;
+  const int dim = node.split_dim;
+  const double diff = q[dim] - node.split;
   const int near = diff < 0.0 ? node.left : node.right;
   const int far = diff < 0.0 ? node.right : node.left;
-  search(near, q, best, best_d2);
-  if (diff * diff <= best_d2) search(far, q, best, best_d2);
+  search(near, q, rd, off, best, best_d2);
+  // The far cell is at least |diff| away along dim; replace this dimension's old offset.
+  const double old = off[dim];
+  const double rd_far = rd - old * old + diff * diff;
+  if (rd_far <= best_d2) {
+    off[dim] = diff;
+    search(far, q, rd_far, off, best, best_d2);
+    off[dim] = old;
+  }
 }
 
 int KdTree::nearest(const JointVector& q) const {
   if (points_.empty()) return -1;
   int best = -1;
   double best_d2 = std::numeric_limits<double>::infinity();
+  const double* qd = q.data();
   if (nodes_.empty()) {
     for (int i = 0; i < size(); ++i) {
-      const double d2 = (points_[static_cast<std::size_t>(i)] - q).squaredNorm();
+      const double d2 = dist2(i, qd, best_d2);
       if (d2 < best_d2) {
         best_d2 = d2;
         best = i;
@@ -119,7 +151,8 @@ int KdTree::nearest(const JointVector& q) const {
     }
     return best;
   }
-  search(0, q, best, best_d2);
+  double off[kMaxDof] = {};
+  search(0, qd, 0.0, off, best, best_d2);
   return best;
 }
 

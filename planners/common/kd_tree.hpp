@@ -2,7 +2,11 @@
 // KdTree: incremental nearest-neighbour structure over joint space (Euclidean metric) for tree
 // planners. A linear scan answers queries while the set is small; past `linear_threshold` points a
 // bucket k-d tree is built and grown (a full bucket splits at the median of its widest
-// dimension), so queries stay logarithmic-ish without rebuilding. Not thread-safe.
+// dimension), so queries stay logarithmic-ish without rebuilding. Coordinates are also kept in
+// one contiguous array (stride = dimension) for the distance loops; the search prunes a subtree
+// by the squared distance from the query to its cell (the incremental bound of Arya & Mount),
+// and a leaf's distance loop stops once a partial sum exceeds the best so far. Exact: the answer
+// is the linear scan's (ties: the lowest index). Not thread-safe.
 #include <vector>
 
 #include <recede/types.hpp>
@@ -16,6 +20,7 @@ class KdTree final {
   /// Adds a point; its index is the previous size(). All points must have the same size.
   int add(const JointVector& point);
   /// Index of the point closest to q (ties: the lowest index), or -1 when empty.
+  /// Precondition: q.size() equals the points' size.
   int nearest(const JointVector& q) const;
   int size() const noexcept { return static_cast<int>(points_.size()); }
   const JointVector& point(int index) const { return points_[static_cast<std::size_t>(index)]; }
@@ -32,12 +37,17 @@ class KdTree final {
   };
   void insert(int index);
   void split_leaf(int node);
-  void search(int node, const JointVector& q, int& best, double& best_d2) const;
+  /// rd: squared distance from q to node n's cell; off[d]: q's offset from the cell along d.
+  void search(int n, const double* q, double rd, double* off, int& best, double& best_d2) const;
+  /// Squared distance of point i to q, or a value > bound once it exceeds bound.
+  double dist2(int i, const double* q, double bound) const;
 
   int linear_threshold_;
   int bucket_size_;
+  int dim_ = 0;
   std::vector<JointVector> points_;
-  std::vector<Node> nodes_;  // nodes_[0] is the root once built
+  std::vector<double> flat_;  // points_ coordinates, dim_ per point
+  std::vector<Node> nodes_;   // nodes_[0] is the root once built
 };
 
 }  // namespace recede::planners

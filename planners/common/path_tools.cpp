@@ -27,6 +27,9 @@ void add_postprocess_params(ParamSchema& schema, int default_shortcut_iterations
                             bool default_simplify) {
   schema.integer("shortcut_iterations", default_shortcut_iterations, 0, 1e7,
                  "random shortcut attempts on the found path (seeded, motion-checked; 0 = none)");
+  schema.integer("shortcut_idle_limit", 0, 0, 1e7,
+                 "stop shortcutting after this many attempts in a row that did not shorten the "
+                 "path (0 = run all shortcut_iterations; OMPL's maxEmptySteps)");
   schema.boolean("simplify", default_simplify,
                  "remove redundant waypoints (collinear, or skippable by a valid straight edge)");
   schema.real("final_check_resolution_rad", kDefaultFinalCheckResolutionRad, "rad", 1e-5, 0.1,
@@ -37,6 +40,7 @@ void add_postprocess_params(ParamSchema& schema, int default_shortcut_iterations
 PostProcessOptions read_postprocess_params(const Params& params, double resolution_rad) {
   PostProcessOptions o;
   o.shortcut_iterations = static_cast<int>(params.get_int("shortcut_iterations"));
+  o.shortcut_idle_limit = static_cast<int>(params.get_int("shortcut_idle_limit"));
   o.simplify = params.get_bool("simplify");
   o.resolution_rad = resolution_rad;
   o.final_check_resolution_rad = params.get_real("final_check_resolution_rad");
@@ -109,10 +113,13 @@ JointVector point_at(const Path& path, const std::vector<double>& cumulative, do
 }  // namespace
 
 int shortcut(Path& path, CollisionChecker& checker, double resolution_rad, int iterations,
-             std::mt19937_64& rng, const Termination* termination, double confirm_resolution_rad) {
+             std::mt19937_64& rng, const Termination* termination, double confirm_resolution_rad,
+             int idle_limit) {
   int accepted = 0;
+  int idle = 0;  // attempts since the last accepted shortcut
   std::vector<double> cumulative;
-  for (int it = 0; it < iterations && path.size() >= 3; ++it) {
+  for (int it = 0; it < iterations && path.size() >= 3; ++it, ++idle) {
+    if (idle_limit > 0 && idle >= idle_limit) break;
     if (termination != nullptr && termination->expired()) break;
     cumulative.assign(path.size(), 0.0);
     for (std::size_t i = 1; i < path.size(); ++i)
@@ -140,6 +147,7 @@ int shortcut(Path& path, CollisionChecker& checker, double resolution_rad, int i
     out.insert(out.end(), path.begin() + static_cast<std::ptrdiff_t>(e1) + 1, path.end());
     path = std::move(out);
     ++accepted;
+    idle = -1;  // the loop's ++idle makes it 0
   }
   return accepted;
 }
@@ -231,7 +239,7 @@ bool postprocess(Path& path, CollisionChecker& checker, const PostProcessOptions
   int shortcuts = 0;
   if (options.shortcut_iterations > 0) {
     shortcuts = shortcut(path, checker, options.resolution_rad, options.shortcut_iterations, rng,
-                         termination, fine);
+                         termination, fine, options.shortcut_idle_limit);
     if (options.simplify)
       removed += remove_redundant(path, checker, options.resolution_rad, termination, fine);
     removed += remove_collinear(path);

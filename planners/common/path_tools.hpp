@@ -34,7 +34,8 @@ inline constexpr double kDefaultFinalCheckResolutionRad = 0.001;
 /// Post-processing options, read from the common parameters (see add_postprocess_params).
 struct PostProcessOptions {
   int shortcut_iterations = 100;  ///< random shortcut attempts (0 = none)
-  bool simplify = true;           ///< remove redundant waypoints (collinear or skippable)
+  int shortcut_idle_limit = 0;  ///< stop after this many non-shortening attempts in a row (0: off)
+  bool simplify = true;         ///< remove redundant waypoints (collinear or skippable)
   double resolution_rad = 0.005;  ///< motion-check resolution of new edges [rad]
   /// Resolution of the final re-check of every edge of the returned path [rad]; the finer of
   /// this and resolution_rad is used.
@@ -63,9 +64,10 @@ int remove_redundant(Path& path, CollisionChecker& checker, double resolution_ra
 /// when it passes the motion check. Endpoints are kept. Returns the number of accepted shortcuts.
 /// `confirm_resolution_rad` as for remove_redundant (optimised edges tend to graze obstacles
 /// between coarse samples; the confirmation keeps them out of the result).
+/// `idle_limit` > 0: stop after that many attempts in a row that did not shorten the path.
 int shortcut(Path& path, CollisionChecker& checker, double resolution_rad, int iterations,
              std::mt19937_64& rng, const Termination* termination = nullptr,
-             double confirm_resolution_rad = 0.0);
+             double confirm_resolution_rad = 0.0, int idle_limit = 0);
 
 /// True when every edge passes checker.motion_valid at resolution_rad (the verdict is exactly
 /// that). Order, so a bad edge is found early: every waypoint first, then the coarse bisection

@@ -473,6 +473,19 @@ struct OmplOptions {
   PostProcessOptions post;
 };
 
+/// Sets OMPL parameter values on a planner. BIT* and ABIT* reserve their plain names for the
+/// r-disc version and print a warning (then rename themselves) when use_k_nearest is switched on
+/// at setup (the default is k-nearest): give the k-nearest version OMPL's own name (kBITstar /
+/// kABITstar).
+void apply_ompl_values(ob::Planner& planner, const std::map<std::string, std::string>& values) {
+  for (const auto& [key, value] : values) planner.params().setParam(key, value);
+  std::string k_nearest;
+  const std::string name = planner.getName();
+  if ((name == "BITstar" || name == "ABITstar") && planner.params().hasParam("use_k_nearest") &&
+      planner.params().getParam("use_k_nearest", k_nearest) && k_nearest == "1")
+    planner.setName("k" + name);
+}
+
 class OmplPlanner final : public Planner {
  public:
   explicit OmplPlanner(OmplOptions o) : o_(std::move(o)) {}
@@ -605,7 +618,7 @@ class OmplPlanner final : public Planner {
             update_reserve(path);
           });
       planner = o_.alloc(si);
-      for (const auto& [key, value] : o_.ompl_values) planner->params().setParam(key, value);
+      apply_ompl_values(*planner, o_.ompl_values);
       // Batch planners (FMT, BFMT) draw all their samples before they connect any: size the
       // batch by the time limit (num_samples_per_s), unless num_samples is given.
       if (o_.num_samples_per_s > 0 && planner->params().hasParam("num_samples") &&

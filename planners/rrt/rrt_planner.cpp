@@ -83,9 +83,13 @@ class RrtPlanner final : public Planner {
     for (int i = 0; i < lo.size(); ++i) run.sample[i] = lo[i] + (hi[i] - lo[i]) * run.unit(run.rng);
   }
 
-  /// One step of `tree` towards q; `added` receives the new node's index.
+  /// One step of `tree` towards q from its nearest node; `added` receives the new node's index.
   Extend extend(Run& run, Tree& tree, const JointVector& q, int& added) const {
-    const int near = tree.nn.nearest(q);
+    return extend_from(run, tree, tree.nn.nearest(q), q, added);
+  }
+
+  /// One step of `tree` from node `near` towards q.
+  Extend extend_from(Run& run, Tree& tree, int near, const JointVector& q, int& added) const {
     const JointVector& q_near = tree.nn.point(near);
     const double d = (q - q_near).norm();
     if (d <= 1e-12) {
@@ -186,10 +190,12 @@ class RrtPlanner final : public Planner {
       if (extend(run, trees[a], run.sample, added_a) != Extend::kTrapped) {
         const JointVector target = trees[a].nn.point(added_a);
         const int b = 1 - a;
+        // CONNECT: the first step from b's nearest node, then straight on from each new node
+        // (it is closer to the target than its parent; no nearest-neighbour query per step).
         int added_b = -1;
-        Extend e = Extend::kAdvanced;
+        Extend e = extend(run, trees[b], target, added_b);
         while (e == Extend::kAdvanced && run.nodes < o_.max_nodes)
-          e = extend(run, trees[b], target, added_b);
+          e = extend_from(run, trees[b], added_b, target, added_b);
         if (e == Extend::kReached) {
           Path from_a = trees[a].branch(added_a);
           Path from_b = trees[b].branch(added_b);  // root of b ... target
