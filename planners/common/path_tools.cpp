@@ -77,7 +77,8 @@ int remove_collinear(Path& path, double tol) {
 }
 
 int remove_redundant(Path& path, CollisionChecker& checker, double resolution_rad,
-                     const Termination* termination, double confirm_resolution_rad) {
+                     const Termination* termination, double confirm_resolution_rad,
+                     VerifiedEdges* verified) {
   if (path.size() < 3) return 0;
   const std::size_t before = path.size();
   Path out;
@@ -87,8 +88,10 @@ int remove_redundant(Path& path, CollisionChecker& checker, double resolution_ra
     const bool stop = termination != nullptr && termination->expired();
     if (!stop && checker.motion_valid(out.back(), path[i + 1], resolution_rad) &&
         (confirm_resolution_rad <= 0.0 || confirm_resolution_rad >= resolution_rad ||
-         checker.motion_valid(out.back(), path[i + 1], confirm_resolution_rad)))
+         checker.motion_valid(out.back(), path[i + 1], confirm_resolution_rad))) {
+      if (verified != nullptr) verified->add(out.back(), path[i + 1]);
       continue;
+    }
     out.push_back(path[i]);
   }
   out.push_back(path.back());
@@ -114,7 +117,7 @@ JointVector point_at(const Path& path, const std::vector<double>& cumulative, do
 
 int shortcut(Path& path, CollisionChecker& checker, double resolution_rad, int iterations,
              std::mt19937_64& rng, const Termination* termination, double confirm_resolution_rad,
-             int idle_limit) {
+             int idle_limit, VerifiedEdges* verified) {
   int accepted = 0;
   int idle = 0;  // attempts since the last accepted shortcut
   std::vector<double> cumulative;
@@ -139,6 +142,7 @@ int shortcut(Path& path, CollisionChecker& checker, double resolution_rad, int i
     if (confirm_resolution_rad > 0.0 && confirm_resolution_rad < resolution_rad &&
         !checker.motion_valid(a, b, confirm_resolution_rad))
       continue;
+    if (verified != nullptr) verified->add(a, b);
     Path out;
     out.reserve(path.size());
     out.insert(out.end(), path.begin(), path.begin() + static_cast<std::ptrdiff_t>(e0) + 1);
@@ -152,42 +156,52 @@ int shortcut(Path& path, CollisionChecker& checker, double resolution_rad, int i
   return accepted;
 }
 
-bool path_valid(const Path& path, CollisionChecker& checker, double resolution_rad, int* bad_edge) {
+bool VerifiedEdges::contains(const JointVector& a, const JointVector& b) const {
+  for (const auto& [x, y] : edges_)
+    if (x == a && y == b) return true;
+  return false;
+}
+
+void VerifiedEdges::add(const JointVector& a, const JointVector& b) {
+  if (!contains(a, b)) edges_.emplace_back(a, b);
+}
+
+bool path_valid(const Path& path, CollisionChecker& checker, double resolution_rad, int* bad_edge,
+                const VerifiedEdges* verified) {
   auto fail = [bad_edge](std::size_t edge) {
     if (bad_edge != nullptr) *bad_edge = static_cast<int>(edge);
     return false;
   };
   if (path.empty()) return true;
+  const std::size_t n = path.size();
+  // Edges this checker already passed at exactly this resolution (the same samples, so the same
+  // verdict): nothing to re-check, endpoints included.
+  std::vector<char> known(n > 1 ? n - 1 : 0, 0);
+  for (std::size_t e = 0; e + 1 < n; ++e)
+    known[e] = verified != nullptr && verified->contains(path[e], path[e + 1]) ? 1 : 0;
+  auto waypoint_known = [&](std::size_t i) {
+    return (i > 0 && known[i - 1] != 0) || (i + 1 < n && known[i] != 0);
+  };
   // 1. Every waypoint (an edge's endpoints are part of its motion check).
-  for (std::size_t i = 0; i < path.size(); ++i)
-    if (checker.in_collision(path[i])) return fail(i == 0 ? 0 : i - 1);
-  if (path.size() == 1) return true;
-  // 2. Coarse to fine over the whole path: the bisection levels of every edge's grid (the grid
-  // motion_valid samples: ceil(span / resolution_rad) segments) with a step of at least
-  // kCoarseSegments segments, all edges level by level, so a collision anywhere on the path is
-  // usually found after a few queries instead of after the valid edges before it.
-  constexpr long kCoarseSegments = 8;
-  std::vector<long> segments(path.size() - 1);
-  long top = 1;
-  for (std::size_t e = 0; e + 1 < path.size(); ++e) {
+  for (std::size_t i = 0; i < n; ++i)
+    if (!waypoint_known(i) && checker.in_collision(path[i])) return fail(i == 0 ? 0 : i - 1);
+  if (n == 1) return true;
+  // 2. A coarse pass over the whole path (each unknown edge's motion check at kCoarseFactor x
+  // the resolution: few samples, batched where the backend batches), so a collision anywhere on
+  // the path is usually found before the full checks of the valid edges before it. Only a
+  // heuristic for failing early: the verdict is step 3's.
+  constexpr double kCoarseFactor = 8.0;
+  for (std::size_t e = 0; e + 1 < n; ++e) {
+    if (known[e] != 0) continue;
     const double span = (path[e + 1] - path[e]).cwiseAbs().maxCoeff();
-    segments[e] = std::max(1L, static_cast<long>(std::ceil(span / resolution_rad)));
-    while (top * 2 < segments[e]) top *= 2;
-  }
-  JointVector q(path.front().size());
-  for (long step = top; step >= kCoarseSegments; step /= 2) {
-    for (std::size_t e = 0; e + 1 < path.size(); ++e) {
-      const JointVector& a = path[e];
-      const JointVector d = path[e + 1] - a;
-      for (long i = step; i < segments[e]; i += 2 * step) {
-        q = a + d * (static_cast<double>(i) / static_cast<double>(segments[e]));
-        if (checker.in_collision(q)) return fail(e);
-      }
-    }
+    if (span > kCoarseFactor * resolution_rad &&
+        !checker.motion_valid(path[e], path[e + 1], kCoarseFactor * resolution_rad))
+      return fail(e);
   }
   // 3. The verdict: the backend's own motion check of every edge at the full resolution.
-  for (std::size_t i = 1; i < path.size(); ++i)
-    if (!checker.motion_valid(path[i - 1], path[i], resolution_rad)) return fail(i - 1);
+  for (std::size_t i = 1; i < n; ++i)
+    if (known[i - 1] == 0 && !checker.motion_valid(path[i - 1], path[i], resolution_rad))
+      return fail(i - 1);
   return true;
 }
 
@@ -233,18 +247,24 @@ bool postprocess(Path& path, CollisionChecker& checker, const PostProcessOptions
     termination = &*optional_steps;
     if (stats != nullptr) (*stats)["final_check_reserve_s"] = reserve_s;
   }
+  // Edges accepted below were checked at `fine` (directly or by the confirmation): the final
+  // check skips them (same checker, same samples, same verdict).
+  VerifiedEdges verified;
   int removed = remove_collinear(path);
   if (options.simplify)
-    removed += remove_redundant(path, checker, options.resolution_rad, termination, fine);
+    removed +=
+        remove_redundant(path, checker, options.resolution_rad, termination, fine, &verified);
   int shortcuts = 0;
   if (options.shortcut_iterations > 0) {
     shortcuts = shortcut(path, checker, options.resolution_rad, options.shortcut_iterations, rng,
-                         termination, fine, options.shortcut_idle_limit);
-    if (options.simplify)
-      removed += remove_redundant(path, checker, options.resolution_rad, termination, fine);
+                         termination, fine, options.shortcut_idle_limit, &verified);
+    // No accepted shortcut: the path is the one the first pass left, nothing more to remove.
+    if (options.simplify && shortcuts > 0)
+      removed +=
+          remove_redundant(path, checker, options.resolution_rad, termination, fine, &verified);
     removed += remove_collinear(path);
   }
-  bool ok = path_valid(path, checker, fine);
+  bool ok = path_valid(path, checker, fine, nullptr, &verified);
   bool reverted = false;
   if (!ok && path != original) {
     path = original;

@@ -9,6 +9,8 @@
 #include <optional>
 #include <random>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include <recede/params.hpp>
 #include <recede/planner.hpp>
@@ -48,6 +50,17 @@ void add_postprocess_params(ParamSchema& schema, int default_shortcut_iterations
                             bool default_simplify = true);
 PostProcessOptions read_postprocess_params(const Params& params, double resolution_rad);
 
+/// Edges (a, b) one checker passed at one resolution, compared bit for bit (the motion check is
+/// deterministic, so the verdict of a repeat is known). A short list: linear lookups.
+class VerifiedEdges {
+ public:
+  bool contains(const JointVector& a, const JointVector& b) const;
+  void add(const JointVector& a, const JointVector& b);
+
+ private:
+  std::vector<std::pair<JointVector, JointVector>> edges_;
+};
+
 /// Drops consecutive duplicates and exactly collinear interior waypoints (no collision checks:
 /// the swept set is unchanged). Returns the number of waypoints removed.
 int remove_collinear(Path& path, double tol = 1e-9);
@@ -56,8 +69,10 @@ int remove_collinear(Path& path, double tol = 1e-9);
 /// the motion check. Endpoints are kept. Returns the number removed.
 /// `confirm_resolution_rad` > 0: an accepted removal is confirmed at that (finer) resolution
 /// too, so the result passes a final check at it.
+/// `verified` (optional) receives every accepted edge.
 int remove_redundant(Path& path, CollisionChecker& checker, double resolution_rad,
-                     const Termination* termination = nullptr, double confirm_resolution_rad = 0.0);
+                     const Termination* termination = nullptr, double confirm_resolution_rad = 0.0,
+                     VerifiedEdges* verified = nullptr);
 
 /// Random shortcutting: `iterations` times picks two random points along the path (by arc
 /// length, possibly inside edges) and replaces the stretch between them with a straight edge
@@ -67,15 +82,17 @@ int remove_redundant(Path& path, CollisionChecker& checker, double resolution_ra
 /// `idle_limit` > 0: stop after that many attempts in a row that did not shorten the path.
 int shortcut(Path& path, CollisionChecker& checker, double resolution_rad, int iterations,
              std::mt19937_64& rng, const Termination* termination = nullptr,
-             double confirm_resolution_rad = 0.0, int idle_limit = 0);
+             double confirm_resolution_rad = 0.0, int idle_limit = 0,
+             VerifiedEdges* verified = nullptr);
 
 /// True when every edge passes checker.motion_valid at resolution_rad (the verdict is exactly
-/// that). Order, so a bad edge is found early: every waypoint first, then the coarse bisection
-/// levels of all edges' sample grids (steps of >= 8 samples) across the whole path, then each
-/// edge's motion_valid. On failure *bad_edge (if given) receives the index of a failing edge (the
-/// first one found, not necessarily the lowest index).
+/// that). Order, so a bad edge is found early: every waypoint first, then each edge's motion
+/// check at 8x the resolution across the whole path, then each edge's motion_valid. Edges in
+/// `verified` (passed by this checker at this resolution) are not re-checked. On failure
+/// *bad_edge (if given) receives the index of a failing edge (the first one found, not
+/// necessarily the lowest index).
 bool path_valid(const Path& path, CollisionChecker& checker, double resolution_rad,
-                int* bad_edge = nullptr);
+                int* bad_edge = nullptr, const VerifiedEdges* verified = nullptr);
 
 /// Samples a motion check of every edge at resolution_rad visits (per edge ceil(span/res) + 1).
 double fine_check_samples(const Path& path, double resolution_rad);
