@@ -122,11 +122,23 @@ int main(int argc, char** argv) {
   auto* spherize =
       app.add_subcommand("spherize", "covering sphere model of a URDF's collision geometry");
   spherize->add_option("urdf", sph.urdf, "robot URDF")->required();
-  spherize->add_option("--spheres", sph.spheres, "total sphere budget (default 64)");
+  spherize->add_option("--spheres", sph.spheres,
+                       "total sphere budget (default 64; an upper bound for --method cover)");
   spherize->add_option("--limits", sph.limits, "limits.yaml (optional)");
   spherize->add_option("--package-path", sph.package_paths, "root for package:// meshes");
   spherize->add_option("--element-size-m", sph.element_size_m, "surface element size [m]");
   spherize->add_flag("--by-area", sph.by_area, "split the budget by surface area (not greedy)");
+  spherize->add_option(
+      "--method", sph.method,
+      "kcentre (default: k-centre fits, the budget used up) or cover "
+      "(excess-bounded set cover: spheres stick out <= ~--max-excess-m; if the "
+      "cover needs more than --spheres, E is raised x1.15 until it fits, then bisected; the "
+      "E used is printed per link; use --element-size-m 0.004)");
+  spherize->add_option("--max-excess-m", sph.max_excess_m,
+                       "cover: target over-approximation bound E [m] (default 0.005)");
+  spherize->add_option("--grid-m", sph.grid_m,
+                       "cover: interior candidate grid spacing, min(this, smallest extent/6) [m] "
+                       "(default 0.01)");
   spherize->add_option("--out", sph.out, "output YAML")->required();
 
   recede::cli::ValidateTrajectoryArgs vt;

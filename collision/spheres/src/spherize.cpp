@@ -1,10 +1,14 @@
-// Spherizer: surface elements, k-centre style fits along the principal axis, greedy budget.
+// Spherizer: surface elements, k-centre style fits along the principal axis, greedy budget;
+// or an excess-bounded greedy set cover over interior-grid and surface candidate centres.
 #include "recede/collision/spherize.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numeric>
+#include <queue>
+#include <stdexcept>
 
 #include <Eigen/Geometry>
 
@@ -335,6 +339,329 @@ class LinkFitter {
   Vec mean_, axis_;
 };
 
+// ----------------------------------------------------------------------------- cover
+// Closest point of triangle abc to p (Ericson, Real-Time Collision Detection 5.1.5).
+Vec closest_on_triangle(const Vec& p, const Vec& a, const Vec& b, const Vec& c) {
+  const Vec ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0.0 && d2 <= 0.0) return a;
+  const Vec bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0.0 && d4 <= d3) return b;
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0) return a + d1 / (d1 - d3) * ab;
+  const Vec cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0.0 && d5 <= d6) return c;
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) return a + d2 / (d2 - d6) * ac;
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0.0 && d4 - d3 >= 0.0 && d5 - d6 >= 0.0)
+    return b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b);
+  const double sum = va + vb + vc;
+  if (!(sum > 0.0)) {  // degenerate: the nearest vertex (an upper bound on the distance)
+    const double da = ap.squaredNorm(), db = bp.squaredNorm(), dc = cp.squaredNorm();
+    return da <= db && da <= dc ? a : (db <= dc ? b : c);
+  }
+  return a + ab * (vb / sum) + ac * (vc / sum);
+}
+
+// Does the ray o + t d (t > 0) cross triangle abc (Moller-Trumbore)?
+bool ray_crosses(const Vec& o, const Vec& d, const SurfaceElement& e) {
+  const Vec e1 = e.v[1] - e.v[0], e2 = e.v[2] - e.v[0];
+  const Vec p = d.cross(e2);
+  const double det = e1.dot(p);
+  if (std::abs(det) < 1e-18) return false;
+  const double inv = 1.0 / det;
+  const Vec s = o - e.v[0];
+  const double u = s.dot(p) * inv;
+  if (u < 0.0 || u > 1.0) return false;
+  const Vec q = s.cross(e1);
+  const double v = d.dot(q) * inv;
+  if (v < 0.0 || u + v > 1.0) return false;
+  return e2.dot(q) * inv > 0.0;
+}
+
+// Signed solid angle of triangle e seen from p (Van Oosterom-Strackee) [sr].
+double solid_angle(const Vec& p, const SurfaceElement& e) {
+  const Vec a = e.v[0] - p, b = e.v[1] - p, c = e.v[2] - p;
+  const double la = a.norm(), lb = b.norm(), lc = c.norm();
+  const double num = a.dot(b.cross(c));
+  const double den = la * lb * lc + a.dot(b) * lc + a.dot(c) * lb + b.dot(c) * la;
+  return 2.0 * std::atan2(num, den);
+}
+
+// Centre of the minimum enclosing ball of a triangle's vertices: the circumcentre of an acute
+// triangle, the midpoint of the longest edge otherwise.
+Vec enclosing_ball_centre(const SurfaceElement& e) {
+  const Vec &a = e.v[0], &b = e.v[1], &c = e.v[2];
+  const Vec ab = b - a, ac = c - a, bc = c - b;
+  if (ab.dot(ac) <= 0.0) return 0.5 * (b + c);
+  if ((-ab).dot(bc) <= 0.0) return 0.5 * (a + c);
+  if ((-ac).dot(-bc) <= 0.0) return 0.5 * (a + b);
+  const Vec n = ab.cross(ac);
+  const double n2 = n.squaredNorm();
+  if (!(n2 > 1e-300)) return (a + b + c) / 3.0;
+  return a + (ac.squaredNorm() * n.cross(ab) + ab.squaredNorm() * ac.cross(n)) / (2.0 * n2);
+}
+
+// One closed piece of a link's surface, unsubdivided. winding: also require the generalised
+// winding number (meshes: consistently oriented, maybe with cracks or holes); the primitives'
+// tessellations are watertight but not consistently oriented, so parity alone decides there.
+struct CoarseSurface {
+  std::vector<SurfaceElement> tris;
+  bool winding = false;
+};
+
+struct Candidate {
+  Vec c;
+  double d = 0.0;         // interior: distance to the surface of the geometry it lies in [m]
+  double own = 0.0;       // surface: the covering radius of its own element [m]
+  bool interior = false;  // interior: radius d + E; surface: max(E, own)
+};
+
+class LinkCover {
+ public:
+  // fine: the link's surface elements (what must be covered). coarse: per collision geometry,
+  // the same surface unsubdivided (mesh triangles as loaded), for the inside test and the
+  // distance d (the union of the pieces is the same surface, so d is the same). Parity and
+  // winding are per geometry, so overlapping closed geometries do not cancel.
+  LinkCover(std::vector<SurfaceElement> fine, const std::vector<CoarseSurface>& coarse,
+            const SpherizeOptions& o)
+      : E_(std::move(fine)) {
+    Vec lo = Vec::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    for (const auto& e : E_) {
+      area_.push_back(0.5 * (e.v[1] - e.v[0]).cross(e.v[2] - e.v[0]).norm() + 1e-12);
+      const Vec m = (e.v[0] + e.v[1] + e.v[2]) / 3.0;
+      centroid_.push_back(m);
+      for (const Vec& v : e.v) lo = lo.cwiseMin(v), hi = hi.cwiseMax(v);
+    }
+    // Element centroids hashed into cells (the covering query visits the cells of a ball's box).
+    lo_ = lo;
+    cell_ = std::max(0.01, (hi - lo).maxCoeff() / 60.0);
+    cells_n_ = ((hi - lo) / cell_).array().floor().cast<int>() + 1;
+    cells_.assign(static_cast<std::size_t>(cells_n_.prod()), {});
+    for (std::size_t i = 0; i < E_.size(); ++i)
+      cells_[cell_index(cell_of(centroid_[i]))].push_back(static_cast<int>(i));
+    // Surface candidates: every element's enclosing-ball centre.
+    for (const auto& e : E_) {
+      Candidate k;
+      k.c = enclosing_ball_centre(e);
+      k.own = requirement(e, k.c);
+      cand_.push_back(k);
+    }
+    // Interior candidates: a regular grid over the bounding box, kept where a majority of three
+    // parity rays AND the generalised winding number (|w| > 1/2, robust to holes and cracks in
+    // open meshes such as the reference link6) say inside some geometry.
+    const Vec ext = hi - lo;
+    double h = std::min(o.grid_m, ext.minCoeff() / 6.0);
+    if (!(h > 1e-4)) h = std::max(o.grid_m, 1e-4);
+    while ((ext / h).array().ceil().prod() > 2e5) h *= 1.1;
+    const Eigen::Vector3i n = (ext / h).array().ceil().cast<int>().max(1);
+    const Vec start = lo + 0.5 * (ext - h * (n.cast<double>() - Vec::Ones()));
+    const std::array<Vec, 3> rays = {Vec(0.5773, 0.2113, 0.7887).normalized(),
+                                     Vec(-0.6180, 0.7071, -0.3437).normalized(),
+                                     Vec(0.1919, -0.8765, 0.4413).normalized()};
+    for (int i = 0; i < n.x(); ++i)
+      for (int j = 0; j < n.y(); ++j)
+        for (int l = 0; l < n.z(); ++l) {
+          const Vec p = start + h * Vec(i, j, l);
+          double d = -1.0;
+          for (const auto& piece : coarse) {
+            const auto& tris = piece.tris;
+            int votes = 0;
+            for (const Vec& r : rays) {
+              int crossings = 0;
+              for (const auto& t : tris) crossings += ray_crosses(p, r, t);
+              votes += crossings % 2;
+            }
+            if (votes < 2) continue;
+            if (piece.winding) {
+              double w = 0.0;
+              for (const auto& t : tris) w += solid_angle(p, t);
+              if (std::abs(w) < 2.0 * M_PI) continue;  // |w / 4 pi| < 1/2
+            }
+            double best = std::numeric_limits<double>::infinity();
+            for (const auto& t : tris)
+              best = std::min(best, (p - closest_on_triangle(p, t.v[0], t.v[1], t.v[2])).norm());
+            d = std::max(d, best);
+          }
+          if (d < 0.0) continue;
+          Candidate k;
+          k.c = p;
+          k.d = d;
+          k.interior = true;
+          cand_.push_back(k);
+        }
+  }
+
+  const std::vector<SurfaceElement>& elements() const { return E_; }
+  int interior_candidates() const {
+    return static_cast<int>(
+        std::count_if(cand_.begin(), cand_.end(), [](const Candidate& k) { return k.interior; }));
+  }
+
+  std::vector<Sphere> fit(double excess_m) const {
+    const std::size_t ne = E_.size(), nc = cand_.size();
+    std::vector<double> R(nc);
+    std::vector<std::vector<int>> covers(nc);
+    for (std::size_t j = 0; j < nc; ++j) {
+      const Candidate& k = cand_[j];
+      R[j] = k.interior ? k.d + excess_m : std::max(excess_m, k.own);
+      const double r2 = R[j] * R[j];
+      // requirement >= distance to the centroid (a convex combination of the vertices).
+      const Eigen::Vector3i a = cell_of(k.c - Vec::Constant(R[j])),
+                            b = cell_of(k.c + Vec::Constant(R[j]));
+      for (int x = a.x(); x <= b.x(); ++x)
+        for (int y = a.y(); y <= b.y(); ++y)
+          for (int z = a.z(); z <= b.z(); ++z)
+            for (int i : cells_[cell_index({x, y, z})])
+              if ((centroid_[static_cast<std::size_t>(i)] - k.c).squaredNorm() <= r2 &&
+                  requirement(E_[static_cast<std::size_t>(i)], k.c) <= R[j])
+                covers[j].push_back(i);
+    }
+    // Greedy weighted set cover (lazy: a candidate's gain only decreases).
+    std::vector<char> covered(ne, 0);
+    std::size_t n_covered = 0;
+    auto gain = [&](std::size_t j) {
+      double g = 0.0;
+      for (int i : covers[j])
+        if (!covered[static_cast<std::size_t>(i)]) g += area_[static_cast<std::size_t>(i)];
+      return g;
+    };
+    std::priority_queue<std::pair<double, std::size_t>> pq;
+    for (std::size_t j = 0; j < nc; ++j)
+      if (!covers[j].empty()) pq.emplace(gain(j), j);
+    std::vector<std::size_t> sel;  // chosen candidates
+    while (n_covered < ne && !pq.empty()) {
+      const auto [g_old, j] = pq.top();
+      pq.pop();
+      const double g = gain(j);
+      if (g <= 0.0) continue;
+      if (!pq.empty() && g < pq.top().first) {
+        pq.emplace(g, j);
+        continue;
+      }
+      sel.push_back(j);
+      for (int i : covers[j])
+        if (!covered[static_cast<std::size_t>(i)])
+          covered[static_cast<std::size_t>(i)] = 1, ++n_covered;
+    }
+    // Any element no candidate covers gets its own ball (kept as is).
+    std::vector<Vec> centres;
+    std::vector<double> radii;
+    for (std::size_t i = 0; i < ne; ++i)
+      if (!covered[i]) {
+        centres.push_back(enclosing_ball_centre(E_[i]));
+        radii.push_back(requirement(E_[i], centres.back()));
+        covered[i] = 1;
+      }
+    std::vector<int> count(ne, 0);
+    for (std::size_t j : sel)
+      for (int i : covers[j]) ++count[static_cast<std::size_t>(i)];
+    // Pruning: drop (latest first) a sphere whose elements all lie in another kept sphere.
+    auto prune = [&] {
+      for (std::size_t t = sel.size(); t-- > 0;) {
+        const auto& l = covers[sel[t]];
+        if (!std::all_of(l.begin(), l.end(),
+                         [&](int i) { return count[static_cast<std::size_t>(i)] >= 2; }))
+          continue;
+        for (int i : l) --count[static_cast<std::size_t>(i)];
+        sel.erase(sel.begin() + static_cast<std::ptrdiff_t>(t));
+      }
+    };
+    prune();
+    // Merging: two chosen spheres whose exclusive elements one other candidate covers are
+    // replaced by it (repeated until no pair merges).
+    for (auto& l : covers) std::sort(l.begin(), l.end());
+    std::vector<std::vector<int>> inverse(ne);
+    for (std::size_t j = 0; j < nc; ++j)
+      for (int i : covers[j]) inverse[static_cast<std::size_t>(i)].push_back(static_cast<int>(j));
+    auto has = [&](std::size_t j, int i) {
+      return std::binary_search(covers[j].begin(), covers[j].end(), i);
+    };
+    for (bool merged = true; merged;) {
+      merged = false;
+      for (std::size_t p = 0; p < sel.size() && !merged; ++p)
+        for (std::size_t q = p + 1; q < sel.size() && !merged; ++q) {
+          const std::size_t jp = sel[p], jq = sel[q];
+          if ((cand_[jp].c - cand_[jq].c).norm() > 2.0 * (R[jp] + R[jq])) continue;
+          std::vector<int> U;
+          for (int i : covers[jp])
+            if (count[static_cast<std::size_t>(i)] - 1 - has(jq, i) == 0) U.push_back(i);
+          for (int i : covers[jq])
+            if (count[static_cast<std::size_t>(i)] - 1 - has(jp, i) == 0) U.push_back(i);
+          if (U.empty()) continue;
+          const int i0 = *std::min_element(U.begin(), U.end(), [&](int x, int y) {
+            return inverse[static_cast<std::size_t>(x)].size() <
+                   inverse[static_cast<std::size_t>(y)].size();
+          });
+          for (int c : inverse[static_cast<std::size_t>(i0)]) {
+            const auto jc = static_cast<std::size_t>(c);
+            if (jc == jp || jc == jq) continue;
+            if (!std::all_of(U.begin(), U.end(), [&](int i) { return has(jc, i); })) continue;
+            for (int i : covers[jp]) --count[static_cast<std::size_t>(i)];
+            for (int i : covers[jq]) --count[static_cast<std::size_t>(i)];
+            for (int i : covers[jc]) ++count[static_cast<std::size_t>(i)];
+            sel.erase(sel.begin() + static_cast<std::ptrdiff_t>(q));
+            sel[p] = jc;
+            merged = true;
+            break;
+          }
+        }
+      if (merged) prune();
+    }
+    for (std::size_t j : sel) {
+      centres.push_back(cand_[j].c);
+      radii.push_back(R[j]);
+    }
+    const std::size_t k = centres.size();
+    std::vector<char> keep(k, 1);
+    // Shrink: each element goes to the kept sphere (covering it at the current radii) where it
+    // lies deepest; radii become the max need of their elements. Coverage holds at every pass
+    // (an element's sphere never shrinks below its need).
+    std::vector<double> r(k, 0.0);
+    for (std::size_t j = 0; j < k; ++j) r[j] = keep[j] ? radii[j] : -1.0;
+    for (int pass = 0; pass < 3; ++pass) {
+      std::vector<double> nr(k, -1.0);
+      for (std::size_t i = 0; i < ne; ++i) {
+        std::size_t best_j = k;
+        double best_room = -std::numeric_limits<double>::infinity(), best_q = 0.0;
+        for (std::size_t j = 0; j < k; ++j) {
+          if (r[j] < 0.0) continue;
+          const double q = requirement(E_[i], centres[j]);
+          if (q <= r[j] && r[j] - q > best_room) best_room = r[j] - q, best_j = j, best_q = q;
+        }
+        if (best_j == k)  // cannot happen (the cover holds); stay safe: grow the nearest
+          throw std::logic_error("spherize cover: element lost its sphere");
+        nr[best_j] = std::max(nr[best_j], best_q);
+      }
+      r = nr;
+    }
+    std::vector<Sphere> out;
+    for (std::size_t j = 0; j < k; ++j)
+      if (r[j] >= 0.0) out.push_back({centres[j], std::max(r[j], 1e-9)});
+    return out;
+  }
+
+ private:
+  Eigen::Vector3i cell_of(const Vec& p) const {
+    const Eigen::Vector3i c = ((p - lo_) / cell_).array().floor().cast<int>();
+    return c.cwiseMax(0).cwiseMin(cells_n_ - Eigen::Vector3i::Ones());
+  }
+  std::size_t cell_index(const Eigen::Vector3i& c) const {
+    return static_cast<std::size_t>((c.x() * cells_n_.y() + c.y()) * cells_n_.z() + c.z());
+  }
+
+  std::vector<SurfaceElement> E_;
+  Vec lo_;
+  double cell_ = 0.01;
+  Eigen::Vector3i cells_n_;
+  std::vector<std::vector<int>> cells_;
+  std::vector<double> area_;
+  std::vector<Vec> centroid_;
+  std::vector<Candidate> cand_;
+};
 }  // namespace
 
 std::vector<SurfaceElement> surface_elements(const Link& link, const SpherizeOptions& o) {
@@ -374,7 +701,116 @@ std::vector<SurfaceElement> surface_elements(const Link& link, const SpherizeOpt
   return out;
 }
 
-SpherizeResult spherize(const RobotModel& robot, const SpherizeOptions& o) {
+namespace {
+
+SpherizeResult spherize_cover(const RobotModel& robot, const SpherizeOptions& o) {
+  std::vector<int> link_ids;
+  std::vector<LinkCover> covers;
+  std::vector<LinkFitter> reporters;  // the report function (same as kKCentre)
+  for (int i = 0; i < robot.num_links(); ++i) {
+    const Link& l = robot.links()[static_cast<std::size_t>(i)];
+    if (l.collision.empty()) continue;
+    std::vector<SurfaceElement> fine = surface_elements(l, o);
+    if (fine.empty()) continue;
+    SpherizeOptions unsplit = o;
+    unsplit.element_size_m = 1e3;
+    std::vector<CoarseSurface> coarse;
+    for (const CollisionGeometry& g : l.collision) {
+      // A capsule's own elements are an open tube + two spheres: test inside per closed piece.
+      std::vector<CollisionGeometry> pieces = {g};
+      if (g.shape.type == ShapeType::kCapsule) {
+        pieces.assign(3, g);
+        pieces[0].shape.type = ShapeType::kCylinder;
+        for (int e = 1; e <= 2; ++e) {
+          pieces[static_cast<std::size_t>(e)].shape.type = ShapeType::kSphere;
+          pieces[static_cast<std::size_t>(e)].X_LG.p =
+              g.X_LG * Vec(0, 0, (e == 1 ? 0.5 : -0.5) * g.shape.length);
+        }
+      }
+      for (const auto& piece : pieces) {
+        Link one = l;
+        one.collision = {piece};
+        coarse.push_back({surface_elements(one, unsplit), piece.shape.type == ShapeType::kMesh});
+      }
+    }
+    link_ids.push_back(i);
+    covers.emplace_back(fine, coarse, o);
+    reporters.emplace_back(std::move(fine), o);
+  }
+  const int n = static_cast<int>(covers.size());
+  if (o.total_spheres < n)
+    throw ConfigError("sphere budget " + std::to_string(o.total_spheres) + " is smaller than the " +
+                          std::to_string(n) + " links with collision geometry",
+                      {robot.urdf_path().string(), 0, 0});
+  if (!(o.max_excess_m > 0.0) || !(o.excess_growth > 1.0))
+    throw ConfigError("spherize cover: max_excess_m must be > 0 and excess_growth > 1",
+                      {robot.urdf_path().string(), 0, 0});
+  auto fit_all = [&](double e, std::vector<std::vector<Sphere>>& out) {
+    out.clear();
+    int total = 0;
+    for (const auto& c : covers) {
+      out.push_back(c.fit(e));
+      total += static_cast<int>(out.back().size());
+    }
+    return total;
+  };
+  double E = o.max_excess_m;
+  std::vector<std::vector<Sphere>> fits;
+  int total = fit_all(E, fits);
+  if (total > o.total_spheres) {
+    // Raise E by excess_growth until the cover fits, then bisect (geometric) 4 times between
+    // the last E that did not fit and the first that did.
+    double lo = E;
+    for (int step = 0; total > o.total_spheres; ++step) {
+      if (step >= 40) {
+        std::string msg = "spherize cover: " + std::to_string(total) + " spheres at max excess " +
+                          std::to_string(E) + " m exceed the budget " +
+                          std::to_string(o.total_spheres) + " (per link:";
+        for (int i = 0; i < n; ++i)
+          msg +=
+              " " +
+              robot.links()[static_cast<std::size_t>(link_ids[static_cast<std::size_t>(i)])].name +
+              " " + std::to_string(fits[static_cast<std::size_t>(i)].size());
+        throw ConfigError(msg + ")", {robot.urdf_path().string(), 0, 0});
+      }
+      lo = E;
+      E *= o.excess_growth;
+      total = fit_all(E, fits);
+    }
+    std::vector<std::vector<Sphere>> trial;
+    for (int b = 0; b < 4; ++b) {
+      const double mid = std::sqrt(lo * E);
+      if (fit_all(mid, trial) <= o.total_spheres) {
+        E = mid;
+        fits = trial;
+      } else {
+        lo = mid;
+      }
+    }
+  }
+  SpherizeResult r;
+  for (int i = 0; i < n; ++i) {
+    const auto si = static_cast<std::size_t>(i);
+    const Link& l = robot.links()[static_cast<std::size_t>(link_ids[si])];
+    LinkSphereSet set;
+    set.link = l.name;
+    set.spheres = fits[si];
+    LinkReport rep;
+    rep.link = l.name;
+    rep.spheres = static_cast<int>(set.spheres.size());
+    rep.elements = static_cast<int>(covers[si].elements().size());
+    rep.target_excess_m = E;
+    for (const auto& s : set.spheres) rep.max_radius_m = std::max(rep.max_radius_m, s.radius_m);
+    const Overapprox ov = reporters[si].report_overapprox(set.spheres);
+    rep.max_overapprox_m = ov.max_m;
+    rep.excess_volume_m3 = ov.excess_m3;
+    r.model.links.push_back(std::move(set));
+    r.report.push_back(rep);
+  }
+  return r;
+}
+
+SpherizeResult spherize_kcentre(const RobotModel& robot, const SpherizeOptions& o) {
   std::vector<int> link_ids;
   std::vector<LinkFitter> fitters;
   for (int i = 0; i < robot.num_links(); ++i) {
@@ -468,6 +904,12 @@ SpherizeResult spherize(const RobotModel& robot, const SpherizeOptions& o) {
     r.report.push_back(rep);
   }
   return r;
+}
+
+}  // namespace
+
+SpherizeResult spherize(const RobotModel& robot, const SpherizeOptions& o) {
+  return o.method == SpherizeMethod::kCover ? spherize_cover(robot, o) : spherize_kcentre(robot, o);
 }
 
 }  // namespace recede::collision

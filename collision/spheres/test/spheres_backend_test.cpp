@@ -345,6 +345,13 @@ TEST(SpheresAgreement, ReferenceMeshPandaVsFclMeshes) {
             "reference-mesh");
 }
 
+// The excess-bounded cover model (`recede spherize --method cover`), the same checks.
+TEST(SpheresAgreement, ReferenceMeshTightPandaVsFclMeshes) {
+  agreement(reference_panda(),
+            std::string(RECEDE_SPHERES_DIR) + "/models/panda_reference_spheres_tight.yaml", true,
+            "reference-mesh-tight");
+}
+
 TEST(SpheresAgreement, ProjectPandaVsFclPrimitives) {
   agreement(project_panda(), std::string(RECEDE_SOURCE_DIR) + "/configs/robots/panda/spheres.yaml",
             false, "project-primitives");

@@ -1,6 +1,7 @@
 // Coverage of the spherizer: every mesh vertex and dense random surface samples of every link's
 // collision geometry lie inside some sphere of that link (after the YAML round trip), for a
-// synthetic robot, a reference mesh, and the two shipped Panda models.
+// synthetic robot, a reference mesh, and the shipped Panda models; for the excess-bounded cover
+// method also its budget rule and its measured excess on a box.
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -112,17 +113,18 @@ SphereModel round_trip(const SphereModel& m, const std::string& name) {
   return load_sphere_model(file);
 }
 
+const char* kPrimsUrdf =
+    "<robot name='prims'><link name='base'><collision><geometry><box size='0.3 0.2 0.1'/>"
+    "</geometry></collision></link>"
+    "<link name='arm'><collision><origin xyz='0 0 0.2' rpy='0.3 0 0'/><geometry>"
+    "<cylinder radius='0.04' length='0.4'/></geometry></collision>"
+    "<collision><origin xyz='0.05 0 0.42'/><geometry><sphere radius='0.06'/></geometry>"
+    "</collision></link>"
+    "<joint name='j' type='revolute'><parent link='base'/><child link='arm'/><axis xyz='0 0 1'/>"
+    "<limit lower='-3' upper='3' velocity='1' effort='1'/></joint></robot>";
+
 TEST(Spherize, PrimitivesAreCovered) {
-  const RobotModel robot = RobotModel::from_urdf_string(
-      "<robot name='prims'><link name='base'><collision><geometry><box size='0.3 0.2 0.1'/>"
-      "</geometry></collision></link>"
-      "<link name='arm'><collision><origin xyz='0 0 0.2' rpy='0.3 0 0'/><geometry>"
-      "<cylinder radius='0.04' length='0.4'/></geometry></collision>"
-      "<collision><origin xyz='0.05 0 0.42'/><geometry><sphere radius='0.06'/></geometry>"
-      "</collision></link>"
-      "<joint name='j' type='revolute'><parent link='base'/><child link='arm'/><axis xyz='0 0 1'/>"
-      "<limit lower='-3' upper='3' velocity='1' effort='1'/></joint></robot>",
-      "<prims>");
+  const RobotModel robot = RobotModel::from_urdf_string(kPrimsUrdf, "<prims>");
   SpherizeOptions o;
   o.total_spheres = 9;
   const SpherizeResult r = spherize(robot, o);
@@ -137,6 +139,86 @@ TEST(Spherize, PrimitivesAreCovered) {
   EXPECT_EQ(back.sphere_count(), r.model.sphere_count());
   const auto [bad, worst] = uncovered(robot, back, 20000);
   EXPECT_EQ(bad, 0) << "worst excess " << worst << " m";
+}
+
+// The cover method: the same coverage checks (every primitive's random surface points, after
+// the YAML round trip), the excess reported per link near E, within the budget.
+TEST(SpherizeCover, PrimitivesAreCovered) {
+  const RobotModel robot = RobotModel::from_urdf_string(kPrimsUrdf, "<prims>");
+  SpherizeOptions o;
+  o.method = SpherizeMethod::kCover;
+  o.total_spheres = 400;
+  o.max_excess_m = 0.01;
+  const SpherizeResult r = spherize(robot, o);
+  ASSERT_EQ(r.model.links.size(), 2u);
+  EXPECT_LE(r.model.sphere_count(), 400);
+  for (const auto& rep : r.report) {
+    EXPECT_GE(rep.spheres, 1);
+    EXPECT_DOUBLE_EQ(rep.target_excess_m, 0.01) << rep.link;  // the budget did not force E up
+    EXPECT_GT(rep.max_overapprox_m, 0.0);
+    EXPECT_LE(rep.max_overapprox_m, o.max_excess_m + o.element_size_m) << rep.link;
+  }
+  const SphereModel back = round_trip(r.model, "recede_spherize_cover_prims.yaml");
+  EXPECT_EQ(back.sphere_count(), r.model.sphere_count());
+  const auto [bad, worst] = uncovered(robot, back, 20000);
+  EXPECT_EQ(bad, 0) << "worst excess " << worst << " m";
+}
+
+// A budget smaller than the cover at E needs: E is raised until it fits; coverage still holds.
+TEST(SpherizeCover, BudgetRaisesExcess) {
+  const RobotModel robot = RobotModel::from_urdf_string(kPrimsUrdf, "<prims>");
+  SpherizeOptions o;
+  o.method = SpherizeMethod::kCover;
+  o.total_spheres = 12;
+  o.max_excess_m = 0.04;
+  o.element_size_m = 0.02;
+  const SpherizeResult r = spherize(robot, o);
+  EXPECT_LE(r.model.sphere_count(), 12);
+  for (const auto& rep : r.report) EXPECT_GT(rep.target_excess_m, 0.04) << rep.link;
+  const auto [bad, worst] =
+      uncovered(robot, round_trip(r.model, "recede_spherize_cover6.yaml"), 4000);
+  EXPECT_EQ(bad, 0) << "worst excess " << worst << " m";
+}
+
+// Exact excess on a box: every point of the sphere union's boundary (sampled) is within E (+ the
+// 1e-6 rounding) of the solid box, measured with the exact point-box distance; the report's
+// estimate (nearest surface sample) stays within E + one element.
+TEST(SpherizeCover, BoxExcessWithinBound) {
+  const Vec h(0.12, 0.05, 0.035);
+  const RobotModel robot = RobotModel::from_urdf_string(
+      "<robot name='box'><link name='w'/><link name='b'><collision><geometry>"
+      "<box size='0.24 0.1 0.07'/></geometry></collision></link><joint name='j' type='revolute'>"
+      "<parent link='w'/><child link='b'/><axis xyz='0 0 1'/>"
+      "<limit lower='-1' upper='1' velocity='1' effort='1'/></joint></robot>",
+      "<box>");
+  for (const double E : {0.01, 0.006}) {
+    SpherizeOptions o;
+    o.method = SpherizeMethod::kCover;
+    o.total_spheres = 5000;  // sharp edges are costly: ~one sphere per element along them
+    o.max_excess_m = E;
+    const SpherizeResult r = spherize(robot, o);
+    ASSERT_EQ(r.report.size(), 1u);
+    EXPECT_DOUBLE_EQ(r.report[0].target_excess_m, E);
+    EXPECT_LE(r.report[0].max_overapprox_m, E + o.element_size_m);
+    const SphereModel m = round_trip(r.model, "recede_spherize_cover_box.yaml");
+    const auto& S = m.links.at(0).spheres;
+    std::mt19937_64 rng(3);
+    std::normal_distribution<double> n(0.0, 1.0);
+    double worst = 0.0;
+    for (const auto& s : S)
+      for (int k = 0; k < 2000; ++k) {
+        const Vec x = s.center_L + s.radius_m * Vec(n(rng), n(rng), n(rng)).normalized();
+        bool inside_other = false;
+        for (const auto& o2 : S)
+          inside_other = inside_other || (&o2 != &s && (x - o2.center_L).norm() < o2.radius_m);
+        if (inside_other) continue;
+        worst = std::max(worst, (x.cwiseAbs() - h).cwiseMax(0.0).norm());
+      }
+    EXPECT_LE(worst, E + 1e-5) << "E " << E << ", " << S.size() << " spheres";
+    EXPECT_GT(worst, 0.5 * E) << "E " << E;  // the bound is used, not a degenerate fit
+    const auto [bad, w] = uncovered(robot, m, 20000);
+    EXPECT_EQ(bad, 0) << "worst excess " << w << " m";
+  }
 }
 
 TEST(Spherize, ReferenceMeshLinkIsCovered) {
@@ -189,11 +271,12 @@ TEST(Spherize, ShippedReferencePandaModelCovers) {
   lo.limits = std::string(RECEDE_SOURCE_DIR) + "/configs/robots/panda/limits.yaml";
   lo.package_paths = {std::string(RECEDE_SHARED_DIR) + "/panda_reference"};
   const RobotModel robot = RobotModel::load(lo);
-  const SphereModel m =
-      load_sphere_model(std::string(RECEDE_SPHERES_DIR) + "/models/panda_reference_spheres.yaml");
-  check_sphere_model(m, robot);
-  const auto [bad, worst] = uncovered(robot, m, 0);
-  EXPECT_EQ(bad, 0) << "worst excess " << worst << " m";
+  for (const char* file : {"panda_reference_spheres.yaml", "panda_reference_spheres_tight.yaml"}) {
+    const SphereModel m = load_sphere_model(std::string(RECEDE_SPHERES_DIR) + "/models/" + file);
+    check_sphere_model(m, robot);
+    const auto [bad, worst] = uncovered(robot, m, 0);
+    EXPECT_EQ(bad, 0) << file << ": worst excess " << worst << " m";
+  }
 }
 
 }  // namespace
