@@ -271,6 +271,9 @@ struct FamilySummary {
   int problems = 0, runs = 0, solved = 0, planner_solved = 0, validator_rejected = 0;
   int on_limit_problems = 0, outside_limit_problems = 0, invalid_endpoint_problems = 0;
   int over_time_limit = 0;  ///< solved runs whose plan() returned after the time limit
+  /// Runs (and solved runs) of well-posed problems: start and goal inside the limits (within
+  /// the tolerance) and collision-free on the validator's meshes.
+  int well_posed_runs = 0, well_posed_solved = 0;
   std::vector<double> solved_times, all_times;
   std::vector<std::string> outside_limit_names, invalid_endpoint_names;
 };
@@ -369,6 +372,7 @@ int bench(const BenchArgs& args) {
                                            (goal_free ? "" : " goal"));
     }
 
+    const bool well_posed = endpoint != "outside" && start_free && goal_free;
     int solved_here = 0;
     for (int r = 0; r < args.runs; ++r) {
       RunRow row;
@@ -421,6 +425,10 @@ int bench(const BenchArgs& args) {
         row.validator_note = result.message;
       }
       ++fam.runs;
+      if (well_posed) {
+        ++fam.well_posed_runs;
+        if (row.solved) ++fam.well_posed_solved;
+      }
       fam.all_times.push_back(row.planning_time_s);
       if (row.solved && row.planning_time_s > args.time_limit_s) ++fam.over_time_limit;
       if (row.solved) {
@@ -459,6 +467,8 @@ int bench(const BenchArgs& args) {
     total.outside_limit_problems += f.outside_limit_problems;
     total.invalid_endpoint_problems += f.invalid_endpoint_problems;
     total.over_time_limit += f.over_time_limit;
+    total.well_posed_runs += f.well_posed_runs;
+    total.well_posed_solved += f.well_posed_solved;
     total.solved_times.insert(total.solved_times.end(), f.solved_times.begin(),
                               f.solved_times.end());
     total.all_times.insert(total.all_times.end(), f.all_times.begin(), f.all_times.end());
@@ -470,7 +480,8 @@ int bench(const BenchArgs& args) {
   std::ofstream sum_csv(out / "summary.csv");
   sum_csv << "family,problems,runs,solved,success_rate,planner_solved,validator_rejected,"
              "median_planning_time_s,p95_planning_time_s,median_planning_time_all_s,"
-             "on_limit_problems,outside_limit_problems,invalid_endpoint_problems,over_time_limit\n";
+             "on_limit_problems,outside_limit_problems,invalid_endpoint_problems,over_time_limit,"
+             "well_posed_runs,well_posed_solved,well_posed_success_rate\n";
   for (const FamilySummary* f : all) {
     const double rate = f->runs > 0 ? static_cast<double>(f->solved) / f->runs : 0.0;
     sum_csv << csv_field(f->family) << "," << f->problems << "," << f->runs << "," << f->solved
@@ -478,7 +489,11 @@ int bench(const BenchArgs& args) {
             << num(quantile(f->solved_times, 0.5)) << "," << num(quantile(f->solved_times, 0.95))
             << "," << num(quantile(f->all_times, 0.5)) << "," << f->on_limit_problems << ","
             << f->outside_limit_problems << "," << f->invalid_endpoint_problems << ","
-            << f->over_time_limit << "\n";
+            << f->over_time_limit << "," << f->well_posed_runs << "," << f->well_posed_solved << ","
+            << num(f->well_posed_runs > 0
+                       ? static_cast<double>(f->well_posed_solved) / f->well_posed_runs
+                       : 0.0)
+            << "\n";
   }
 
   std::ofstream js(out / "summary.json");
@@ -510,6 +525,8 @@ int bench(const BenchArgs& args) {
        << ", \"p95_planning_time_s\": " << json_num(quantile(f.solved_times, 0.95))
        << ", \"median_planning_time_all_s\": " << json_num(quantile(f.all_times, 0.5))
        << ", \"over_time_limit\": " << f.over_time_limit
+       << ", \"well_posed_runs\": " << f.well_posed_runs
+       << ", \"well_posed_solved\": " << f.well_posed_solved
        << ", \"on_limit_problems\": " << f.on_limit_problems << ", \"outside_limit_problems\": [";
     for (std::size_t k = 0; k < f.outside_limit_names.size(); ++k)
       js << (k ? ", " : "") << json_string(f.outside_limit_names[k]);
