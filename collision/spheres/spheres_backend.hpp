@@ -1,19 +1,24 @@
 #pragma once
 // `spheres` collision backend: the robot as spheres per link (a SphereModel, e.g. from
 // `recede spherize`), obstacles as primitives: boxes, cylinders (exact sphere-cylinder test),
-// spheres, capsules; a mesh obstacle becomes its oriented bounding box (conservative); an octree
-// obstacle (.bt/.ot) becomes one box per occupied leaf. Self-collision: sphere-sphere between
+// spheres, capsules; a mesh obstacle becomes boxes (in its own frame) whose union contains every
+// point of its triangles, so it is conservative w.r.t. fcl's triangle-based mesh verdicts, and
+// that hug its surface (not its interior; see mesh_surface_boxes); an octree obstacle (.bt/.ot)
+// becomes one box per occupied leaf. Self-collision: sphere-sphere between
 // non-allowed link pairs. Conservative: never "free" where a robot sphere overlaps an obstacle.
 // Queries pose links one at a time (FK only as far as needed) and stop on the first hit.
 // Threading: the model is immutable and shared by clones; queries keep their scratch on the
 // stack, except motion_valid's per-pair inflation array (one per object). One object per thread
 // (that array and the base class's check counter are not shared-safe); clone() is cheap.
 // No Eigen/Dense, FCL or octomap types in this header.
+#include <array>
 #include <filesystem>
 #include <memory>
 #include <string>
 #include <utility>
 #include <vector>
+
+#include <Eigen/Core>
 
 #include <recede/collision.hpp>
 #include <recede/collision/sphere_model.hpp>
@@ -40,7 +45,28 @@ struct SpheresOptions {
   /// motion_valid certifies runs of consecutive samples at once when their spheres move little
   /// (see kCertifyInflation_m); false: every sample through the kernel. Same verdicts.
   bool interval_certificates = true;
+  /// Mesh obstacles: smallest box edge of the surface subdivision [m], in [0.001, 1].
+  double mesh_voxel_m = 0.02;
+  /// Mesh obstacles: a surface piece at most this thick along its normal axis (and filling its
+  /// cell) is one box; slanted faces are inflated by up to this (0: only exactly axis-aligned
+  /// faces stop before mesh_voxel_m) [m], in [0, 0.1].
+  double mesh_slab_m = 0.01;
 };
+
+/// A mesh's surface as axis-aligned boxes {lo x, y, z, hi x, y, z} in the mesh frame [m]: the
+/// triangles, grouped by orientation, are split recursively (a cell = the AABB of the surface
+/// pieces in it, pieces clipped by Sutherland-Hodgman) until a cell is at most voxel_m long, or
+/// at most slab_m thick and filled by its pieces; cells whose union is a box are merged; every
+/// box is padded by kMeshBoxPad_m. The union contains every point of every triangle (not the
+/// enclosed volume: conservative w.r.t. triangle-intersection verdicts such as fcl's).
+/// docs/spheres.md §2. Throws std::invalid_argument for voxel_m <= 0 or slab_m < 0.
+std::vector<std::array<double, 6>> mesh_surface_boxes(
+    const std::vector<Eigen::Vector3d>& vertices, const std::vector<std::array<int, 3>>& triangles,
+    double voxel_m, double slab_m);
+/// Padding of every mesh box against rounding [m].
+inline constexpr double kMeshBoxPad_m = 1e-6;
+/// Smallest accepted SpheresOptions::mesh_voxel_m [m].
+inline constexpr double kMinMeshVoxel_m = 0.001;
 
 class SpheresChecker final : public CollisionChecker {
  public:

@@ -23,6 +23,12 @@ recede::ParamSchema schema() {
   s.boolean("interval_certificates", true,
             "motion checks certify runs of fine samples at once with inflated spheres (false: "
             "every sample through the kernel; the same verdicts; for comparisons)");
+  s.real("mesh_voxel_m", 0.02, "m", 0.001, 1.0,
+         "mesh obstacles become boxes hugging their surface: smallest box edge of the "
+         "subdivision (larger: fewer, looser boxes)");
+  s.real("mesh_slab_m", 0.01, "m", 0.0, 0.1,
+         "mesh obstacles: a surface piece within this thickness of an axis plane is one box (0: "
+         "only exactly axis-aligned faces)");
   return s;
 }
 
@@ -34,6 +40,8 @@ std::unique_ptr<recede::PluginObject> create(const recede::Params& p, recede::Co
   o.allow_missing_links = p.get_bool("allow_missing_links");
   o.batched_motion = p.get_bool("batched_motion");
   o.interval_certificates = p.get_bool("interval_certificates");
+  o.mesh_voxel_m = p.get_real("mesh_voxel_m");
+  o.mesh_slab_m = p.get_real("mesh_slab_m");
   const std::string& pairs = p.get_string("extra_allowed_pairs");
   std::size_t start = 0;
   while (start < pairs.size()) {

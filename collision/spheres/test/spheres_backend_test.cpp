@@ -5,6 +5,8 @@
 // RECEDE_SPHERES_AGREEMENT_CONFIGS=10000 gives the numbers of docs/spheres.md (default 2000).
 #include "spheres_backend.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -16,6 +18,7 @@
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
 
+#include <recede/collision/mesh.hpp>
 #include <recede/config.hpp>
 #include <recede/error.hpp>
 #include <recede/robot_model.hpp>
@@ -239,7 +242,7 @@ TEST(Spheres, OctreeAndMeshObstacles) {
   Obstacle missing = oc;
   missing.shape.file = "/nonexistent/map.bt";
   EXPECT_THROW(SpheresChecker(robot, Scene({missing}), one_sphere(), {}), ConfigError);
-  // A mesh obstacle is its bounding box (conservative).
+  // A mesh obstacle: boxes around its surface (conservative).
   Obstacle mesh;
   mesh.name = "shelves";
   mesh.shape.type = ShapeType::kMesh;
@@ -248,6 +251,118 @@ TEST(Spheres, OctreeAndMeshObstacles) {
   SpheresChecker m(robot, Scene({mesh}), one_sphere(), {});
   EXPECT_TRUE(m.in_collision(q1(2.0)));
   EXPECT_FALSE(m.in_collision(q1(0.0)));
+}
+
+// A U of triangles (walls x = 1 and a slanted one from x = 1.6 at z = -0.5 to 1.7 at z = 0.5,
+// floor z = -0.5; all |y| <= 0.5) as an ASCII STL.
+void write_u_stl(const std::filesystem::path& f) {
+  const std::vector<std::array<Vec, 4>> quads = {
+      {Vec(1.0, -0.5, -0.5), Vec(1.0, 0.5, -0.5), Vec(1.0, 0.5, 0.5), Vec(1.0, -0.5, 0.5)},
+      {Vec(1.6, -0.5, -0.5), Vec(1.6, 0.5, -0.5), Vec(1.7, 0.5, 0.5), Vec(1.7, -0.5, 0.5)},
+      {Vec(1.0, -0.5, -0.5), Vec(1.6, -0.5, -0.5), Vec(1.6, 0.5, -0.5), Vec(1.0, 0.5, -0.5)}};
+  std::ofstream o(f);
+  o << "solid u\n";
+  for (const auto& q : quads)
+    for (const auto& t : {std::array<int, 3>{0, 1, 2}, std::array<int, 3>{0, 2, 3}}) {
+      o << " facet normal 0 0 0\n  outer loop\n";
+      for (int i : t) o << "   vertex " << q[i].x() << " " << q[i].y() << " " << q[i].z() << "\n";
+      o << "  endloop\n endfacet\n";
+    }
+  o << "endsolid u\n";
+}
+
+TEST(SpheresMesh, SurfaceBoxesNotBoundingBox) {
+  const RobotModel robot = slider();
+  const auto file = std::filesystem::temp_directory_path() / "recede_spheres_u.stl";
+  write_u_stl(file);
+  Obstacle u;
+  u.name = "u";
+  u.shape.type = ShapeType::kMesh;
+  u.shape.file = file.string();
+  SpheresChecker c(robot, Scene({u}), one_sphere(), {});
+  EXPECT_GT(c.num_obstacle_primitives(), 2);
+  EXPECT_LE(c.num_obstacle_primitives(), 40);
+  EXPECT_FALSE(c.in_collision(q1(0.85)));  // outside, 0.05 m clear of the wall x = 1
+  EXPECT_TRUE(c.in_collision(q1(0.95)));   // touches the wall x = 1
+  EXPECT_TRUE(c.in_collision(q1(1.05)));
+  EXPECT_FALSE(c.in_collision(q1(1.3)));   // inside the U, clear of the walls (the old box hit)
+  EXPECT_FALSE(c.in_collision(q1(1.45)));  // 0.199 m from the slanted wall
+  EXPECT_TRUE(c.in_collision(q1(1.58)));   // 0.07 m from it
+  EXPECT_FALSE(c.in_collision(q1(1.85)));  // outside, 0.05 m beyond the slanted wall's top
+  const DistanceResult d = c.distance(q1(1.3));
+  EXPECT_NEAR(d.distance_m, 0.2, 1e-5);  // to the wall x = 1 (same boxes as in_collision)
+  EXPECT_EQ(c.body_name(d.body_b), "obstacle:u");
+  EXPECT_LT(c.distance(q1(1.05)).distance_m, 0.0);
+  EXPECT_EQ(c.body_name(c.distance(q1(1.05)).body_b), "obstacle:u");
+  const JointVector qs[3] = {q1(0.85), q1(1.3), q1(1.05)};
+  bool out[3];
+  c.in_collision_batch(qs, 3, out);
+  EXPECT_FALSE(out[0]);
+  EXPECT_FALSE(out[1]);
+  EXPECT_TRUE(out[2]);
+  SpheresOptions bad;
+  bad.mesh_voxel_m = 0.0;
+  EXPECT_THROW(SpheresChecker(robot, Scene({u}), one_sphere(), bad), ConfigError);
+  bad.mesh_voxel_m = 0.02;
+  bad.mesh_slab_m = -1.0;
+  EXPECT_THROW(SpheresChecker(robot, Scene({u}), one_sphere(), bad), ConfigError);
+  std::filesystem::remove(file);
+}
+
+// Every point of every triangle of the MBM meshes lies in a box (vertices, edge midpoints and
+// random interior points); prints the box counts (docs/spheres.md §2).
+TEST(SpheresMesh, MbmMeshBoxesCoverTriangles) {
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u01(0.0, 1.0);
+  for (const std::string name :
+       {"kitchen/cupboard", "kitchen/cupboard_door_l", "kitchen/cupboard_door_r",
+        "kitchen/dishwasher_door", "kitchen/kitchen_counter", "table_bars/left_bars",
+        "table_bars/right_bars", "table_bars/shelves"}) {
+    const TriangleMesh mesh =
+        load_mesh(std::string(RECEDE_SHARED_DIR) + "/mbm/meshes/" + name + ".stl", Vec::Ones());
+    const SpheresOptions def;
+    const auto boxes =
+        mesh_surface_boxes(mesh.vertices, mesh.triangles, def.mesh_voxel_m, def.mesh_slab_m);
+    double volume = 0;
+    Vec lo = Vec::Constant(1e9), hi = -lo;
+    for (const auto& b : boxes) {
+      volume += (b[3] - b[0]) * (b[4] - b[1]) * (b[5] - b[2]);
+      lo = lo.cwiseMin(Vec(b[0], b[1], b[2])), hi = hi.cwiseMax(Vec(b[3], b[4], b[5]));
+    }
+    std::printf(
+        "[mesh boxes] %s: %zu triangles -> %zu boxes (voxel %.3f m, slab %.3f m), box volume "
+        "%.1f%% of the bounding box's\n",
+        name.c_str(), mesh.triangles.size(), boxes.size(), def.mesh_voxel_m, def.mesh_slab_m,
+        100.0 * volume / (hi - lo).prod());
+    EXPECT_LE(boxes.size(), 1500u) << name;
+    auto covered = [&](const Vec& p) {
+      for (const auto& bx : boxes)
+        if (p.x() >= bx[0] && p.x() <= bx[3] && p.y() >= bx[1] && p.y() <= bx[4] &&
+            p.z() >= bx[2] && p.z() <= bx[5])
+          return true;
+      return false;
+    };
+    // Tight: the cupboard's cavity (below and above its shelf) is in no box (the old bounding
+    // box held it).
+    if (name == "kitchen/cupboard") {
+      EXPECT_FALSE(covered(Vec(0.75, -0.3, 1.5))) << name;
+      EXPECT_FALSE(covered(Vec(0.75, -0.3, 1.85))) << name;
+    }
+    int uncovered = 0;
+    for (const auto& t : mesh.triangles) {
+      const Vec a = mesh.vertices[static_cast<std::size_t>(t[0])];
+      const Vec b = mesh.vertices[static_cast<std::size_t>(t[1])];
+      const Vec c = mesh.vertices[static_cast<std::size_t>(t[2])];
+      std::vector<Vec> pts = {a, b, c, 0.5 * (a + b), 0.5 * (b + c), 0.5 * (a + c)};
+      for (int k = 0; k < 4; ++k) {
+        double x = u01(rng), y = u01(rng);
+        if (x + y > 1) x = 1 - x, y = 1 - y;
+        pts.push_back(a + x * (b - a) + y * (c - a));
+      }
+      for (const Vec& p : pts) uncovered += !covered(p);
+    }
+    EXPECT_EQ(uncovered, 0) << name;
+  }
 }
 
 // --------------------------------------------------------------------------- Panda agreement
@@ -266,11 +381,23 @@ RobotModel project_panda() {
   o.srdf = std::string(RECEDE_SOURCE_DIR) + "/configs/robots/panda/panda.srdf";
   return RobotModel::load(o);
 }
+// The MBM yaml names meshes relative to the suite folder (meshes/kitchen/x.stl beside kitchen/);
+// parse_obstacles resolves them beside the yaml: point them at /work/shared/mbm/meshes.
+Scene mbm_scene_of(const ConfigNode& doc) {
+  std::vector<Obstacle> obstacles = parse_obstacles(doc.at("obstacles"));
+  for (Obstacle& o : obstacles)
+    if (o.shape.type == ShapeType::kMesh && !std::filesystem::exists(o.shape.file)) {
+      const std::filesystem::path f(o.shape.file);
+      o.shape.file = (f.parent_path().parent_path().parent_path().parent_path() / "meshes" /
+                      f.parent_path().filename() / f.filename())
+                         .string();
+    }
+  return Scene(obstacles);
+}
 Scene mbm_scene(const std::string& family, int index) {
   char name[64];
   std::snprintf(name, sizeof(name), "%s/%s_%04d.yaml", family.c_str(), family.c_str(), index);
-  const ConfigNode doc = load_yaml_file(std::string(RECEDE_SHARED_DIR) + "/mbm/" + name);
-  return Scene(parse_obstacles(doc.at("obstacles")));
+  return mbm_scene_of(load_yaml_file(std::string(RECEDE_SHARED_DIR) + "/mbm/" + name));
 }
 std::vector<JointVector> random_configurations(const RobotModel& m, int count, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
@@ -290,9 +417,11 @@ int agreement_configs() {
 }
 
 void agreement(const RobotModel& robot, const std::string& model_file, bool meshes,
-               const std::string& label, bool self_collision = true) {
+               const std::string& label, bool self_collision = true,
+               const std::vector<std::string>& families = {"bookshelf_small", "cage",
+                                                           "table_pick"}) {
   const int n = agreement_configs();
-  for (const std::string family : {"bookshelf_small", "cage", "table_pick"}) {
+  for (const std::string& family : families) {
     const Scene scene = mbm_scene(family, 1);
     FclOptions fo;
     fo.use_meshes = meshes;
@@ -350,6 +479,61 @@ TEST(SpheresAgreement, ReferenceMeshTightPandaVsFclMeshes) {
   agreement(reference_panda(),
             std::string(RECEDE_SPHERES_DIR) + "/models/panda_reference_spheres_tight.yaml", true,
             "reference-mesh-tight");
+}
+
+// The mesh-obstacle scenes (kitchen, table_bars: every obstacle a mesh, become surface boxes).
+TEST(SpheresAgreement, ReferenceMeshPandaVsFclMeshObstacles) {
+  agreement(reference_panda(),
+            std::string(RECEDE_SPHERES_DIR) + "/models/panda_reference_spheres.yaml", true,
+            "reference-mesh", true, {"kitchen", "table_bars"});
+}
+TEST(SpheresAgreement, ReferenceMeshTightPandaVsFclMeshObstacles) {
+  agreement(reference_panda(),
+            std::string(RECEDE_SPHERES_DIR) + "/models/panda_reference_spheres_tight.yaml", true,
+            "reference-mesh-tight", true, {"kitchen", "table_bars"});
+}
+
+// The MBM start and goal of kitchen_0001 / table_bars_0001: whatever fcl (meshes) calls free,
+// the tight sphere model must call free too (they used to hit the meshes' bounding boxes).
+TEST(SpheresAgreement, MeshSceneEndpointsFreeWhereFclFree) {
+  const RobotModel robot = reference_panda();
+  SpheresOptions so;
+  so.model = std::string(RECEDE_SPHERES_DIR) + "/models/panda_reference_spheres_tight.yaml";
+  int fcl_free = 0;
+  // RECEDE_SPHERES_ALL_ENDPOINTS=1: also print problems 2..10 (asserted: 0001 only).
+  const int last = std::getenv("RECEDE_SPHERES_ALL_ENDPOINTS") ? 10 : 1;
+  for (int index = 1; index <= last; ++index)
+    for (const std::string family : {"kitchen", "table_bars"}) {
+      char name[64];
+      std::snprintf(name, sizeof(name), "%s_%04d", family.c_str(), index);
+      const ConfigNode doc =
+          load_yaml_file(std::string(RECEDE_SHARED_DIR) + "/mbm/" + family + "/" + name + ".yaml");
+      const Scene scene = mbm_scene_of(doc);
+      FclOptions fo;
+      fo.use_meshes = true;
+      FclChecker fcl(robot, scene, fo);
+      SpheresChecker sph(robot, scene, so);
+      for (const std::string key : {"start", "goal"}) {
+        const std::vector<double> v = doc.at(key).as_double_vector();
+        ASSERT_EQ(static_cast<int>(v.size()), robot.dof());
+        JointVector q(robot.dof());
+        for (int i = 0; i < robot.dof(); ++i) q[i] = v[static_cast<std::size_t>(i)];
+        const bool f = fcl.in_collision(q), s = sph.in_collision(q);
+        const DistanceResult d = sph.distance(q);
+        std::printf("[endpoints] %s %s: fcl %s, spheres %s (distance %.4f m, %s - %s)\n", name,
+                    key.c_str(), f ? "collision" : "free", s ? "collision" : "free", d.distance_m,
+                    sph.body_name(d.body_a).c_str(), sph.body_name(d.body_b).c_str());
+        if (index > 1) continue;
+        if (!f) {
+          ++fcl_free;
+          EXPECT_FALSE(s) << name << " " << key << ": " << sph.body_name(d.body_a) << " hits "
+                          << sph.body_name(d.body_b);
+        } else {
+          EXPECT_TRUE(s) << name << " " << key;
+        }
+      }
+    }
+  EXPECT_GT(fcl_free, 0);
 }
 
 TEST(SpheresAgreement, ProjectPandaVsFclPrimitives) {
