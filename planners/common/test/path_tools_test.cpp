@@ -151,6 +151,36 @@ TEST(PathTools, PathValidFindsALateBadEdgeEarly) {
   EXPECT_LT(static_cast<double>(checker->checks() - before), 0.5 * valid_samples);
 }
 
+// Edges in VerifiedEdges (bit-identical endpoints) are not re-checked; any other edge is, so a
+// colliding edge that is not in the set is still found (counted checks, not time).
+TEST(PathTools, PathValidSkipsVerifiedEdgesOnly) {
+  const RobotModel robot = testing::planar_arm();
+  const Scene scene = testing::wall_scene();
+  auto checker = testing::make_checker(robot, scene);
+  Path p;
+  for (int i = 0; i <= 4; ++i) p.push_back(q({-1.5 - 0.1 * (i % 2), 2.5 - 0.3 * i, 0}));
+  for (std::size_t i = 1; i < p.size(); ++i)
+    ASSERT_TRUE(checker->motion_valid(p[i - 1], p[i], 0.005)) << i;
+  VerifiedEdges all;
+  for (std::size_t i = 1; i < p.size(); ++i) all.add(p[i - 1], p[i]);
+  EXPECT_TRUE(all.contains(p[0], p[1]));
+  EXPECT_FALSE(all.contains(p[1], p[0]));  // direction matters (same samples only one way)
+  std::uint64_t before = checker->checks();
+  EXPECT_TRUE(path_valid(p, *checker, 0.005, nullptr, &all));
+  EXPECT_EQ(checker->checks() - before, 0u);
+  // One more edge, through the wall, not verified: found.
+  p.push_back(q({-1.5, 0, 0}));
+  p.push_back(q({1.5, 0, 0}));
+  all.add(p[p.size() - 3], p[p.size() - 2]);
+  before = checker->checks();
+  int bad = -1;
+  EXPECT_FALSE(path_valid(p, *checker, 0.005, &bad, &all));
+  EXPECT_EQ(bad, static_cast<int>(p.size()) - 2);
+  EXPECT_GT(checker->checks() - before, 0u);
+  // Without the set every edge is checked again, with the same verdict.
+  EXPECT_FALSE(path_valid(p, *checker, 0.005));
+}
+
 TEST(PathTools, FinalCheckResolutionDefaultAndValidatorSetting) {
   EXPECT_DOUBLE_EQ(PostProcessOptions{}.final_check_resolution_rad, 0.001);
   const RobotModel robot = testing::planar_arm();
