@@ -129,6 +129,24 @@ struct Overapprox {
   double excess_m3 = 0.0;  // integral over the union's boundary of the distance to the surface
 };
 
+// One link's spheres and its report row (both fit methods).
+void append_link(SpherizeResult& r, const std::string& link, const std::vector<Sphere>& spheres,
+                 int elements, const Overapprox& ov, double target_excess_m) {
+  LinkReport rep;
+  rep.link = link;
+  rep.spheres = static_cast<int>(spheres.size());
+  rep.elements = elements;
+  rep.target_excess_m = target_excess_m;
+  for (const auto& s : spheres) rep.max_radius_m = std::max(rep.max_radius_m, s.radius_m);
+  rep.max_overapprox_m = ov.max_m;
+  rep.excess_volume_m3 = ov.excess_m3;
+  LinkSphereSet set;
+  set.link = link;
+  set.spheres = spheres;
+  r.model.links.push_back(std::move(set));
+  r.report.push_back(rep);
+}
+
 double requirement(const SurfaceElement& e, const Vec& c) {
   return std::sqrt(std::max({(e.v[0] - c).squaredNorm(), (e.v[1] - c).squaredNorm(),
                              (e.v[2] - c).squaredNorm()})) +
@@ -792,20 +810,8 @@ SpherizeResult spherize_cover(const RobotModel& robot, const SpherizeOptions& o)
   for (int i = 0; i < n; ++i) {
     const auto si = static_cast<std::size_t>(i);
     const Link& l = robot.links()[static_cast<std::size_t>(link_ids[si])];
-    LinkSphereSet set;
-    set.link = l.name;
-    set.spheres = fits[si];
-    LinkReport rep;
-    rep.link = l.name;
-    rep.spheres = static_cast<int>(set.spheres.size());
-    rep.elements = static_cast<int>(covers[si].elements().size());
-    rep.target_excess_m = E;
-    for (const auto& s : set.spheres) rep.max_radius_m = std::max(rep.max_radius_m, s.radius_m);
-    const Overapprox ov = reporters[si].report_overapprox(set.spheres);
-    rep.max_overapprox_m = ov.max_m;
-    rep.excess_volume_m3 = ov.excess_m3;
-    r.model.links.push_back(std::move(set));
-    r.report.push_back(rep);
+    append_link(r, l.name, fits[si], static_cast<int>(covers[si].elements().size()),
+                reporters[si].report_overapprox(fits[si]), E);
   }
   return r;
 }
@@ -889,19 +895,8 @@ SpherizeResult spherize_kcentre(const RobotModel& robot, const SpherizeOptions& 
   for (int i = 0; i < n; ++i) {
     const auto si = static_cast<std::size_t>(i);
     const Link& l = robot.links()[static_cast<std::size_t>(link_ids[si])];
-    LinkSphereSet set;
-    set.link = l.name;
-    set.spheres = now[si].spheres;
-    LinkReport rep;
-    rep.link = l.name;
-    rep.spheres = static_cast<int>(set.spheres.size());
-    rep.elements = static_cast<int>(fitters[si].elements().size());
-    for (const auto& s : set.spheres) rep.max_radius_m = std::max(rep.max_radius_m, s.radius_m);
-    const Overapprox ov = fitters[si].report_overapprox(set.spheres);
-    rep.max_overapprox_m = ov.max_m;
-    rep.excess_volume_m3 = ov.excess_m3;
-    r.model.links.push_back(std::move(set));
-    r.report.push_back(rep);
+    append_link(r, l.name, now[si].spheres, static_cast<int>(fitters[si].elements().size()),
+                fitters[si].report_overapprox(now[si].spheres), 0.0);
   }
   return r;
 }
