@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
+#include <tuple>
 
 #include <recede/collision.hpp>
 #include <recede/joint_limits.hpp>
@@ -30,6 +31,11 @@ void add_postprocess_params(ParamSchema& schema, int default_shortcut_iterations
   schema.integer("shortcut_idle_limit", 0, 0, 1e7,
                  "stop shortcutting after this many attempts in a row that did not shorten the "
                  "path (0 = run all shortcut_iterations; OMPL's maxEmptySteps)");
+  schema.integer(
+      "postprocess_lazy_factor", 0, 0, 64,
+      "accept shortcut / redundant-waypoint candidates on a motion check this many times "
+      "coarser than resolution_rad; the final re-check verifies every edge at the final "
+      "resolution and, if one fails, the steps are redone at full resolution (0, 1 = off)");
   schema.boolean("simplify", default_simplify,
                  "remove redundant waypoints (collinear, or skippable by a valid straight edge)");
   schema.real("final_check_resolution_rad", kDefaultFinalCheckResolutionRad, "rad", 1e-5, 0.1,
@@ -41,6 +47,7 @@ PostProcessOptions read_postprocess_params(const Params& params, double resoluti
   PostProcessOptions o;
   o.shortcut_iterations = static_cast<int>(params.get_int("shortcut_iterations"));
   o.shortcut_idle_limit = static_cast<int>(params.get_int("shortcut_idle_limit"));
+  o.lazy_factor = static_cast<int>(params.get_int("postprocess_lazy_factor"));
   o.simplify = params.get_bool("simplify");
   o.resolution_rad = resolution_rad;
   o.final_check_resolution_rad = params.get_real("final_check_resolution_rad");
@@ -247,24 +254,46 @@ bool postprocess(Path& path, CollisionChecker& checker, const PostProcessOptions
     termination = &*optional_steps;
     if (stats != nullptr) (*stats)["final_check_reserve_s"] = reserve_s;
   }
-  // Edges accepted below were checked at `fine` (directly or by the confirmation): the final
-  // check skips them (same checker, same samples, same verdict).
-  VerifiedEdges verified;
-  int removed = remove_collinear(path);
-  if (options.simplify)
-    removed +=
-        remove_redundant(path, checker, options.resolution_rad, termination, fine, &verified);
-  int shortcuts = 0;
-  if (options.shortcut_iterations > 0) {
-    shortcuts = shortcut(path, checker, options.resolution_rad, options.shortcut_iterations, rng,
-                         termination, fine, options.shortcut_idle_limit, &verified);
-    // No accepted shortcut: the path is the one the first pass left, nothing more to remove.
-    if (options.simplify && shortcuts > 0)
-      removed +=
-          remove_redundant(path, checker, options.resolution_rad, termination, fine, &verified);
-    removed += remove_collinear(path);
+  // The optional steps at motion-check resolution `res`; `confirm` > 0 confirms accepted edges at
+  // it, and `verified` (optional) collects the edges so confirmed. Returns {removed, shortcuts}.
+  auto steps = [&](double res, double confirm, VerifiedEdges* verified) {
+    int rem = remove_collinear(path);
+    if (options.simplify)
+      rem += remove_redundant(path, checker, res, termination, confirm, verified);
+    int sc = 0;
+    if (options.shortcut_iterations > 0) {
+      sc = shortcut(path, checker, res, options.shortcut_iterations, rng, termination, confirm,
+                    options.shortcut_idle_limit, verified);
+      // No accepted shortcut: the path is the one the first pass left, nothing more to remove.
+      if (options.simplify && sc > 0)
+        rem += remove_redundant(path, checker, res, termination, confirm, verified);
+      rem += remove_collinear(path);
+    }
+    return std::pair<int, int>{rem, sc};
+  };
+  int removed = 0, shortcuts = 0;
+  bool ok = false, lazy_redone = false;
+  const bool optional = options.simplify || options.shortcut_iterations > 0;
+  if (optional && options.lazy_factor > 1) {
+    // Lazy: candidates accepted on a check lazy_factor x coarser; the final re-check below
+    // verifies every edge at `fine`; if one fails, the steps are redone at full resolution.
+    std::tie(removed, shortcuts) =
+        steps(options.resolution_rad * options.lazy_factor, 0.0, nullptr);
+    ok = path_valid(path, checker, fine);
+    if (!ok) {
+      lazy_redone = true;
+      path = original;
+      VerifiedEdges verified;
+      std::tie(removed, shortcuts) = steps(options.resolution_rad, fine, &verified);
+      ok = path_valid(path, checker, fine, nullptr, &verified);
+    }
+  } else {
+    // Edges accepted below are checked at `fine` (directly or by the confirmation): the final
+    // check skips them (same checker, same samples, same verdict).
+    VerifiedEdges verified;
+    std::tie(removed, shortcuts) = steps(options.resolution_rad, fine, &verified);
+    ok = path_valid(path, checker, fine, nullptr, &verified);
   }
-  bool ok = path_valid(path, checker, fine, nullptr, &verified);
   bool reverted = false;
   if (!ok && path != original) {
     path = original;
@@ -278,6 +307,7 @@ bool postprocess(Path& path, CollisionChecker& checker, const PostProcessOptions
     (*stats)["shortcuts_accepted"] = shortcuts;
     (*stats)["final_check_resolution_rad"] = fine;
     (*stats)["final_check_reverted"] = reverted ? 1.0 : 0.0;
+    (*stats)["lazy_redone"] = lazy_redone ? 1.0 : 0.0;
   }
   return ok;
 }

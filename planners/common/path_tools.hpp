@@ -37,7 +37,10 @@ inline constexpr double kDefaultFinalCheckResolutionRad = 0.001;
 struct PostProcessOptions {
   int shortcut_iterations = 100;  ///< random shortcut attempts (0 = none)
   int shortcut_idle_limit = 0;  ///< stop after this many non-shortening attempts in a row (0: off)
-  bool simplify = true;         ///< remove redundant waypoints (collinear or skippable)
+  /// > 1: accept candidates on a check this many times coarser, verify the result at the final
+  /// resolution, redo at full resolution if that fails (0, 1: off).
+  int lazy_factor = 0;
+  bool simplify = true;           ///< remove redundant waypoints (collinear or skippable)
   double resolution_rad = 0.005;  ///< motion-check resolution of new edges [rad]
   /// Resolution of the final re-check of every edge of the returned path [rad]; the finer of
   /// this and resolution_rad is used.

@@ -1,5 +1,8 @@
 #include "path_tools.hpp"
 
+#include <map>
+#include <string>
+
 #include <gtest/gtest.h>
 
 #include "planner_test_support.hpp"
@@ -55,6 +58,26 @@ TEST(PathTools, ShortcutNeverCutsThroughTheWall) {
   ASSERT_TRUE(postprocess(p, *checker, o, rng, nullptr));
   EXPECT_TRUE(path_valid(p, *testing::make_checker(robot, scene), 0.001));
   EXPECT_GE(p.size(), 3u);
+}
+
+// Lazy post-processing (candidates accepted on a coarse check) still returns a path valid at the
+// final resolution, around the wall, for coarse factors that do and do not need the redo.
+TEST(PathTools, LazyPostprocessStillPassesTheFineCheck) {
+  const RobotModel robot = testing::planar_arm();
+  const Scene scene = testing::wall_scene();
+  auto checker = testing::make_checker(robot, scene);
+  for (int factor : {2, 4, 16, 64}) {
+    Path p = {q({1.5, 0, 0}), q({1.5, 2.5, 0}), q({-1.5, 2.5, 0}), q({-1.5, 0, 0})};
+    std::mt19937_64 rng(2);
+    PostProcessOptions o;
+    o.shortcut_iterations = 200;
+    o.lazy_factor = factor;
+    std::map<std::string, double> stats;
+    ASSERT_TRUE(postprocess(p, *checker, o, rng, nullptr, &stats)) << factor;
+    EXPECT_TRUE(path_valid(p, *testing::make_checker(robot, scene), 0.001)) << factor;
+    EXPECT_EQ(stats.count("lazy_redone"), 1u);
+    EXPECT_LE(path_length(p), 2.5 + 3.0 + 2.5 + 1e-9) << factor;
+  }
 }
 
 TEST(PathTools, PostprocessRejectsAnInvalidPath) {
