@@ -224,6 +224,7 @@ struct RunRow {
   double path_length_rad = 0.0;
   std::size_t waypoints = 0;
   std::uint64_t collision_checks = 0;
+  std::string planner_stats;  ///< the planner's PlanResult::stats as "key=value;..."
 };
 
 std::string csv_field(const std::string& s) {
@@ -334,8 +335,9 @@ int bench(const BenchArgs& args) {
   const fs::path out(args.out_dir);
   std::ofstream runs_csv(out / "runs.csv");
   if (!runs_csv) usage_error("cannot write " + (out / "runs.csv").string());
-  runs_csv << "family,problem,run,seed,solved,planner_status,planning_time_s,path_length_rad,"
-              "waypoints,collision_checks,validator_ok,validator_note,endpoint_limits\n";
+  runs_csv
+      << "family,problem,run,seed,solved,planner_status,planning_time_s,path_length_rad,"
+         "waypoints,collision_checks,validator_ok,validator_note,endpoint_limits,planner_stats\n";
 
   const bool tty = isatty(STDOUT_FILENO) != 0;
   std::map<std::string, FamilySummary> families;
@@ -408,6 +410,8 @@ int bench(const BenchArgs& args) {
       row.collision_checks = result.collision_checks != 0 ? result.collision_checks
                                                           : checker->checks() - checks_before;
       row.waypoints = result.path.size();
+      for (const auto& [key, value] : result.stats)
+        row.planner_stats += (row.planner_stats.empty() ? "" : ";") + key + "=" + num(value);
       for (std::size_t i = 1; i < result.path.size(); ++i)
         row.path_length_rad += (result.path[i] - result.path[i - 1]).norm();
 
@@ -441,7 +445,8 @@ int bench(const BenchArgs& args) {
                << num(row.planning_time_s) << ","
                << (planner_solved ? num(row.path_length_rad) : "") << "," << row.waypoints << ","
                << row.collision_checks << "," << row.validator_ok << ","
-               << csv_field(row.validator_note) << "," << row.endpoint_limits << "\n";
+               << csv_field(row.validator_note) << "," << row.endpoint_limits << ","
+               << csv_field(row.planner_stats) << "\n";
       runs_csv.flush();
       rows.push_back(std::move(row));
     }

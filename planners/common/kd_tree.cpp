@@ -11,6 +11,7 @@ KdTree::KdTree(int linear_threshold, int bucket_size)
 void KdTree::clear() {
   points_.clear();
   flat_.clear();
+  dead_.clear();
   nodes_.clear();
   dim_ = 0;
 }
@@ -20,6 +21,7 @@ int KdTree::add(const JointVector& point) {
   if (index == 0) dim_ = static_cast<int>(point.size());
   points_.push_back(point);
   flat_.insert(flat_.end(), point.data(), point.data() + point.size());
+  dead_.push_back(0);
   if (!nodes_.empty()) {
     insert(index);
   } else if (size() >= linear_threshold_) {
@@ -113,6 +115,7 @@ void KdTree::search(int n, const double* q, double rd, double* off, int& best,
   const Node& node = nodes_[static_cast<std::size_t>(n)];
   if (node.split_dim < 0) {
     for (int i : node.bucket) {
+      if (dead_[static_cast<std::size_t>(i)] != 0) continue;
       const double d2 = dist2(i, q, best_d2);
       if (d2 < best_d2 || (d2 == best_d2 && i < best)) {
         best_d2 = d2;
@@ -136,6 +139,8 @@ void KdTree::search(int n, const double* q, double rd, double* off, int& best,
   }
 }
 
+void KdTree::remove(int index) { dead_.at(static_cast<std::size_t>(index)) = 1; }
+
 int KdTree::nearest(const JointVector& q) const {
   if (points_.empty()) return -1;
   int best = -1;
@@ -143,6 +148,7 @@ int KdTree::nearest(const JointVector& q) const {
   const double* qd = q.data();
   if (nodes_.empty()) {
     for (int i = 0; i < size(); ++i) {
+      if (dead_[static_cast<std::size_t>(i)] != 0) continue;
       const double d2 = dist2(i, qd, best_d2);
       if (d2 < best_d2) {
         best_d2 = d2;

@@ -6,7 +6,8 @@
 // one contiguous array (stride = dimension) for the distance loops; the search prunes a subtree
 // by the squared distance from the query to its cell (the incremental bound of Arya & Mount),
 // and a leaf's distance loop stops once a partial sum exceeds the best so far. Exact: the answer
-// is the linear scan's (ties: the lowest index). Not thread-safe.
+// is the linear scan's (ties: the lowest index). Removed points stay in the structure, skipped by
+// queries. Not thread-safe.
 #include <vector>
 
 #include <recede/types.hpp>
@@ -19,9 +20,12 @@ class KdTree final {
 
   /// Adds a point; its index is the previous size(). All points must have the same size.
   int add(const JointVector& point);
-  /// Index of the point closest to q (ties: the lowest index), or -1 when empty.
+  /// Index of the live point closest to q (ties: the lowest index), or -1 when none is live.
   /// Precondition: q.size() equals the points' size.
   int nearest(const JointVector& q) const;
+  /// Removes point `index` from future nearest() answers (its index and point() stay valid).
+  void remove(int index);
+  bool removed(int index) const { return dead_[static_cast<std::size_t>(index)] != 0; }
   int size() const noexcept { return static_cast<int>(points_.size()); }
   const JointVector& point(int index) const { return points_[static_cast<std::size_t>(index)]; }
   void clear();
@@ -47,6 +51,7 @@ class KdTree final {
   int dim_ = 0;
   std::vector<JointVector> points_;
   std::vector<double> flat_;  // points_ coordinates, dim_ per point
+  std::vector<char> dead_;    // per point: removed
   std::vector<Node> nodes_;   // nodes_[0] is the root once built
 };
 

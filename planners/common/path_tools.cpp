@@ -238,7 +238,9 @@ double motion_check_cost_s(const Path& path, CollisionChecker& checker, double r
 
 bool postprocess(Path& path, CollisionChecker& checker, const PostProcessOptions& options,
                  std::mt19937_64& rng, const Termination* termination,
-                 std::map<std::string, double>* stats) {
+                 std::map<std::string, double>* stats, const VerifiedEdges* known) {
+  const auto started = std::chrono::steady_clock::now();
+  const std::uint64_t checks_before = checker.checks();
   const Path original = path;
   const double length_before = path_length(path);
   const double fine = std::min(options.resolution_rad, options.final_check_resolution_rad);
@@ -279,18 +281,18 @@ bool postprocess(Path& path, CollisionChecker& checker, const PostProcessOptions
     // verifies every edge at `fine`; if one fails, the steps are redone at full resolution.
     std::tie(removed, shortcuts) =
         steps(options.resolution_rad * options.lazy_factor, 0.0, nullptr);
-    ok = path_valid(path, checker, fine);
+    ok = path_valid(path, checker, fine, nullptr, known);
     if (!ok) {
       lazy_redone = true;
       path = original;
-      VerifiedEdges verified;
+      VerifiedEdges verified = known != nullptr ? *known : VerifiedEdges{};
       std::tie(removed, shortcuts) = steps(options.resolution_rad, fine, &verified);
       ok = path_valid(path, checker, fine, nullptr, &verified);
     }
   } else {
     // Edges accepted below are checked at `fine` (directly or by the confirmation): the final
     // check skips them (same checker, same samples, same verdict).
-    VerifiedEdges verified;
+    VerifiedEdges verified = known != nullptr ? *known : VerifiedEdges{};
     std::tie(removed, shortcuts) = steps(options.resolution_rad, fine, &verified);
     ok = path_valid(path, checker, fine, nullptr, &verified);
   }
@@ -298,7 +300,7 @@ bool postprocess(Path& path, CollisionChecker& checker, const PostProcessOptions
   if (!ok && path != original) {
     path = original;
     reverted = true;
-    ok = path_valid(path, checker, fine);
+    ok = path_valid(path, checker, fine, nullptr, known);
   }
   if (stats != nullptr) {
     (*stats)["path_length_raw_rad"] = length_before;
@@ -308,6 +310,9 @@ bool postprocess(Path& path, CollisionChecker& checker, const PostProcessOptions
     (*stats)["final_check_resolution_rad"] = fine;
     (*stats)["final_check_reverted"] = reverted ? 1.0 : 0.0;
     (*stats)["lazy_redone"] = lazy_redone ? 1.0 : 0.0;
+    (*stats)["postprocess_s"] =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    (*stats)["postprocess_checks"] = static_cast<double>(checker.checks() - checks_before);
   }
   return ok;
 }

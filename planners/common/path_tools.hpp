@@ -109,9 +109,12 @@ double motion_check_cost_s(const Path& path, CollisionChecker& checker, double r
 /// re-checked and returned instead; if that fails too, returns false (path unchanged). The
 /// termination only stops the optional steps, which end early enough for the final check (its
 /// time estimated from the measured cost of a check); the final check always runs.
+/// `known` (optional): edges this checker already passed at the finest resolution (the final
+/// re-check skips them while they stay in the path).
 bool postprocess(Path& path, CollisionChecker& checker, const PostProcessOptions& options,
                  std::mt19937_64& rng, const Termination* termination,
-                 std::map<std::string, double>* stats = nullptr);
+                 std::map<std::string, double>* stats = nullptr,
+                 const VerifiedEdges* known = nullptr);
 
 /// Checks start and goal (size, limits, collision). Returns a filled result with kInvalidStart
 /// or kInvalidGoal when one is bad, nullopt when both are fine. Throws std::invalid_argument on

@@ -1,8 +1,10 @@
 // planner: rrt — RRT (Kuffner & LaValle) with goal bias, or RRT-Connect with `bidirectional`.
 // Uniform sampling inside the joint limits, nearest neighbour by a bucket k-d tree (linear scan
 // for the first nodes), fixed Euclidean step, every node and edge motion-checked by the collision
-// backend at `resolution_rad`. Seeded from PlanningProblem::seed mixed with the `seed` parameter:
-// the same problem and parameters give the same path. Single-threaded.
+// backend at `resolution_rad` (with `lazy_search_factor` k > 1: at k x `resolution_rad` during the
+// search; a found path's edges are then checked at the final resolution, and an edge that fails
+// removes its subtree from the search, which goes on). Seeded from PlanningProblem::seed mixed with
+// the `seed` parameter: the same problem and parameters give the same path. Single-threaded.
 #include <algorithm>
 #include <cmath>
 #include <random>
@@ -27,6 +29,7 @@ struct RrtOptions {
   bool bidirectional = false;
   std::uint64_t seed = 0;
   std::int64_t max_nodes = 1000000;
+  int lazy_search_factor = 0;  ///< > 1: tree edges checked this many times coarser, paths verified
   PostProcessOptions post;
 };
 
@@ -45,6 +48,19 @@ struct Tree {
     std::reverse(out.begin(), out.end());
     return out;
   }
+  /// Removes node and its descendants from the search (children have larger indices).
+  void remove_subtree(int node) {
+    nn.remove(node);
+    for (int i = node + 1; i < nn.size(); ++i)
+      if (const int p = parent[static_cast<std::size_t>(i)]; p >= 0 && nn.removed(p)) nn.remove(i);
+  }
+};
+
+/// A found path and, per edge e (path[e] -> path[e + 1]), the tree and node whose parent edge it
+/// is (tree -1: not a tree edge, e.g. the final edge to the goal of the single-tree RRT).
+struct Candidate {
+  Path path;
+  std::vector<std::pair<int, int>> owner;
 };
 
 enum class Extend { kTrapped, kAdvanced, kReached };
@@ -74,7 +90,37 @@ class RrtPlanner final : public Planner {
     std::uniform_real_distribution<double> unit{0.0, 1.0};
     JointVector sample;
     std::int64_t nodes = 0;
+    VerifiedEdges known;  ///< edges passed at the final resolution (lazy search)
+    std::int64_t lazy_rejected = 0;
   };
+
+  bool lazy() const { return o_.lazy_search_factor > 1; }
+  /// Resolution of the search's motion checks [rad].
+  double search_resolution() const {
+    return lazy() ? o_.resolution_rad * o_.lazy_search_factor : o_.resolution_rad;
+  }
+  double fine_resolution() const {
+    return std::min(o_.resolution_rad, o_.post.final_check_resolution_rad);
+  }
+
+  /// Lazy search: checks every edge of c at the final resolution (remembering passes); the first
+  /// failing tree edge's subtree is removed. True when every edge passes (always when not lazy).
+  bool verify(Run& run, Tree* trees, const Candidate& c) const {
+    if (!lazy()) return true;
+    for (std::size_t e = 0; e + 1 < c.path.size(); ++e) {
+      const JointVector& a = c.path[e];
+      const JointVector& b = c.path[e + 1];
+      if (run.known.contains(a, b)) continue;
+      if (run.problem.checker->motion_valid(a, b, fine_resolution())) {
+        run.known.add(a, b);
+        continue;
+      }
+      ++run.lazy_rejected;
+      if (const auto [t, node] = c.owner[e]; t >= 0) trees[t].remove_subtree(node);
+      return false;
+    }
+    return true;
+  }
 
   void sample_uniform(Run& run) const {
     const JointVector& lo = run.problem.limits->lower();
@@ -99,7 +145,7 @@ class RrtPlanner final : public Planner {
     const bool reach = d <= o_.step_size_rad;
     const JointVector q_new =
         reach ? JointVector(q) : JointVector(q_near + (q - q_near) * (o_.step_size_rad / d));
-    if (!run.problem.checker->motion_valid(q_near, q_new, o_.resolution_rad))
+    if (!run.problem.checker->motion_valid(q_near, q_new, search_resolution()))
       return Extend::kTrapped;
     added = tree.add(q_new, near);
     ++run.nodes;
@@ -109,7 +155,9 @@ class RrtPlanner final : public Planner {
   PlanResult finish(Run& run, Path path, PlanResult r) const {
     std::mt19937_64 post_rng(mix_seed(run.problem.seed, o_.seed ^ 0x5eedULL));
     r.stats["nodes"] = static_cast<double>(run.nodes);
-    const bool ok = postprocess(path, *run.problem.checker, o_.post, post_rng, &run.term, &r.stats);
+    if (lazy()) r.stats["lazy_search_rejected_edges"] = static_cast<double>(run.lazy_rejected);
+    const bool ok = postprocess(path, *run.problem.checker, o_.post, post_rng, &run.term, &r.stats,
+                                lazy() ? &run.known : nullptr);
     if (!ok) {
       r.status = PlanStatus::kInfeasible;
       r.message = "the found path failed the final fine-resolution re-check";
@@ -124,6 +172,7 @@ class RrtPlanner final : public Planner {
 
   PlanResult out_of_budget(const Run& run, PlanResult r) const {
     r.stats["nodes"] = static_cast<double>(run.nodes);
+    if (lazy()) r.stats["lazy_search_rejected_edges"] = static_cast<double>(run.lazy_rejected);
     if (run.nodes >= o_.max_nodes) {
       r.status = PlanStatus::kInfeasible;
       r.message = "no path within max_nodes = " + std::to_string(o_.max_nodes);
@@ -136,7 +185,7 @@ class RrtPlanner final : public Planner {
   }
 
   PlanResult plan_single(const PlanningProblem& problem, const Termination& term) const {
-    Run run{problem, term, std::mt19937_64(mix_seed(problem.seed, o_.seed)), {}, {}, 0};
+    Run run{problem, term, std::mt19937_64(mix_seed(problem.seed, o_.seed)), {}, {}, 0, {}, 0};
     PlanResult r;
     Tree tree;
     tree.add(problem.start, -1);
@@ -145,12 +194,26 @@ class RrtPlanner final : public Planner {
       const JointVector& q = tree.nn.point(node);
       const double d = (goal - q).norm();
       if (d > o_.goal_tolerance_rad) return false;
-      return d == 0.0 || problem.checker->motion_valid(q, goal, o_.resolution_rad);
+      return d == 0.0 || problem.checker->motion_valid(q, goal, search_resolution());
+    };
+    // The branch to node, then the goal (its edge owned by no tree).
+    auto candidate = [&](int node) {
+      Candidate c;
+      for (int i = node; i >= 0; i = tree.parent[static_cast<std::size_t>(i)]) {
+        c.path.push_back(tree.nn.point(i));
+        if (tree.parent[static_cast<std::size_t>(i)] >= 0) c.owner.emplace_back(0, i);
+      }
+      std::reverse(c.path.begin(), c.path.end());
+      std::reverse(c.owner.begin(), c.owner.end());
+      if ((goal - tree.nn.point(node)).norm() > 0.0) {
+        c.path.push_back(goal);
+        c.owner.emplace_back(-1, -1);
+      }
+      return c;
     };
     if (try_goal(0)) {
-      Path path = tree.branch(0);
-      if ((goal - problem.start).norm() > 0.0) path.push_back(goal);
-      return finish(run, std::move(path), std::move(r));
+      Candidate c = candidate(0);
+      if (verify(run, &tree, c)) return finish(run, std::move(c.path), std::move(r));
     }
     std::int64_t iterations = 0;
     while (!term.expired() && run.nodes < o_.max_nodes) {
@@ -160,26 +223,48 @@ class RrtPlanner final : public Planner {
       int added = -1;
       if (extend(run, tree, to_goal ? goal : run.sample, added) == Extend::kTrapped) continue;
       if (try_goal(added)) {
-        Path path = tree.branch(added);
-        if ((goal - tree.nn.point(added)).norm() > 0.0) path.push_back(goal);
+        Candidate c = candidate(added);
+        if (!verify(run, &tree, c)) continue;
         r.stats["iterations"] = static_cast<double>(iterations);
-        return finish(run, std::move(path), std::move(r));
+        return finish(run, std::move(c.path), std::move(r));
       }
     }
     r.stats["iterations"] = static_cast<double>(iterations);
     return out_of_budget(run, std::move(r));
   }
 
+  /// Start tree's root ... s, then the goal tree's g ... root (s and g are the same point: the
+  /// goal tree's copy is dropped). Start-tree edges run parent -> child, goal-tree edges child ->
+  /// parent.
+  static Candidate joined(const Tree* trees, int s, int g) {
+    Candidate c;
+    for (int i = s; i >= 0; i = trees[0].parent[static_cast<std::size_t>(i)]) {
+      c.path.push_back(trees[0].nn.point(i));
+      if (trees[0].parent[static_cast<std::size_t>(i)] >= 0) c.owner.emplace_back(0, i);
+    }
+    std::reverse(c.path.begin(), c.path.end());
+    std::reverse(c.owner.begin(), c.owner.end());
+    for (int i = g; trees[1].parent[static_cast<std::size_t>(i)] >= 0;
+         i = trees[1].parent[static_cast<std::size_t>(i)]) {
+      c.path.push_back(trees[1].nn.point(trees[1].parent[static_cast<std::size_t>(i)]));
+      c.owner.emplace_back(1, i);
+    }
+    return c;
+  }
+
   PlanResult plan_connect(const PlanningProblem& problem, const Termination& term) const {
-    Run run{problem, term, std::mt19937_64(mix_seed(problem.seed, o_.seed)), {}, {}, 0};
+    Run run{problem, term, std::mt19937_64(mix_seed(problem.seed, o_.seed)), {}, {}, 0, {}, 0};
     PlanResult r;
     Tree trees[2];
     trees[0].add(problem.start, -1);
     trees[1].add(problem.goal, -1);
     // The direct edge first (cheap, and the common case in free space).
-    if (problem.checker->motion_valid(problem.start, problem.goal, o_.resolution_rad)) {
-      r.stats["iterations"] = 0;
-      return finish(run, Path{problem.start, problem.goal}, std::move(r));
+    if (problem.checker->motion_valid(problem.start, problem.goal, search_resolution())) {
+      Candidate c{Path{problem.start, problem.goal}, {{-1, -1}}};
+      if (verify(run, trees, c)) {
+        r.stats["iterations"] = 0;
+        return finish(run, std::move(c.path), std::move(r));
+      }
     }
     std::int64_t iterations = 0;
     int a = 0;
@@ -197,16 +282,13 @@ class RrtPlanner final : public Planner {
         while (e == Extend::kAdvanced && run.nodes < o_.max_nodes)
           e = extend_from(run, trees[b], added_b, target, added_b);
         if (e == Extend::kReached) {
-          Path from_a = trees[a].branch(added_a);
-          Path from_b = trees[b].branch(added_b);  // root of b ... target
-          from_b.pop_back();                       // == target, already the end of from_a
-          std::reverse(from_b.begin(), from_b.end());
-          from_a.insert(from_a.end(), from_b.begin(), from_b.end());
-          if (a == 1) std::reverse(from_a.begin(), from_a.end());
-          r.stats["iterations"] = static_cast<double>(iterations);
-          r.stats["start_tree_nodes"] = trees[0].nn.size();
-          r.stats["goal_tree_nodes"] = trees[1].nn.size();
-          return finish(run, std::move(from_a), std::move(r));
+          Candidate c = joined(trees, a == 0 ? added_a : added_b, a == 0 ? added_b : added_a);
+          if (verify(run, trees, c)) {
+            r.stats["iterations"] = static_cast<double>(iterations);
+            r.stats["start_tree_nodes"] = trees[0].nn.size();
+            r.stats["goal_tree_nodes"] = trees[1].nn.size();
+            return finish(run, std::move(c.path), std::move(r));
+          }
         }
       }
       a = 1 - a;
@@ -233,6 +315,10 @@ ParamSchema schema() {
   s.integer("seed", 0, 0, 9007199254740992.0,
             "offset mixed with the problem's seed (the run seed); same seeds give the same path");
   s.integer("max_nodes", 1000000, 2, 1e9, "node budget; exhausted = infeasible");
+  s.integer("lazy_search_factor", 0, 0, 64,
+            "> 1: the search checks tree edges at this many times resolution_rad; a found path's "
+            "edges are then checked at the final resolution and a failing edge's subtree is "
+            "removed (the search goes on). 0, 1: every tree edge at resolution_rad");
   add_postprocess_params(s);
   return s;
 }
@@ -246,6 +332,7 @@ std::unique_ptr<PluginObject> create(const Params& p, Context&) {
   o.bidirectional = p.get_bool("bidirectional");
   o.seed = static_cast<std::uint64_t>(p.get_int("seed"));
   o.max_nodes = p.get_int("max_nodes");
+  o.lazy_search_factor = static_cast<int>(p.get_int("lazy_search_factor"));
   o.post = read_postprocess_params(p, o.resolution_rad);
   return std::make_unique<RrtPlanner>(std::move(o));
 }

@@ -34,6 +34,44 @@ TEST(KdTree, MatchesLinearScanOnRandomPoints) {
   }
 }
 
+TEST(KdTree, RemovedPointsAreNeverNearest) {
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(-3.0, 3.0);
+  for (int n : {20, 2000}) {  // the linear scan and the tree
+    KdTree tree(64, 8);
+    std::vector<JointVector> points;
+    for (int i = 0; i < n; ++i) {
+      JointVector p(7);
+      for (int d = 0; d < 7; ++d) p[d] = u(rng);
+      points.push_back(p);
+      tree.add(p);
+    }
+    std::vector<bool> gone(static_cast<std::size_t>(n), false);
+    for (int i = 0; i < n; i += 3) {
+      tree.remove(i);
+      gone[static_cast<std::size_t>(i)] = true;
+    }
+    for (int k = 0; k < 200; ++k) {
+      JointVector qv(7);
+      for (int d = 0; d < 7; ++d) qv[d] = u(rng);
+      // A removed point's exact coordinates must not come back either.
+      if (k % 10 == 0) qv = points[static_cast<std::size_t>(3 * (k / 10) % n)];
+      double best = 1e300;
+      for (int i = 0; i < n; ++i)
+        if (!gone[static_cast<std::size_t>(i)])
+          best = std::min(best, (points[static_cast<std::size_t>(i)] - qv).squaredNorm());
+      const int got = tree.nearest(qv);
+      ASSERT_GE(got, 0);
+      EXPECT_TRUE(tree.removed(got) == false) << "n " << n;
+      EXPECT_DOUBLE_EQ((tree.point(got) - qv).squaredNorm(), best) << "n " << n;
+    }
+  }
+  KdTree one;
+  one.add(JointVector::Zero(2));
+  one.remove(0);
+  EXPECT_EQ(one.nearest(JointVector::Zero(2)), -1);
+}
+
 TEST(KdTree, EmptyAndSmall) {
   KdTree tree;
   JointVector a(2);

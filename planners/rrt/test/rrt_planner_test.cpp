@@ -34,7 +34,9 @@ TEST_P(RrtTest, FreeSpace) {
   const auto problem = s.problem(q({-1, 0.5, 0.2}), q({1.5, -0.5, 1.0}));
   const PlanResult r = planner->plan(problem, Termination(5.0));
   testing::expect_solution(r, problem, s.robot, s.scene);
-  if (std::string(GetParam().name) != "raw") EXPECT_EQ(r.path.size(), 2u);  // shortcut to one edge
+  if (std::string(GetParam().name) != "raw") {
+    EXPECT_EQ(r.path.size(), 2u);  // shortcut to one edge
+  }
   EXPECT_GT(r.collision_checks, 0u);
 }
 
@@ -106,7 +108,10 @@ TEST_P(RrtTest, DeterministicForTheSameSeed) {
 
 INSTANTIATE_TEST_SUITE_P(Variants, RrtTest,
                          ::testing::Values(Case{"rrt", ""}, Case{"connect", "bidirectional: true"},
-                                           Case{"raw", "shortcut_iterations: 0\nsimplify: false"}),
+                                           Case{"raw", "shortcut_iterations: 0\nsimplify: false"},
+                                           Case{"lazy", "lazy_search_factor: 16"},
+                                           Case{"lazy_connect",
+                                                "bidirectional: true\nlazy_search_factor: 16"}),
                          [](const auto& info) { return std::string(info.param.name); });
 
 TEST(Rrt, PandaAroundAWall) {
@@ -122,6 +127,34 @@ TEST(Rrt, PandaAroundAWall) {
     SCOPED_TRACE(params);
     testing::expect_solution(r, problem, s.robot, s.scene);
   }
+}
+
+// A wall thinner than the coarse search's sample spacing: the lazy search's edges step over it,
+// the verification at the final resolution catches every such edge, and the search goes on to a
+// path the independent check accepts.
+TEST(Rrt, LazySearchVerifiesEdgesItSteppedOver) {
+  testing::scan_plugins();
+  auto s = testing::make_setup(testing::planar_arm(),
+                               Scene({testing::box("thin", 0.85, 0.0, 0.0, 0.3, 0.01, 0.2)}));
+  testing::TestContext ctx(s.robot, s.scene);
+  // A goal whose direct edge the coarse check (64 x 0.005 rad) passes and the fine one does not.
+  double g = 0.0;
+  for (double a = -0.9; a > -1.3 && g == 0.0; a -= 0.01)
+    if (!s.checker->motion_valid(q({1.2, 0, 0}), q({a, 0, 0}), 0.005) &&
+        s.checker->motion_valid(q({1.2, 0, 0}), q({a, 0, 0}), 0.005 * 64))
+      g = a;
+  ASSERT_NE(g, 0.0) << "no goal whose direct edge the coarse check misses";
+  const auto problem = s.problem(q({1.2, 0, 0}), q({g, 0, 0}), 7);
+  for (const char* params : {"lazy_search_factor: 64\nbidirectional: true",
+                             "lazy_search_factor: 64\nbidirectional: false"}) {
+    SCOPED_TRACE(params);
+    auto planner = ctx.make_planner("rrt", testing::yaml(params));
+    const PlanResult r = planner->plan(problem, Termination(20.0));
+    testing::expect_solution(r, problem, s.robot, s.scene);
+    ASSERT_TRUE(r.stats.count("lazy_search_rejected_edges"));
+    EXPECT_GE(r.stats.at("lazy_search_rejected_edges"), 1.0);
+  }
+  EXPECT_THROW(ctx.make_planner("rrt", testing::yaml("lazy_search_factor: 65")), ConfigError);
 }
 
 TEST(Rrt, BadParametersAreConfigErrors) {
