@@ -871,6 +871,7 @@ SpheresChecker::SpheresChecker(const RobotModel& robot, const Scene& scene,
     m->pair_frames.push_back(ancestors(m->self_pairs[p]) ^ ancestors(m->self_pairs[p + 1]));
   m->md = m->view(m->d, nl);
   m->mf = m->view(m->f, nl);
+  m->mf.sure_margin_m = static_cast<float>(2 * kFloatSlack_m);
   // World-fixed spheres against the scene and against each other (static pairs), exactly in
   // double; the float flag uses the float radii (which include kFloatSlack_m).
   auto static_hit = [&](const auto& ksphere) {
@@ -1001,16 +1002,19 @@ bool SpheresChecker::motion_valid(const JointVector& q0, const JointVector& q1,
   double buf[W][kMaxDof];
   const double* lane[W];
   int count = 0;
-  // One block of exact samples: the float kernel with the any-lane exit; a flagged block is
+  // One block of exact samples: the float kernel with the any-lane exit; a lane it finds in
+  // collision by more than the float slack (sure bits) decides the block, else a flagged block is
   // decided in double, flagged lanes first (batch-only hits, within the float slack of contact,
   // are free there).
   auto block_hits = [&]() {
     for (int l = count; l < W; ++l) lane[l] = lane[count - 1];
     for (int l = 0; l < count; ++l) count_check();
-    const unsigned bits = m.avx2 ? kernel::check_block_any_avx2(m.mf, lane)
-                                 : kernel::check_block_any_generic(m.mf, lane);
+    unsigned sure = 0;
+    const unsigned bits = m.avx2 ? kernel::check_block_any_avx2(m.mf, lane, &sure)
+                                 : kernel::check_block_any_generic(m.mf, lane, &sure);
     count = 0;
     if (bits == 0) return false;
+    if (sure != 0) return true;  // beyond the float slack: check_one would say the same
     for (int pass = 0; pass < 2; ++pass)
       for (int l = 0; l < W; ++l)
         if ((((bits >> l) & 1u) != 0) == (pass == 0) && kernel::check_one(m.md, lane[l]))

@@ -81,6 +81,10 @@ struct ModelData {
   T inflate_m = 0;
   /// Per self pair: added to the pair's radius sum [m] (nullptr: 0); set with inflate_m.
   const T* pair_inflate = nullptr;
+  /// check_block_any's sure bits: a lane is surely in collision when a sphere overlaps with its
+  /// radius reduced by this [m] (twice the float radii's rounding slack: then the double kernel
+  /// finds the same overlap), or a pair table cell says kCellHit. 0: sure = any overlap.
+  T sure_margin_m = 0;
 };
 /// Largest inflate_m the reachability pruning allows for [m].
 inline constexpr double kMaxInflation_m = 0.02;
@@ -96,8 +100,12 @@ void check_batch_avx2(const ModelData<float>& m, const double* const* qs, int co
 /// to pad), float, that stops as soon as any lane collides: returns 0 when every lane is free,
 /// else a nonzero lane mask (bit l: lane l in collision; lanes not yet decided at the exit are 0).
 /// A lane reported free is free by check_one (float slack, see SpheresChecker::kFloatSlack_m).
-unsigned check_block_any_generic(const ModelData<float>& m, const double* const* qs) noexcept;
-unsigned check_block_any_avx2(const ModelData<float>& m, const double* const* qs) noexcept;
+/// sure_bits (optional) receives the flagged lanes check_one surely finds in collision too
+/// (ModelData::sure_margin_m); other flagged lanes may be float-slack false alarms.
+unsigned check_block_any_generic(const ModelData<float>& m, const double* const* qs,
+                                 unsigned* sure_bits = nullptr) noexcept;
+unsigned check_block_any_avx2(const ModelData<float>& m, const double* const* qs,
+                              unsigned* sure_bits = nullptr) noexcept;
 /// True when this CPU runs the AVX2+FMA kernel (and it was compiled in).
 bool avx2_available() noexcept;
 

@@ -9,8 +9,9 @@ void check_batch_avx2(const ModelData<float>& m, const double* const* qs, int co
                       bool* out) noexcept {
   run_batch(m, qs, count, out);
 }
-unsigned check_block_any_avx2(const ModelData<float>& m, const double* const* qs) noexcept {
-  return run_block_any(m, qs);
+unsigned check_block_any_avx2(const ModelData<float>& m, const double* const* qs,
+                              unsigned* sure_bits) noexcept {
+  return run_block_any(m, qs, sure_bits);
 }
 bool avx2_available() noexcept {
   return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
@@ -20,8 +21,9 @@ void check_batch_avx2(const ModelData<float>& m, const double* const* qs, int co
                       bool* out) noexcept {
   check_batch_generic(m, qs, count, out);
 }
-unsigned check_block_any_avx2(const ModelData<float>& m, const double* const* qs) noexcept {
-  return check_block_any_generic(m, qs);
+unsigned check_block_any_avx2(const ModelData<float>& m, const double* const* qs,
+                              unsigned* sure_bits) noexcept {
+  return check_block_any_generic(m, qs, sure_bits);
 }
 bool avx2_available() noexcept { return false; }
 #endif

@@ -13,8 +13,9 @@ void check_batch_generic(const ModelData<float>& m, const double* const* qs, int
   run_batch(m, qs, count, out);
 }
 
-unsigned check_block_any_generic(const ModelData<float>& m, const double* const* qs) noexcept {
-  return run_block_any(m, qs);
+unsigned check_block_any_generic(const ModelData<float>& m, const double* const* qs,
+                                 unsigned* sure_bits) noexcept {
+  return run_block_any(m, qs, sure_bits);
 }
 
 }  // namespace recede::collision::kernel

@@ -277,30 +277,40 @@ inline void ensure_placed(const ModelData<T>& m, Scratch<T>& s, int link) {
 
 // One obstacle against a frame's group of links: the group bound (ng > 1), then each link's
 // bound, then its spheres; only lanes that have not hit yet can open a gate.
-template <class T, Mt<T> (*Test)(const Vt<T>*, T, const T*)>
+// kSure: lanes whose sphere overlaps even with its radius reduced by sure_margin_m go to sure
+// (re-tested only where a sphere hits, which is rare).
+template <class T, Mt<T> (*Test)(const Vt<T>*, T, const T*), bool kSure>
 inline void group_vs(const ModelData<T>& m, Scratch<T>& s, int f, const int* g, int ng, const T* d,
-                     Mt<T>& hit) {
+                     Mt<T>& hit, Mt<T>& sure) {
   using L = Lanes<T>;
   if (ng > 1 && !L::any(L::andnot(Test(s.G[f], m.gbound[4 * f + 3] + m.inflate_m, d), hit))) return;
   for (int j = 0; j < ng; ++j) {
     const int link = g[j];
     if (!L::any(L::andnot(Test(s.B[link], m.bound[4 * link + 3] + m.inflate_m, d), hit))) continue;
     ensure_placed(m, s, link);
-    for (int k = m.sphere_begin[link]; k < m.sphere_begin[link + 1]; ++k)
-      hit = hit | Test(s.S[k], m.sphere[4 * k + 3] + m.inflate_m, d);
+    for (int k = m.sphere_begin[link]; k < m.sphere_begin[link + 1]; ++k) {
+      const Mt<T> h = Test(s.S[k], m.sphere[4 * k + 3] + m.inflate_m, d);
+      hit = hit | h;
+      if constexpr (kSure) {
+        const T rs = m.sphere[4 * k + 3] - m.sure_margin_m;
+        if (rs > 0 && L::any(h)) sure = sure | Test(s.S[k], rs, d);
+      }
+    }
   }
 }
 
-template <class T, Mt<T> (*Test)(const Vt<T>*, T, const T*)>
+template <class T, Mt<T> (*Test)(const Vt<T>*, T, const T*), bool kSure>
 inline void group_vs_kind(const ModelData<T>& m, Scratch<T>& s, int i, int f, const int* g, int ng,
-                          int t, const T* data, int stride, Mt<T>& hit) {
+                          int t, const T* data, int stride, Mt<T>& hit, Mt<T>& sure) {
   for (int n = m.near_begin[kNearKinds * i + t]; n < m.near_begin[kNearKinds * i + t + 1]; ++n)
-    group_vs<T, Test>(m, s, f, g, ng, data + stride * m.near[n], hit);
+    group_vs<T, Test, kSure>(m, s, f, g, ng, data + stride * m.near[n], hit, sure);
 }
 
-// Table t for every lane: marks surely-colliding lanes in hit and returns the undecided ones.
+// Table t for every lane: marks surely-colliding lanes in hit and sure_mask, returns the
+// undecided ones.
 template <class T>
-inline Mt<T> table_lookup(const ModelData<T>& m, const double* const* qs, int t, Mt<T>& hit) {
+inline Mt<T> table_lookup(const ModelData<T>& m, const double* const* qs, int t, Mt<T>& hit,
+                          Mt<T>& sure_mask) {
   const double* g = m.table_grid + 6 * t;
   const int d1 = m.table_dof[2 * t], d2 = m.table_dof[2 * t + 1];
   const int n1 = static_cast<int>(g[4]), n2 = static_cast<int>(g[5]);
@@ -315,6 +325,7 @@ inline Mt<T> table_lookup(const ModelData<T>& m, const double* const* qs, int t,
     sure |= static_cast<unsigned>(c == kCellHit) << l;
   }
   hit = hit | Lanes<T>::from_bits(sure);
+  sure_mask = sure_mask | Lanes<T>::from_bits(sure);
   return Lanes<T>::from_bits(maybe);
 }
 
@@ -323,11 +334,20 @@ inline Mt<T> table_lookup(const ModelData<T>& m, const double* const* qs, int t,
 // link's bounding sphere per obstacle, then its spheres) and against already-posed non-allowed
 // links; stops once every lane collides (kAny: once any lane collides, the "is some lane in
 // collision" question of a motion check; then the mask is a subset of the colliding lanes).
-template <class T, bool kAny = false>
-Mt<T> run_block(const ModelData<T>& m, const double* const* qs) {
+// kSure: *sure_out receives the lanes found surely in collision (ModelData::sure_margin_m).
+template <class T, bool kAny = false, bool kSure = false>
+Mt<T> run_block(const ModelData<T>& m, const double* const* qs, Mt<T>* sure_out = nullptr) {
   using L = Lanes<T>;
   using V = Vt<T>;
-  if (m.static_hit) return L::every();
+  Mt<T> sure = L::none();
+  auto done = [&](Mt<T> h) {
+    if constexpr (kSure) *sure_out = sure;
+    return h;
+  };
+  if (m.static_hit) {
+    sure = L::every();
+    return done(L::every());
+  }
   Scratch<T> s;
   for (int a = 0; a < 9; ++a) s.R[kWorld][a] = L::splat(a % 4 == 0 ? 1 : 0);
   for (int a = 0; a < 3; ++a) s.P[kWorld][a] = L::splat(0);
@@ -432,13 +452,13 @@ Mt<T> run_block(const ModelData<T>& m, const double* const* qs) {
       const Vt<T>* C = ng > 1 ? s.G[fi] : s.B[i];
       const T r = (ng > 1 ? m.gbound[4 * fi + 3] : m.bound[4 * i + 3]) + m.inflate_m;
       if (L::any(L::andnot(vs_aabb<T>(C, r, box, box + 3), hit))) {
-        group_vs_kind<T, vs_zbox<T>>(m, s, i, fi, g, ng, 4, m.box, 15, hit);
-        group_vs_kind<T, vs_box<T>>(m, s, i, fi, g, ng, 0, m.box, 15, hit);
-        group_vs_kind<T, vs_cylinder<T>>(m, s, i, fi, g, ng, 1, m.cyl, 8, hit);
-        group_vs_kind<T, vs_sphere<T>>(m, s, i, fi, g, ng, 2, m.sph, 4, hit);
-        group_vs_kind<T, vs_capsule<T>>(m, s, i, fi, g, ng, 3, m.cap, 8, hit);
+        group_vs_kind<T, vs_zbox<T>, kSure>(m, s, i, fi, g, ng, 4, m.box, 15, hit, sure);
+        group_vs_kind<T, vs_box<T>, kSure>(m, s, i, fi, g, ng, 0, m.box, 15, hit, sure);
+        group_vs_kind<T, vs_cylinder<T>, kSure>(m, s, i, fi, g, ng, 1, m.cyl, 8, hit, sure);
+        group_vs_kind<T, vs_sphere<T>, kSure>(m, s, i, fi, g, ng, 2, m.sph, 4, hit, sure);
+        group_vs_kind<T, vs_capsule<T>, kSure>(m, s, i, fi, g, ng, 3, m.cap, 8, hit, sure);
       }
-      if (kAny && L::any(hit)) return hit;
+      if (kAny && L::any(hit)) return done(hit);
     }
     for (int p = m.self_begin[i]; p < m.self_begin[i + 1]; ++p) {
       const int a = m.self_pairs[2 * p], b = m.self_pairs[2 * p + 1];
@@ -449,7 +469,7 @@ Mt<T> run_block(const ModelData<T>& m, const double* const* qs) {
       if (t >= 0) {  // decided by a table except in undecided lanes
         if (!s.table_done[t]) {
           s.table_done[t] = true;
-          s.table_maybe[t] = table_lookup(m, qs, t, hit);
+          s.table_maybe[t] = table_lookup(m, qs, t, hit, sure);
         }
         if (!L::any(L::andnot(s.table_maybe[t], hit))) continue;
       }
@@ -469,14 +489,20 @@ Mt<T> run_block(const ModelData<T>& m, const double* const* qs) {
         const T ra = m.sphere[4 * ka + 3];
         if (!L::any(L::andnot(sphere_pair<T>(s.S[ka], ra, s.B[b], rb), hit)))
           continue;  // this sphere is clear of link b's bounding sphere
-        for (int kb = m.sphere_begin[b]; kb < m.sphere_begin[b + 1]; ++kb)
-          hit = hit | sphere_pair<T>(s.S[ka], ra, s.S[kb], m.sphere[4 * kb + 3] + pinf);
+        for (int kb = m.sphere_begin[b]; kb < m.sphere_begin[b + 1]; ++kb) {
+          const Mt<T> h = sphere_pair<T>(s.S[ka], ra, s.S[kb], m.sphere[4 * kb + 3] + pinf);
+          hit = hit | h;
+          if constexpr (kSure) {
+            const T rs = ra + m.sphere[4 * kb + 3] - 2 * m.sure_margin_m;
+            if (rs > 0 && L::any(h)) sure = sure | sphere_pair<T>(s.S[ka], rs, s.S[kb], T(0));
+          }
+        }
       }
-      if (kAny && L::any(hit)) return hit;
+      if (kAny && L::any(hit)) return done(hit);
     }
-    if (kAny ? L::any(hit) : L::all(hit)) return hit;
+    if (kAny ? L::any(hit) : L::all(hit)) return done(hit);
   }
-  return hit;
+  return done(hit);
 }
 
 inline void run_batch(const ModelData<float>& m, const double* const* qs, int count, bool* out) {
@@ -490,10 +516,18 @@ inline void run_batch(const ModelData<float>& m, const double* const* qs, int co
 
 // One block of exactly kLanes configurations with the any-lane exit: bit l set = lane l flagged
 // (0 = every lane free; nonzero = at least one lane in collision, not necessarily all of them).
-inline unsigned run_block_any(const ModelData<float>& m, const double* const* qs) {
-  const I8 hit = run_block<float, true>(m, qs);
-  unsigned bits = 0;
-  for (int l = 0; l < kLanes; ++l) bits |= static_cast<unsigned>(hit[l] != 0) << l;
+// sure_bits (optional): the flagged lanes surely in collision.
+inline unsigned run_block_any(const ModelData<float>& m, const double* const* qs,
+                              unsigned* sure_bits) {
+  I8 sure{};
+  const I8 hit = sure_bits != nullptr ? run_block<float, true, true>(m, qs, &sure)
+                                      : run_block<float, true>(m, qs);
+  unsigned bits = 0, sbits = 0;
+  for (int l = 0; l < kLanes; ++l) {
+    bits |= static_cast<unsigned>(hit[l] != 0) << l;
+    sbits |= static_cast<unsigned>(sure[l] != 0) << l;
+  }
+  if (sure_bits != nullptr) *sure_bits = sbits & bits;
   return bits;
 }
 
