@@ -67,7 +67,7 @@ enum class Extend { kTrapped, kAdvanced, kReached };
 
 class RrtPlanner final : public Planner {
  public:
-  explicit RrtPlanner(RrtOptions options) : o_(std::move(options)) {}
+  explicit RrtPlanner(RrtOptions options) : o_(options) {}
 
   PlanResult plan(const PlanningProblem& problem, const Termination& term) override {
     const std::uint64_t checks0 = problem.checker != nullptr ? problem.checker->checks() : 0;
@@ -334,7 +334,7 @@ std::unique_ptr<PluginObject> create(const Params& p, Context&) {
   o.max_nodes = p.get_int("max_nodes");
   o.lazy_search_factor = static_cast<int>(p.get_int("lazy_search_factor"));
   o.post = read_postprocess_params(p, o.resolution_rad);
-  return std::make_unique<RrtPlanner>(std::move(o));
+  return std::make_unique<RrtPlanner>(o);
 }
 
 }  // namespace
