@@ -41,13 +41,6 @@ struct Tree {
     parent.push_back(parent_index);
     return nn.add(q);
   }
-  /// Root-to-node waypoints.
-  Path branch(int node) const {
-    Path out;
-    for (int i = node; i >= 0; i = parent[static_cast<std::size_t>(i)]) out.push_back(nn.point(i));
-    std::reverse(out.begin(), out.end());
-    return out;
-  }
   /// Removes node and its descendants from the search (children have larger indices).
   void remove_subtree(int node) {
     nn.remove(node);
