@@ -2,8 +2,8 @@
 // Uniform sampling inside the joint limits, nearest neighbour by a bucket k-d tree (linear scan
 // for the first nodes), fixed Euclidean step, every node and edge motion-checked by the collision
 // backend at `resolution_rad` (with `lazy_search_factor` k > 1: at k x `resolution_rad` during the
-// search; a found path's edges are then checked at the final resolution, and an edge that fails
-// removes its subtree from the search, which goes on). Seeded from PlanningProblem::seed mixed with
+// search; a found path's edges are then checked at `resolution_rad`, and an edge that fails removes
+// its subtree from the search, which goes on). Seeded from PlanningProblem::seed mixed with
 // the `seed` parameter: the same problem and parameters give the same path. Single-threaded.
 #include <algorithm>
 #include <cmath>
@@ -83,7 +83,7 @@ class RrtPlanner final : public Planner {
     std::uniform_real_distribution<double> unit{0.0, 1.0};
     JointVector sample;
     std::int64_t nodes = 0;
-    VerifiedEdges known;  ///< edges passed at the final resolution (lazy search)
+    VerifiedEdges known;  ///< edges passed at resolution_rad (lazy search)
     std::int64_t lazy_rejected = 0;
   };
 
@@ -92,19 +92,22 @@ class RrtPlanner final : public Planner {
   double search_resolution() const {
     return lazy() ? o_.resolution_rad * o_.lazy_search_factor : o_.resolution_rad;
   }
-  double fine_resolution() const {
-    return std::min(o_.resolution_rad, o_.post.final_check_resolution_rad);
+  /// The lazy search's verified edges, when they were checked at post-processing's final
+  /// resolution (the finer of resolution_rad and final_check_resolution_rad), else nullptr.
+  const VerifiedEdges* known_for_postprocess(const Run& run) const {
+    return lazy() && o_.resolution_rad <= o_.post.final_check_resolution_rad ? &run.known : nullptr;
   }
 
-  /// Lazy search: checks every edge of c at the final resolution (remembering passes); the first
-  /// failing tree edge's subtree is removed. True when every edge passes (always when not lazy).
+  /// Lazy search: checks every edge of c at resolution_rad (remembering passes), so a returned
+  /// path is checked exactly as without the lazy search; the first failing tree edge's subtree is
+  /// removed. True when every edge passes (always when not lazy).
   bool verify(Run& run, Tree* trees, const Candidate& c) const {
     if (!lazy()) return true;
     for (std::size_t e = 0; e + 1 < c.path.size(); ++e) {
       const JointVector& a = c.path[e];
       const JointVector& b = c.path[e + 1];
       if (run.known.contains(a, b)) continue;
-      if (run.problem.checker->motion_valid(a, b, fine_resolution())) {
+      if (run.problem.checker->motion_valid(a, b, o_.resolution_rad)) {
         run.known.add(a, b);
         continue;
       }
@@ -150,7 +153,7 @@ class RrtPlanner final : public Planner {
     r.stats["nodes"] = static_cast<double>(run.nodes);
     if (lazy()) r.stats["lazy_search_rejected_edges"] = static_cast<double>(run.lazy_rejected);
     const bool ok = postprocess(path, *run.problem.checker, o_.post, post_rng, &run.term, &r.stats,
-                                lazy() ? &run.known : nullptr);
+                                known_for_postprocess(run));
     if (!ok) {
       r.status = PlanStatus::kInfeasible;
       r.message = "the found path failed the final fine-resolution re-check";
@@ -310,8 +313,8 @@ ParamSchema schema() {
   s.integer("max_nodes", 1000000, 2, 1e9, "node budget; exhausted = infeasible");
   s.integer("lazy_search_factor", 0, 0, 64,
             "> 1: the search checks tree edges at this many times resolution_rad; a found path's "
-            "edges are then checked at the final resolution and a failing edge's subtree is "
-            "removed (the search goes on). 0, 1: every tree edge at resolution_rad");
+            "edges are then checked at resolution_rad and a failing edge's subtree is removed (the "
+            "search goes on). 0, 1: every tree edge at resolution_rad");
   add_postprocess_params(s);
   return s;
 }
