@@ -204,6 +204,35 @@ TEST(PathTools, PathValidSkipsVerifiedEdgesOnly) {
   EXPECT_FALSE(path_valid(p, *checker, 0.005));
 }
 
+// postprocess(known): the final re-check skips edges the caller already passed at its resolution
+// (the rrt lazy search's verified edges), and still checks every other edge.
+TEST(PathTools, PostprocessSkipsKnownEdgesInTheFinalCheck) {
+  const RobotModel robot = testing::planar_arm();
+  const Scene scene = testing::wall_scene();
+  auto checker = testing::make_checker(robot, scene);
+  Path p;
+  for (int i = 0; i <= 4; ++i) p.push_back(q({-1.5 - 0.1 * (i % 2), 2.5 - 0.3 * i, 0}));
+  PostProcessOptions only_check;  // no optional steps: the path stays, only the re-check runs
+  only_check.shortcut_iterations = 0;
+  only_check.simplify = false;
+  only_check.final_check_resolution_rad = 0.005;
+  VerifiedEdges known;
+  for (std::size_t i = 2; i < p.size(); ++i) known.add(p[i - 1], p[i]);  // all but the first
+  std::mt19937_64 rng(1);
+  Path a = p, b = p;
+  std::uint64_t before = checker->checks();
+  ASSERT_TRUE(postprocess(a, *checker, only_check, rng, nullptr, nullptr));
+  const std::uint64_t full = checker->checks() - before;
+  before = checker->checks();
+  ASSERT_TRUE(postprocess(b, *checker, only_check, rng, nullptr, nullptr, &known));
+  const std::uint64_t with_known = checker->checks() - before;
+  EXPECT_GT(with_known, 0u) << "the first edge is not known: it must be checked";
+  EXPECT_LT(with_known, full / 2) << "3 of 4 edges known";
+  // An unknown edge through the wall still fails the re-check.
+  Path c = {q({-1.5, 0, 0}), q({1.5, 0, 0})};
+  EXPECT_FALSE(postprocess(c, *checker, only_check, rng, nullptr, nullptr, &known));
+}
+
 TEST(PathTools, FinalCheckResolutionDefaultAndValidatorSetting) {
   EXPECT_DOUBLE_EQ(PostProcessOptions{}.final_check_resolution_rad, 0.001);
   const RobotModel robot = testing::planar_arm();
