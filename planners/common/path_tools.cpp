@@ -273,6 +273,8 @@ bool postprocess(Path& path, CollisionChecker& checker, const PostProcessOptions
     }
     return std::pair<int, int>{rem, sc};
   };
+  // Edges the final check may skip: the caller's known ones, then those the steps confirm.
+  auto seeded = [known] { return known != nullptr ? *known : VerifiedEdges{}; };
   int removed = 0, shortcuts = 0;
   bool ok = false, lazy_redone = false;
   const bool optional = options.simplify || options.shortcut_iterations > 0;
@@ -285,14 +287,14 @@ bool postprocess(Path& path, CollisionChecker& checker, const PostProcessOptions
     if (!ok) {
       lazy_redone = true;
       path = original;
-      VerifiedEdges verified = known != nullptr ? *known : VerifiedEdges{};
+      VerifiedEdges verified = seeded();
       std::tie(removed, shortcuts) = steps(options.resolution_rad, fine, &verified);
       ok = path_valid(path, checker, fine, nullptr, &verified);
     }
   } else {
     // Edges accepted below are checked at `fine` (directly or by the confirmation): the final
     // check skips them (same checker, same samples, same verdict).
-    VerifiedEdges verified = known != nullptr ? *known : VerifiedEdges{};
+    VerifiedEdges verified = seeded();
     std::tie(removed, shortcuts) = steps(options.resolution_rad, fine, &verified);
     ok = path_valid(path, checker, fine, nullptr, &verified);
   }

@@ -33,6 +33,13 @@ struct RrtOptions {
   PostProcessOptions post;
 };
 
+/// A found path and, per edge e (path[e] -> path[e + 1]), the tree and node whose parent edge it
+/// is (tree -1: not a tree edge, e.g. the final edge to the goal of the single-tree RRT).
+struct Candidate {
+  Path path;
+  std::vector<std::pair<int, int>> owner;
+};
+
 /// One search tree: points in a k-d tree, parent indices beside them.
 struct Tree {
   KdTree nn;
@@ -41,19 +48,23 @@ struct Tree {
     parent.push_back(parent_index);
     return nn.add(q);
   }
+  /// Root ... node, each edge owned by (id, its child node).
+  Candidate branch(int node, int id) const {
+    Candidate c;
+    for (int i = node; i >= 0; i = parent[static_cast<std::size_t>(i)]) {
+      c.path.push_back(nn.point(i));
+      if (parent[static_cast<std::size_t>(i)] >= 0) c.owner.emplace_back(id, i);
+    }
+    std::reverse(c.path.begin(), c.path.end());
+    std::reverse(c.owner.begin(), c.owner.end());
+    return c;
+  }
   /// Removes node and its descendants from the search (children have larger indices).
   void remove_subtree(int node) {
     nn.remove(node);
     for (int i = node + 1; i < nn.size(); ++i)
       if (const int p = parent[static_cast<std::size_t>(i)]; p >= 0 && nn.removed(p)) nn.remove(i);
   }
-};
-
-/// A found path and, per edge e (path[e] -> path[e + 1]), the tree and node whose parent edge it
-/// is (tree -1: not a tree edge, e.g. the final edge to the goal of the single-tree RRT).
-struct Candidate {
-  Path path;
-  std::vector<std::pair<int, int>> owner;
 };
 
 enum class Extend { kTrapped, kAdvanced, kReached };
@@ -194,13 +205,7 @@ class RrtPlanner final : public Planner {
     };
     // The branch to node, then the goal (its edge owned by no tree).
     auto candidate = [&](int node) {
-      Candidate c;
-      for (int i = node; i >= 0; i = tree.parent[static_cast<std::size_t>(i)]) {
-        c.path.push_back(tree.nn.point(i));
-        if (tree.parent[static_cast<std::size_t>(i)] >= 0) c.owner.emplace_back(0, i);
-      }
-      std::reverse(c.path.begin(), c.path.end());
-      std::reverse(c.owner.begin(), c.owner.end());
+      Candidate c = tree.branch(node, 0);
       if ((goal - tree.nn.point(node)).norm() > 0.0) {
         c.path.push_back(goal);
         c.owner.emplace_back(-1, -1);
@@ -233,13 +238,7 @@ class RrtPlanner final : public Planner {
   /// goal tree's copy is dropped). Start-tree edges run parent -> child, goal-tree edges child ->
   /// parent.
   static Candidate joined(const Tree* trees, int s, int g) {
-    Candidate c;
-    for (int i = s; i >= 0; i = trees[0].parent[static_cast<std::size_t>(i)]) {
-      c.path.push_back(trees[0].nn.point(i));
-      if (trees[0].parent[static_cast<std::size_t>(i)] >= 0) c.owner.emplace_back(0, i);
-    }
-    std::reverse(c.path.begin(), c.path.end());
-    std::reverse(c.owner.begin(), c.owner.end());
+    Candidate c = trees[0].branch(s, 0);
     for (int i = g; trees[1].parent[static_cast<std::size_t>(i)] >= 0;
          i = trees[1].parent[static_cast<std::size_t>(i)]) {
       c.path.push_back(trees[1].nn.point(trees[1].parent[static_cast<std::size_t>(i)]));
