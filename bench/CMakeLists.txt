@@ -7,3 +7,6 @@ target_include_directories(recede_collision_bench SYSTEM PRIVATE ${OCTOMAP_INCLU
 target_link_libraries(recede_collision_bench PRIVATE recede_fcl_backend recede_mbm recede_octomap_io
                       octomap octomath benchmark::benchmark recede_warnings)
 target_compile_definitions(recede_collision_bench PRIVATE RECEDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(recede_nn_bench nn_bench.cpp)
+target_link_libraries(recede_nn_bench PRIVATE recede_planner_common benchmark::benchmark
+                      recede_warnings)

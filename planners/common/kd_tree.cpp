@@ -1,17 +1,80 @@
 #include "kd_tree.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 
 namespace recede::planners {
+namespace {
+
+constexpr int kBlock = 8;  // points per float block
+typedef float F8 __attribute__((vector_size(32)));
+typedef std::int32_t I8 __attribute__((vector_size(32)));
+
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+#define RECEDE_SCAN_CLONES __attribute__((target_clones("avx2", "default")))
+#else
+#define RECEDE_SCAN_CLONES
+#endif
+
+// Per lane l over the blocks ([block][dim][8]): the smallest squared float distance to qf (min1),
+// the block holding it (at), and the second smallest (min2; a tie of the smallest counts as it).
+// kDim > 0: the dimension fixed at compile time (the query's broadcasts stay in registers).
+template <int kDim>
+__attribute__((always_inline)) inline void scan_blocks_impl(const float* lanes, int blocks, int dim,
+                                                            const float* qf, float* min1,
+                                                            float* min2, std::int32_t* at) {
+  const int n = kDim > 0 ? kDim : dim;
+  F8 qv[kMaxDof];
+  for (int d = 0; d < n; ++d) qv[d] = F8{} + qf[d];
+  const float inf = std::numeric_limits<float>::infinity();
+  F8 m1 = F8{} + inf, m2 = m1;
+  I8 idx = I8{};
+  for (int b = 0; b < blocks; ++b) {
+    const float* p = lanes + static_cast<std::ptrdiff_t>(b) * n * kBlock;
+    F8 acc = F8{};
+    for (int d = 0; d < n; ++d) {
+      F8 v;
+      std::memcpy(&v, p + kBlock * d, sizeof v);
+      const F8 x = qv[d] - v;
+      acc += x * x;
+    }
+    const I8 lower = acc < m1;
+    m2 = lower ? m1 : (acc < m2 ? acc : m2);
+    m1 = lower ? acc : m1;
+    idx = lower ? I8{} + b : idx;
+  }
+  std::memcpy(min1, &m1, sizeof m1);
+  std::memcpy(min2, &m2, sizeof m2);
+  std::memcpy(at, &idx, sizeof idx);
+}
+
+RECEDE_SCAN_CLONES void scan_blocks(const float* lanes, int blocks, int dim, const float* qf,
+                                    float* min1, float* min2, std::int32_t* at) {
+  switch (dim) {  // the arm sizes that matter get an unrolled loop
+    case 6:
+      return scan_blocks_impl<6>(lanes, blocks, dim, qf, min1, min2, at);
+    case 7:
+      return scan_blocks_impl<7>(lanes, blocks, dim, qf, min1, min2, at);
+    default:
+      return scan_blocks_impl<0>(lanes, blocks, dim, qf, min1, min2, at);
+  }
+}
+
+}  // namespace
 
 KdTree::KdTree(int linear_threshold, int bucket_size)
-    : linear_threshold_(std::max(linear_threshold, 1)), bucket_size_(std::max(bucket_size, 2)) {}
+    : linear_threshold_(std::clamp(linear_threshold, 1, kMaxLinear)),
+      bucket_size_(std::max(bucket_size, 2)) {}
 
 void KdTree::clear() {
   points_.clear();
   flat_.clear();
   dead_.clear();
+  lanes_.clear();
+  max_abs_ = 0.0;
   nodes_.clear();
   dim_ = 0;
 }
@@ -22,6 +85,15 @@ int KdTree::add(const JointVector& point) {
   points_.push_back(point);
   flat_.insert(flat_.end(), point.data(), point.data() + point.size());
   dead_.push_back(0);
+  if (index % kBlock == 0)
+    lanes_.resize(lanes_.size() + static_cast<std::size_t>(dim_ * kBlock),
+                  std::numeric_limits<float>::infinity());
+  float* lane =
+      lanes_.data() + static_cast<std::ptrdiff_t>(index / kBlock) * dim_ * kBlock + index % kBlock;
+  for (int d = 0; d < dim_; ++d) {
+    lane[kBlock * d] = static_cast<float>(point[d]);
+    max_abs_ = std::max(max_abs_, std::abs(point[d]));
+  }
   if (!nodes_.empty()) {
     insert(index);
   } else if (size() >= linear_threshold_) {
@@ -139,24 +211,75 @@ void KdTree::search(int n, const double* q, double rd, double* off, int& best,
   }
 }
 
-void KdTree::remove(int index) { dead_.at(static_cast<std::size_t>(index)) = 1; }
+void KdTree::remove(int index) {
+  dead_.at(static_cast<std::size_t>(index)) = 1;
+  float* lane =
+      lanes_.data() + static_cast<std::ptrdiff_t>(index / kBlock) * dim_ * kBlock + index % kBlock;
+  for (int d = 0; d < dim_; ++d) lane[kBlock * d] = std::numeric_limits<float>::infinity();
+}
+
+int KdTree::exact_scan(const double* q) const {
+  int best = -1;
+  double best_d2 = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < size(); ++i) {
+    if (dead_[static_cast<std::size_t>(i)] != 0) continue;
+    const double d2 = dist2(i, q, best_d2);
+    if (d2 < best_d2 || best < 0) {
+      best_d2 = d2;
+      best = i;
+    }
+  }
+  return best;
+}
+
+int KdTree::scan(const double* q) const {
+  float qf[kMaxDof] = {};
+  double q_abs = 0.0;
+  for (int d = 0; d < dim_; ++d) {
+    qf[d] = static_cast<float>(q[d]);
+    q_abs = std::max(q_abs, std::abs(q[d]));
+  }
+  const int blocks = (size() + kBlock - 1) / kBlock;
+  float min1[kBlock], min2[kBlock];
+  std::int32_t at[kBlock];
+  scan_blocks(lanes_.data(), blocks, dim_, qf, min1, min2, at);
+  const float minf = *std::min_element(min1, min1 + kBlock);
+  if (!std::isfinite(minf) || !std::isfinite(q_abs)) return exact_scan(q);  // overflow, NaN, none
+  // Float error bound: each difference is off by at most u (|p| + |q|) (1 + u) + u |x| (two
+  // roundings to float and the subtraction), so a distance by E + u d; the float sum of squares by
+  // a relative (dim + 2) u. Every point whose exact distance can be <= the exact minimum has a
+  // float distance <= thr.
+  const double u = 0x1p-24;
+  const double e_abs = 2.0 * std::sqrt(static_cast<double>(dim_)) * u * (max_abs_ + q_abs);
+  const double eps = 4.0 * (dim_ + 2) * u;
+  const double d_hi = (std::sqrt(static_cast<double>(minf)) / (1.0 - eps) + e_abs) / (1.0 - u);
+  const double t = (1.0 + eps) * ((1.0 + u) * d_hi + e_abs);
+  const float thr =
+      std::nextafter(static_cast<float>(t * t), std::numeric_limits<float>::infinity());
+  // Only each lane's smallest can pass unless some lane's second smallest does too (near ties,
+  // duplicates): then the exact scan decides.
+  for (int l = 0; l < kBlock; ++l)
+    if (min2[l] <= thr) return exact_scan(q);
+  int best = -1;
+  double best_d2 = std::numeric_limits<double>::infinity();
+  for (int l = 0; l < kBlock; ++l) {
+    if (!(min1[l] <= thr)) continue;
+    const int i = kBlock * at[l] + l;  // live: removed and padding lanes are +inf
+    const double d2 = dist2(i, q, std::numeric_limits<double>::infinity());
+    if (d2 < best_d2 || (d2 == best_d2 && i < best)) {
+      best_d2 = d2;
+      best = i;
+    }
+  }
+  return best;
+}
 
 int KdTree::nearest(const JointVector& q) const {
   if (points_.empty()) return -1;
   int best = -1;
   double best_d2 = std::numeric_limits<double>::infinity();
   const double* qd = q.data();
-  if (nodes_.empty()) {
-    for (int i = 0; i < size(); ++i) {
-      if (dead_[static_cast<std::size_t>(i)] != 0) continue;
-      const double d2 = dist2(i, qd, best_d2);
-      if (d2 < best_d2) {
-        best_d2 = d2;
-        best = i;
-      }
-    }
-    return best;
-  }
+  if (nodes_.empty()) return scan(qd);
   double off[kMaxDof] = {};
   search(0, qd, 0.0, off, best, best_d2);
   return best;

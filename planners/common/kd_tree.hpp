@@ -1,6 +1,8 @@
 #pragma once
 // KdTree: incremental nearest-neighbour structure over joint space (Euclidean metric) for tree
-// planners. A linear scan answers queries while the set is small; past `linear_threshold` points a
+// planners. A SIMD scan answers queries while the set is small (up to `linear_threshold` points:
+// single-precision distances of 8 points at a time over a float copy, then the exact
+// double-precision distance of every point the float error bound cannot rule out); past it a
 // bucket k-d tree is built and grown (a full bucket splits at the median of its widest
 // dimension), so queries stay logarithmic-ish without rebuilding. Coordinates are also kept in
 // one contiguous array (stride = dimension) for the distance loops; the search prunes a subtree
@@ -16,7 +18,12 @@ namespace recede::planners {
 
 class KdTree final {
  public:
-  explicit KdTree(int linear_threshold = 64, int bucket_size = 12);
+  /// Largest linear_threshold: a scan's cost grows linearly, so large sets always get the tree.
+  static constexpr int kMaxLinear = 4096;
+  /// linear_threshold is clamped to [1, kMaxLinear]. In 7-D the scan beats the tree up to a few
+  /// thousand points (bench/nn_bench.cpp, per query: 300 points 0.18 vs 1.1 us, 4000: 1.5 vs
+  /// 3.3 us), so the default scans up to kMaxLinear.
+  explicit KdTree(int linear_threshold = kMaxLinear, int bucket_size = 12);
 
   /// Adds a point; its index is the previous size(). All points must have the same size.
   int add(const JointVector& point);
@@ -45,6 +52,9 @@ class KdTree final {
   void search(int n, const double* q, double rd, double* off, int& best, double& best_d2) const;
   /// Squared distance of point i to q, or a value > bound once it exceeds bound.
   double dist2(int i, const double* q, double bound) const;
+  /// The exact linear scan's answer via the float pre-pass (size() <= kMaxLinear).
+  int scan(const double* q) const;
+  int exact_scan(const double* q) const;
 
   int linear_threshold_;
   int bucket_size_;
@@ -52,7 +62,10 @@ class KdTree final {
   std::vector<JointVector> points_;
   std::vector<double> flat_;  // points_ coordinates, dim_ per point
   std::vector<char> dead_;    // per point: removed
-  std::vector<Node> nodes_;   // nodes_[0] is the root once built
+  /// Float copy for the scan, blocks of 8 points: [block][dim][8]; removed and padding lanes +inf.
+  std::vector<float> lanes_;
+  double max_abs_ = 0.0;     // largest |coordinate| added (the float error bound's scale)
+  std::vector<Node> nodes_;  // nodes_[0] is the root once built
 };
 
 }  // namespace recede::planners

@@ -72,6 +72,45 @@ TEST(KdTree, RemovedPointsAreNeverNearest) {
   EXPECT_EQ(one.nearest(JointVector::Zero(2)), -1);
 }
 
+// The scan's float pre-pass must never change the answer: the same index as the k-d tree (both
+// exact, ties to the lowest index) on near-ties, duplicates, large coordinates and removed points.
+TEST(KdTree, ScanAnswersExactlyAsTheTree) {
+  std::mt19937_64 rng(5);
+  for (double scale : {1.0, 1e3}) {
+    std::uniform_real_distribution<double> u(-3.0 * scale, 3.0 * scale);
+    KdTree scan(KdTree::kMaxLinear), tree(1, 8);
+    std::vector<JointVector> points;
+    for (int n = 0; n < 2500; ++n) {
+      JointVector p(7);
+      for (int d = 0; d < 7; ++d) p[d] = u(rng);
+      if (n % 5 == 0 && n > 0) {  // a near-duplicate (below float resolution) or a duplicate
+        p = points[static_cast<std::size_t>(n / 3)];
+        if (n % 10 == 0) p[n % 7] += 1e-9 * scale;
+      }
+      points.push_back(p);
+      scan.add(p);
+      tree.add(p);
+    }
+    for (int i = 0; i < 2500; i += 11) {
+      scan.remove(i);
+      tree.remove(i);
+    }
+    EXPECT_FALSE(scan.uses_tree());
+    EXPECT_TRUE(tree.uses_tree());
+    for (int k = 0; k < 600; ++k) {
+      JointVector qv(7);
+      for (int d = 0; d < 7; ++d) qv[d] = u(rng);
+      if (k % 3 == 0) {  // right on, or a hair from, a stored point: the float distances tie
+        qv = points[static_cast<std::size_t>((37 * k) % 2500)];
+        if (k % 2 == 0) qv[k % 7] += 3e-9 * scale;
+      }
+      const int a = scan.nearest(qv), b = tree.nearest(qv);
+      ASSERT_GE(a, 0);
+      EXPECT_EQ(a, b) << "scale " << scale << " query " << k;
+    }
+  }
+}
+
 TEST(KdTree, EmptyAndSmall) {
   KdTree tree;
   JointVector a(2);
