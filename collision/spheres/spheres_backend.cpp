@@ -29,6 +29,7 @@ struct Arrays {
   std::vector<T> X_PJ, perm_sign, axis, sphere, sph, box, cyl, cap;  // sphere: link frames
   // Kernel copies in OWNER frames (sphere above stays in link frames for distance()).
   std::vector<T> ksphere, kbound, gbound, gaabb;
+  std::vector<T> kcluster;  // 4 per cluster: bound of its spheres (owner frame), -1: no test
 };
 }  // namespace
 
@@ -37,7 +38,8 @@ struct SpheresChecker::Model {
   int dof = 0;
   // Shared integer data.
   std::vector<int> dof_index, kind, sphere_begin, self_begin, self_pairs;
-  std::vector<int> owner, fk_parent, perm;  // see kernel::ModelData
+  std::vector<int> cluster_begin, cluster_sphere;  // see kernel::ModelData
+  std::vector<int> owner, fk_parent, perm;         // see kernel::ModelData
   std::vector<int> group_begin, group, near_begin, near;
   std::vector<int> pair_table, table_dof, table_offset;
   std::vector<double> table_grid;
@@ -84,6 +86,9 @@ struct SpheresChecker::Model {
     m.sphere_begin = sphere_begin.data();
     m.sphere = a.ksphere.data();
     m.bound = a.kbound.data();
+    m.cluster_begin = cluster_begin.data();
+    m.cluster_sphere = cluster_sphere.data();
+    m.cluster_bound = a.kcluster.data();
     m.group_begin = group_begin.data();
     m.group = group.data();
     m.gbound = a.gbound.data();
@@ -357,6 +362,39 @@ Vec ball_centre(const std::vector<Vec>& c, const std::vector<double>& r) {
   return best;
 }
 
+// A link's spheres split into runs of at most max_size for the kernel's middle level (a cluster
+// bound gates its spheres): recursive halving at the median centre along the widest axis of the
+// centres' box, so a run's spheres sit close together. Indices into spheres, in run order.
+std::vector<std::vector<int>> cluster_runs(const std::vector<Sphere>& spheres, int max_size) {
+  std::vector<std::vector<int>> out;
+  std::vector<int> all(spheres.size());
+  for (std::size_t k = 0; k < all.size(); ++k) all[k] = static_cast<int>(k);
+  if (all.empty()) return out;
+  auto split = [&](auto&& self, std::vector<int> idx) -> void {
+    if (static_cast<int>(idx.size()) <= max_size) {
+      out.push_back(std::move(idx));
+      return;
+    }
+    Vec lo = Vec::Constant(std::numeric_limits<double>::infinity()), hi = -lo;
+    for (int k : idx) {
+      lo = lo.cwiseMin(spheres[static_cast<std::size_t>(k)].center_L);
+      hi = hi.cwiseMax(spheres[static_cast<std::size_t>(k)].center_L);
+    }
+    int axis = 0;
+    (hi - lo).maxCoeff(&axis);
+    // Stable, so equal coordinates keep the model's order (deterministic runs).
+    std::stable_sort(idx.begin(), idx.end(), [&](int a, int b) {
+      return spheres[static_cast<std::size_t>(a)].center_L[axis] <
+             spheres[static_cast<std::size_t>(b)].center_L[axis];
+    });
+    const auto mid = idx.begin() + static_cast<std::ptrdiff_t>(idx.size() / 2);
+    self(self, std::vector<int>(idx.begin(), mid));
+    self(self, std::vector<int>(mid, idx.end()));
+  };
+  split(split, std::move(all));
+  return out;
+}
+
 // World AABB of a primitive, lo/hi grown.
 void prim_aabb(int t, const double* p, Vec& lo, Vec& hi) {
   const Vec c(p[0], p[1], p[2]);
@@ -526,6 +564,8 @@ SpheresChecker::SpheresChecker(const RobotModel& robot, const Scene& scene,
   }
   const int nl = last + 1;
   m->sphere_begin.push_back(0);
+  m->cluster_begin.push_back(0);
+  m->cluster_sphere.push_back(0);
   // Kernel frames: a link on a fixed joint is carried by its nearest moving ancestor (owner) or
   // by the world (-1); X_OL = its pose in the owner frame. A moving link's joint frame is given
   // relative to its parent's owner (X_PJ folded with the parent's X_OL).
@@ -634,16 +674,38 @@ SpheresChecker::SpheresChecker(const RobotModel& robot, const Scene& scene,
     int k = 0;
     Vec c = Vec::Zero();
     if (set != nullptr) {
-      for (const auto& s : set->spheres) {
-        const double r = s.radius_m + options.padding_m;
-        const Vec co = T * s.center_L;
-        push(m->d.sphere, {s.center_L.x(), s.center_L.y(), s.center_L.z(), r});
-        push(m->d.ksphere, {co.x(), co.y(), co.z(), r});
-        push(m->f.ksphere, {co.x(), co.y(), co.z(), r + kFloatSlack_m});
-        m->sphere_link.push_back(i);
-        m->sphere_names.push_back(link.name + "/" + std::to_string(k++));
+      // Spheres in cluster order (cluster_runs), each cluster a contiguous run with its bound.
+      const std::vector<std::vector<int>> runs = cluster_runs(
+          set->spheres,
+          std::max({options.cluster_spheres, 1,
+                    static_cast<int>((set->spheres.size() + 31) / 32)}));  // <= 32 runs
+      const bool gate = runs.size() > 1;  // a single cluster is the link bound itself
+      for (const auto& run : runs) {
+        std::vector<Vec> cs;
+        std::vector<double> rs;
+        for (int j : run) {
+          const auto& s = set->spheres[static_cast<std::size_t>(j)];
+          const double r = s.radius_m + options.padding_m;
+          const Vec co = T * s.center_L;
+          push(m->d.sphere, {s.center_L.x(), s.center_L.y(), s.center_L.z(), r});
+          push(m->d.ksphere, {co.x(), co.y(), co.z(), r});
+          push(m->f.ksphere, {co.x(), co.y(), co.z(), r + kFloatSlack_m});
+          m->sphere_link.push_back(i);
+          m->sphere_names.push_back(link.name + "/" + std::to_string(j));
+          cs.push_back(s.center_L), rs.push_back(r);
+          ++k;
+        }
+        const Vec cc = ball_centre(cs, rs);
+        double cr = 0.0;
+        for (std::size_t q = 0; q < cs.size(); ++q) cr = std::max(cr, (cs[q] - cc).norm() + rs[q]);
+        const Vec co = T * cc;
+        push(m->d.kcluster, {co.x(), co.y(), co.z(), gate ? cr * (1 + 1e-9) + 1e-12 : -1.0});
+        push(m->f.kcluster,
+             {co.x(), co.y(), co.z(), gate ? cr * (1 + 1e-6) + 2 * kFloatSlack_m : -1.0});
+        m->cluster_sphere.push_back(static_cast<int>(m->sphere_link.size()));
       }
     }
+    m->cluster_begin.push_back(static_cast<int>(m->cluster_sphere.size()) - 1);
     if (k > 0) {
       std::vector<Vec> cs;
       std::vector<double> rs;
@@ -664,7 +726,7 @@ SpheresChecker::SpheresChecker(const RobotModel& robot, const Scene& scene,
   // Rounding a joint rotation to a signed permutation moves a point by < 1e-9 * (lever arms),
   // far below this; the double kernel's radii absorb it (the float kernel has kFloatSlack_m).
   if (snapped)
-    for (auto* v : {&m->d.ksphere, &m->d.kbound})
+    for (auto* v : {&m->d.ksphere, &m->d.kbound, &m->d.kcluster})
       for (std::size_t k = 3; k < v->size(); k += 4)
         if ((*v)[k] > 0) (*v)[k] += kSnapSlack_m;
   if (static_cast<int>(m->sphere_link.size()) > kernel::kMaxSpheres)

@@ -51,6 +51,9 @@ struct SpheresOptions {
   /// cell) is one box; slanted faces are inflated by up to this (0: only exactly axis-aligned
   /// faces stop before mesh_voxel_m) [m], in [0, 0.1].
   double mesh_slab_m = 0.01;
+  /// The kernel's middle level: a link's spheres in clusters of at most this many, each gated
+  /// by its bounding sphere (a link with at most this many spheres: its bound alone), in [1, 512].
+  int cluster_spheres = 8;
 };
 
 /// A mesh's surface as axis-aligned boxes {lo x, y, z, hi x, y, z} in the mesh frame [m]: the

@@ -29,6 +29,9 @@ recede::ParamSchema schema() {
   s.real("mesh_slab_m", 0.01, "m", 0.0, 0.1,
          "mesh obstacles: a surface piece within this thickness of an axis plane is one box (0: "
          "only exactly axis-aligned faces)");
+  s.integer("cluster_spheres", 8, 1, 512,
+            "kernel middle level: a link's spheres are tested in clusters of at most this many, "
+            "each behind its bounding sphere (same verdicts; a speed setting)");
   return s;
 }
 
@@ -42,6 +45,7 @@ std::unique_ptr<recede::PluginObject> create(const recede::Params& p, recede::Co
   o.interval_certificates = p.get_bool("interval_certificates");
   o.mesh_voxel_m = p.get_real("mesh_voxel_m");
   o.mesh_slab_m = p.get_real("mesh_slab_m");
+  o.cluster_spheres = static_cast<int>(p.get_int("cluster_spheres"));
   const std::string& pairs = p.get_string("extra_allowed_pairs");
   std::size_t start = 0;
   while (start < pairs.size()) {

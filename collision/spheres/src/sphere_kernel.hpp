@@ -12,6 +12,7 @@ inline constexpr int kMaxLinks = 64;
 inline constexpr int kMaxSpheres = 512;
 inline constexpr int kLanes = 8;  ///< configurations per block in the batched kernel
 inline constexpr int kMaxTables = 16;
+inline constexpr int kMaxClustersPerLink = 64;
 inline constexpr int kNearKinds =
     5;  ///< obstacle kinds in ModelData::near  ///< self-pair tables (see ModelData::pair_table)
 
@@ -39,8 +40,15 @@ struct ModelData {
   const int* sphere_begin = nullptr;  ///< num_links + 1 offsets into sphere
   const T* sphere = nullptr;          ///< 4 per sphere: centre in the OWNER frame, radius
   const T* bound = nullptr;           ///< 4 per link: bounding sphere of its spheres (owner frame)
-  const int* self_begin = nullptr;    ///< num_links + 1: pairs whose later link is i
-  const int* self_pairs = nullptr;    ///< 2 per pair (link a < link b)
+  /// Clusters: link i's spheres are the contiguous runs of clusters cluster_begin[i] ..
+  /// cluster_begin[i + 1]; cluster c holds spheres cluster_sphere[c] .. cluster_sphere[c + 1]
+  /// and is gated by cluster_bound (4 per cluster, owner frame; radius < 0: no gate, the link's
+  /// only cluster). At most kMaxClustersPerLink clusters per link.
+  const int* cluster_begin = nullptr;  ///< num_links + 1
+  const int* cluster_sphere = nullptr;
+  const T* cluster_bound = nullptr;
+  const int* self_begin = nullptr;  ///< num_links + 1: pairs whose later link is i
+  const int* self_pairs = nullptr;  ///< 2 per pair (link a < link b)
   /// A world-fixed sphere overlaps an obstacle or another world-fixed sphere of a non-allowed
   /// pair (such pairs are not in self_pairs): every configuration collides.
   bool static_hit = false;

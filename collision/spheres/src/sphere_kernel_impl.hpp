@@ -145,7 +145,7 @@ struct Lanes<float> {  // kLanes configurations, single precision
 #endif
   }
   // Cody-Waite reduction to [-pi/4, pi/4], Cephes minimax polynomials (|error| ~1e-7).
-  static void sincos(V x, V& s, V& c) {
+  __attribute__((always_inline)) static void sincos(V x, V& s, V& c) {
     const V y = x * 0.63661977236758134f;
     const I8 qi = __builtin_convertvector(y + sel(y >= 0.0f, splat(0.5f), splat(-0.5f)), I8);
     const V j = __builtin_convertvector(qi, V);
@@ -177,8 +177,12 @@ struct Scratch {
   int gate_of[kMaxLinks];
   typename Lanes<T>::M table_maybe[kMaxTables];
   bool table_done[kMaxTables];
-  V S[kMaxSpheres][3];  // world sphere centres (valid once placed[link])
+  V S[kMaxSpheres][3];  // world sphere centres (valid once placed[link] or cplaced[cluster])
+  V C[kMaxSpheres][3];  // world cluster-bound centres (valid once centred[cluster])
   bool placed[kMaxLinks];
+  // Per link, bit (c - cluster_begin[link]): cluster c's spheres placed / its bound centred.
+  std::uint64_t cplaced[kMaxLinks];
+  std::uint64_t centred[kMaxLinks];
 };
 
 template <class T>
@@ -260,19 +264,45 @@ inline int frame_slot(int owner) {
   return owner < 0 ? kWorld : owner;
 }
 
+// World centres of cluster c's spheres (once per block, on first use).
+template <class T>
+inline void place_cluster(const ModelData<T>& m, Scratch<T>& s, int link, int c) {
+  const std::uint64_t bit = std::uint64_t{1} << (c - m.cluster_begin[link]);
+  if ((s.cplaced[link] & bit) != 0) return;
+  s.cplaced[link] |= bit;
+  const int f = frame_slot<T>(m.owner[link]);
+  const Vt<T>* R = s.R[f];
+  const Vt<T>* P = s.P[f];
+  for (int k = m.cluster_sphere[c]; k < m.cluster_sphere[c + 1]; ++k) {
+    const T* x = m.sphere + 4 * k;
+    for (int a = 0; a < 3; ++a)
+      s.S[k][a] = R[3 * a] * x[0] + R[3 * a + 1] * x[1] + R[3 * a + 2] * x[2] + P[a];
+  }
+}
+
 // World centres of every sphere of the link (once per block, on first use).
 template <class T>
 inline void ensure_placed(const ModelData<T>& m, Scratch<T>& s, int link) {
   if (s.placed[link]) return;
   s.placed[link] = true;
-  const int f = frame_slot<T>(m.owner[link]);
-  const Vt<T>* R = s.R[f];
-  const Vt<T>* P = s.P[f];
-  for (int k = m.sphere_begin[link]; k < m.sphere_begin[link + 1]; ++k) {
-    const T* c = m.sphere + 4 * k;
+  for (int c = m.cluster_begin[link]; c < m.cluster_begin[link + 1]; ++c)
+    place_cluster(m, s, link, c);
+}
+
+// World centre of cluster c's bound (once per block, on first use).
+template <class T>
+inline const Vt<T>* cluster_centre(const ModelData<T>& m, Scratch<T>& s, int link, int c) {
+  const std::uint64_t bit = std::uint64_t{1} << (c - m.cluster_begin[link]);
+  if ((s.centred[link] & bit) == 0) {
+    s.centred[link] |= bit;
+    const int f = frame_slot<T>(m.owner[link]);
+    const Vt<T>* R = s.R[f];
+    const Vt<T>* P = s.P[f];
+    const T* x = m.cluster_bound + 4 * c;
     for (int a = 0; a < 3; ++a)
-      s.S[k][a] = R[3 * a] * c[0] + R[3 * a + 1] * c[1] + R[3 * a + 2] * c[2] + P[a];
+      s.C[c][a] = R[3 * a] * x[0] + R[3 * a + 1] * x[1] + R[3 * a + 2] * x[2] + P[a];
   }
+  return s.C[c];
 }
 
 // One obstacle against a frame's group of links: the group bound (ng > 1), then each link's
@@ -287,13 +317,19 @@ inline void group_vs(const ModelData<T>& m, Scratch<T>& s, int f, const int* g, 
   for (int j = 0; j < ng; ++j) {
     const int link = g[j];
     if (!L::any(L::andnot(Test(s.B[link], m.bound[4 * link + 3] + m.inflate_m, d), hit))) continue;
-    ensure_placed(m, s, link);
-    for (int k = m.sphere_begin[link]; k < m.sphere_begin[link + 1]; ++k) {
-      const Mt<T> h = Test(s.S[k], m.sphere[4 * k + 3] + m.inflate_m, d);
-      hit = hit | h;
-      if constexpr (kSure) {
-        const T rs = m.sphere[4 * k + 3] - m.sure_margin_m;
-        if (rs > 0 && L::any(h)) sure = sure | Test(s.S[k], rs, d);
+    for (int cl = m.cluster_begin[link]; cl < m.cluster_begin[link + 1]; ++cl) {
+      const T rc = m.cluster_bound[4 * cl + 3];
+      if (rc >= 0 &&
+          !L::any(L::andnot(Test(cluster_centre(m, s, link, cl), rc + m.inflate_m, d), hit)))
+        continue;
+      place_cluster(m, s, link, cl);
+      for (int k = m.cluster_sphere[cl]; k < m.cluster_sphere[cl + 1]; ++k) {
+        const Mt<T> h = Test(s.S[k], m.sphere[4 * k + 3] + m.inflate_m, d);
+        hit = hit | h;
+        if constexpr (kSure) {
+          const T rs = m.sphere[4 * k + 3] - m.sure_margin_m;
+          if (rs > 0 && L::any(h)) sure = sure | Test(s.S[k], rs, d);
+        }
       }
     }
   }
@@ -309,8 +345,9 @@ inline void group_vs_kind(const ModelData<T>& m, Scratch<T>& s, int i, int f, co
 // Table t for every lane: marks surely-colliding lanes in hit and sure_mask, returns the
 // undecided ones.
 template <class T>
-inline Mt<T> table_lookup(const ModelData<T>& m, const double* const* qs, int t, Mt<T>& hit,
-                          Mt<T>& sure_mask) {
+__attribute__((always_inline)) inline Mt<T> table_lookup(const ModelData<T>& m,
+                                                         const double* const* qs, int t, Mt<T>& hit,
+                                                         Mt<T>& sure_mask) {
   const double* g = m.table_grid + 6 * t;
   const int d1 = m.table_dof[2 * t], d2 = m.table_dof[2 * t + 1];
   const int n1 = static_cast<int>(g[4]), n2 = static_cast<int>(g[5]);
@@ -357,6 +394,7 @@ Mt<T> run_block(const ModelData<T>& m, const double* const* qs, Mt<T>* sure_out 
   const bool have_q = L::load_all_q(qs, m.dof, qv);
   for (int i = 0; i < m.num_links; ++i) {
     s.placed[i] = false;
+    s.cplaced[i] = s.centred[i] = 0;
     const int kind = m.kind[i];
     if (kind != kFixed) {
       const T* X = m.X_PJ + 12 * i;

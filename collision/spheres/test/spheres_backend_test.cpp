@@ -691,6 +691,36 @@ TEST(SpheresMotion, BatchedEqualsSampleLoop) {
   }
 }
 
+// The kernel's cluster level only gates work: every cluster size gives the same verdicts
+// (configurations and edges, tight model, the batched and the single-configuration kernels).
+TEST(SpheresMotion, ClusterSizeNeverChangesVerdicts) {
+  const RobotModel robot = reference_panda();
+  SpheresOptions so;
+  so.model = std::string(RECEDE_SPHERES_DIR) + "/models/panda_reference_spheres_tight.yaml";
+  for (const std::string family : {"cage", "table_pick", "bookshelf_thin"}) {
+    const Scene scene = mbm_scene(family, 1);
+    so.cluster_spheres = 512;  // one cluster per link: the link bound gates alone
+    SpheresChecker ref(robot, scene, so);
+    const auto qs = random_configurations(robot, 1500, 23);
+    const auto edges = random_edges(robot, ref, 300, 29);
+    for (int size : {1, 3, 8}) {
+      so.cluster_spheres = size;
+      SpheresChecker c(robot, scene, so);
+      int hits = 0;
+      for (const JointVector& q : qs) {
+        const bool r = ref.in_collision(q);
+        hits += r;
+        ASSERT_EQ(c.in_collision(q), r) << family << " size " << size << " " << q.transpose();
+      }
+      EXPECT_GT(hits, 100) << family;
+      for (const Edge& e : edges)
+        ASSERT_EQ(c.motion_valid(e.q0, e.q1, e.resolution_rad),
+                  ref.motion_valid(e.q0, e.q1, e.resolution_rad))
+            << family << " size " << size;
+    }
+  }
+}
+
 // No edge that FCL on the reference meshes (same samples) finds in collision is valid for the
 // covering spheres.
 TEST(SpheresMotion, NoFalseFreeEdgesVsFclMeshes) {
