@@ -32,7 +32,7 @@ void add_postprocess_params(ParamSchema& schema, int default_shortcut_iterations
                  "stop shortcutting after this many attempts in a row that did not shorten the "
                  "path (0 = run all shortcut_iterations; OMPL's maxEmptySteps)");
   schema.integer(
-      "postprocess_lazy_factor", 0, 0, 64,
+      "postprocess_lazy_factor", 4, 0, 64,
       "accept shortcut / redundant-waypoint candidates on a motion check this many times "
       "coarser than resolution_rad; the final re-check verifies every edge at the final "
       "resolution and, if one fails, the steps are redone at full resolution (0, 1 = off)");

@@ -39,7 +39,7 @@ struct PostProcessOptions {
   int shortcut_idle_limit = 0;  ///< stop after this many non-shortening attempts in a row (0: off)
   /// > 1: accept candidates on a check this many times coarser, verify the result at the final
   /// resolution, redo at full resolution if that fails (0, 1: off).
-  int lazy_factor = 0;
+  int lazy_factor = 4;
   bool simplify = true;           ///< remove redundant waypoints (collinear or skippable)
   double resolution_rad = 0.005;  ///< motion-check resolution of new edges [rad]
   /// Resolution of the final re-check of every edge of the returned path [rad]; the finer of

@@ -111,7 +111,15 @@ INSTANTIATE_TEST_SUITE_P(Variants, RrtTest,
                                            Case{"raw", "shortcut_iterations: 0\nsimplify: false"},
                                            Case{"lazy", "lazy_search_factor: 16"},
                                            Case{"lazy_connect",
-                                                "bidirectional: true\nlazy_search_factor: 16"}),
+                                                "bidirectional: true\nlazy_search_factor: 16"},
+                                           // Eager: every tree edge and post-processing step at
+                                           // resolution_rad (the defaults are lazy: 8 and 4).
+                                           Case{"eager",
+                                                "lazy_search_factor: 0\n"
+                                                "postprocess_lazy_factor: 0"},
+                                           Case{"eager_connect",
+                                                "bidirectional: true\nlazy_search_factor: 0\n"
+                                                "postprocess_lazy_factor: 0"}),
                          [](const auto& info) { return std::string(info.param.name); });
 
 TEST(Rrt, PandaAroundAWall) {
