@@ -36,6 +36,9 @@ void add_postprocess_params(ParamSchema& schema, int default_shortcut_iterations
       "accept shortcut / redundant-waypoint candidates on a motion check this many times "
       "coarser than resolution_rad; the final re-check verifies every edge at the final "
       "resolution and, if one fails, the steps are redone at full resolution (0, 1 = off)");
+  schema.real("shortcut_range_ratio", 1.0, "", 1e-3, 1.0,
+              "a random shortcut's two points are at most this fraction of the path length apart "
+              "(OMPL's rangeRatio is 0.33; 1 = anywhere on the path)");
   schema.boolean("simplify", default_simplify,
                  "remove redundant waypoints (collinear, or skippable by a valid straight edge)");
   schema.real("final_check_resolution_rad", kDefaultFinalCheckResolutionRad, "rad", 1e-5, 0.1,
@@ -47,6 +50,7 @@ PostProcessOptions read_postprocess_params(const Params& params, double resoluti
   PostProcessOptions o;
   o.shortcut_iterations = static_cast<int>(params.get_int("shortcut_iterations"));
   o.shortcut_idle_limit = static_cast<int>(params.get_int("shortcut_idle_limit"));
+  o.shortcut_range_ratio = params.get_real("shortcut_range_ratio");
   o.lazy_factor = static_cast<int>(params.get_int("postprocess_lazy_factor"));
   o.simplify = params.get_bool("simplify");
   o.resolution_rad = resolution_rad;
@@ -124,7 +128,7 @@ JointVector point_at(const Path& path, const std::vector<double>& cumulative, do
 
 int shortcut(Path& path, CollisionChecker& checker, double resolution_rad, int iterations,
              std::mt19937_64& rng, const Termination* termination, double confirm_resolution_rad,
-             int idle_limit, VerifiedEdges* verified) {
+             int idle_limit, VerifiedEdges* verified, double range_ratio) {
   int accepted = 0;
   int idle = 0;  // attempts since the last accepted shortcut
   std::vector<double> cumulative;
@@ -137,7 +141,13 @@ int shortcut(Path& path, CollisionChecker& checker, double resolution_rad, int i
     const double total = cumulative.back();
     if (!(total > 0.0)) break;
     std::uniform_real_distribution<double> u(0.0, total);
-    double s0 = u(rng), s1 = u(rng);
+    double s0 = u(rng), s1 = 0.0;
+    if (range_ratio >= 1.0) {
+      s1 = u(rng);
+    } else {
+      const double r = range_ratio * total;
+      s1 = std::clamp(s0 + std::uniform_real_distribution<double>(-r, r)(rng), 0.0, total);
+    }
     if (s0 > s1) std::swap(s0, s1);
     std::size_t e0 = 0, e1 = 0;
     const JointVector a = point_at(path, cumulative, s0, e0);
@@ -265,7 +275,7 @@ bool postprocess(Path& path, CollisionChecker& checker, const PostProcessOptions
     int sc = 0;
     if (options.shortcut_iterations > 0) {
       sc = shortcut(path, checker, res, options.shortcut_iterations, rng, termination, confirm,
-                    options.shortcut_idle_limit, verified);
+                    options.shortcut_idle_limit, verified, options.shortcut_range_ratio);
       // No accepted shortcut: the path is the one the first pass left, nothing more to remove.
       if (options.simplify && sc > 0)
         rem += remove_redundant(path, checker, res, termination, confirm, verified);

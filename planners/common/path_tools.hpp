@@ -37,6 +37,7 @@ inline constexpr double kDefaultFinalCheckResolutionRad = 0.001;
 struct PostProcessOptions {
   int shortcut_iterations = 100;  ///< random shortcut attempts (0 = none)
   int shortcut_idle_limit = 0;  ///< stop after this many non-shortening attempts in a row (0: off)
+  double shortcut_range_ratio = 1.0;  ///< max distance of a shortcut's points / path length
   /// > 1: accept candidates on a check this many times coarser, verify the result at the final
   /// resolution, redo at full resolution if that fails (0, 1: off).
   int lazy_factor = 4;
@@ -83,10 +84,12 @@ int remove_redundant(Path& path, CollisionChecker& checker, double resolution_ra
 /// `confirm_resolution_rad` as for remove_redundant (optimised edges tend to graze obstacles
 /// between coarse samples; the confirmation keeps them out of the result).
 /// `idle_limit` > 0: stop after that many attempts in a row that did not shorten the path.
+/// `range_ratio` < 1: the two points are at most that fraction of the path length apart (OMPL's
+/// rangeRatio: shorter candidates, more often valid); >= 1: anywhere (two uniform draws).
 int shortcut(Path& path, CollisionChecker& checker, double resolution_rad, int iterations,
              std::mt19937_64& rng, const Termination* termination = nullptr,
              double confirm_resolution_rad = 0.0, int idle_limit = 0,
-             VerifiedEdges* verified = nullptr);
+             VerifiedEdges* verified = nullptr, double range_ratio = 1.0);
 
 /// True when every edge passes checker.motion_valid at resolution_rad (the verdict is exactly
 /// that). Order, so a bad edge is found early: every waypoint first, then each edge's motion

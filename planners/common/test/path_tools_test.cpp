@@ -60,6 +60,29 @@ TEST(PathTools, ShortcutNeverCutsThroughTheWall) {
   EXPECT_GE(p.size(), 3u);
 }
 
+// A limited shortcut range keeps every shortcut's two points within range_ratio x the path
+// length of each other: around the wall the path still shortens and stays valid, and in free
+// space with a tiny range no shortcut can replace more than that much arc length.
+TEST(PathTools, ShortcutRangeRatioLimitsTheSpan) {
+  const RobotModel robot = testing::planar_arm();
+  const Scene scene = testing::wall_scene();
+  auto checker = testing::make_checker(robot, scene);
+  Path p = {q({1.5, 0, 0}), q({1.5, 2.5, 0}), q({-1.5, 2.5, 0}), q({-1.5, 0, 0})};
+  const double before = path_length(p);
+  std::mt19937_64 rng(2);
+  const int accepted = shortcut(p, *checker, 0.005, 200, rng, nullptr, 0.0, 0, nullptr, 0.33);
+  EXPECT_GT(accepted, 0);
+  EXPECT_LT(path_length(p), before);
+  EXPECT_TRUE(path_valid(p, *testing::make_checker(robot, scene), 0.001));
+  // Free space, one corner of arc length 2: with a range of 1 % no shortcut removes the corner.
+  auto free_checker = testing::make_checker(robot, Scene{});
+  Path corner = {q({0, 0, 0}), q({1, 0, 0}), q({1, 1, 0})};
+  std::mt19937_64 rng2(3);
+  shortcut(corner, *free_checker, 0.005, 200, rng2, nullptr, 0.0, 0, nullptr, 0.01);
+  EXPECT_GT(path_length(corner), 2.0 - 0.02 * 2.0);  // each cut saves < its span (<= 0.02)
+  EXPECT_GE(corner.size(), 3u);
+}
+
 // Lazy post-processing (candidates accepted on a coarse check) still returns a path valid at the
 // final resolution, around the wall, for coarse factors that do and do not need the redo.
 TEST(PathTools, LazyPostprocessStillPassesTheFineCheck) {
