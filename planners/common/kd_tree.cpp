@@ -37,7 +37,7 @@ __attribute__((always_inline)) inline void scan_blocks_impl(const float* lanes, 
     F8 acc = F8{};
     for (int d = 0; d < n; ++d) {
       F8 v;
-      std::memcpy(&v, p + kBlock * d, sizeof v);
+      std::memcpy(&v, p + std::ptrdiff_t{kBlock} * d, sizeof v);
       const F8 x = qv[d] - v;
       acc += x * x;
     }
@@ -91,7 +91,7 @@ int KdTree::add(const JointVector& point) {
   float* lane =
       lanes_.data() + static_cast<std::ptrdiff_t>(index / kBlock) * dim_ * kBlock + index % kBlock;
   for (int d = 0; d < dim_; ++d) {
-    lane[kBlock * d] = static_cast<float>(point[d]);
+    lane[std::ptrdiff_t{kBlock} * d] = static_cast<float>(point[d]);
     max_abs_ = std::max(max_abs_, std::abs(point[d]));
   }
   if (!nodes_.empty()) {
@@ -215,7 +215,8 @@ void KdTree::remove(int index) {
   dead_.at(static_cast<std::size_t>(index)) = 1;
   float* lane =
       lanes_.data() + static_cast<std::ptrdiff_t>(index / kBlock) * dim_ * kBlock + index % kBlock;
-  for (int d = 0; d < dim_; ++d) lane[kBlock * d] = std::numeric_limits<float>::infinity();
+  for (int d = 0; d < dim_; ++d)
+    lane[std::ptrdiff_t{kBlock} * d] = std::numeric_limits<float>::infinity();
 }
 
 int KdTree::exact_scan(const double* q) const {
