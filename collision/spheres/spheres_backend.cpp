@@ -267,9 +267,9 @@ std::vector<std::array<double, 6>> mesh_surface_boxes(
   // orientations (so a thin slice across an open box is never a leaf).
   std::map<std::array<long long, 4>, std::vector<Polygon>> groups;
   for (const auto& t : triangles) {
-    const Vec a = vertices[static_cast<std::size_t>(t[0])];
-    const Vec b = vertices[static_cast<std::size_t>(t[1])];
-    const Vec c = vertices[static_cast<std::size_t>(t[2])];
+    const Vec& a = vertices[static_cast<std::size_t>(t[0])];
+    const Vec& b = vertices[static_cast<std::size_t>(t[1])];
+    const Vec& c = vertices[static_cast<std::size_t>(t[2])];
     Vec n = (b - a).cross(c - a);
     std::array<long long, 4> key{0, 0, 0, 0};
     if (n.norm() > 0) {
