@@ -88,8 +88,7 @@ int KdTree::add(const JointVector& point) {
   if (index % kBlock == 0)
     lanes_.resize(lanes_.size() + static_cast<std::size_t>(dim_ * kBlock),
                   std::numeric_limits<float>::infinity());
-  float* lane =
-      lanes_.data() + static_cast<std::ptrdiff_t>(index / kBlock) * dim_ * kBlock + index % kBlock;
+  float* lane = lane_of(index);
   for (int d = 0; d < dim_; ++d) {
     lane[std::ptrdiff_t{kBlock} * d] = static_cast<float>(point[d]);
     max_abs_ = std::max(max_abs_, std::abs(point[d]));
@@ -213,10 +212,14 @@ void KdTree::search(int n, const double* q, double rd, double* off, int& best,
 
 void KdTree::remove(int index) {
   dead_.at(static_cast<std::size_t>(index)) = 1;
-  float* lane =
-      lanes_.data() + static_cast<std::ptrdiff_t>(index / kBlock) * dim_ * kBlock + index % kBlock;
+  float* lane = lane_of(index);
   for (int d = 0; d < dim_; ++d)
     lane[std::ptrdiff_t{kBlock} * d] = std::numeric_limits<float>::infinity();
+}
+
+float* KdTree::lane_of(int index) {
+  return lanes_.data() + static_cast<std::ptrdiff_t>(index / kBlock) * dim_ * kBlock +
+         index % kBlock;
 }
 
 int KdTree::exact_scan(const double* q) const {

@@ -55,6 +55,8 @@ class KdTree final {
   /// The exact linear scan's answer via the float pre-pass (size() <= kMaxLinear).
   int scan(const double* q) const;
   int exact_scan(const double* q) const;
+  /// Point index's first coordinate in lanes_ (the next dimension is kBlock floats further).
+  float* lane_of(int index);
 
   int linear_threshold_;
   int bucket_size_;
