@@ -1,10 +1,11 @@
 // planner: rrt — RRT (Kuffner & LaValle) with goal bias, or RRT-Connect with `bidirectional`.
-// Uniform sampling inside the joint limits, nearest neighbour by a bucket k-d tree (linear scan
-// for the first nodes), fixed Euclidean step, every node and edge motion-checked by the collision
-// backend at `resolution_rad` (with `lazy_search_factor` k > 1: at k x `resolution_rad` during the
-// search; a found path's edges are then checked at `resolution_rad`, and an edge that fails removes
-// its subtree from the search, which goes on). Seeded from PlanningProblem::seed mixed with
-// the `seed` parameter: the same problem and parameters give the same path. Single-threaded.
+// Uniform sampling inside the joint limits, nearest neighbour by KdTree (an exact SIMD scan up
+// to 4,096 nodes, a bucket k-d tree beyond), fixed Euclidean step, every node and edge
+// motion-checked by the collision backend at `resolution_rad` (with `lazy_search_factor` k > 1: at
+// k x `resolution_rad` during the search; a found path's edges are then checked at
+// `resolution_rad`, and an edge that fails removes its subtree from the search, which goes on).
+// Seeded from PlanningProblem::seed mixed with the `seed` parameter: the same problem and
+// parameters give the same path. Single-threaded.
 #include <algorithm>
 #include <cmath>
 #include <random>
@@ -161,8 +162,7 @@ class RrtPlanner final : public Planner {
 
   PlanResult finish(Run& run, Path path, PlanResult r) const {
     std::mt19937_64 post_rng(mix_seed(run.problem.seed, o_.seed ^ 0x5eedULL));
-    r.stats["nodes"] = static_cast<double>(run.nodes);
-    if (lazy()) r.stats["lazy_search_rejected_edges"] = static_cast<double>(run.lazy_rejected);
+    search_stats(run, r);
     const bool ok = postprocess(path, *run.problem.checker, o_.post, post_rng, &run.term, &r.stats,
                                 known_for_postprocess(run));
     if (!ok) {
@@ -177,9 +177,13 @@ class RrtPlanner final : public Planner {
     return r;
   }
 
-  PlanResult out_of_budget(const Run& run, PlanResult r) const {
+  void search_stats(const Run& run, PlanResult& r) const {
     r.stats["nodes"] = static_cast<double>(run.nodes);
     if (lazy()) r.stats["lazy_search_rejected_edges"] = static_cast<double>(run.lazy_rejected);
+  }
+
+  PlanResult out_of_budget(const Run& run, PlanResult r) const {
+    search_stats(run, r);
     if (run.nodes >= o_.max_nodes) {
       r.status = PlanStatus::kInfeasible;
       r.message = "no path within max_nodes = " + std::to_string(o_.max_nodes);
