@@ -8,11 +8,13 @@
 // parameters give the same path. Single-threaded.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <string>
 
 #include <recede/collision.hpp>
 #include <recede/context.hpp>
+#include <recede/error.hpp>
 #include <recede/planner.hpp>
 #include <recede/plugin_export.hpp>
 
@@ -31,6 +33,10 @@ struct RrtOptions {
   std::uint64_t seed = 0;
   std::int64_t max_nodes = 1000000;
   int lazy_search_factor = 8;  ///< > 1: tree edges checked this many times coarser, paths verified
+  bool balance = true;         ///< RRT-Connect: extend the smaller tree (else alternate)
+  double domain_radius_rad = 0.0;  ///< dynamic domain: a failed node's first radius; 0 = off
+  double domain_alpha = 1e-4;      ///< dynamic domain: relative shrink / growth per extension
+  double domain_min_radius_rad = 1.0;
   PostProcessOptions post;
 };
 
@@ -41,12 +47,14 @@ struct Candidate {
   std::vector<std::pair<int, int>> owner;
 };
 
-/// One search tree: points in a k-d tree, parent indices beside them.
+/// One search tree: points in a k-d tree, parent indices and dynamic-domain radii beside them.
 struct Tree {
   KdTree nn;
   std::vector<int> parent;
+  std::vector<double> domain;  ///< [rad]; infinite until an extension from the node fails
   int add(const JointVector& q, int parent_index) {
     parent.push_back(parent_index);
+    domain.push_back(std::numeric_limits<double>::infinity());
     return nn.add(q);
   }
   /// Root ... node, each edge owned by (id, its child node).
@@ -68,7 +76,8 @@ struct Tree {
   }
 };
 
-enum class Extend { kTrapped, kAdvanced, kReached };
+/// kRejected: the sample lies outside the nearest node's dynamic domain (nothing was checked).
+enum class Extend { kTrapped, kAdvanced, kReached, kRejected };
 
 class RrtPlanner final : public Planner {
  public:
@@ -97,6 +106,7 @@ class RrtPlanner final : public Planner {
     std::int64_t nodes = 0;
     VerifiedEdges known;  ///< edges passed at resolution_rad (lazy search)
     std::int64_t lazy_rejected = 0;
+    std::int64_t domain_rejected = 0;  ///< samples outside their nearest node's dynamic domain
   };
 
   bool lazy() const { return o_.lazy_search_factor > 1; }
@@ -138,9 +148,29 @@ class RrtPlanner final : public Planner {
   }
 
   /// One step of `tree` towards q from its nearest node; `added` receives the new node's index.
-  Extend extend(Run& run, Tree& tree, const JointVector& q, int& added) const {
-    return extend_from(run, tree, tree.nn.nearest(q), q, added);
+  /// With a dynamic domain (Yershova et al. 2005) a sample farther from its nearest node than
+  /// that node's radius is rejected (kRejected, nothing checked); a failed extension gives the
+  /// node a radius or shrinks it, a successful one grows a finite radius.
+  Extend extend(Run& run, Tree& tree, const JointVector& q, int& added, bool sample) const {
+    const int near = tree.nn.nearest(q);
+    if (!dynamic_domain() || !sample) return extend_from(run, tree, near, q, added);
+    const auto node = static_cast<std::size_t>(near);
+    if ((q - tree.nn.point(near)).norm() > tree.domain[node]) {
+      ++run.domain_rejected;
+      return Extend::kRejected;
+    }
+    const Extend e = extend_from(run, tree, near, q, added);  // may grow tree.domain
+    double& radius = tree.domain[node];
+    if (e == Extend::kTrapped) {
+      radius = std::isinf(radius)
+                   ? o_.domain_radius_rad
+                   : std::max(radius * (1.0 - o_.domain_alpha), o_.domain_min_radius_rad);
+    } else if (!std::isinf(radius)) {
+      radius *= 1.0 + o_.domain_alpha;
+    }
+    return e;
   }
+  bool dynamic_domain() const { return o_.domain_radius_rad > 0.0; }
 
   /// One step of `tree` from node `near` towards q.
   Extend extend_from(Run& run, Tree& tree, int near, const JointVector& q, int& added) const {
@@ -180,6 +210,8 @@ class RrtPlanner final : public Planner {
   void search_stats(const Run& run, PlanResult& r) const {
     r.stats["nodes"] = static_cast<double>(run.nodes);
     if (lazy()) r.stats["lazy_search_rejected_edges"] = static_cast<double>(run.lazy_rejected);
+    if (dynamic_domain())
+      r.stats["domain_rejected_samples"] = static_cast<double>(run.domain_rejected);
   }
 
   PlanResult out_of_budget(const Run& run, PlanResult r) const {
@@ -226,7 +258,8 @@ class RrtPlanner final : public Planner {
       const bool to_goal = run.unit(run.rng) < o_.goal_bias;
       if (!to_goal) sample_uniform(run);
       int added = -1;
-      if (extend(run, tree, to_goal ? goal : run.sample, added) == Extend::kTrapped) continue;
+      const Extend e = extend(run, tree, to_goal ? goal : run.sample, added, !to_goal);
+      if (e == Extend::kTrapped || e == Extend::kRejected) continue;
       if (try_goal(added)) {
         Candidate c = candidate(added);
         if (!verify(run, &tree, c)) continue;
@@ -269,15 +302,18 @@ class RrtPlanner final : public Planner {
     int a = 0;
     while (!term.expired() && run.nodes < o_.max_nodes) {
       ++iterations;
+      // Balanced: the smaller tree extends towards the sample (ties: the start tree).
+      if (o_.balance) a = trees[0].nn.size() <= trees[1].nn.size() ? 0 : 1;
       sample_uniform(run);
       int added_a = -1;
-      if (extend(run, trees[a], run.sample, added_a) != Extend::kTrapped) {
+      if (const Extend ea = extend(run, trees[a], run.sample, added_a, true);
+          ea == Extend::kAdvanced || ea == Extend::kReached) {
         const JointVector target = trees[a].nn.point(added_a);
         const int b = 1 - a;
         // CONNECT: the first step from b's nearest node, then straight on from each new node
         // (it is closer to the target than its parent; no nearest-neighbour query per step).
         int added_b = -1;
-        Extend e = extend(run, trees[b], target, added_b);
+        Extend e = extend(run, trees[b], target, added_b, false);
         while (e == Extend::kAdvanced && run.nodes < o_.max_nodes)
           e = extend_from(run, trees[b], added_b, target, added_b);
         if (e == Extend::kReached) {
@@ -318,6 +354,17 @@ ParamSchema schema() {
             "> 1: the search checks tree edges at this many times resolution_rad; a found path's "
             "edges are then checked at resolution_rad and a failing edge's subtree is removed (the "
             "search goes on). 0, 1: every tree edge at resolution_rad");
+  s.boolean(
+      "balance_trees", true,
+      "RRT-Connect: the smaller tree extends towards each sample (false: the trees take turns)");
+  s.real("dynamic_domain_radius_rad", 0.0, "rad", 0.0, 100.0,
+         "dynamic-domain sampling (Yershova et al. 2005): a node whose extension failed only "
+         "accepts samples within this distance (then shrinking / growing by "
+         "dynamic_domain_alpha per failed / successful extension); 0 = off");
+  s.real("dynamic_domain_alpha", 1e-4, "", 0.0, 0.5,
+         "dynamic domain: relative change of a node's radius per extension from it");
+  s.real("dynamic_domain_min_radius_rad", 1.0, "rad", 0.0, 100.0,
+         "dynamic domain: a node's radius never shrinks below this (<= dynamic_domain_radius_rad)");
   add_postprocess_params(s);
   return s;
 }
@@ -332,6 +379,15 @@ std::unique_ptr<PluginObject> create(const Params& p, Context&) {
   o.seed = static_cast<std::uint64_t>(p.get_int("seed"));
   o.max_nodes = p.get_int("max_nodes");
   o.lazy_search_factor = static_cast<int>(p.get_int("lazy_search_factor"));
+  o.balance = p.get_bool("balance_trees");
+  o.domain_radius_rad = p.get_real("dynamic_domain_radius_rad");
+  o.domain_alpha = p.get_real("dynamic_domain_alpha");
+  o.domain_min_radius_rad = p.get_real("dynamic_domain_min_radius_rad");
+  if (o.domain_radius_rad > 0.0 && o.domain_min_radius_rad > o.domain_radius_rad)
+    throw ConfigError(
+        "rrt: dynamic_domain_min_radius_rad (" + std::to_string(o.domain_min_radius_rad) +
+            ") exceeds dynamic_domain_radius_rad (" + std::to_string(o.domain_radius_rad) + ")",
+        p.mark("dynamic_domain_min_radius_rad"), "dynamic_domain_min_radius_rad");
   o.post = read_postprocess_params(p, o.resolution_rad);
   return std::make_unique<RrtPlanner>(o);
 }

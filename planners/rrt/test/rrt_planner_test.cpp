@@ -106,21 +106,32 @@ TEST_P(RrtTest, DeterministicForTheSameSeed) {
   EXPECT_NE(ra.path, rc.path) << "a different seed offset should give a different path";
 }
 
-INSTANTIATE_TEST_SUITE_P(Variants, RrtTest,
-                         ::testing::Values(Case{"rrt", ""}, Case{"connect", "bidirectional: true"},
-                                           Case{"raw", "shortcut_iterations: 0\nsimplify: false"},
-                                           Case{"lazy", "lazy_search_factor: 16"},
-                                           Case{"lazy_connect",
-                                                "bidirectional: true\nlazy_search_factor: 16"},
-                                           // Eager: every tree edge and post-processing step at
-                                           // resolution_rad (the defaults are lazy: 8 and 4).
-                                           Case{"eager",
-                                                "lazy_search_factor: 0\n"
-                                                "postprocess_lazy_factor: 0"},
-                                           Case{"eager_connect",
-                                                "bidirectional: true\nlazy_search_factor: 0\n"
-                                                "postprocess_lazy_factor: 0"}),
-                         [](const auto& info) { return std::string(info.param.name); });
+INSTANTIATE_TEST_SUITE_P(
+    Variants, RrtTest,
+    ::testing::Values(Case{"rrt", ""}, Case{"connect", "bidirectional: true"},
+                      Case{"raw", "shortcut_iterations: 0\nsimplify: false"},
+                      Case{"lazy", "lazy_search_factor: 16"},
+                      Case{"lazy_connect", "bidirectional: true\nlazy_search_factor: 16"},
+                      // Eager: every tree edge and post-processing step at
+                      // resolution_rad (the defaults are lazy: 8 and 4).
+                      Case{"eager",
+                           "lazy_search_factor: 0\n"
+                           "postprocess_lazy_factor: 0"},
+                      Case{"eager_connect",
+                           "bidirectional: true\nlazy_search_factor: 0\n"
+                           "postprocess_lazy_factor: 0"},
+                      // Dynamic-domain sampling, single tree and balanced
+                      // RRT-Connect.
+                      Case{"domain",
+                           "dynamic_domain_radius_rad: 1.0\n"
+                           "dynamic_domain_min_radius_rad: 0.2"},
+                      Case{"domain_connect",
+                           "bidirectional: true\n"
+                           "dynamic_domain_radius_rad: 1.0\n"
+                           "dynamic_domain_min_radius_rad: 0.2"},
+                      // The trees take turns (the default balances them).
+                      Case{"alternating_connect", "bidirectional: true\nbalance_trees: false"}),
+    [](const auto& info) { return std::string(info.param.name); });
 
 TEST(Rrt, PandaAroundAWall) {
   if (!testing::panda_available()) GTEST_SKIP() << "no /work/shared/panda_reference";
@@ -172,6 +183,35 @@ TEST(Rrt, BadParametersAreConfigErrors) {
   testing::TestContext ctx(robot, scene);
   EXPECT_THROW(ctx.make_planner("rrt", testing::yaml("goal_bias: 2")), ConfigError);
   EXPECT_THROW(ctx.make_planner("rrt", testing::yaml("step_size: 0.1")), ConfigError);
+  // A minimum radius above the first one: refused, naming the parameter.
+  try {
+    ctx.make_planner("rrt", testing::yaml("dynamic_domain_radius_rad: 0.5\n"
+                                          "dynamic_domain_min_radius_rad: 0.8"));
+    ADD_FAILURE() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("dynamic_domain_min_radius_rad"), std::string::npos)
+        << e.what();
+  }
+}
+
+// Dynamic domain: on the narrow passage, nodes next to the walls get a radius after a failed
+// extension, and samples beyond it are skipped (counted); the path is still found and valid.
+TEST(Rrt, DynamicDomainSkipsSamplesFarFromBoundaryNodes) {
+  testing::scan_plugins();
+  auto s = testing::make_setup(testing::planar_arm(), testing::narrow_scene());
+  testing::TestContext ctx(s.robot, s.scene);
+  const auto problem = s.problem(q({0, 0, 0}), q({1.2, 0, 0}), 3);
+  for (const char* params :
+       {"dynamic_domain_radius_rad: 0.5\ndynamic_domain_min_radius_rad: 0.1",
+        "bidirectional: true\n"
+        "dynamic_domain_radius_rad: 0.5\ndynamic_domain_min_radius_rad: 0.1"}) {
+    SCOPED_TRACE(params);
+    auto planner = ctx.make_planner("rrt", testing::yaml(params));
+    const PlanResult r = planner->plan(problem, Termination(20.0));
+    testing::expect_solution(r, problem, s.robot, s.scene);
+    ASSERT_TRUE(r.stats.count("domain_rejected_samples"));
+    EXPECT_GE(r.stats.at("domain_rejected_samples"), 1.0);
+  }
 }
 
 }  // namespace
