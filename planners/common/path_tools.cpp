@@ -294,6 +294,11 @@ bool postprocess(Path& path, CollisionChecker& checker, const PostProcessOptions
     std::tie(removed, shortcuts) =
         steps(options.resolution_rad * options.lazy_factor, 0.0, nullptr);
     ok = path_valid(path, checker, fine, nullptr, known);
+    if (!ok && !options.fallback) {
+      path = original;
+      if (stats != nullptr) (*stats)["lazy_attempt_failed"] = 1.0;
+      return false;
+    }
     if (!ok) {
       lazy_redone = true;
       path = original;

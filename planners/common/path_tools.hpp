@@ -46,6 +46,11 @@ struct PostProcessOptions {
   /// Resolution of the final re-check of every edge of the returned path [rad]; the finer of
   /// this and resolution_rad is used.
   double final_check_resolution_rad = kDefaultFinalCheckResolutionRad;
+  /// false (set by a caller, not a parameter): when the lazy steps' result fails the final check,
+  /// postprocess restores the path and returns false at once (no redo at full resolution, no
+  /// re-check of the input) — for an input path that is itself not yet checked at the final
+  /// resolution (rrt's lazy search).
+  bool fallback = true;
 };
 
 /// Adds `shortcut_iterations`, `simplify` and `final_check_resolution_rad` to a schema (the

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <random>
 #include <string>
 
@@ -107,6 +108,10 @@ class RrtPlanner final : public Planner {
     VerifiedEdges known;  ///< edges passed at resolution_rad (lazy search)
     std::int64_t lazy_rejected = 0;
     std::int64_t domain_rejected = 0;  ///< samples outside their nearest node's dynamic domain
+    /// 1: the path handed to finish() is already post-processed and passed the final re-check
+    /// (accept()'s attempt); -1: that attempt failed (finish post-processes at full resolution).
+    int processed = 0;
+    std::map<std::string, double> attempt_stats;  ///< post-processing stats of the attempt
   };
 
   bool lazy() const { return o_.lazy_search_factor > 1; }
@@ -190,11 +195,55 @@ class RrtPlanner final : public Planner {
     return reach ? Extend::kReached : Extend::kAdvanced;
   }
 
+  /// Lazy search and lazy post-processing both on: the candidate's edges are not yet checked at
+  /// the final resolution, but the post-processed path will be, edge by edge, so the candidate
+  /// is post-processed first (no fallback) and its own edges are verified only if that fails.
+  bool attempt_first() const {
+    return lazy() && o_.post.lazy_factor > 1 &&
+           (o_.post.simplify || o_.post.shortcut_iterations > 0);
+  }
+
+  /// A found candidate: true when c.path may be returned through finish(); false when one of
+  /// its edges failed verification (its subtree is gone, the search goes on). With
+  /// attempt_first(), c.path becomes the post-processed path that passed the final re-check
+  /// (run.processed = 1); if that fails, the candidate is verified edge by edge as before.
+  bool accept(Run& run, Tree* trees, Candidate& c) const {
+    if (attempt_first()) {
+      Path path = c.path;
+      std::mt19937_64 post_rng(mix_seed(run.problem.seed, o_.seed ^ 0x5eedULL));
+      PostProcessOptions once = o_.post;
+      once.fallback = false;
+      if (postprocess(path, *run.problem.checker, once, post_rng, &run.term, &run.attempt_stats,
+                      known_for_postprocess(run))) {
+        c.path = std::move(path);
+        run.processed = 1;
+        return true;
+      }
+      // The candidate's own edges decide: a bad one sends the search on (the next candidate
+      // gets its attempt); if all pass, the lazy steps were what failed.
+      const bool verified = verify(run, trees, c);
+      run.processed = verified ? -1 : 0;
+      return verified;
+    }
+    return verify(run, trees, c);
+  }
+
   PlanResult finish(Run& run, Path path, PlanResult r) const {
     std::mt19937_64 post_rng(mix_seed(run.problem.seed, o_.seed ^ 0x5eedULL));
     search_stats(run, r);
-    const bool ok = postprocess(path, *run.problem.checker, o_.post, post_rng, &run.term, &r.stats,
-                                known_for_postprocess(run));
+    bool ok = true;
+    if (run.processed == 1) {
+      r.stats.insert(run.attempt_stats.begin(), run.attempt_stats.end());
+    } else {
+      // After a failed attempt the lazy steps would repeat it: straight to full resolution.
+      PostProcessOptions post = o_.post;
+      if (run.processed == -1) {
+        post.lazy_factor = 0;
+        r.stats["lazy_attempt_failed"] = 1.0;
+      }
+      ok = postprocess(path, *run.problem.checker, post, post_rng, &run.term, &r.stats,
+                       known_for_postprocess(run));
+    }
     if (!ok) {
       r.status = PlanStatus::kInfeasible;
       r.message = "the found path failed the final fine-resolution re-check";
@@ -228,7 +277,8 @@ class RrtPlanner final : public Planner {
   }
 
   PlanResult plan_single(const PlanningProblem& problem, const Termination& term) const {
-    Run run{problem, term, std::mt19937_64(mix_seed(problem.seed, o_.seed)), {}, {}, 0, {}, 0};
+    Run run{problem, term, std::mt19937_64(mix_seed(problem.seed, o_.seed)), {}, {}, 0, {}, 0, 0,
+            0,       {}};
     PlanResult r;
     Tree tree;
     tree.add(problem.start, -1);
@@ -250,7 +300,7 @@ class RrtPlanner final : public Planner {
     };
     if (try_goal(0)) {
       Candidate c = candidate(0);
-      if (verify(run, &tree, c)) return finish(run, std::move(c.path), std::move(r));
+      if (accept(run, &tree, c)) return finish(run, std::move(c.path), std::move(r));
     }
     std::int64_t iterations = 0;
     while (!term.expired() && run.nodes < o_.max_nodes) {
@@ -262,7 +312,7 @@ class RrtPlanner final : public Planner {
       if (e == Extend::kTrapped || e == Extend::kRejected) continue;
       if (try_goal(added)) {
         Candidate c = candidate(added);
-        if (!verify(run, &tree, c)) continue;
+        if (!accept(run, &tree, c)) continue;
         r.stats["iterations"] = static_cast<double>(iterations);
         return finish(run, std::move(c.path), std::move(r));
       }
@@ -285,7 +335,8 @@ class RrtPlanner final : public Planner {
   }
 
   PlanResult plan_connect(const PlanningProblem& problem, const Termination& term) const {
-    Run run{problem, term, std::mt19937_64(mix_seed(problem.seed, o_.seed)), {}, {}, 0, {}, 0};
+    Run run{problem, term, std::mt19937_64(mix_seed(problem.seed, o_.seed)), {}, {}, 0, {}, 0, 0,
+            0,       {}};
     PlanResult r;
     Tree trees[2];
     trees[0].add(problem.start, -1);
@@ -293,7 +344,7 @@ class RrtPlanner final : public Planner {
     // The direct edge first (cheap, and the common case in free space).
     if (problem.checker->motion_valid(problem.start, problem.goal, search_resolution())) {
       Candidate c{Path{problem.start, problem.goal}, {{-1, -1}}};
-      if (verify(run, trees, c)) {
+      if (accept(run, trees, c)) {
         r.stats["iterations"] = 0;
         return finish(run, std::move(c.path), std::move(r));
       }
@@ -318,7 +369,7 @@ class RrtPlanner final : public Planner {
           e = extend_from(run, trees[b], added_b, target, added_b);
         if (e == Extend::kReached) {
           Candidate c = joined(trees, a == 0 ? added_a : added_b, a == 0 ? added_b : added_a);
-          if (verify(run, trees, c)) {
+          if (accept(run, trees, c)) {
             r.stats["iterations"] = static_cast<double>(iterations);
             r.stats["start_tree_nodes"] = trees[0].nn.size();
             r.stats["goal_tree_nodes"] = trees[1].nn.size();
