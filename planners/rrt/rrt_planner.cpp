@@ -34,6 +34,7 @@ struct RrtOptions {
   std::uint64_t seed = 0;
   std::int64_t max_nodes = 1000000;
   int lazy_search_factor = 8;  ///< > 1: tree edges checked this many times coarser, paths verified
+  bool greedy_extend = false;  ///< RRT-Connect: tree a also steps on towards its sample
   bool balance = true;         ///< RRT-Connect: extend the smaller tree (else alternate)
   double domain_radius_rad = 0.0;  ///< dynamic domain: a failed node's first radius; 0 = off
   double domain_alpha = 1e-4;      ///< dynamic domain: relative shrink / growth per extension
@@ -357,8 +358,14 @@ class RrtPlanner final : public Planner {
       if (o_.balance) a = trees[0].nn.size() <= trees[1].nn.size() ? 0 : 1;
       sample_uniform(run);
       int added_a = -1;
-      if (const Extend ea = extend(run, trees[a], run.sample, added_a, true);
-          ea == Extend::kAdvanced || ea == Extend::kReached) {
+      Extend ea = extend(run, trees[a], run.sample, added_a, true);
+      if (o_.greedy_extend)
+        while (ea == Extend::kAdvanced && run.nodes < o_.max_nodes) {
+          int next = -1;
+          ea = extend_from(run, trees[a], added_a, run.sample, next);
+          if (ea != Extend::kTrapped) added_a = next;
+        }
+      if (added_a >= 0) {
         const JointVector target = trees[a].nn.point(added_a);
         const int b = 1 - a;
         // CONNECT: the first step from b's nearest node, then straight on from each new node
@@ -405,6 +412,8 @@ ParamSchema schema() {
             "> 1: the search checks tree edges at this many times resolution_rad; a found path's "
             "edges are then checked at resolution_rad and a failing edge's subtree is removed (the "
             "search goes on). 0, 1: every tree edge at resolution_rad");
+  s.boolean("greedy_extend", false,
+            "RRT-Connect: the extending tree also steps on towards its sample until blocked");
   s.boolean(
       "balance_trees", true,
       "RRT-Connect: the smaller tree extends towards each sample (false: the trees take turns)");
@@ -430,6 +439,7 @@ std::unique_ptr<PluginObject> create(const Params& p, Context&) {
   o.seed = static_cast<std::uint64_t>(p.get_int("seed"));
   o.max_nodes = p.get_int("max_nodes");
   o.lazy_search_factor = static_cast<int>(p.get_int("lazy_search_factor"));
+  o.greedy_extend = p.get_bool("greedy_extend");
   o.balance = p.get_bool("balance_trees");
   o.domain_radius_rad = p.get_real("dynamic_domain_radius_rad");
   o.domain_alpha = p.get_real("dynamic_domain_alpha");

@@ -130,7 +130,9 @@ INSTANTIATE_TEST_SUITE_P(
                            "dynamic_domain_radius_rad: 1.0\n"
                            "dynamic_domain_min_radius_rad: 0.2"},
                       // The trees take turns (the default balances them).
-                      Case{"alternating_connect", "bidirectional: true\nbalance_trees: false"}),
+                      Case{"alternating_connect", "bidirectional: true\nbalance_trees: false"},
+                      // RRT-ConCon: the extending tree steps on until blocked.
+                      Case{"greedy_connect", "bidirectional: true\ngreedy_extend: true"}),
     [](const auto& info) { return std::string(info.param.name); });
 
 TEST(Rrt, PandaAroundAWall) {
