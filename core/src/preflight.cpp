@@ -24,39 +24,30 @@ Hit check_predicted_motion(Controller& controller, const ControlTask& task,
     return true;
   };
   if (collides(x.q, 0.0)) return hit;
-  JointVector checked = x.q;  // the last checked configuration
-  JointVector current = x.q;  // the latest sample, not yet checked
-  double t_current = 0.0;
+  // Every sample is checked: they are the configurations the run's validator checks when the
+  // simulator integrates the same model (kinematic), so a grazing contact between two sparser
+  // checks cannot pass here and fail there. A step longer than the resolution also gets the
+  // straight segment at that resolution.
+  JointVector previous = x.q;
   long k = 0;
   for (; k < max_steps; ++k) {
     const double t = static_cast<double>(k) * dt;
     if (controller.step(t, x, cmd) != ControlStatus::kRunning) break;
     integrate_linear_jerk(x, cmd.jerk_begin, cmd.jerk_end, dt);
     const double t_next = t + dt;
-    if ((x.q - checked).cwiseAbs().maxCoeff() > resolution_rad) {
-      // Check the latest sample still within resolution of the last checked one.
-      if ((current - checked).cwiseAbs().maxCoeff() > 0.0) {
-        if (collides(current, t_current)) return hit;
-        checked = current;
-      }
-      // One step longer than the resolution: the straight segment at that resolution.
-      if ((x.q - checked).cwiseAbs().maxCoeff() > resolution_rad) {
-        ++hit.checked;
-        if (!checker.motion_valid(checked, x.q, resolution_rad)) {
-          if (collides(x.q, t_next)) return hit;
-          hit.collides = true;  // a sample between the two collides
-          hit.t_s = t_next;
-          hit.bodies = "(between samples)";
-          return hit;
-        }
-        checked = x.q;
+    if (collides(x.q, t_next)) return hit;
+    if ((x.q - previous).cwiseAbs().maxCoeff() > resolution_rad) {
+      ++hit.checked;
+      if (!checker.motion_valid(previous, x.q, resolution_rad)) {
+        hit.collides = true;  // a sample between the two collides
+        hit.t_s = t_next;
+        hit.bodies = "(between samples)";
+        return hit;
       }
     }
-    current = x.q;
-    t_current = t_next;
+    previous = x.q;
   }
   hit.duration_s = static_cast<double>(k) * dt;
-  if ((current - checked).cwiseAbs().maxCoeff() > 0.0) collides(current, t_current);
   return hit;
 }
 

@@ -21,9 +21,10 @@ struct Hit {
 
 /// Starts `controller` (an instance that does not execute) on `task`, rolls it out on the triple
 /// integrator (first-order hold on jerk, task.control_period_s) for at most `max_steps` periods or
-/// until it reports finished/failed, and checks the motion with `checker`: consecutive checked
-/// configurations are at most `resolution_rad` apart in every joint [rad]. Throws TaskError when
-/// the controller refuses the task (as start() does).
+/// until it reports finished/failed, and checks the motion with `checker`: every sample (one per
+/// control period: the configurations a validator of the executed run checks), and the straight
+/// segment between two samples more than `resolution_rad` apart in some joint, at that resolution
+/// [rad]. Throws TaskError when the controller refuses the task (as start() does).
 Hit check_predicted_motion(Controller& controller, const ControlTask& task,
                            CollisionChecker& checker, double resolution_rad, long max_steps);
 

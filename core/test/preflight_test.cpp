@@ -1,5 +1,5 @@
 // The pre-execution check of static runs (core/src/preflight.hpp): a controller rolled out on the
-// triple integrator, its motion checked at the given resolution.
+// triple integrator, every sample of its motion checked, long steps at the given resolution.
 #include "../src/preflight.hpp"
 
 #include <algorithm>
@@ -99,6 +99,20 @@ TEST(Preflight, ChecksAFreeMotionToItsEndAtTheResolution) {
   EXPECT_NEAR(checker.asked.back()[0], 1.0, 1e-9);  // the final configuration is checked
   EXPECT_LE(largest_gap(checker.asked), 0.005 + 1e-12);
   EXPECT_GE(checker.asked.size(), 200u);  // 1 rad at <= 0.005 rad per check
+}
+
+// A contact narrower than one control step (a grazing touch, as a shortcut path's tracked motion
+// can have): it contains a single sample, which the validator of the executed run checks, so the
+// prediction checks it too — every sample, not only one per resolution_rad of motion.
+TEST(Preflight, ChecksEverySampleTheValidatorWill) {
+  ConstantJerkController controller;
+  // q0 = t^3: the sample at t = 0.5 s is 0.125 rad; its neighbours are 0.00075 rad away.
+  ThresholdChecker checker(0.125 - 1e-6, 0.125 + 1e-6);
+  const preflight::Hit hit =
+      preflight::check_predicted_motion(controller, task_for(1, 1e-3), checker, 0.005, 10000);
+  ASSERT_TRUE(hit.collides);
+  EXPECT_NEAR(hit.t_s, 0.5, 1e-9);
+  EXPECT_GE(checker.asked.size(), 501u);  // t = 0, 1 ms, ..., 0.5 s
 }
 
 TEST(Preflight, StepsLongerThanTheResolutionAreCheckedBetweenSamples) {
