@@ -1,4 +1,6 @@
 // planner: rrt — through the registry, with the real fcl backend.
+#include <initializer_list>
+
 #include <gtest/gtest.h>
 
 #include <recede/error.hpp>
@@ -135,6 +137,21 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"greedy_connect", "bidirectional: true\ngreedy_extend: true"}),
     [](const auto& info) { return std::string(info.param.name); });
 
+// Solves `problem` with each parameter set (20 s): a valid path (independent check) whose stats
+// report `stat` >= 1.
+void expect_solved_with_stat(testing::TestContext& ctx, const testing::Setup& s,
+                             const PlanningProblem& problem,
+                             std::initializer_list<const char*> param_sets, const char* stat) {
+  for (const char* params : param_sets) {
+    SCOPED_TRACE(params);
+    auto planner = ctx.make_planner("rrt", testing::yaml(params));
+    const PlanResult r = planner->plan(problem, Termination(20.0));
+    testing::expect_solution(r, problem, s.robot, s.scene);
+    ASSERT_TRUE(r.stats.count(stat)) << stat;
+    EXPECT_GE(r.stats.at(stat), 1.0) << stat;
+  }
+}
+
 TEST(Rrt, PandaAroundAWall) {
   if (!testing::panda_available()) GTEST_SKIP() << "no /work/shared/panda_reference";
   testing::scan_plugins();
@@ -166,15 +183,10 @@ TEST(Rrt, LazySearchVerifiesEdgesItSteppedOver) {
       g = a;
   ASSERT_NE(g, 0.0) << "no goal whose direct edge the coarse check misses";
   const auto problem = s.problem(q({1.2, 0, 0}), q({g, 0, 0}), 7);
-  for (const char* params : {"lazy_search_factor: 64\nbidirectional: true",
-                             "lazy_search_factor: 64\nbidirectional: false"}) {
-    SCOPED_TRACE(params);
-    auto planner = ctx.make_planner("rrt", testing::yaml(params));
-    const PlanResult r = planner->plan(problem, Termination(20.0));
-    testing::expect_solution(r, problem, s.robot, s.scene);
-    ASSERT_TRUE(r.stats.count("lazy_search_rejected_edges"));
-    EXPECT_GE(r.stats.at("lazy_search_rejected_edges"), 1.0);
-  }
+  expect_solved_with_stat(ctx, s, problem,
+                          {"lazy_search_factor: 64\nbidirectional: true",
+                           "lazy_search_factor: 64\nbidirectional: false"},
+                          "lazy_search_rejected_edges");
   EXPECT_THROW(ctx.make_planner("rrt", testing::yaml("lazy_search_factor: 65")), ConfigError);
 }
 
@@ -203,17 +215,11 @@ TEST(Rrt, DynamicDomainSkipsSamplesFarFromBoundaryNodes) {
   auto s = testing::make_setup(testing::planar_arm(), testing::narrow_scene());
   testing::TestContext ctx(s.robot, s.scene);
   const auto problem = s.problem(q({0, 0, 0}), q({1.2, 0, 0}), 3);
-  for (const char* params :
-       {"dynamic_domain_radius_rad: 0.5\ndynamic_domain_min_radius_rad: 0.1",
-        "bidirectional: true\n"
-        "dynamic_domain_radius_rad: 0.5\ndynamic_domain_min_radius_rad: 0.1"}) {
-    SCOPED_TRACE(params);
-    auto planner = ctx.make_planner("rrt", testing::yaml(params));
-    const PlanResult r = planner->plan(problem, Termination(20.0));
-    testing::expect_solution(r, problem, s.robot, s.scene);
-    ASSERT_TRUE(r.stats.count("domain_rejected_samples"));
-    EXPECT_GE(r.stats.at("domain_rejected_samples"), 1.0);
-  }
+  expect_solved_with_stat(ctx, s, problem,
+                          {"dynamic_domain_radius_rad: 0.5\ndynamic_domain_min_radius_rad: 0.1",
+                           "bidirectional: true\n"
+                           "dynamic_domain_radius_rad: 0.5\ndynamic_domain_min_radius_rad: 0.1"},
+                          "domain_rejected_samples");
 }
 
 }  // namespace
