@@ -190,6 +190,32 @@ TEST(Rrt, LazySearchVerifiesEdgesItSteppedOver) {
   EXPECT_THROW(ctx.make_planner("rrt", testing::yaml("lazy_search_factor: 65")), ConfigError);
 }
 
+// Post-processing first: shortcuts accepted on a check far coarser than the thin wall
+// (postprocess_lazy_factor 64: 0.32 rad) cut through it, the final re-check catches that, the
+// raw path's own edges pass their verification, and post-processing is redone at full
+// resolution: a valid path, with the failed attempt in the stats.
+TEST(Rrt, AFailedPostProcessingAttemptFallsBackToFullResolution) {
+  testing::scan_plugins();
+  auto s = testing::make_setup(testing::planar_arm(),
+                               Scene({testing::box("thin", 0.85, 0.0, 0.0, 0.3, 0.01, 0.2)}));
+  testing::TestContext ctx(s.robot, s.scene);
+  int failed_attempts = 0;
+  for (std::uint64_t seed = 1; seed <= 10; ++seed) {
+    const auto problem = s.problem(q({1.2, 0, 0}), q({-1.2, 0, 0}), seed);
+    for (const char* params : {"bidirectional: true\nlazy_search_factor: 2\n"
+                               "postprocess_lazy_factor: 64\nshortcut_iterations: 200",
+                               "lazy_search_factor: 2\npostprocess_lazy_factor: 64\n"
+                               "shortcut_iterations: 200"}) {
+      SCOPED_TRACE(params);
+      auto planner = ctx.make_planner("rrt", testing::yaml(params));
+      const PlanResult r = planner->plan(problem, Termination(20.0));
+      testing::expect_solution(r, problem, s.robot, s.scene);
+      failed_attempts += r.stats.count("lazy_attempt_failed") != 0 ? 1 : 0;
+    }
+  }
+  EXPECT_GE(failed_attempts, 1) << "no run's coarse shortcuts cut through the wall";
+}
+
 TEST(Rrt, BadParametersAreConfigErrors) {
   testing::scan_plugins();
   const RobotModel robot = testing::planar_arm();
