@@ -100,6 +100,8 @@ class RrtPlanner final : public Planner {
 
  private:
   struct Run {
+    Run(const PlanningProblem& p, const Termination& t, std::uint64_t seed)
+        : problem(p), term(t), rng(seed) {}
     const PlanningProblem& problem;
     const Termination& term;
     std::mt19937_64 rng;
@@ -278,8 +280,7 @@ class RrtPlanner final : public Planner {
   }
 
   PlanResult plan_single(const PlanningProblem& problem, const Termination& term) const {
-    Run run{problem, term, std::mt19937_64(mix_seed(problem.seed, o_.seed)), {}, {}, 0, {}, 0, 0,
-            0,       {}};
+    Run run(problem, term, mix_seed(problem.seed, o_.seed));
     PlanResult r;
     Tree tree;
     tree.add(problem.start, -1);
@@ -336,8 +337,7 @@ class RrtPlanner final : public Planner {
   }
 
   PlanResult plan_connect(const PlanningProblem& problem, const Termination& term) const {
-    Run run{problem, term, std::mt19937_64(mix_seed(problem.seed, o_.seed)), {}, {}, 0, {}, 0, 0,
-            0,       {}};
+    Run run(problem, term, mix_seed(problem.seed, o_.seed));
     PlanResult r;
     Tree trees[2];
     trees[0].add(problem.start, -1);
