@@ -198,6 +198,11 @@ class RrtPlanner final : public Planner {
     return reach ? Extend::kReached : Extend::kAdvanced;
   }
 
+  /// The post-processing stream (the attempt and finish() draw the same shortcuts).
+  std::mt19937_64 postprocess_rng(const Run& run) const {
+    return std::mt19937_64(mix_seed(run.problem.seed, o_.seed ^ 0x5eedULL));
+  }
+
   /// Lazy search and lazy post-processing both on: the candidate's edges are not yet checked at
   /// the final resolution, but the post-processed path will be, edge by edge, so the candidate
   /// is post-processed first (no fallback) and its own edges are verified only if that fails.
@@ -213,7 +218,7 @@ class RrtPlanner final : public Planner {
   bool accept(Run& run, Tree* trees, Candidate& c) const {
     if (attempt_first()) {
       Path path = c.path;
-      std::mt19937_64 post_rng(mix_seed(run.problem.seed, o_.seed ^ 0x5eedULL));
+      std::mt19937_64 post_rng = postprocess_rng(run);
       PostProcessOptions once = o_.post;
       once.fallback = false;
       if (postprocess(path, *run.problem.checker, once, post_rng, &run.term, &run.attempt_stats,
@@ -232,7 +237,7 @@ class RrtPlanner final : public Planner {
   }
 
   PlanResult finish(Run& run, Path path, PlanResult r) const {
-    std::mt19937_64 post_rng(mix_seed(run.problem.seed, o_.seed ^ 0x5eedULL));
+    std::mt19937_64 post_rng = postprocess_rng(run);
     search_stats(run, r);
     bool ok = true;
     if (run.processed == 1) {

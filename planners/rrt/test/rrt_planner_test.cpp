@@ -167,13 +167,18 @@ TEST(Rrt, PandaAroundAWall) {
   }
 }
 
+// The planar arm and a box 1 cm thick (in y) centred at x = 0.85 m.
+testing::Setup thin_wall_setup() {
+  return testing::make_setup(testing::planar_arm(),
+                             Scene({testing::box("thin", 0.85, 0.0, 0.0, 0.3, 0.01, 0.2)}));
+}
+
 // A wall thinner than the coarse search's sample spacing: the lazy search's edges step over it,
 // the verification at the final resolution catches every such edge, and the search goes on to a
 // path the independent check accepts.
 TEST(Rrt, LazySearchVerifiesEdgesItSteppedOver) {
   testing::scan_plugins();
-  auto s = testing::make_setup(testing::planar_arm(),
-                               Scene({testing::box("thin", 0.85, 0.0, 0.0, 0.3, 0.01, 0.2)}));
+  auto s = thin_wall_setup();
   testing::TestContext ctx(s.robot, s.scene);
   // A goal whose direct edge the coarse check (64 x 0.005 rad) passes and the fine one does not.
   double g = 0.0;
@@ -196,8 +201,7 @@ TEST(Rrt, LazySearchVerifiesEdgesItSteppedOver) {
 // resolution: a valid path, with the failed attempt in the stats.
 TEST(Rrt, AFailedPostProcessingAttemptFallsBackToFullResolution) {
   testing::scan_plugins();
-  auto s = testing::make_setup(testing::planar_arm(),
-                               Scene({testing::box("thin", 0.85, 0.0, 0.0, 0.3, 0.01, 0.2)}));
+  auto s = thin_wall_setup();
   testing::TestContext ctx(s.robot, s.scene);
   int failed_attempts = 0;
   for (std::uint64_t seed = 1; seed <= 10; ++seed) {
