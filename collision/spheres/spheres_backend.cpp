@@ -1118,7 +1118,10 @@ bool SpheresChecker::motion_valid(const JointVector& q0, const JointVector& q1,
     h = per_sample_m > 0 ? static_cast<long>(kCertifyInflation_m / per_sample_m) : segments;
     h = std::min({h, segments / 4, 256L});
   }
-  if (h >= 2) {
+  // h = 1 (runs of 3 samples) pays already: at 0.005 rad a sample moves the spheres by ~1-2 cm,
+  // and the free edges of a final re-check are certified a third at a time (-10 % instructions
+  // over one MBM problem per family with the 2 cm target; the obstacle pruning's spare is 2 cm).
+  if (h >= 1) {
     kernel::ModelData<float> wide = m.mf;
     wide.inflate_m = static_cast<float>(static_cast<double>(h) * per_sample_m * (1 + 1e-6) + 1e-7);
     for (std::size_t p = 0; p < m.pair_frames.size(); ++p) {

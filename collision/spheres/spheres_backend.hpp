@@ -112,8 +112,8 @@ class SpheresChecker final : public CollisionChecker {
   /// permutation (entries within 1e-9 of 0 / +-1, e.g. URDF rpy 1.57079632679) [m].
   static constexpr double kSnapSlack_m = 1e-9;
   /// motion_valid: largest sphere inflation of an interval certificate [m] (<= the kernel's
-  /// kMaxInflation_m).
-  static constexpr double kCertifyInflation_m = 0.01;
+  /// kMaxInflation_m, less the rounding allowance of motion_valid's static_assert).
+  static constexpr double kCertifyInflation_m = 0.0195;
 
  private:
   struct Model;

@@ -190,7 +190,7 @@ void VerifiedEdges::add(const JointVector& a, const JointVector& b) {
 }
 
 bool path_valid(const Path& path, CollisionChecker& checker, double resolution_rad, int* bad_edge,
-                const VerifiedEdges* verified) {
+                const VerifiedEdges* verified, const VerifiedEdges* prechecked) {
   auto fail = [bad_edge](std::size_t edge) {
     if (bad_edge != nullptr) *bad_edge = static_cast<int>(edge);
     return false;
@@ -199,10 +199,15 @@ bool path_valid(const Path& path, CollisionChecker& checker, double resolution_r
   const std::size_t n = path.size();
   // Edges this checker already passed at exactly this resolution (the same samples, so the same
   // verdict): nothing to re-check, endpoints included.
+  // 2: known (skip entirely), 1: prechecked (only step 3), 0: unknown.
   std::vector<char> known(n > 1 ? n - 1 : 0, 0);
-  for (std::size_t e = 0; e + 1 < n; ++e)
-    known[e] = verified != nullptr && verified->contains(path[e], path[e + 1]) ? 1 : 0;
-  auto waypoint_known = [&](std::size_t i) {
+  for (std::size_t e = 0; e + 1 < n; ++e) {
+    if (verified != nullptr && verified->contains(path[e], path[e + 1]))
+      known[e] = 2;
+    else if (prechecked != nullptr && prechecked->contains(path[e], path[e + 1]))
+      known[e] = 1;
+  }
+  auto waypoint_known = [&](std::size_t i) {  // an endpoint of a known or prechecked edge
     return (i > 0 && known[i - 1] != 0) || (i + 1 < n && known[i] != 0);
   };
   // 1. Every waypoint (an edge's endpoints are part of its motion check).
@@ -223,7 +228,7 @@ bool path_valid(const Path& path, CollisionChecker& checker, double resolution_r
   }
   // 3. The verdict: the backend's own motion check of every edge at the full resolution.
   for (std::size_t i = 1; i < n; ++i)
-    if (known[i - 1] == 0 && !checker.motion_valid(path[i - 1], path[i], resolution_rad))
+    if (known[i - 1] != 2 && !checker.motion_valid(path[i - 1], path[i], resolution_rad))
       return fail(i - 1);
   return true;
 }
@@ -297,10 +302,10 @@ bool postprocess(Path& path, CollisionChecker& checker, const PostProcessOptions
   double final_s = 0.0;
   std::uint64_t final_checks = 0;
   // path_valid, timed: the final re-check's share of the post-processing (stats).
-  auto final_check = [&](const VerifiedEdges* skip) {
+  auto final_check = [&](const VerifiedEdges* skip, const VerifiedEdges* prechecked = nullptr) {
     const auto t0 = std::chrono::steady_clock::now();
     const std::uint64_t c0 = checker.checks();
-    const bool valid = path_valid(path, checker, fine, nullptr, skip);
+    const bool valid = path_valid(path, checker, fine, nullptr, skip, prechecked);
     final_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     final_checks += checker.checks() - c0;
     return valid;
@@ -309,9 +314,10 @@ bool postprocess(Path& path, CollisionChecker& checker, const PostProcessOptions
   if (optional && options.lazy_factor > 1) {
     // Lazy: candidates accepted on a check lazy_factor x coarser; the final re-check below
     // verifies every edge at `fine`; if one fails, the steps are redone at full resolution.
-    std::tie(removed, shortcuts) =
-        steps(options.resolution_rad * options.lazy_factor, 0.0, nullptr);
-    ok = final_check(known);
+    // (`lazy` collects the edges the steps accepted: the final check only re-checks them fine.)
+    VerifiedEdges lazy;
+    std::tie(removed, shortcuts) = steps(options.resolution_rad * options.lazy_factor, 0.0, &lazy);
+    ok = final_check(known, &lazy);
     if (!ok && !options.fallback) {
       path = original;
       if (stats != nullptr) (*stats)["lazy_attempt_failed"] = 1.0;

@@ -106,9 +106,12 @@ int shortcut(Path& path, CollisionChecker& checker, double resolution_rad, int i
 /// check at 8x the resolution across the whole path, then each edge's motion_valid. Edges in
 /// `verified` (passed by this checker at this resolution) are not re-checked. On failure
 /// *bad_edge (if given) receives the index of a failing edge (the first one found, not
-/// necessarily the lowest index).
+/// necessarily the lowest index). Edges in `prechecked` (passed by this checker at a coarser
+/// resolution, e.g. a lazy post-processing step's) skip the waypoint and coarse passes, which
+/// could only repeat that result; their full check still decides.
 bool path_valid(const Path& path, CollisionChecker& checker, double resolution_rad,
-                int* bad_edge = nullptr, const VerifiedEdges* verified = nullptr);
+                int* bad_edge = nullptr, const VerifiedEdges* verified = nullptr,
+                const VerifiedEdges* prechecked = nullptr);
 
 /// Samples a motion check of every edge at resolution_rad visits (per edge ceil(span/res) + 1).
 double fine_check_samples(const Path& path, double resolution_rad);

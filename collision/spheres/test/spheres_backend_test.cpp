@@ -764,7 +764,7 @@ TEST(SpheresMotion, IntervalCertificatesKeepVerdicts) {
     SpheresChecker probe(robot, scene, plain);
     int invalid = 0, near_contact = 0;
     for (Edge e : random_edges(robot, c, 600, 31)) {
-      for (const double res : {0.001, 0.002}) {
+      for (const double res : {0.001, 0.002, 0.005}) {  // 0.005: h = 1 (3-sample runs)
         // Bisect the edge towards its first colliding sample (at 0.01 rad): end just past it or
         // just before it (a prefix that grazes it).
         if (!motion_by_samples(probe, e.q0, e.q1, 0.01)) {

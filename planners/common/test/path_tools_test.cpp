@@ -277,6 +277,35 @@ TEST(PathTools, PathValidSkipsVerifiedEdgesOnly) {
   EXPECT_FALSE(path_valid(p, *checker, 0.005));
 }
 
+// Prechecked edges (passed at a coarser resolution) skip only the waypoint and coarse passes:
+// their full check still runs and still decides, so an edge that fails finely is found.
+TEST(PathTools, PathValidPrecheckedEdgesAreStillCheckedFinely) {
+  const RobotModel robot = testing::planar_arm();
+  const Scene scene = testing::wall_scene();
+  auto checker = testing::make_checker(robot, scene);
+  Path p;
+  for (int i = 0; i <= 4; ++i) p.push_back(q({-1.5 - 0.1 * (i % 2), 2.5 - 0.3 * i, 0}));
+  VerifiedEdges pre;
+  for (std::size_t i = 1; i < p.size(); ++i) pre.add(p[i - 1], p[i]);
+  std::uint64_t before = checker->checks();
+  ASSERT_TRUE(path_valid(p, *checker, 0.005));
+  const std::uint64_t plain = checker->checks() - before;
+  before = checker->checks();
+  EXPECT_TRUE(path_valid(p, *checker, 0.005, nullptr, nullptr, &pre));
+  const std::uint64_t skipped = checker->checks() - before;
+  EXPECT_GT(skipped, 0u);     // the fine checks ran
+  EXPECT_LT(skipped, plain);  // the waypoint and coarse passes did not
+  // An edge through the wall marked prechecked (wrongly): the fine check still rejects it.
+  p.push_back(q({-1.5, 0, 0}));
+  p.push_back(q({1.5, 0, 0}));
+  pre.add(p[p.size() - 3], p[p.size() - 2]);
+  pre.add(p[p.size() - 2], p[p.size() - 1]);
+  int bad = -1;
+  EXPECT_FALSE(path_valid(p, *checker, 0.005, &bad, nullptr, &pre));
+  EXPECT_FALSE(checker->motion_valid(p[static_cast<std::size_t>(bad)],
+                                     p[static_cast<std::size_t>(bad) + 1], 0.005));
+}
+
 // postprocess(known): the final re-check skips edges the caller already passed at its resolution
 // (the rrt lazy search's verified edges), and still checks every other edge.
 TEST(PathTools, PostprocessSkipsKnownEdgesInTheFinalCheck) {
