@@ -133,8 +133,10 @@ int validate_trajectory(const ValidateTrajectoryArgs& args) {
             << " rad, fresh fcl, " << context.scene().obstacles().size() << " obstacles)\n";
   std::cout << "collision-free: " << (r.collision_free ? "yes" : "NO") << "\n";
   std::cout << "min clearance: "
-            << (std::isfinite(r.min_clearance_m) ? fmt(r.min_clearance_m) + " m"
-                                                 : "none (nothing to hit)")
+            << (std::isfinite(r.min_clearance_m)
+                    ? fmt(r.min_clearance_m) + " m at t = " + fmt(r.min_clearance_t_s) + " s (" +
+                          r.min_clearance_between + ")"
+                    : "none (nothing to hit)")
             << " (every " << vo.clearance_stride << " samples)\n";
   std::cout << "within limits: " << (r.within_limits ? "yes" : "NO") << " (max relative violation "
             << fmt(r.max_limit_violation) << ")\n";

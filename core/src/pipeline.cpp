@@ -563,7 +563,11 @@ RunOutcome run_pipeline(const ConfigNode& config, const RunOptions& options) {
         if (report.first_violation.empty()) report.first_violation = r.first_violation;
         report.collision_free = report.collision_free && r.collision_free;
         report.within_limits = report.within_limits && r.within_limits;
-        report.min_clearance_m = std::min(report.min_clearance_m, r.min_clearance_m);
+        if (r.min_clearance_m < report.min_clearance_m) {
+          report.min_clearance_m = r.min_clearance_m;
+          report.min_clearance_t_s = r.min_clearance_t_s;
+          report.min_clearance_between = r.min_clearance_between;
+        }
         report.max_limit_violation = std::max(report.max_limit_violation, r.max_limit_violation);
         report.configurations_checked += r.configurations_checked;
       }
@@ -577,6 +581,10 @@ RunOutcome run_pipeline(const ConfigNode& config, const RunOptions& options) {
     m["collision_free"] = report.collision_free;
     m["max_limit_violation"] = report.max_limit_violation;
     m["min_clearance_m"] = json_number(report.min_clearance_m);
+    if (std::isfinite(report.min_clearance_m)) {  // where: a task's own endpoint, or the path
+      m["min_clearance_t_s"] = report.min_clearance_t_s;
+      m["min_clearance_between"] = report.min_clearance_between;
+    }
 
     if (status == ControlStatus::kFailed)
       return finish(false,

@@ -79,14 +79,26 @@ ValidationReport validate_trajectory(const Trajectory& trajectory, const JointLi
                               checker.body_name(d.body_a) + " and " + checker.body_name(d.body_b) +
                               ", distance " + std::to_string(d.distance_m) + " m)";
         }
-        r.min_clearance_m = std::min(r.min_clearance_m, 0.0);
+        if (r.min_clearance_m > 0.0) {
+          const DistanceResult d = checker.distance(q);
+          r.min_clearance_m = 0.0;
+          r.min_clearance_t_s = *r.first_collision_t_s;
+          r.min_clearance_between =
+              checker.body_name(d.body_a) + " and " + checker.body_name(d.body_b);
+        }
       }
     }
     if (options.compute_clearance &&
         (k % static_cast<std::size_t>(std::max(1, options.clearance_stride)) == 0 ||
          k + 1 == trajectory.size())) {
       move_to(s.t_s);
-      r.min_clearance_m = std::min(r.min_clearance_m, checker.distance(s.q).distance_m);
+      const DistanceResult d = checker.distance(s.q);
+      if (d.distance_m < r.min_clearance_m) {
+        r.min_clearance_m = d.distance_m;
+        r.min_clearance_t_s = s.t_s;
+        r.min_clearance_between =
+            checker.body_name(d.body_a) + " and " + checker.body_name(d.body_b);
+      }
     }
   }
   return r;

@@ -26,7 +26,11 @@ struct ValidationOptions {
 struct ValidationReport {
   bool collision_free = true;
   bool within_limits = true;
-  double min_clearance_m = 0.0;      ///< +inf when nothing can be hit (no obstacles, no pairs)
+  double min_clearance_m = 0.0;  ///< +inf when nothing can be hit (no obstacles, no pairs)
+  /// Where min_clearance_m was found: the sample time [s] and the two bodies
+  /// ("panda_link7 and obstacle:box1", CollisionChecker::body_name; empty when nothing was hit).
+  double min_clearance_t_s = 0.0;
+  std::string min_clearance_between;
   double max_limit_violation = 0.0;  ///< relative (0 = within)
   std::optional<double> first_collision_t_s;
   std::optional<double> first_limit_violation_t_s;
