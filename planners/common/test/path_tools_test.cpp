@@ -193,6 +193,13 @@ TEST(PathTools, PostprocessWithAnExpiredBudgetStillRunsTheFinalCheck) {
 namespace recede::planners {
 namespace {
 
+// A zigzag of n + 1 waypoints beside the wall of testing::wall_scene(), every edge collision-free.
+Path zigzag(int n) {
+  Path p;
+  for (int i = 0; i <= n; ++i) p.push_back(q({-1.5 - 0.1 * (i % 2), 2.5 - 0.3 * i, 0}));
+  return p;
+}
+
 // path_valid's verdict is exactly "every edge passes motion_valid", whatever order it checks in,
 // and the edge it reports fails motion_valid.
 TEST(PathTools, PathValidCoarseToFineKeepsTheMotionValidVerdict) {
@@ -230,8 +237,7 @@ TEST(PathTools, PathValidFindsALateBadEdgeEarly) {
   const RobotModel robot = testing::planar_arm();
   const Scene scene = testing::wall_scene();
   auto checker = testing::make_checker(robot, scene);
-  Path p;
-  for (int i = 0; i <= 8; ++i) p.push_back(q({-1.5 - 0.1 * (i % 2), 2.5 - 0.3 * i, 0}));
+  Path p = zigzag(8);
   p.push_back(q({-1.5, 0, 0}));
   p.push_back(q({1.5, 0, 0}));  // through the wall (the extended arm sweeps x in [0.7, 1.0])
   ASSERT_FALSE(checker->motion_valid(p[p.size() - 2], p.back(), 0.005));
@@ -253,8 +259,7 @@ TEST(PathTools, PathValidSkipsVerifiedEdgesOnly) {
   const RobotModel robot = testing::planar_arm();
   const Scene scene = testing::wall_scene();
   auto checker = testing::make_checker(robot, scene);
-  Path p;
-  for (int i = 0; i <= 4; ++i) p.push_back(q({-1.5 - 0.1 * (i % 2), 2.5 - 0.3 * i, 0}));
+  Path p = zigzag(4);
   for (std::size_t i = 1; i < p.size(); ++i)
     ASSERT_TRUE(checker->motion_valid(p[i - 1], p[i], 0.005)) << i;
   VerifiedEdges all;
@@ -283,8 +288,7 @@ TEST(PathTools, PathValidPrecheckedEdgesAreStillCheckedFinely) {
   const RobotModel robot = testing::planar_arm();
   const Scene scene = testing::wall_scene();
   auto checker = testing::make_checker(robot, scene);
-  Path p;
-  for (int i = 0; i <= 4; ++i) p.push_back(q({-1.5 - 0.1 * (i % 2), 2.5 - 0.3 * i, 0}));
+  Path p = zigzag(4);
   VerifiedEdges pre;
   for (std::size_t i = 1; i < p.size(); ++i) pre.add(p[i - 1], p[i]);
   std::uint64_t before = checker->checks();
@@ -312,8 +316,7 @@ TEST(PathTools, PostprocessSkipsKnownEdgesInTheFinalCheck) {
   const RobotModel robot = testing::planar_arm();
   const Scene scene = testing::wall_scene();
   auto checker = testing::make_checker(robot, scene);
-  Path p;
-  for (int i = 0; i <= 4; ++i) p.push_back(q({-1.5 - 0.1 * (i % 2), 2.5 - 0.3 * i, 0}));
+  Path p = zigzag(4);
   PostProcessOptions only_check;  // no optional steps: the path stays, only the re-check runs
   only_check.shortcut_iterations = 0;
   only_check.simplify = false;
