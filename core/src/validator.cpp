@@ -42,6 +42,9 @@ ValidationReport validate_trajectory(const Trajectory& trajectory, const JointLi
   ValidationReport r;
   r.min_clearance_m = std::numeric_limits<double>::infinity();
   const bool moving = options.scene != nullptr && options.scene->dynamic();
+  auto between = [&](const DistanceResult& d) {
+    return checker.body_name(d.body_a) + " and " + checker.body_name(d.body_b);
+  };
   auto move_to = [&](double t) {
     if (moving) checker.set_obstacle_poses(options.scene->poses_at(t));
   };
@@ -69,22 +72,19 @@ ValidationReport validate_trajectory(const Trajectory& trajectory, const JointLi
       move_to(s.t_s + a * (k + 1 < trajectory.size() ? trajectory[k + 1].t_s - s.t_s : 0.0));
       ++r.configurations_checked;
       if (checker.in_collision(q)) {
-        if (r.collision_free) {
+        if (r.collision_free) {  // the first collision: it is also where the clearance is 0
           r.collision_free = false;
           const double t =
               s.t_s + a * (k + 1 < trajectory.size() ? trajectory[k + 1].t_s - s.t_s : 0.0);
           r.first_collision_t_s = t;
           const DistanceResult d = checker.distance(q);
-          r.first_violation = "collision at t=" + std::to_string(t) + " s (" +
-                              checker.body_name(d.body_a) + " and " + checker.body_name(d.body_b) +
+          r.first_violation = "collision at t=" + std::to_string(t) + " s (" + between(d) +
                               ", distance " + std::to_string(d.distance_m) + " m)";
-        }
-        if (r.min_clearance_m > 0.0) {
-          const DistanceResult d = checker.distance(q);
-          r.min_clearance_m = 0.0;
-          r.min_clearance_t_s = *r.first_collision_t_s;
-          r.min_clearance_between =
-              checker.body_name(d.body_a) + " and " + checker.body_name(d.body_b);
+          if (r.min_clearance_m > 0.0) {
+            r.min_clearance_m = 0.0;
+            r.min_clearance_t_s = t;
+            r.min_clearance_between = between(d);
+          }
         }
       }
     }
@@ -96,8 +96,7 @@ ValidationReport validate_trajectory(const Trajectory& trajectory, const JointLi
       if (d.distance_m < r.min_clearance_m) {
         r.min_clearance_m = d.distance_m;
         r.min_clearance_t_s = s.t_s;
-        r.min_clearance_between =
-            checker.body_name(d.body_a) + " and " + checker.body_name(d.body_b);
+        r.min_clearance_between = between(d);
       }
     }
   }

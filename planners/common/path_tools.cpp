@@ -197,18 +197,19 @@ bool path_valid(const Path& path, CollisionChecker& checker, double resolution_r
   };
   if (path.empty()) return true;
   const std::size_t n = path.size();
-  // Edges this checker already passed at exactly this resolution (the same samples, so the same
-  // verdict): nothing to re-check, endpoints included.
-  // 2: known (skip entirely), 1: prechecked (only step 3), 0: unknown.
-  std::vector<char> known(n > 1 ? n - 1 : 0, 0);
+  // kKnown: this checker already passed the edge at exactly this resolution (the same samples, so
+  // the same verdict): nothing to re-check, endpoints included. kPrechecked: passed at a coarser
+  // resolution: only step 3 runs for it.
+  enum : char { kUnknown, kPrechecked, kKnown };
+  std::vector<char> known(n > 1 ? n - 1 : 0, kUnknown);
   for (std::size_t e = 0; e + 1 < n; ++e) {
     if (verified != nullptr && verified->contains(path[e], path[e + 1]))
-      known[e] = 2;
+      known[e] = kKnown;
     else if (prechecked != nullptr && prechecked->contains(path[e], path[e + 1]))
-      known[e] = 1;
+      known[e] = kPrechecked;
   }
   auto waypoint_known = [&](std::size_t i) {  // an endpoint of a known or prechecked edge
-    return (i > 0 && known[i - 1] != 0) || (i + 1 < n && known[i] != 0);
+    return (i > 0 && known[i - 1] != kUnknown) || (i + 1 < n && known[i] != kUnknown);
   };
   // 1. Every waypoint (an edge's endpoints are part of its motion check).
   for (std::size_t i = 0; i < n; ++i)
@@ -220,7 +221,7 @@ bool path_valid(const Path& path, CollisionChecker& checker, double resolution_r
   // heuristic for failing early: the verdict is step 3's.
   constexpr double kCoarseFactor = 8.0;
   for (std::size_t e = 0; e + 1 < n; ++e) {
-    if (known[e] != 0) continue;
+    if (known[e] != kUnknown) continue;
     const double span = (path[e + 1] - path[e]).cwiseAbs().maxCoeff();
     if (span > kCoarseFactor * resolution_rad &&
         !checker.motion_valid(path[e], path[e + 1], kCoarseFactor * resolution_rad))
@@ -228,7 +229,7 @@ bool path_valid(const Path& path, CollisionChecker& checker, double resolution_r
   }
   // 3. The verdict: the backend's own motion check of every edge at the full resolution.
   for (std::size_t i = 1; i < n; ++i)
-    if (known[i - 1] != 2 && !checker.motion_valid(path[i - 1], path[i], resolution_rad))
+    if (known[i - 1] != kKnown && !checker.motion_valid(path[i - 1], path[i], resolution_rad))
       return fail(i - 1);
   return true;
 }
