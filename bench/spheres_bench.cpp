@@ -97,7 +97,8 @@ void batch(benchmark::State& state, const recede::RobotModel& robot,
     i = (i + kBatch) & (kConfigs - 1);
   }
   per_config(state, kBatch);
-  state.SetLabel(std::string(kScenes[state.range(0)]) + (c.uses_avx2() ? " avx2" : " generic"));
+  state.SetLabel(std::string(kScenes[state.range(0)]) + (c.uses_avx2() ? " simd" : " generic") +
+                 " lanes " + std::to_string(c.lanes()));
 }
 void BM_spheres_batch(benchmark::State& state) { batch(state, reference_panda(), ref_model()); }
 void BM_spheres_project_batch(benchmark::State& state) {
@@ -124,7 +125,8 @@ struct Edges {
   std::vector<JointVector> q0, q1;
   int valid = 0;
 };
-Edges short_edges(const recede::RobotModel& robot, recede::collision::SpheresChecker& c) {
+Edges short_edges(const recede::RobotModel& robot, recede::collision::SpheresChecker& c,
+                  double mean_length_rad = 0.3) {
   std::mt19937_64 rng(99);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   Edges e;
@@ -133,7 +135,7 @@ Edges short_edges(const recede::RobotModel& robot, recede::collision::SpheresChe
     if (c.in_collision(q)) continue;
     JointVector d(robot.dof());
     for (int j = 0; j < robot.dof(); ++j) d[j] = u(rng);
-    const double len = 0.3 + 0.2 * u(rng);
+    const double len = mean_length_rad * (1.0 + 0.66 * u(rng));
     e.q0.push_back(q);
     e.q1.push_back(q + d * (len / d.norm()));
     e.valid += c.motion_valid(e.q0.back(), e.q1.back(), 0.005);
@@ -165,6 +167,40 @@ void BM_spheres_motion_samples(benchmark::State& state) { motion(state, false, 0
 void BM_spheres_motion_fine_certified(benchmark::State& state) { motion(state, true, 0.001, true); }
 void BM_spheres_motion_fine_batched(benchmark::State& state) { motion(state, true, 0.001, false); }
 void BM_spheres_motion_fine_samples(benchmark::State& state) { motion(state, false, 0.001, false); }
+
+// The float kernel's width on the planners' two motion checks, tight model T: the search's
+// 0.6 rad edges at 0.04 rad and the final re-check's 0.3 rad edges at 0.005 rad (certificates
+// on), 16 lanes (AVX-512, where the CPU has it) vs 8 (AVX2). Compare with
+// --benchmark_enable_random_interleaving=true (the VM's speed drifts between minutes).
+void motion_simd(benchmark::State& state, double length_rad, double resolution_rad,
+                 recede::collision::SpheresOptions::Simd simd) {
+  const auto robot = reference_panda();
+  recede::collision::SpheresOptions o;
+  o.model = std::string(RECEDE_SOURCE_DIR) +
+            "/collision/spheres/models/panda_reference_spheres_tight.yaml";
+  o.simd = simd;
+  recede::collision::SpheresChecker c(robot, scene(static_cast<int>(state.range(0))), o);
+  const Edges e = short_edges(robot, c, length_rad);
+  const std::size_t n = e.q0.size();
+  std::size_t i = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(c.motion_valid(e.q0[i], e.q1[i], resolution_rad));
+    i = i + 1 == n ? 0 : i + 1;
+  }
+  state.counters["per_edge"] = benchmark::Counter(
+      1, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.SetLabel(std::string(kScenes[state.range(0)]) + " lanes " + std::to_string(c.lanes()) +
+                 ", " + std::to_string(e.valid) + "/" + std::to_string(n) + " valid at 0.005");
+}
+using Simd = recede::collision::SpheresOptions::Simd;
+void BM_spheres_search_edge_avx2(benchmark::State& s) { motion_simd(s, 0.6, 0.04, Simd::kAvx2); }
+void BM_spheres_search_edge_auto(benchmark::State& s) { motion_simd(s, 0.6, 0.04, Simd::kAuto); }
+void BM_spheres_final_edge_avx2(benchmark::State& s) { motion_simd(s, 0.3, 0.005, Simd::kAvx2); }
+void BM_spheres_final_edge_auto(benchmark::State& s) { motion_simd(s, 0.3, 0.005, Simd::kAuto); }
+BENCHMARK(BM_spheres_search_edge_avx2)->DenseRange(0, 2);
+BENCHMARK(BM_spheres_search_edge_auto)->DenseRange(0, 2);
+BENCHMARK(BM_spheres_final_edge_avx2)->DenseRange(0, 2);
+BENCHMARK(BM_spheres_final_edge_auto)->DenseRange(0, 2);
 
 BENCHMARK(BM_spheres_motion_batched)->DenseRange(0, 2);
 BENCHMARK(BM_spheres_motion_samples)->DenseRange(0, 2);

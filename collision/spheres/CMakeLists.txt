@@ -8,13 +8,18 @@ target_include_directories(recede_spheres_model PUBLIC ${CMAKE_CURRENT_SOURCE_DI
 target_link_libraries(recede_spheres_model PUBLIC recede_core PRIVATE recede_mesh recede_warnings)
 set_target_properties(recede_spheres_model PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-# The kernel: plain arrays only; the AVX2 TU gets -mavx2 -mfma (runtime-checked, scalar/SSE2
-# fallback in the generic TU). No Eigen/FCL types in these files (DEPENDENCIES.md trap 4).
-add_library(recede_spheres_kernel STATIC src/sphere_kernel_generic.cpp src/sphere_kernel_avx2.cpp)
+# The kernel: plain arrays only; the AVX2 TU gets -mavx2 -mfma, the AVX-512 TU (16 lanes)
+# -mavx512f/dq/vl (both runtime-checked, scalar/SSE2 fallback in the generic TU). No Eigen/FCL types in these files (DEPENDENCIES.md trap 4).
+add_library(recede_spheres_kernel STATIC src/sphere_kernel_generic.cpp src/sphere_kernel_avx2.cpp
+  src/sphere_kernel_avx512.cpp)
 target_compile_options(recede_spheres_kernel PRIVATE -O3 -fno-math-errno -Wno-psabi)
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   set_source_files_properties(src/sphere_kernel_avx2.cpp PROPERTIES
     COMPILE_OPTIONS "-mavx2;-mfma;-ffp-contract=fast" COMPILE_DEFINITIONS RECEDE_SPHERES_AVX2)
+  # 16 lanes per block where the CPU has AVX-512 F/DQ/VL (checked at run time).
+  set_source_files_properties(src/sphere_kernel_avx512.cpp PROPERTIES
+    COMPILE_OPTIONS "-mavx2;-mfma;-mavx512f;-mavx512dq;-mavx512vl;-ffp-contract=fast"
+    COMPILE_DEFINITIONS RECEDE_SPHERES_AVX512)
 endif()
 target_link_libraries(recede_spheres_kernel PRIVATE recede_warnings)
 set_target_properties(recede_spheres_kernel PROPERTIES POSITION_INDEPENDENT_CODE ON)

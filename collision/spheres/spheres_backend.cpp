@@ -33,6 +33,38 @@ struct Arrays {
 };
 }  // namespace
 
+namespace {
+enum class Isa { kPortable, kAvx2, kAvx512 };
+// motion_valid: checks with fewer samples run 8-lane blocks only (see there).
+constexpr long kWideMinSamples = 32;
+// The float kernel of an ISA (data: the model's, or a copy with inflated radii).
+void check_batch(Isa isa, const kernel::ModelData<float>& data, const double* const* qs, int count,
+                 bool* out) {
+  switch (isa) {
+    case Isa::kAvx512:
+      return kernel::check_batch_avx512(data, qs, count, out);
+    case Isa::kAvx2:
+      return kernel::check_batch_avx2(data, qs, count, out);
+    case Isa::kPortable:
+      break;
+  }
+  kernel::check_batch_generic(data, qs, count, out);
+}
+// One block of exactly lanes(isa) configurations with the any-lane exit (see kernel::).
+unsigned check_block_any(Isa isa, const kernel::ModelData<float>& data, const double* const* qs,
+                         unsigned* sure) {
+  switch (isa) {
+    case Isa::kAvx512:
+      return kernel::check_block_any_avx512(data, qs, sure);
+    case Isa::kAvx2:
+      return kernel::check_block_any_avx2(data, qs, sure);
+    case Isa::kPortable:
+      break;
+  }
+  return kernel::check_block_any_generic(data, qs, sure);
+}
+}  // namespace
+
 struct SpheresChecker::Model {
   RobotModel robot;
   int dof = 0;
@@ -52,7 +84,8 @@ struct SpheresChecker::Model {
   Arrays<float> f;
   kernel::ModelData<double> md;
   kernel::ModelData<float> mf;
-  bool avx2 = false;
+  Isa isa = Isa::kPortable;
+  int lanes = kernel::kLanes;  // configurations per float block (kWideLanes with kAvx512)
   bool batched_motion = true;
   bool certify = true;        // interval certificates in motion_valid (no prismatic joint)
   std::vector<double> lever;  // per link: see the constructor (0 for non-moving links)
@@ -967,7 +1000,11 @@ SpheresChecker::SpheresChecker(const RobotModel& robot, const Scene& scene,
   };
   m->md.static_hit = static_hit(m->d.ksphere);
   m->mf.static_hit = static_hit(m->f.ksphere);
-  m->avx2 = !options.portable_kernel && kernel::avx2_available();
+  if (!options.portable_kernel && kernel::avx2_available()) m->isa = Isa::kAvx2;
+  if (!options.portable_kernel && options.simd == SpheresOptions::Simd::kAuto &&
+      kernel::avx512_available())
+    m->isa = Isa::kAvx512;
+  m->lanes = m->isa == Isa::kAvx512 ? kernel::kWideLanes : kernel::kLanes;
   pair_inflate_.assign(m->pair_frames.size(), 0.0f);
   m->batched_motion = options.batched_motion;
   m->certify = options.interval_certificates &&
@@ -995,10 +1032,7 @@ void SpheresChecker::in_collision_batch(const JointVector* qs, int count, bool* 
       ptr[i] = qs[base + i].data();
       count_check();
     }
-    if (model_->avx2)
-      kernel::check_batch_avx2(model_->mf, ptr, n, out + base);
-    else
-      kernel::check_batch_generic(model_->mf, ptr, n, out + base);
+    check_batch(model_->isa, model_->mf, ptr, n, out + base);
   }
 }
 
@@ -1053,7 +1087,14 @@ bool SpheresChecker::motion_valid(const JointVector& q0, const JointVector& q1,
   if (!std::isfinite(span) || span / resolution_rad > 1e9)
     return motion_valid_discrete(*this, q0, q1, resolution_rad);
   const auto segments = static_cast<long>(std::ceil(span / resolution_rad));
-  constexpr int W = kernel::kLanes;
+  // Block width: 16 lanes (AVX-512) only for checks of at least kWideMinSamples samples, and
+  // then not for the first exact block (the coarse samples of a blocked edge are usually
+  // decided there, and an 8-lane block is cheaper); short checks (the search's edges, mostly
+  // blocked) stay on 8 lanes, where the wider block measured slower.
+  const bool wide_blocks = m.lanes > kernel::kLanes && segments + 1 >= kWideMinSamples;
+  const int wide_lanes = wide_blocks ? m.lanes : kernel::kLanes;
+  const Isa narrow_isa = m.isa == Isa::kAvx512 ? Isa::kAvx2 : m.isa;
+  int W = kernel::kLanes;
   const int dof = m.dof;
   // Sample i of the contract, exactly as motion_valid_discrete computes it (q1 - q0 once, in
   // local arrays the compiler knows do not alias the sample buffers: the same bits).
@@ -1070,8 +1111,8 @@ bool SpheresChecker::motion_valid(const JointVector& q0, const JointVector& q1,
       for (int j = 0; j < dof; ++j) q[j] = from[j] + delta[j] * t;
     }
   };
-  double buf[W][kMaxDof];
-  const double* lane[W];
+  double buf[kernel::kMaxLanes][kMaxDof];
+  const double* lane[kernel::kMaxLanes];
   int count = 0;
   // One block of exact samples: the float kernel with the any-lane exit; a lane it finds in
   // collision by more than the float slack (sure bits) decides the block, else a flagged block is
@@ -1081,13 +1122,15 @@ bool SpheresChecker::motion_valid(const JointVector& q0, const JointVector& q1,
     for (int l = count; l < W; ++l) lane[l] = lane[count - 1];
     for (int l = 0; l < count; ++l) count_check();
     unsigned sure = 0;
-    const unsigned bits = m.avx2 ? kernel::check_block_any_avx2(m.mf, lane, &sure)
-                                 : kernel::check_block_any_generic(m.mf, lane, &sure);
+    const unsigned bits =
+        check_block_any(W == kernel::kLanes ? narrow_isa : m.isa, m.mf, lane, &sure);
+    const int width = W;
+    W = wide_lanes;
     count = 0;
     if (bits == 0) return false;
     if (sure != 0) return true;  // beyond the float slack: check_one would say the same
     for (int pass = 0; pass < 2; ++pass)
-      for (int l = 0; l < W; ++l)
+      for (int l = 0; l < width; ++l)
         if ((((bits >> l) & 1u) != 0) == (pass == 0) && kernel::check_one(m.md, lane[l]))
           return true;
     return false;
@@ -1133,19 +1176,16 @@ bool SpheresChecker::motion_valid(const JointVector& q0, const JointVector& q1,
     wide.pair_inflate = pair_inflate_.data();
     const long w = 2 * h + 1;
     const long intervals = segments / w + 1;  // interval k: samples k w .. min(k w + 2h, n)
-    double cbuf[W][kMaxDof];
-    const double* clane[W];
-    long ck[W];
-    bool free_lane[W];
+    double cbuf[kernel::kMaxLanes][kMaxDof];
+    const double* clane[kernel::kMaxLanes];
+    long ck[kernel::kMaxLanes];
+    bool free_lane[kernel::kMaxLanes];
     int cn = 0;
     auto certify_block = [&]() {  // true: a sample is in collision
-      for (int l = cn; l < W; ++l) clane[l] = clane[cn - 1];
+      for (int l = cn; l < wide_lanes; ++l) clane[l] = clane[cn - 1];
       for (int l = 0; l < cn; ++l) count_check();
-      bool hit_lane[W];
-      if (m.avx2)
-        kernel::check_batch_avx2(wide, clane, W, hit_lane);
-      else
-        kernel::check_batch_generic(wide, clane, W, hit_lane);
+      bool hit_lane[kernel::kMaxLanes];
+      check_batch(wide_blocks ? m.isa : narrow_isa, wide, clane, wide_lanes, hit_lane);
       for (int l = 0; l < cn; ++l) free_lane[l] = !hit_lane[l];
       const int n = cn;
       cn = 0;
@@ -1164,7 +1204,7 @@ bool SpheresChecker::motion_valid(const JointVector& q0, const JointVector& q1,
       sample((lo + hi) / 2, cbuf[cn]);
       clane[cn] = cbuf[cn];
       ck[cn] = k;
-      if (++cn == W && certify_block()) return false;
+      if (++cn == wide_lanes && certify_block()) return false;
     }
     if (cn > 0 && certify_block()) return false;
     return count == 0 || !block_hits();
@@ -1241,6 +1281,7 @@ int SpheresChecker::num_obstacle_primitives() const {
   return static_cast<int>(model_->sph_obs.size() + model_->box_obs.size() + model_->cyl_obs.size() +
                           model_->cap_obs.size());
 }
-bool SpheresChecker::uses_avx2() const { return model_->avx2; }
+bool SpheresChecker::uses_avx2() const { return model_->isa != Isa::kPortable; }
+int SpheresChecker::lanes() const { return model_->lanes; }
 
 }  // namespace recede::collision

@@ -39,6 +39,11 @@ struct SpheresOptions {
   std::vector<std::pair<std::string, std::string>> extra_allowed_pairs;
   /// Use the portable batch kernel even where the CPU has AVX2+FMA (tests compare the two).
   bool portable_kernel = false;
+  /// Which float kernel: kAuto = the widest this CPU runs (AVX-512: 16 lanes, else AVX2: 8, else
+  /// portable: 8); kAvx2 caps it at AVX2 (tests and comparisons). portable_kernel overrides both.
+  /// Every choice gives the same verdicts.
+  enum class Simd { kAuto, kAvx2 };
+  Simd simd = Simd::kAuto;
   /// motion_valid through the batched kernel (false: the core's sample-by-sample default, for
   /// comparisons; the verdicts are identical).
   bool batched_motion = true;
@@ -83,13 +88,13 @@ class SpheresChecker final : public CollisionChecker {
 
   /// Double precision, exact primitive tests (the radii as given plus padding_m).
   bool in_collision(const JointVector& q) override;
-  /// Blocks of 8 configurations in single precision (AVX2 when the CPU has it, else the portable
-  /// build). Conservative w.r.t. in_collision: radii are inflated by kFloatSlack_m to absorb
+  /// Blocks of 16 (AVX-512) or 8 (AVX2, else the portable build) configurations in single
+  /// precision. Conservative w.r.t. in_collision: radii are inflated by kFloatSlack_m to absorb
   /// rounding. out[i] = qs[i] in collision. Precondition: every qs[i].size() == dof.
   void in_collision_batch(const JointVector* qs, int count, bool* out);
   /// The CollisionChecker contract (every sample q0 + (q1 - q0) i / n, i = 0..n, n =
   /// ceil(max_j |q1_j - q0_j| / resolution_rad), the same samples as motion_valid_discrete),
-  /// batched: the samples go kLanes per block in bisection order (endpoints, midpoint, quarters,
+  /// batched: the samples go lanes() per block in bisection order (endpoints, midpoint, quarters,
   /// ...) through the float kernel, which stops at the first colliding lane; a flagged block is
   /// confirmed sample by sample in double. So the verdict equals that of in_collision on every
   /// sample. Throws std::invalid_argument for resolution_rad <= 0.
@@ -104,7 +109,9 @@ class SpheresChecker final : public CollisionChecker {
   int num_spheres() const;
   int num_self_pairs() const;
   int num_obstacle_primitives() const;
-  bool uses_avx2() const;
+  bool uses_avx2() const;  ///< the AVX2 or the AVX-512 kernel
+  /// Configurations per float kernel block: 16 with the AVX-512 kernel, else 8.
+  int lanes() const;
 
   /// Added to every radius in the single-precision batch kernel [m].
   static constexpr double kFloatSlack_m = 5e-5;

@@ -18,8 +18,12 @@ recede::ParamSchema schema() {
            "comma-separated LINK_A:LINK_B pairs not checked for self-collision (a relaxation "
            "for covering models fatter than the SRDF assumed)");
   s.boolean("batched_motion", true,
-            "motion checks 8 samples per kernel call (false: one double check per sample, the "
-            "same verdicts; for comparisons)");
+            "motion checks 16 (AVX-512) or 8 samples per kernel call (false: one double check per "
+            "sample, the same verdicts; for comparisons)");
+  s.choice("simd", "auto", {"auto", "avx2", "portable"},
+           "float kernel: auto = the widest this CPU runs (AVX-512 16 lanes, AVX2 8, else "
+           "portable), avx2 = at most AVX2, portable = baseline ISA (same verdicts; for "
+           "comparisons)");
   s.boolean("interval_certificates", true,
             "motion checks certify runs of fine samples at once with inflated spheres (false: "
             "every sample through the kernel; the same verdicts; for comparisons)");
@@ -43,6 +47,10 @@ std::unique_ptr<recede::PluginObject> create(const recede::Params& p, recede::Co
   o.allow_missing_links = p.get_bool("allow_missing_links");
   o.batched_motion = p.get_bool("batched_motion");
   o.interval_certificates = p.get_bool("interval_certificates");
+  const std::string& simd = p.get_string("simd");
+  o.simd = simd == "avx2" ? recede::collision::SpheresOptions::Simd::kAvx2
+                          : recede::collision::SpheresOptions::Simd::kAuto;
+  o.portable_kernel = simd == "portable";
   o.mesh_voxel_m = p.get_real("mesh_voxel_m");
   o.mesh_slab_m = p.get_real("mesh_slab_m");
   o.cluster_spheres = static_cast<int>(p.get_int("cluster_spheres"));

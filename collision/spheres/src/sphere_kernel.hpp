@@ -10,7 +10,9 @@ namespace recede::collision::kernel {
 
 inline constexpr int kMaxLinks = 64;
 inline constexpr int kMaxSpheres = 512;
-inline constexpr int kLanes = 8;  ///< configurations per block in the batched kernel
+inline constexpr int kLanes = 8;       ///< configurations per block in the AVX2 / portable kernel
+inline constexpr int kWideLanes = 16;  ///< configurations per block in the AVX-512 kernel
+inline constexpr int kMaxLanes = 16;
 inline constexpr int kMaxTables = 16;
 inline constexpr int kMaxClustersPerLink = 64;
 inline constexpr int kNearKinds =
@@ -114,7 +116,15 @@ unsigned check_block_any_generic(const ModelData<float>& m, const double* const*
                                  unsigned* sure_bits = nullptr) noexcept;
 unsigned check_block_any_avx2(const ModelData<float>& m, const double* const* qs,
                               unsigned* sure_bits = nullptr) noexcept;
+/// The AVX-512 builds of the two batched entry points: blocks of kWideLanes configurations
+/// (check_block_any_avx512 reads exactly kWideLanes pointers), otherwise the same contract.
+void check_batch_avx512(const ModelData<float>& m, const double* const* qs, int count,
+                        bool* out) noexcept;
+unsigned check_block_any_avx512(const ModelData<float>& m, const double* const* qs,
+                                unsigned* sure_bits = nullptr) noexcept;
 /// True when this CPU runs the AVX2+FMA kernel (and it was compiled in).
 bool avx2_available() noexcept;
+/// True when this CPU runs the AVX-512 (F, DQ, VL) kernel (and it was compiled in).
+bool avx512_available() noexcept;
 
 }  // namespace recede::collision::kernel

@@ -17,8 +17,15 @@
 namespace recede::collision::kernel {
 namespace {
 
-typedef float F8 __attribute__((vector_size(32)));
-typedef std::int32_t I8 __attribute__((vector_size(32)));
+// The float block width: 8 (AVX2 / SSE2 TUs) or 16 (the AVX-512 TU defines it before including).
+#ifndef RECEDE_KERNEL_LANES
+#define RECEDE_KERNEL_LANES 8
+#endif
+inline constexpr int kBlock = RECEDE_KERNEL_LANES;
+static_assert(kBlock == 8 || kBlock == 16, "the float kernel runs 8 or 16 lanes");
+static_assert(kBlock <= kMaxLanes);
+typedef float F8 __attribute__((vector_size(4 * kBlock)));
+typedef std::int32_t I8 __attribute__((vector_size(4 * kBlock)));
 
 template <class T>
 struct Lanes;
@@ -44,41 +51,51 @@ struct Lanes<double> {  // one configuration, double precision
   static void sincos(V x, V& s, V& c) { s = std::sin(x), c = std::cos(x); }
 };
 template <>
-struct Lanes<float> {  // kLanes configurations, single precision
+struct Lanes<float> {  // kBlock configurations, single precision
   using V = F8;
   using M = I8;
-  static constexpr int kWidth = 8;
+  static constexpr int kWidth = kBlock;
   static V splat(float x) { return V{} + x; }
   static M le(V a, V b) { return a <= b; }
   static V sel(M m, V a, V b) { return m ? a : b; }
   static M andnot(M a, M b) { return a & ~b; }  // a and not b
   static M from_bits(unsigned bits) {
     M r;
-    for (int l = 0; l < 8; ++l) r[l] = ((bits >> l) & 1u) != 0 ? -1 : 0;
+    for (int l = 0; l < kWidth; ++l) r[l] = ((bits >> l) & 1u) != 0 ? -1 : 0;
     return r;
   }
   static M none() { return M{}; }
   static M every() { return M{} - 1; }
   static bool any(M m) {
-#if defined(__AVX__)
+#if RECEDE_KERNEL_LANES == 16
+    const __m512i x = reinterpret_cast<__m512i>(m);
+    return _mm512_test_epi32_mask(x, x) != 0;
+#elif defined(__AVX__)
     return _mm256_movemask_ps(reinterpret_cast<__m256>(m)) != 0;
 #else
     std::int32_t a = 0;
-    for (int l = 0; l < 8; ++l) a |= m[l];
+    for (int l = 0; l < kWidth; ++l) a |= m[l];
     return a != 0;
 #endif
   }
   static bool all(M m) {
-#if defined(__AVX__)
+#if RECEDE_KERNEL_LANES == 16
+    const __m512i x = reinterpret_cast<__m512i>(m);
+    return _mm512_test_epi32_mask(x, x) == 0xFFFF;
+#elif defined(__AVX__)
     return _mm256_movemask_ps(reinterpret_cast<__m256>(m)) == 0xFF;
 #else
     std::int32_t a = -1;
-    for (int l = 0; l < 8; ++l) a &= m[l];
+    for (int l = 0; l < kWidth; ++l) a &= m[l];
     return a != 0;
 #endif
   }
   static V max0(V a) {
-#if defined(__AVX__)
+#if RECEDE_KERNEL_LANES == 16
+    // The maskz forms: GCC 12 warns on the plain ones' _mm512_undefined_ps (a false positive).
+    return reinterpret_cast<V>(
+        _mm512_maskz_max_ps(0xFFFF, reinterpret_cast<__m512>(a), _mm512_setzero_ps()));
+#elif defined(__AVX__)
     return reinterpret_cast<V>(_mm256_max_ps(reinterpret_cast<__m256>(a), _mm256_setzero_ps()));
 #else
     return a > 0.0f ? a : V{};
@@ -88,7 +105,9 @@ struct Lanes<float> {  // kLanes configurations, single precision
     return reinterpret_cast<V>(reinterpret_cast<I8>(a) & 0x7fffffff);
   }
   static V sqrt(V a) {
-#if defined(__AVX__)
+#if RECEDE_KERNEL_LANES == 16
+    return reinterpret_cast<V>(_mm512_maskz_sqrt_ps(0xFFFF, reinterpret_cast<__m512>(a)));
+#elif defined(__AVX__)
     return reinterpret_cast<V>(_mm256_sqrt_ps(reinterpret_cast<__m256>(a)));
 #elif defined(__SSE2__)
     const __m128 lo = _mm_sqrt_ps(_mm_set_ps(a[3], a[2], a[1], a[0]));
@@ -107,15 +126,33 @@ struct Lanes<float> {  // kLanes configurations, single precision
   }
   static V load_q(const double* const* qs, int dof) {
     V v;
-    for (int l = 0; l < 8; ++l) v[l] = static_cast<float>(qs[l][dof]);
+    for (int l = 0; l < kWidth; ++l) v[l] = static_cast<float>(qs[l][dof]);
     return v;
   }
   // Every dof of 8 configurations at once (out[d][lane]); false if dof > 8 (use load_q).
   static bool load_all_q(const double* const* qs, int dof, V* out) {
 #if defined(__AVX2__)
     if (dof > 8 || dof < 5) return false;
-    // Row l = q[l][0..7] as floats (the tail beyond dof masked, never read), then an 8x8
-    // transpose.
+    __m256 c[8];
+    transpose8(qs, dof, c);
+#if RECEDE_KERNEL_LANES == 16
+    __m256 c_hi[8];
+    transpose8(qs + 8, dof, c_hi);
+    for (int d = 0; d < dof; ++d)
+      out[d] = reinterpret_cast<V>(_mm512_insertf32x8(_mm512_castps256_ps512(c[d]), c_hi[d], 1));
+#else
+    for (int d = 0; d < dof; ++d) out[d] = reinterpret_cast<V>(c[d]);
+#endif
+    return true;
+#else
+    (void)qs, (void)dof, (void)out;
+    return false;
+#endif
+  }
+#if defined(__AVX2__)
+  // c[d][l] = q[l][d] for 8 configurations (5 <= dof <= 8): rows q[l][0..7] as floats (the tail
+  // beyond dof masked, never read), then an 8x8 transpose.
+  static void transpose8(const double* const* qs, int dof, __m256* c) {
     const __m256i tail =
         _mm256_setr_epi64x(dof > 4 ? -1 : 0, dof > 5 ? -1 : 0, dof > 6 ? -1 : 0, dof > 7 ? -1 : 0);
     __m256 r[8];
@@ -132,18 +169,12 @@ struct Lanes<float> {  // kLanes configurations, single precision
     const __m256 u2 = _mm256_shuffle_ps(t1, t3, 0x44), u3 = _mm256_shuffle_ps(t1, t3, 0xEE);
     const __m256 u4 = _mm256_shuffle_ps(t4, t6, 0x44), u5 = _mm256_shuffle_ps(t4, t6, 0xEE);
     const __m256 u6 = _mm256_shuffle_ps(t5, t7, 0x44), u7 = _mm256_shuffle_ps(t5, t7, 0xEE);
-    const __m256 c[8] = {
-        _mm256_permute2f128_ps(u0, u4, 0x20), _mm256_permute2f128_ps(u1, u5, 0x20),
-        _mm256_permute2f128_ps(u2, u6, 0x20), _mm256_permute2f128_ps(u3, u7, 0x20),
-        _mm256_permute2f128_ps(u0, u4, 0x31), _mm256_permute2f128_ps(u1, u5, 0x31),
-        _mm256_permute2f128_ps(u2, u6, 0x31), _mm256_permute2f128_ps(u3, u7, 0x31)};
-    for (int d = 0; d < dof; ++d) out[d] = reinterpret_cast<V>(c[d]);
-    return true;
-#else
-    (void)qs, (void)dof, (void)out;
-    return false;
-#endif
+    c[0] = _mm256_permute2f128_ps(u0, u4, 0x20), c[1] = _mm256_permute2f128_ps(u1, u5, 0x20);
+    c[2] = _mm256_permute2f128_ps(u2, u6, 0x20), c[3] = _mm256_permute2f128_ps(u3, u7, 0x20);
+    c[4] = _mm256_permute2f128_ps(u0, u4, 0x31), c[5] = _mm256_permute2f128_ps(u1, u5, 0x31);
+    c[6] = _mm256_permute2f128_ps(u2, u6, 0x31), c[7] = _mm256_permute2f128_ps(u3, u7, 0x31);
   }
+#endif
   // Cody-Waite reduction to [-pi/4, pi/4], Cephes minimax polynomials (|error| ~1e-7).
   __attribute__((always_inline)) static void sincos(V x, V& s, V& c) {
     const V y = x * 0.63661977236758134f;
@@ -557,15 +588,15 @@ Mt<T> run_block(const ModelData<T>& m, const double* const* qs, Mt<T>* sure_out 
 }
 
 inline void run_batch(const ModelData<float>& m, const double* const* qs, int count, bool* out) {
-  for (int base = 0; base < count; base += kLanes) {
-    const double* lane_q[kLanes];
-    for (int l = 0; l < kLanes; ++l) lane_q[l] = qs[base + l < count ? base + l : count - 1];
+  for (int base = 0; base < count; base += kBlock) {
+    const double* lane_q[kBlock];
+    for (int l = 0; l < kBlock; ++l) lane_q[l] = qs[base + l < count ? base + l : count - 1];
     const I8 hit = run_block<float>(m, lane_q);
-    for (int l = 0; l < kLanes && base + l < count; ++l) out[base + l] = hit[l] != 0;
+    for (int l = 0; l < kBlock && base + l < count; ++l) out[base + l] = hit[l] != 0;
   }
 }
 
-// One block of exactly kLanes configurations with the any-lane exit: bit l set = lane l flagged
+// One block of exactly kBlock configurations with the any-lane exit: bit l set = lane l flagged
 // (0 = every lane free; nonzero = at least one lane in collision, not necessarily all of them).
 // sure_bits (optional): the flagged lanes surely in collision.
 inline unsigned run_block_any(const ModelData<float>& m, const double* const* qs,
@@ -574,7 +605,7 @@ inline unsigned run_block_any(const ModelData<float>& m, const double* const* qs
   const I8 hit = sure_bits != nullptr ? run_block<float, true, true>(m, qs, &sure)
                                       : run_block<float, true>(m, qs);
   unsigned bits = 0, sbits = 0;
-  for (int l = 0; l < kLanes; ++l) {
+  for (int l = 0; l < kBlock; ++l) {
     bits |= static_cast<unsigned>(hit[l] != 0) << l;
     sbits |= static_cast<unsigned>(sure[l] != 0) << l;
   }

@@ -577,9 +577,15 @@ TEST(SpheresAgreement, SelfPairTablesAreExact) {
   SpheresOptions so;
   so.model = std::string(RECEDE_SPHERES_DIR) + "/models/panda_reference_spheres.yaml";
   SpheresChecker c(robot, Scene(), so);
+  SpheresOptions ao = so;
+  ao.simd = SpheresOptions::Simd::kAvx2;
+  SpheresChecker capped(robot, Scene(), ao);  // 8 lanes where c runs 16 (AVX-512 CPUs)
+  EXPECT_EQ(capped.lanes(), 8);
   so.portable_kernel = true;
   SpheresChecker portable(robot, Scene(), so);
   EXPECT_FALSE(portable.uses_avx2());
+  EXPECT_EQ(portable.lanes(), 8);
+  std::printf("[kernel] auto: %d lanes%s\n", c.lanes(), c.uses_avx2() ? " (SIMD)" : " (portable)");
   auto qs = random_configurations(robot, 2000, 11);
   std::mt19937_64 rng(5);
   for (std::size_t i = 0; i < qs.size(); i += 7) {  // some beyond the limits of joints 6 and 7
@@ -592,6 +598,9 @@ TEST(SpheresAgreement, SelfPairTablesAreExact) {
   std::vector<char> raw_portable(qs.size());
   bool* batch_portable = reinterpret_cast<bool*>(raw_portable.data());
   portable.in_collision_batch(qs.data(), static_cast<int>(qs.size()), batch_portable);
+  std::vector<char> raw_capped(qs.size());
+  bool* batch_capped = reinterpret_cast<bool*>(raw_capped.data());
+  capped.in_collision_batch(qs.data(), static_cast<int>(qs.size()), batch_capped);
   int hits = 0;
   for (std::size_t i = 0; i < qs.size(); ++i) {
     const bool hit = c.in_collision(qs[i]);
@@ -610,6 +619,9 @@ TEST(SpheresAgreement, SelfPairTablesAreExact) {
     if (batch_portable[i] && !hit) {
       EXPECT_LE(d, 2 * SpheresChecker::kFloatSlack_m + 1e-5);
     }
+    // The same float arithmetic per lane, whatever the block width.
+    EXPECT_EQ(batch_capped[i], batch[i])
+        << "8 vs " << c.lanes() << " lanes at " << qs[i].transpose();
   }
   EXPECT_GT(hits, 100);  // the sample does exercise self-collisions
   EXPECT_LT(hits, 1900);
@@ -664,11 +676,14 @@ TEST(SpheresMotion, BatchedEqualsSampleLoop) {
   so.model = std::string(RECEDE_SPHERES_DIR) + "/models/panda_reference_spheres.yaml";
   SpheresOptions po = so;
   po.portable_kernel = true;
+  SpheresOptions ao = so;
+  ao.simd = SpheresOptions::Simd::kAvx2;
   for (const std::string family :
        {"bookshelf_small", "cage", "table_pick", "box", "bookshelf_thin"}) {
     const Scene scene = mbm_scene(family, 1);
     SpheresChecker c(robot, scene, so);
     SpheresChecker portable(robot, scene, po);
+    SpheresChecker capped(robot, scene, ao);
     auto clone = c.clone();
     int invalid = 0;
     const auto edges = random_edges(robot, c, 1500, 17);
@@ -680,6 +695,7 @@ TEST(SpheresMotion, BatchedEqualsSampleLoop) {
           << family << " " << e.q0.transpose() << " -> " << e.q1.transpose() << " @ "
           << e.resolution_rad;
       EXPECT_EQ(portable.motion_valid(e.q0, e.q1, e.resolution_rad), ref) << family << " portable";
+      EXPECT_EQ(capped.motion_valid(e.q0, e.q1, e.resolution_rad), ref) << family << " 8 lanes";
       EXPECT_EQ(clone->motion_valid(e.q1, e.q0, e.resolution_rad),
                 motion_by_samples(c, e.q1, e.q0, e.resolution_rad))
           << family << " reversed";
@@ -757,9 +773,12 @@ TEST(SpheresMotion, IntervalCertificatesKeepVerdicts) {
   so.model = std::string(RECEDE_SPHERES_DIR) + "/models/panda_reference_spheres.yaml";
   SpheresOptions plain = so;
   plain.interval_certificates = false;
+  SpheresOptions capped = so;  // certificates on 8-lane blocks where c runs 16 (AVX-512)
+  capped.simd = SpheresOptions::Simd::kAvx2;
   for (const std::string family : {"bookshelf_small", "cage", "table_pick"}) {
     const Scene scene = mbm_scene(family, 1);
     SpheresChecker c(robot, scene, so);
+    SpheresChecker c8(robot, scene, capped);
     SpheresChecker p(robot, scene, plain);
     SpheresChecker probe(robot, scene, plain);
     int invalid = 0, near_contact = 0;
@@ -782,6 +801,7 @@ TEST(SpheresMotion, IntervalCertificatesKeepVerdicts) {
         invalid += !ref;
         EXPECT_EQ(c.motion_valid(e.q0, e.q1, res), ref)
             << family << " " << e.q0.transpose() << " -> " << e.q1.transpose() << " @ " << res;
+        EXPECT_EQ(c8.motion_valid(e.q0, e.q1, res), ref) << family << " 8 lanes @ " << res;
       }
     }
     std::printf(
