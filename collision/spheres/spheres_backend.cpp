@@ -451,7 +451,11 @@ void prim_aabb(int t, const double* p, Vec& lo, Vec& hi) {
 // from its centre with a Lipschitz bound: moving joint 1 by d moves a sphere centre of b by at
 // most (|p_J2| + |c|) d, joint 2 by at most |c| d (distances to the axes), so every gap in the
 // cell is within margin of the centre's. Free: every sphere pair's gap (float radii, the larger)
-// exceeds the margin; hit: some gap (double radii) is below -margin; else maybe.
+// exceeds the margin; hit: some gap (double radii) is below -margin; else maybe. The grid is
+// classified as a quadtree: a block whose centre decides it with the block's margin is filled
+// at once (the same argument over a larger box), so only the cells near the free/hit boundary
+// are classified one by one (~20x faster than every cell; the tables took most of a checker's
+// construction time).
 void SpheresChecker::build_pair_tables(Model& m, const RobotModel& robot,
                                        const std::vector<Pose>& X_fold) {
   constexpr double kStep_rad = 0.015;
@@ -499,9 +503,11 @@ void SpheresChecker::build_pair_tables(Model& m, const RobotModel& robot,
       int ib;         // index into cbs
       double hit2;    // surely overlapping when |ca - cb|^2 < hit2 (-1: never)
       double maybe2;  // possibly overlapping when |ca - cb|^2 <= maybe2
+      double r_hit, r_free;
     };
     std::vector<SP> sp;
     std::vector<Vec> cbs;
+    std::vector<double> lip_a, lip_b;  // per cb: its Lipschitz factors for joints 1 and 2
     const Pose& X2 = X_fold[static_cast<std::size_t>(fb)];
     for (int p = 0; p < static_cast<int>(m.pair_table.size()); ++p) {
       if (m.pair_table[static_cast<std::size_t>(p)] != static_cast<int>(t)) continue;
@@ -511,6 +517,8 @@ void SpheresChecker::build_pair_tables(Model& m, const RobotModel& robot,
         const auto ub = 4 * static_cast<std::size_t>(kb);
         const Vec cb(m.d.ksphere[ub], m.d.ksphere[ub + 1], m.d.ksphere[ub + 2]);
         cbs.push_back(cb);
+        lip_a.push_back(X2.p.norm() + cb.norm());
+        lip_b.push_back(cb.norm());
         const double lip = (X2.p.norm() + cb.norm()) * h1 + cb.norm() * h2 + 1e-7;
         for (int ka = m.sphere_begin[static_cast<std::size_t>(a)];
              ka < m.sphere_begin[static_cast<std::size_t>(a) + 1]; ++ka) {
@@ -518,11 +526,11 @@ void SpheresChecker::build_pair_tables(Model& m, const RobotModel& robot,
           SP x;
           x.ca = Vec(m.d.ksphere[ua], m.d.ksphere[ua + 1], m.d.ksphere[ua + 2]);
           x.ib = static_cast<int>(cbs.size()) - 1;
-          const double r_free = std::max(double(m.f.ksphere[ua + 3]), m.d.ksphere[ua + 3]) +
-                                std::max(double(m.f.ksphere[ub + 3]), m.d.ksphere[ub + 3]);
-          const double r_hit = m.d.ksphere[ua + 3] + m.d.ksphere[ub + 3];
-          x.hit2 = r_hit - lip > 0 ? (r_hit - lip) * (r_hit - lip) : -1.0;
-          x.maybe2 = (r_free + lip) * (r_free + lip);
+          x.r_free = std::max(double(m.f.ksphere[ua + 3]), m.d.ksphere[ua + 3]) +
+                     std::max(double(m.f.ksphere[ub + 3]), m.d.ksphere[ub + 3]);
+          x.r_hit = m.d.ksphere[ua + 3] + m.d.ksphere[ub + 3];
+          x.hit2 = x.r_hit - lip > 0 ? (x.r_hit - lip) * (x.r_hit - lip) : -1.0;
+          x.maybe2 = (x.r_free + lip) * (x.r_free + lip);
           sp.push_back(x);
         }
       }
@@ -530,30 +538,69 @@ void SpheresChecker::build_pair_tables(Model& m, const RobotModel& robot,
     const Pose& X1 = X_fold[static_cast<std::size_t>(j1)];
     const Vec ax1 = robot.links()[static_cast<std::size_t>(j1)].axis;
     const Vec ax2 = robot.links()[static_cast<std::size_t>(fb)].axis;
-    m.table_offset.push_back(static_cast<int>(m.table_cells.size()));
+    const auto offset = m.table_cells.size();
+    m.table_offset.push_back(static_cast<int>(offset));
+    m.table_cells.resize(offset + static_cast<std::size_t>(n1) * static_cast<std::size_t>(n2));
+    std::uint8_t* cells = m.table_cells.data() + offset;
     std::vector<Vec> xb(cbs.size());
-    for (int i1 = 0; i1 < n1; ++i1) {
-      const double q1 = lo1 + (i1 + 0.5) * s1;
+    // b's sphere centres in frame fa at (q1, q2): X1 Rot(ax1, q1) X2 Rot(ax2, q2).
+    auto place = [&](double q1, double q2) {
       const Eigen::Matrix3d R1 = X1.R * Eigen::AngleAxisd(q1, ax1).toRotationMatrix();
-      const Eigen::Matrix3d R12 = R1 * X2.R;
+      const Eigen::Matrix3d R = R1 * X2.R * Eigen::AngleAxisd(q2, ax2).toRotationMatrix();
       const Vec pfb = R1 * X2.p + X1.p;
-      for (int i2 = 0; i2 < n2; ++i2) {
-        const double q2 = lo2 + (i2 + 0.5) * s2;
-        // Frame fb in frame fa: X1 Rot(ax1, q1) X2 Rot(ax2, q2).
-        const Eigen::Matrix3d R = R12 * Eigen::AngleAxisd(q2, ax2).toRotationMatrix();
-        for (std::size_t k = 0; k < cbs.size(); ++k) xb[k] = R * cbs[k] + pfb;
-        std::uint8_t cell = kernel::kCellFree;
-        for (const SP& x : sp) {
-          const double d2 = (x.ca - xb[static_cast<std::size_t>(x.ib)]).squaredNorm();
-          if (d2 < x.hit2) {
-            cell = kernel::kCellHit;
-            break;
-          }
-          if (d2 <= x.maybe2) cell = kernel::kCellMaybe;
-        }
-        m.table_cells.push_back(cell);
+      for (std::size_t k = 0; k < cbs.size(); ++k) xb[k] = R * cbs[k] + pfb;
+    };
+    // One cell, from its centre (the thresholds above).
+    auto cell_state = [&](int i1, int i2) {
+      place(lo1 + (i1 + 0.5) * s1, lo2 + (i2 + 0.5) * s2);
+      std::uint8_t cell = kernel::kCellFree;
+      for (const SP& x : sp) {
+        const double d2 = (x.ca - xb[static_cast<std::size_t>(x.ib)]).squaredNorm();
+        if (d2 < x.hit2) return std::uint8_t{kernel::kCellHit};
+        if (d2 <= x.maybe2) cell = kernel::kCellMaybe;
       }
-    }
+      return cell;
+    };
+    // A block of cells [a1, b1) x [a2, b2), from its centre with the block's half widths in
+    // the Lipschitz margin: every configuration in it free (kCellFree) or surely in collision
+    // (kCellHit), else kCellMaybe (split it). Most of a table is decided by a few large blocks.
+    auto block_state = [&](int a1, int b1, int a2, int b2) {
+      const double H1 = 0.5 * (b1 - a1) * s1 + 1e-6, H2 = 0.5 * (b2 - a2) * s2 + 1e-6;
+      place(lo1 + 0.5 * (a1 + b1) * s1, lo2 + 0.5 * (a2 + b2) * s2);
+      std::uint8_t state = kernel::kCellFree;
+      for (const SP& x : sp) {
+        const auto k = static_cast<std::size_t>(x.ib);
+        const double lip = lip_a[k] * H1 + lip_b[k] * H2 + 1e-7;
+        const double d = (x.ca - xb[k]).norm();
+        if (d < x.r_hit - lip) return std::uint8_t{kernel::kCellHit};
+        if (d <= x.r_free + lip) state = kernel::kCellMaybe;
+      }
+      return state;
+    };
+    auto fill = [&](int a1, int b1, int a2, int b2, std::uint8_t v) {
+      for (int i1 = a1; i1 < b1; ++i1)
+        std::fill(cells + static_cast<std::ptrdiff_t>(i1) * n2 + a2,
+                  cells + static_cast<std::ptrdiff_t>(i1) * n2 + b2, v);
+    };
+    // Quadtree over the grid; single cells by cell_state (the per-cell classification).
+    auto classify = [&](auto&& self, int a1, int b1, int a2, int b2) -> void {
+      if (b1 - a1 <= 2 && b2 - a2 <= 2) {
+        for (int i1 = a1; i1 < b1; ++i1)
+          for (int i2 = a2; i2 < b2; ++i2)
+            cells[static_cast<std::ptrdiff_t>(i1) * n2 + i2] = cell_state(i1, i2);
+        return;
+      }
+      const std::uint8_t v = block_state(a1, b1, a2, b2);
+      if (v != kernel::kCellMaybe) return fill(a1, b1, a2, b2, v);
+      const int m1 = b1 - a1 > 1 ? (a1 + b1) / 2 : b1, m2 = b2 - a2 > 1 ? (a2 + b2) / 2 : b2;
+      self(self, a1, m1, a2, m2);
+      if (m2 < b2) self(self, a1, m1, m2, b2);
+      if (m1 < b1) {
+        self(self, m1, b1, a2, m2);
+        if (m2 < b2) self(self, m1, b1, m2, b2);
+      }
+    };
+    classify(classify, 0, n1, 0, n2);
     m.table_dof.push_back(d1);
     m.table_dof.push_back(d2);
     push(m.table_grid, {lo1, 1.0 / s1, lo2, 1.0 / s2, double(n1), double(n2)});
