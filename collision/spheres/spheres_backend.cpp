@@ -382,14 +382,12 @@ Vec ball_centre(const std::vector<Vec>& c, const std::vector<double>& r) {
   Vec best = x;
   std::size_t far = 0;
   double best_r = radius(x, &far);
-  for (int it = 1; it < 2000 && c.size() > 1; ++it) {
-    radius(x, &far);
+  for (int it = 1; it < 2000 && c.size() > 1; ++it) {  // far: the farthest sphere from x
     const Vec d = c[far] - x;
     const double n = d.norm();
     const Vec target = n > 1e-12 ? Vec(c[far] + d / n * r[far]) : c[far];
     x += (target - x) / (it + 1.0);
-    std::size_t unused = 0;
-    const double rx = radius(x, &unused);
+    const double rx = radius(x, &far);
     if (rx < best_r) best_r = rx, best = x;
   }
   return best;
@@ -550,11 +548,12 @@ void SpheresChecker::build_pair_tables(Model& m, const RobotModel& robot,
       const Vec pfb = R1 * X2.p + X1.p;
       for (std::size_t k = 0; k < cbs.size(); ++k) xb[k] = R * cbs[k] + pfb;
     };
-    // One cell, from its centre (the thresholds above).
-    auto cell_state = [&](int i1, int i2) {
+    // One cell, from its centre (the thresholds above), over the pairs `active`.
+    auto cell_state = [&](int i1, int i2, const std::vector<int>& active) {
       place(lo1 + (i1 + 0.5) * s1, lo2 + (i2 + 0.5) * s2);
       std::uint8_t cell = kernel::kCellFree;
-      for (const SP& x : sp) {
+      for (const int i : active) {
+        const SP& x = sp[static_cast<std::size_t>(i)];
         const double d2 = (x.ca - xb[static_cast<std::size_t>(x.ib)]).squaredNorm();
         if (d2 < x.hit2) return std::uint8_t{kernel::kCellHit};
         if (d2 <= x.maybe2) cell = kernel::kCellMaybe;
@@ -563,19 +562,22 @@ void SpheresChecker::build_pair_tables(Model& m, const RobotModel& robot,
     };
     // A block of cells [a1, b1) x [a2, b2), from its centre with the block's half widths in
     // the Lipschitz margin: every configuration in it free (kCellFree) or surely in collision
-    // (kCellHit), else kCellMaybe (split it). Most of a table is decided by a few large blocks.
-    auto block_state = [&](int a1, int b1, int a2, int b2) {
+    // (kCellHit), else kCellMaybe, with the pairs still undecided over the block in `undecided`
+    // (the others are free everywhere in it, so its sub-blocks test only these).
+    auto block_state = [&](int a1, int b1, int a2, int b2, const std::vector<int>& active,
+                           std::vector<int>& undecided) {
       const double H1 = 0.5 * (b1 - a1) * s1 + 1e-6, H2 = 0.5 * (b2 - a2) * s2 + 1e-6;
       place(lo1 + 0.5 * (a1 + b1) * s1, lo2 + 0.5 * (a2 + b2) * s2);
-      std::uint8_t state = kernel::kCellFree;
-      for (const SP& x : sp) {
+      undecided.clear();
+      for (const int i : active) {
+        const SP& x = sp[static_cast<std::size_t>(i)];
         const auto k = static_cast<std::size_t>(x.ib);
         const double lip = lip_a[k] * H1 + lip_b[k] * H2 + 1e-7;
         const double d = (x.ca - xb[k]).norm();
         if (d < x.r_hit - lip) return std::uint8_t{kernel::kCellHit};
-        if (d <= x.r_free + lip) state = kernel::kCellMaybe;
+        if (d <= x.r_free + lip) undecided.push_back(i);
       }
-      return state;
+      return undecided.empty() ? std::uint8_t{kernel::kCellFree} : std::uint8_t{kernel::kCellMaybe};
     };
     auto fill = [&](int a1, int b1, int a2, int b2, std::uint8_t v) {
       for (int i1 = a1; i1 < b1; ++i1)
@@ -583,24 +585,28 @@ void SpheresChecker::build_pair_tables(Model& m, const RobotModel& robot,
                   cells + static_cast<std::ptrdiff_t>(i1) * n2 + b2, v);
     };
     // Quadtree over the grid; single cells by cell_state (the per-cell classification).
-    auto classify = [&](auto&& self, int a1, int b1, int a2, int b2) -> void {
+    auto classify = [&](auto&& self, int a1, int b1, int a2, int b2,
+                        const std::vector<int>& active) -> void {
       if (b1 - a1 <= 2 && b2 - a2 <= 2) {
         for (int i1 = a1; i1 < b1; ++i1)
           for (int i2 = a2; i2 < b2; ++i2)
-            cells[static_cast<std::ptrdiff_t>(i1) * n2 + i2] = cell_state(i1, i2);
+            cells[static_cast<std::ptrdiff_t>(i1) * n2 + i2] = cell_state(i1, i2, active);
         return;
       }
-      const std::uint8_t v = block_state(a1, b1, a2, b2);
+      std::vector<int> undecided;
+      const std::uint8_t v = block_state(a1, b1, a2, b2, active, undecided);
       if (v != kernel::kCellMaybe) return fill(a1, b1, a2, b2, v);
       const int m1 = b1 - a1 > 1 ? (a1 + b1) / 2 : b1, m2 = b2 - a2 > 1 ? (a2 + b2) / 2 : b2;
-      self(self, a1, m1, a2, m2);
-      if (m2 < b2) self(self, a1, m1, m2, b2);
+      self(self, a1, m1, a2, m2, undecided);
+      if (m2 < b2) self(self, a1, m1, m2, b2, undecided);
       if (m1 < b1) {
-        self(self, m1, b1, a2, m2);
-        if (m2 < b2) self(self, m1, b1, m2, b2);
+        self(self, m1, b1, a2, m2, undecided);
+        if (m2 < b2) self(self, m1, b1, m2, b2, undecided);
       }
     };
-    classify(classify, 0, n1, 0, n2);
+    std::vector<int> all(sp.size());
+    for (std::size_t i = 0; i < sp.size(); ++i) all[i] = static_cast<int>(i);
+    classify(classify, 0, n1, 0, n2, all);
     m.table_dof.push_back(d1);
     m.table_dof.push_back(d2);
     push(m.table_grid, {lo1, 1.0 / s1, lo2, 1.0 / s2, double(n1), double(n2)});
