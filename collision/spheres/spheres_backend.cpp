@@ -30,6 +30,7 @@ struct Arrays {
   // Kernel copies in OWNER frames (sphere above stays in link frames for distance()).
   std::vector<T> ksphere, kbound, gbound, gaabb;
   std::vector<T> kcluster;  // 4 per cluster: bound of its spheres (owner frame), -1: no test
+  std::vector<T> bvh_box;   // 6 per BVH node (kernel::ModelData::bvh_box)
 };
 }  // namespace
 
@@ -73,6 +74,7 @@ struct SpheresChecker::Model {
   std::vector<int> cluster_begin, cluster_sphere;  // see kernel::ModelData
   std::vector<int> owner, fk_parent, perm;         // see kernel::ModelData
   std::vector<int> group_begin, group, near_begin, near;
+  std::vector<int> bvh_begin, bvh_node;  // see kernel::ModelData
   std::vector<int> pair_table, table_dof, table_offset;
   std::vector<double> table_grid;
   std::vector<std::uint8_t> table_cells;
@@ -128,6 +130,9 @@ struct SpheresChecker::Model {
     m.gaabb = a.gaabb.data();
     m.near_begin = near_begin.data();
     m.near = near.data();
+    m.bvh_begin = bvh_begin.data();
+    m.bvh_node = bvh_node.data();
+    m.bvh_box = a.bvh_box.data();
     m.pair_table = pair_table.data();
     m.num_tables = static_cast<int>(table_offset.size());
     m.table_dof = table_dof.data();
@@ -441,6 +446,59 @@ void prim_aabb(int t, const double* p, Vec& lo, Vec& hi) {
   }
   lo = lo.cwiseMin(c - e), hi = hi.cwiseMax(c + e);
 }
+
+// Near lists at least this long get a BVH (kernel::ModelData::bvh_begin): below it, the list's
+// own gate tests are cheaper than a walk.
+constexpr std::size_t kBvhMinObstacles = 16;
+constexpr int kBvhLeafSize = 4;
+
+// A BVH over items (their AABBs), leaves of at most kBvhLeafSize: median splits along the
+// longest axis of the items' centres. Appends nodes in depth-first order (skip = the absolute
+// index of the node after the subtree; leaves: item positions in `order`, offset by base).
+struct BvhBuild {
+  std::vector<Vec> lo, hi;  // per item
+  std::vector<int> order;   // items in leaf order
+  std::vector<int> node;    // 3 per node
+  std::vector<double> box;  // 6 per node
+  int base = 0;             // index of order[0] in the near array
+  int first_node = 0;       // index of node[0] in the model's node array
+  void build(std::vector<int>& items, std::size_t b, std::size_t e) {
+    const std::size_t k = node.size() / 3;
+    node.insert(node.end(), {0, 0, 0});
+    Vec l = Vec::Constant(std::numeric_limits<double>::infinity()), h = -l;
+    Vec cl = l, ch = h;
+    for (std::size_t i = b; i < e; ++i) {
+      const auto it = static_cast<std::size_t>(items[i]);
+      l = l.cwiseMin(lo[it]), h = h.cwiseMax(hi[it]);
+      const Vec c = 0.5 * (lo[it] + hi[it]);
+      cl = cl.cwiseMin(c), ch = ch.cwiseMax(c);
+    }
+    const double pad = 1e-6 * (1.0 + std::max(l.cwiseAbs().maxCoeff(), h.cwiseAbs().maxCoeff()));
+    box.insert(box.end(),
+               {l.x() - pad, l.y() - pad, l.z() - pad, h.x() + pad, h.y() + pad, h.z() + pad});
+    if (e - b <= static_cast<std::size_t>(kBvhLeafSize)) {
+      node[3 * k + 1] = base + static_cast<int>(order.size());
+      for (std::size_t i = b; i < e; ++i) order.push_back(items[i]);
+      node[3 * k + 2] = base + static_cast<int>(order.size());
+    } else {
+      int axis = 0;
+      (ch - cl).maxCoeff(&axis);
+      const std::size_t mid = b + (e - b) / 2;
+      std::nth_element(
+          items.begin() + static_cast<std::ptrdiff_t>(b),
+          items.begin() + static_cast<std::ptrdiff_t>(mid),
+          items.begin() + static_cast<std::ptrdiff_t>(e), [&](int x, int y) {
+            const auto ux = static_cast<std::size_t>(x);
+            const auto uy = static_cast<std::size_t>(y);
+            return lo[ux][axis] + hi[ux][axis] < lo[uy][axis] + hi[uy][axis] ||
+                   (lo[ux][axis] + hi[ux][axis] == lo[uy][axis] + hi[uy][axis] && x < y);
+          });
+      build(items, b, mid);
+      build(items, mid, e);
+    }
+    node[3 * k] = first_node + static_cast<int>(node.size() / 3);
+  }
+};
 }  // namespace
 
 // Self-pair tables (kernel::ModelData::pair_table). A pair (a, b) qualifies when b's frame
@@ -898,6 +956,7 @@ SpheresChecker::SpheresChecker(const RobotModel& robot, const Scene& scene,
   // Groups (the links each moving frame carries), their bounds, reachable obstacles and AABBs.
   m->group_begin.assign(1, 0);
   m->near_begin.assign(1, 0);
+  m->bvh_begin.assign(1, 0);
   std::vector<std::vector<int>> members(static_cast<std::size_t>(nl));
   for (int i = 0; i < nl; ++i)
     if (m->owner[static_cast<std::size_t>(i)] >= 0 &&
@@ -979,12 +1038,37 @@ SpheresChecker::SpheresChecker(const RobotModel& robot, const Scene& scene,
           prim_aabb(t, p, lo, hi);
         }
         std::sort(near_kind.begin(), near_kind.end());
-        for (const auto& [sd, o] : near_kind) m->near.push_back(o);
+        if (options.obstacle_bvh && near_kind.size() >= kBvhMinObstacles) {  // see the kernel
+          BvhBuild bvh;
+          bvh.base = static_cast<int>(m->near.size());
+          bvh.first_node = static_cast<int>(m->bvh_node.size() / 3);
+          std::vector<int> items;
+          for (const auto& [sd, o] : near_kind) {
+            items.push_back(static_cast<int>(bvh.lo.size()));
+            Vec l = Vec::Constant(std::numeric_limits<double>::infinity()), h = -l;
+            prim_aabb(t, &v[static_cast<std::size_t>(o) * kStride[t]], l, h);
+            bvh.lo.push_back(l);
+            bvh.hi.push_back(h);
+          }
+          bvh.build(items, 0, items.size());
+          for (const int it : bvh.order)
+            m->near.push_back(near_kind[static_cast<std::size_t>(it)].second);
+          m->bvh_node.insert(m->bvh_node.end(), bvh.node.begin(), bvh.node.end());
+          for (const double x : bvh.box) {
+            m->d.bvh_box.push_back(x);
+            m->f.bvh_box.push_back(static_cast<float>(x));
+          }
+        } else {
+          for (const auto& [sd, o] : near_kind) m->near.push_back(o);
+        }
         m->near_begin.push_back(static_cast<int>(m->near.size()));
+        m->bvh_begin.push_back(static_cast<int>(m->bvh_node.size() / 3));
       }
     } else {
-      for (int t = 0; t < kernel::kNearKinds; ++t)
+      for (int t = 0; t < kernel::kNearKinds; ++t) {
         m->near_begin.push_back(static_cast<int>(m->near.size()));
+        m->bvh_begin.push_back(static_cast<int>(m->bvh_node.size() / 3));
+      }
     }
     m->group_begin.push_back(static_cast<int>(m->group.size()));
     if (!(lo.x() <= hi.x())) lo = hi = Vec::Constant(1e30);  // nothing reachable: never passes

@@ -50,6 +50,10 @@ struct SpheresOptions {
   /// motion_valid certifies runs of consecutive samples at once when their spheres move little
   /// (see kCertifyInflation_m); false: every sample through the kernel. Same verdicts.
   bool interval_certificates = true;
+  /// A BVH over every near-obstacle list of at least 16 entries (a mesh's surface boxes), so a
+  /// link group walks the boxes near it instead of testing each; false: every list in order
+  /// (for comparisons). Same verdicts.
+  bool obstacle_bvh = true;
   /// Mesh obstacles: smallest box edge of the surface subdivision [m], in [0.001, 1].
   double mesh_voxel_m = 0.02;
   /// Mesh obstacles: a surface piece at most this thick along its normal axis (and filling its

@@ -27,6 +27,10 @@ recede::ParamSchema schema() {
   s.boolean("interval_certificates", true,
             "motion checks certify runs of fine samples at once with inflated spheres (false: "
             "every sample through the kernel; the same verdicts; for comparisons)");
+  s.boolean("obstacle_bvh", true,
+            "a bounding-volume hierarchy over long obstacle lists (mesh surface boxes, octree "
+            "leaves): link groups walk only the boxes near them (false: test every one; the same "
+            "verdicts; for comparisons)");
   s.real("mesh_voxel_m", 0.02, "m", 0.001, 1.0,
          "mesh obstacles become boxes hugging their surface: smallest box edge of the "
          "subdivision (larger: fewer, looser boxes)");
@@ -51,6 +55,7 @@ std::unique_ptr<recede::PluginObject> create(const recede::Params& p, recede::Co
   o.simd = simd == "avx2" ? recede::collision::SpheresOptions::Simd::kAvx2
                           : recede::collision::SpheresOptions::Simd::kAuto;
   o.portable_kernel = simd == "portable";
+  o.obstacle_bvh = p.get_bool("obstacle_bvh");
   o.mesh_voxel_m = p.get_real("mesh_voxel_m");
   o.mesh_slab_m = p.get_real("mesh_slab_m");
   o.cluster_spheres = static_cast<int>(p.get_int("cluster_spheres"));

@@ -67,6 +67,14 @@ struct ModelData {
   /// near[near_begin[kNearKinds i + t] .. near_begin[kNearKinds i + t + 1]).
   const int* near_begin = nullptr;  ///< kNearKinds num_links + 1
   const int* near = nullptr;
+  /// Optional BVH per near list (long lists, e.g. a mesh's surface boxes): the nodes of group
+  /// i's kind-t list are bvh_begin[kNearKinds i + t] .. bvh_begin[kNearKinds i + t + 1] (empty:
+  /// test the list in order), in depth-first order; node k has a world AABB (bvh_box, 6: lo,
+  /// hi; it contains every obstacle of its subtree) and bvh_node (3: the node after its
+  /// subtree, then its leaf's range of near indices, empty for inner nodes). nullptr: no BVHs.
+  const int* bvh_begin = nullptr;
+  const int* bvh_node = nullptr;
+  const T* bvh_box = nullptr;
   /// Self-pair tables: for link pairs whose relative pose depends on two revolute joints only,
   /// a grid over those joints' limits says per cell whether every configuration in it is free
   /// (kCellFree), surely in collision (kCellHit) or undecided (kCellMaybe: test the spheres).

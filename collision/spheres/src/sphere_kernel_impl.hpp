@@ -372,12 +372,36 @@ inline bool group_vs(const ModelData<T>& m, Scratch<T>& s, int f, const int* g, 
   return false;
 }
 
+// Group i's near obstacles of kind t: in list order, or through the list's BVH, whose nodes
+// are skipped (subtree and all) when no undecided lane's group bound touches their AABB. The
+// skipped obstacles are exactly ones group_vs's first gate would reject for those lanes.
 template <class T, Mt<T> (*Test)(const Vt<T>*, T, const T*), bool kSure, bool kAny>
 inline bool group_vs_kind(const ModelData<T>& m, Scratch<T>& s, int i, int f, const int* g, int ng,
                           int t, const T* data, int stride, Mt<T>& hit, Mt<T>& sure) {
-  for (int n = m.near_begin[kNearKinds * i + t]; n < m.near_begin[kNearKinds * i + t + 1]; ++n)
-    if (group_vs<T, Test, kSure, kAny>(m, s, f, g, ng, data + stride * m.near[n], hit, sure))
-      return true;
+  using L = Lanes<T>;
+  const int list = kNearKinds * i + t;
+  const int b0 = m.bvh_begin != nullptr ? m.bvh_begin[list] : 0;
+  const int b1 = m.bvh_begin != nullptr ? m.bvh_begin[list + 1] : 0;
+  if (b0 == b1) {
+    for (int n = m.near_begin[list]; n < m.near_begin[list + 1]; ++n)
+      if (group_vs<T, Test, kSure, kAny>(m, s, f, g, ng, data + stride * m.near[n], hit, sure))
+        return true;
+    return false;
+  }
+  const Vt<T>* C = ng > 1 ? s.G[f] : s.B[g[0]];
+  const T r = (ng > 1 ? m.gbound[4 * f + 3] : m.bound[4 * g[0] + 3]) + m.inflate_m;
+  for (int k = b0; k < b1;) {
+    const T* bb = m.bvh_box + 6 * k;
+    const int* nd = m.bvh_node + 3 * k;
+    if (!L::any(L::andnot(vs_aabb<T>(C, r, bb, bb + 3), hit))) {
+      k = nd[0];
+      continue;
+    }
+    for (int n = nd[1]; n < nd[2]; ++n)
+      if (group_vs<T, Test, kSure, kAny>(m, s, f, g, ng, data + stride * m.near[n], hit, sure))
+        return true;
+    ++k;
+  }
   return false;
 }
 

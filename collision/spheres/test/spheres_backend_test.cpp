@@ -737,6 +737,55 @@ TEST(SpheresMotion, ClusterSizeNeverChangesVerdicts) {
   }
 }
 
+// The obstacle BVH (mesh scenes: hundreds of surface boxes) only skips boxes no lane can touch:
+// with and without it, every configuration (single double path and float batch) and every edge
+// (search and final resolutions, certificates on) gets the same verdict, and the single path
+// agrees with distance() <= 0, which loops over every primitive.
+TEST(SpheresMotion, ObstacleBvhNeverChangesVerdicts) {
+  const RobotModel robot = reference_panda();
+  SpheresOptions so;
+  so.model = std::string(RECEDE_SPHERES_DIR) + "/models/panda_reference_spheres_tight.yaml";
+  SpheresOptions flat = so;
+  flat.obstacle_bvh = false;
+  for (const std::string family : {"kitchen", "table_bars"}) {
+    const Scene scene = mbm_scene(family, 1);
+    SpheresChecker c(robot, scene, so);
+    SpheresChecker ref(robot, scene, flat);
+    const auto qs = random_configurations(robot, 1500, 41);
+    std::vector<char> raw(qs.size()), raw_ref(qs.size());
+    bool* batch = reinterpret_cast<bool*>(raw.data());
+    bool* batch_ref = reinterpret_cast<bool*>(raw_ref.data());
+    c.in_collision_batch(qs.data(), static_cast<int>(qs.size()), batch);
+    ref.in_collision_batch(qs.data(), static_cast<int>(qs.size()), batch_ref);
+    int hits = 0;
+    for (std::size_t i = 0; i < qs.size(); ++i) {
+      const bool hit = c.in_collision(qs[i]);
+      hits += hit;
+      ASSERT_EQ(hit, ref.in_collision(qs[i])) << family << " " << qs[i].transpose();
+      ASSERT_EQ(batch[i], batch_ref[i]) << family << " batch " << qs[i].transpose();
+      if (i % 5 == 0) {
+        EXPECT_EQ(hit, c.distance(qs[i]).distance_m <= 0.0) << family;
+      }
+    }
+    int invalid = 0;
+    for (const Edge& e : random_edges(robot, ref, 600, 43)) {
+      for (const double res : {0.04, 0.005}) {
+        const bool v = ref.motion_valid(e.q0, e.q1, res);
+        invalid += !v;
+        ASSERT_EQ(c.motion_valid(e.q0, e.q1, res), v)
+            << family << " " << e.q0.transpose() << " -> " << e.q1.transpose() << " @ " << res;
+      }
+    }
+    std::printf(
+        "[bvh] %s_0001: %zu configurations (%d in collision), %d of 1200 edge checks "
+        "invalid\n",
+        family.c_str(), qs.size(), hits, invalid);
+    EXPECT_GT(hits, 100) << family;
+    EXPECT_LT(hits, 1400) << family;
+    EXPECT_GT(invalid, 100) << family;
+  }
+}
+
 // No edge that FCL on the reference meshes (same samples) finds in collision is valid for the
 // covering spheres.
 TEST(SpheresMotion, NoFalseFreeEdgesVsFclMeshes) {
