@@ -37,7 +37,7 @@ struct Arrays {
 namespace {
 enum class Isa { kPortable, kAvx2, kAvx512 };
 // motion_valid: checks with fewer samples run 8-lane blocks only (see there).
-constexpr long kWideMinSamples = 32;
+constexpr long kWideMinSamples = 17;
 // The float kernel of an ISA (data: the model's, or a copy with inflated radii).
 void check_batch(Isa isa, const kernel::ModelData<float>& data, const double* const* qs, int count,
                  bool* out) {
@@ -1224,14 +1224,12 @@ bool SpheresChecker::motion_valid(const JointVector& q0, const JointVector& q1,
   if (!std::isfinite(span) || span / resolution_rad > 1e9)
     return motion_valid_discrete(*this, q0, q1, resolution_rad);
   const auto segments = static_cast<long>(std::ceil(span / resolution_rad));
-  // Block width: 16 lanes (AVX-512) only for checks of at least kWideMinSamples samples, and
-  // then not for the first exact block (the coarse samples of a blocked edge are usually
-  // decided there, and an 8-lane block is cheaper); short checks (the search's edges, mostly
-  // blocked) stay on 8 lanes, where the wider block measured slower.
+  // Block width: 16 lanes (AVX-512) only for checks of at least kWideMinSamples samples; short
+  // checks (the search's edges, ~90 % blocked in cage and decided by their first block) stay on
+  // 8 lanes, where a 16-lane block measured ~5 % slower (replayed cage search edges).
   const bool wide_blocks = m.lanes > kernel::kLanes && segments + 1 >= kWideMinSamples;
-  const int wide_lanes = wide_blocks ? m.lanes : kernel::kLanes;
-  const Isa narrow_isa = m.isa == Isa::kAvx512 ? Isa::kAvx2 : m.isa;
-  int W = kernel::kLanes;
+  const int W = wide_blocks ? m.lanes : kernel::kLanes;
+  const Isa isa = wide_blocks || m.isa != Isa::kAvx512 ? m.isa : Isa::kAvx2;
   const int dof = m.dof;
   // Sample i of the contract, exactly as motion_valid_discrete computes it (q1 - q0 once, in
   // local arrays the compiler knows do not alias the sample buffers: the same bits).
@@ -1259,15 +1257,12 @@ bool SpheresChecker::motion_valid(const JointVector& q0, const JointVector& q1,
     for (int l = count; l < W; ++l) lane[l] = lane[count - 1];
     for (int l = 0; l < count; ++l) count_check();
     unsigned sure = 0;
-    const unsigned bits =
-        check_block_any(W == kernel::kLanes ? narrow_isa : m.isa, m.mf, lane, &sure);
-    const int width = W;
-    W = wide_lanes;
+    const unsigned bits = check_block_any(isa, m.mf, lane, &sure);
     count = 0;
     if (bits == 0) return false;
     if (sure != 0) return true;  // beyond the float slack: check_one would say the same
     for (int pass = 0; pass < 2; ++pass)
-      for (int l = 0; l < width; ++l)
+      for (int l = 0; l < W; ++l)
         if ((((bits >> l) & 1u) != 0) == (pass == 0) && kernel::check_one(m.md, lane[l]))
           return true;
     return false;
@@ -1319,10 +1314,10 @@ bool SpheresChecker::motion_valid(const JointVector& q0, const JointVector& q1,
     bool free_lane[kernel::kMaxLanes];
     int cn = 0;
     auto certify_block = [&]() {  // true: a sample is in collision
-      for (int l = cn; l < wide_lanes; ++l) clane[l] = clane[cn - 1];
+      for (int l = cn; l < W; ++l) clane[l] = clane[cn - 1];
       for (int l = 0; l < cn; ++l) count_check();
       bool hit_lane[kernel::kMaxLanes];
-      check_batch(wide_blocks ? m.isa : narrow_isa, wide, clane, wide_lanes, hit_lane);
+      check_batch(isa, wide, clane, W, hit_lane);
       for (int l = 0; l < cn; ++l) free_lane[l] = !hit_lane[l];
       const int n = cn;
       cn = 0;
@@ -1341,7 +1336,7 @@ bool SpheresChecker::motion_valid(const JointVector& q0, const JointVector& q1,
       sample((lo + hi) / 2, cbuf[cn]);
       clane[cn] = cbuf[cn];
       ck[cn] = k;
-      if (++cn == wide_lanes && certify_block()) return false;
+      if (++cn == W && certify_block()) return false;
     }
     if (cn > 0 && certify_block()) return false;
     return count == 0 || !block_hits();
