@@ -230,14 +230,16 @@ inline Vt<T> absv(Vt<T> a) {
   return Lanes<T>::abs(a);
 }
 
-// One sphere (centre X, radius r) against one obstacle: the overlap mask.
+// One sphere (centre X, radius r) against one obstacle: the overlap mask. The primitive tests are
+// always inlined, as are group_vs and group_vs_kind: everything per obstacle stays in run_block
+// (GCC outlined some of them once the kernel grew: +6 % to +14 % instructions per block).
 template <class T>
-inline Mt<T> vs_sphere(const Vt<T>* X, T r, const T* o) {
+__attribute__((always_inline)) inline Mt<T> vs_sphere(const Vt<T>* X, T r, const T* o) {
   const Vt<T> dx = X[0] - o[0], dy = X[1] - o[1], dz = X[2] - o[2];
   return Lanes<T>::le(dx * dx + dy * dy + dz * dz, Lanes<T>::splat((r + o[3]) * (r + o[3])));
 }
 template <class T>
-inline Mt<T> vs_box(const Vt<T>* X, T r, const T* o) {
+__attribute__((always_inline)) inline Mt<T> vs_box(const Vt<T>* X, T r, const T* o) {
   const Vt<T> dx = X[0] - o[0], dy = X[1] - o[1], dz = X[2] - o[2];
   const Vt<T> a = pos<T>(absv<T>(o[3] * dx + o[4] * dy + o[5] * dz) - o[12]);
   const Vt<T> b = pos<T>(absv<T>(o[6] * dx + o[7] * dy + o[8] * dz) - o[13]);
@@ -246,7 +248,7 @@ inline Mt<T> vs_box(const Vt<T>* X, T r, const T* o) {
 }
 // A box whose u2 is +-e_z and u0, u1 horizontal (the same test with the zero terms dropped).
 template <class T>
-inline Mt<T> vs_zbox(const Vt<T>* X, T r, const T* o) {
+__attribute__((always_inline)) inline Mt<T> vs_zbox(const Vt<T>* X, T r, const T* o) {
   const Vt<T> dx = X[0] - o[0], dy = X[1] - o[1], dz = X[2] - o[2];
   const Vt<T> a = pos<T>(absv<T>(o[3] * dx + o[4] * dy) - o[12]);
   const Vt<T> b = pos<T>(absv<T>(o[6] * dx + o[7] * dy) - o[13]);
@@ -254,7 +256,7 @@ inline Mt<T> vs_zbox(const Vt<T>* X, T r, const T* o) {
   return Lanes<T>::le(a * a + b * b + c * c, Lanes<T>::splat(r * r));
 }
 template <class T>
-inline Mt<T> vs_cylinder(const Vt<T>* X, T r, const T* o) {
+__attribute__((always_inline)) inline Mt<T> vs_cylinder(const Vt<T>* X, T r, const T* o) {
   const Vt<T> dx = X[0] - o[0], dy = X[1] - o[1], dz = X[2] - o[2];
   const Vt<T> t = o[3] * dx + o[4] * dy + o[5] * dz;
   const Vt<T> ex = dx - t * o[3], ey = dy - t * o[4], ez = dz - t * o[5];
@@ -263,7 +265,7 @@ inline Mt<T> vs_cylinder(const Vt<T>* X, T r, const T* o) {
   return Lanes<T>::le(a * a + b * b, Lanes<T>::splat(r * r));
 }
 template <class T>
-inline Mt<T> vs_capsule(const Vt<T>* X, T r, const T* o) {
+__attribute__((always_inline)) inline Mt<T> vs_capsule(const Vt<T>* X, T r, const T* o) {
   const Vt<T> dx = X[0] - o[0], dy = X[1] - o[1], dz = X[2] - o[2];
   Vt<T> t = o[3] * dx + o[4] * dy + o[5] * dz;
   const Vt<T> h = Lanes<T>::splat(o[7]);
@@ -274,14 +276,15 @@ inline Mt<T> vs_capsule(const Vt<T>* X, T r, const T* o) {
 }
 
 template <class T>
-inline Mt<T> sphere_pair(const Vt<T>* X, T ra, const Vt<T>* Y, T rb) {
+__attribute__((always_inline)) inline Mt<T> sphere_pair(const Vt<T>* X, T ra, const Vt<T>* Y,
+                                                        T rb) {
   const Vt<T> dx = X[0] - Y[0], dy = X[1] - Y[1], dz = X[2] - Y[2];
   return Lanes<T>::le(dx * dx + dy * dy + dz * dz, Lanes<T>::splat((ra + rb) * (ra + rb)));
 }
 
 // Bounding sphere (centre X, radius r) against the scene's world AABB.
 template <class T>
-inline Mt<T> vs_aabb(const Vt<T>* X, T r, const T* lo, const T* hi) {
+__attribute__((always_inline)) inline Mt<T> vs_aabb(const Vt<T>* X, T r, const T* lo, const T* hi) {
   Vt<T> d2 = Lanes<T>::splat(0);
   for (int a = 0; a < 3; ++a) {
     const Vt<T> e = pos<T>(lo[a] - X[a]) + pos<T>(X[a] - hi[a]);
@@ -343,8 +346,9 @@ inline const Vt<T>* cluster_centre(const ModelData<T>& m, Scratch<T>& s, int lin
 // kAny: returns true as soon as a cluster's spheres hit in some lane (the any-lane exit, at
 // cluster granularity: the rest of the group's tests cannot change the answer).
 template <class T, Mt<T> (*Test)(const Vt<T>*, T, const T*), bool kSure, bool kAny>
-inline bool group_vs(const ModelData<T>& m, Scratch<T>& s, int f, const int* g, int ng, const T* d,
-                     Mt<T>& hit, Mt<T>& sure) {
+__attribute__((always_inline)) inline bool group_vs(const ModelData<T>& m, Scratch<T>& s, int f,
+                                                    const int* g, int ng, const T* d, Mt<T>& hit,
+                                                    Mt<T>& sure) {
   using L = Lanes<T>;
   if (ng > 1 && !L::any(L::andnot(Test(s.G[f], m.gbound[4 * f + 3] + m.inflate_m, d), hit)))
     return false;
@@ -376,14 +380,18 @@ inline bool group_vs(const ModelData<T>& m, Scratch<T>& s, int f, const int* g, 
 // are skipped (subtree and all) when no undecided lane's group bound touches their AABB. The
 // skipped obstacles are exactly ones group_vs's first gate would reject for those lanes.
 template <class T, Mt<T> (*Test)(const Vt<T>*, T, const T*), bool kSure, bool kAny>
-inline bool group_vs_kind(const ModelData<T>& m, Scratch<T>& s, int i, int f, const int* g, int ng,
-                          int t, const T* data, int stride, Mt<T>& hit, Mt<T>& sure) {
+__attribute__((always_inline)) inline bool group_vs_kind(const ModelData<T>& m, Scratch<T>& s,
+                                                         int i, int f, const int* g, int ng, int t,
+                                                         const T* data, int stride, Mt<T>& hit,
+                                                         Mt<T>& sure) {
   using L = Lanes<T>;
   const int list = kNearKinds * i + t;
+  const int nb = m.near_begin[list], ne = m.near_begin[list + 1];
+  if (nb == ne) return false;
   const int b0 = m.bvh_begin != nullptr ? m.bvh_begin[list] : 0;
   const int b1 = m.bvh_begin != nullptr ? m.bvh_begin[list + 1] : 0;
   if (b0 == b1) {
-    for (int n = m.near_begin[list]; n < m.near_begin[list + 1]; ++n)
+    for (int n = nb; n < ne; ++n)
       if (group_vs<T, Test, kSure, kAny>(m, s, f, g, ng, data + stride * m.near[n], hit, sure))
         return true;
     return false;
@@ -394,7 +402,7 @@ inline bool group_vs_kind(const ModelData<T>& m, Scratch<T>& s, int i, int f, co
     const T* bb = m.bvh_box + 6 * k;
     const int* nd = m.bvh_node + 3 * k;
     if (!L::any(L::andnot(vs_aabb<T>(C, r, bb, bb + 3), hit))) {
-      k = nd[0];
+      k = nd[0];  // skip the subtree
       continue;
     }
     for (int n = nd[1]; n < nd[2]; ++n)
