@@ -142,13 +142,9 @@ Edges short_edges(const recede::RobotModel& robot, recede::collision::SpheresChe
   }
   return e;
 }
-void motion(benchmark::State& state, bool batched, double resolution_rad, bool certificates) {
-  const auto robot = reference_panda();
-  auto o = ref_model();
-  o.batched_motion = batched;
-  o.interval_certificates = certificates;
-  recede::collision::SpheresChecker c(robot, scene(static_cast<int>(state.range(0))), o);
-  const Edges e = short_edges(robot, c);
+// The timed loop: motion_valid over the edges in turn; "per_edge" counter, label prefix + verdicts.
+void time_edges(benchmark::State& state, recede::collision::SpheresChecker& c, const Edges& e,
+                double resolution_rad, const std::string& prefix) {
   const std::size_t n = e.q0.size();
   std::size_t i = 0;
   for (auto _ : state) {
@@ -157,8 +153,16 @@ void motion(benchmark::State& state, bool batched, double resolution_rad, bool c
   }
   state.counters["per_edge"] = benchmark::Counter(
       1, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
-  state.SetLabel(std::string(kScenes[state.range(0)]) + " " + std::to_string(e.valid) + "/" +
-                 std::to_string(n) + " valid at 0.005");
+  state.SetLabel(prefix + std::to_string(e.valid) + "/" + std::to_string(n) + " valid at 0.005");
+}
+void motion(benchmark::State& state, bool batched, double resolution_rad, bool certificates) {
+  const auto robot = reference_panda();
+  auto o = ref_model();
+  o.batched_motion = batched;
+  o.interval_certificates = certificates;
+  recede::collision::SpheresChecker c(robot, scene(static_cast<int>(state.range(0))), o);
+  time_edges(state, c, short_edges(robot, c), resolution_rad,
+             std::string(kScenes[state.range(0)]) + " ");
 }
 // 0.005 rad (the planners' edge resolution; certificates need >= 2 samples per cm of motion,
 // so they rarely apply here) and 0.001 rad (the final re-check's resolution).
@@ -180,17 +184,8 @@ void motion_simd(benchmark::State& state, double length_rad, double resolution_r
             "/collision/spheres/models/panda_reference_spheres_tight.yaml";
   o.simd = simd;
   recede::collision::SpheresChecker c(robot, scene(static_cast<int>(state.range(0))), o);
-  const Edges e = short_edges(robot, c, length_rad);
-  const std::size_t n = e.q0.size();
-  std::size_t i = 0;
-  for (auto _ : state) {
-    benchmark::DoNotOptimize(c.motion_valid(e.q0[i], e.q1[i], resolution_rad));
-    i = i + 1 == n ? 0 : i + 1;
-  }
-  state.counters["per_edge"] = benchmark::Counter(
-      1, benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
-  state.SetLabel(std::string(kScenes[state.range(0)]) + " lanes " + std::to_string(c.lanes()) +
-                 ", " + std::to_string(e.valid) + "/" + std::to_string(n) + " valid at 0.005");
+  time_edges(state, c, short_edges(robot, c, length_rad), resolution_rad,
+             std::string(kScenes[state.range(0)]) + " lanes " + std::to_string(c.lanes()) + ", ");
 }
 using Simd = recede::collision::SpheresOptions::Simd;
 void BM_spheres_search_edge_avx2(benchmark::State& s) { motion_simd(s, 0.6, 0.04, Simd::kAvx2); }
