@@ -509,9 +509,9 @@ struct BvhBuild {
 // cell is within margin of the centre's. Free: every sphere pair's gap (float radii, the larger)
 // exceeds the margin; hit: some gap (double radii) is below -margin; else maybe. The grid is
 // classified as a quadtree: a block whose centre decides it with the block's margin is filled
-// at once (the same argument over a larger box), so only the cells near the free/hit boundary
-// are classified one by one (~20x faster than every cell; the tables took most of a checker's
-// construction time).
+// at once (the same argument over a larger box) and passes only its undecided pairs down, so
+// only the cells near the free/hit boundary are classified one by one (the same cells as one by
+// one everywhere; ~100x faster: the tables were most of a checker's construction time).
 void SpheresChecker::build_pair_tables(Model& m, const RobotModel& robot,
                                        const std::vector<Pose>& X_fold) {
   constexpr double kStep_rad = 0.015;
