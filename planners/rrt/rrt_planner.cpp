@@ -33,7 +33,7 @@ struct RrtOptions {
   bool bidirectional = false;
   std::uint64_t seed = 0;
   std::int64_t max_nodes = 1000000;
-  int lazy_search_factor = 8;  ///< > 1: tree edges checked this many times coarser, paths verified
+  int lazy_search_factor = 16;  ///< > 1: tree edges checked this many times coarser, paths verified
   bool greedy_extend = false;  ///< RRT-Connect: tree a also steps on towards its sample
   bool balance = true;         ///< RRT-Connect: extend the smaller tree (else alternate)
   double domain_radius_rad = 0.0;  ///< dynamic domain: a failed node's first radius; 0 = off
@@ -413,7 +413,7 @@ ParamSchema schema() {
   s.integer("seed", 0, 0, 9007199254740992.0,
             "offset mixed with the problem's seed (the run seed); same seeds give the same path");
   s.integer("max_nodes", 1000000, 2, 1e9, "node budget; exhausted = infeasible");
-  s.integer("lazy_search_factor", 8, 0, 64,
+  s.integer("lazy_search_factor", 16, 0, 64,
             "> 1: the search checks tree edges at this many times resolution_rad; a found path's "
             "edges are then checked at resolution_rad and a failing edge's subtree is removed (the "
             "search goes on). 0, 1: every tree edge at resolution_rad");
