@@ -1224,18 +1224,18 @@ bool SpheresChecker::motion_valid(const JointVector& q0, const JointVector& q1,
   if (!std::isfinite(span) || span / resolution_rad > 1e9)
     return motion_valid_discrete(*this, q0, q1, resolution_rad);
   const auto segments = static_cast<long>(std::ceil(span / resolution_rad));
-  // Block width: 16 lanes (AVX-512) after the first block, only for checks of at least
-  // kWideMinSamples samples; short checks (the search's edges, ~90 % blocked in cage and decided
-  // by their first block) stay on 8 lanes, where a 16-lane block measured ~5 % slower (replayed
-  // cage search edges).
+  // Block width: 16 lanes (AVX-512) only for checks of at least kWideMinSamples samples, and
+  // there not for the first exact block. An early-exiting 16-lane block costs more than an 8-lane
+  // one, and blocked edges (the search's extensions, ~90 % blocked in cage; its direct
+  // start-goal edge) are usually decided by their first block: replayed cage search edges were
+  // ~5 % slower at 16 lanes, box's search 0.135-0.144 ms with a 16-lane first block, 0.125-0.133
+  // without.
   const bool wide_blocks = m.lanes > kernel::kLanes && segments + 1 >= kWideMinSamples;
   const int W = wide_blocks ? m.lanes : kernel::kLanes;
-  const Isa isa = wide_blocks || m.isa != Isa::kAvx512 ? m.isa : Isa::kAvx2;
-  // The first exact block is 8 lanes wide in every check: a blocked edge (the search's direct
-  // start-goal edge, most extensions) is usually decided there, and an early-exiting 8-lane block
-  // is cheaper (box search 0.125-0.133 ms with it, 0.135-0.144 with 16 lanes from the start).
-  int bw = kernel::kLanes;
-  Isa bisa = m.isa == Isa::kAvx512 ? Isa::kAvx2 : m.isa;
+  const Isa narrow = m.isa == Isa::kAvx512 ? Isa::kAvx2 : m.isa;
+  const Isa isa = wide_blocks ? m.isa : narrow;
+  bool first_block = true;
+  auto block_width = [&] { return first_block ? kernel::kLanes : W; };
   const int dof = m.dof;
   // Sample i of the contract, exactly as motion_valid_discrete computes it (q1 - q0 once, in
   // local arrays the compiler knows do not alias the sample buffers: the same bits).
@@ -1260,12 +1260,12 @@ bool SpheresChecker::motion_valid(const JointVector& q0, const JointVector& q1,
   // decided in double, flagged lanes first (batch-only hits, within the float slack of contact,
   // are free there).
   auto block_hits = [&]() {
-    const int width = bw;
+    const int width = block_width();
     for (int l = count; l < width; ++l) lane[l] = lane[count - 1];
     for (int l = 0; l < count; ++l) count_check();
     unsigned sure = 0;
-    const unsigned bits = check_block_any(bisa, m.mf, lane, &sure);
-    bw = W, bisa = isa;
+    const unsigned bits = check_block_any(first_block ? narrow : isa, m.mf, lane, &sure);
+    first_block = false;
     count = 0;
     if (bits == 0) return false;
     if (sure != 0) return true;  // beyond the float slack: check_one would say the same
@@ -1278,7 +1278,7 @@ bool SpheresChecker::motion_valid(const JointVector& q0, const JointVector& q1,
   auto add_sample = [&](long i) {  // true: a sample is in collision
     sample(i, buf[count]);
     lane[count] = buf[count];
-    return ++count == bw && block_hits();
+    return ++count == block_width() && block_hits();
   };
   // Interval certificates: between samples c and i every sphere centre moves at most
   // |i - c| * D, D = sum_f lever_f |q1 - q0|_f / segments (lever_f bounds its distance from
