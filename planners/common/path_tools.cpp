@@ -280,8 +280,11 @@ bool postprocess(Path& path, CollisionChecker& checker, const PostProcessOptions
   }
   // The optional steps at motion-check resolution `res`; `confirm` > 0 confirms accepted edges at
   // it, and `verified` (optional) collects the edges so confirmed. Returns {removed, shortcuts}.
+  // simplify false keeps every waypoint, collinear ones too: merging two collinear edges makes
+  // an edge with other samples, which the final check would have to check again (and the
+  // caller's known edges would no longer be in the path).
   auto steps = [&](double res, double confirm, VerifiedEdges* verified) {
-    int rem = remove_collinear(path);
+    int rem = options.simplify ? remove_collinear(path) : 0;
     if (options.simplify)
       rem += remove_redundant(path, checker, res, termination, confirm, verified);
     int sc = 0;
@@ -292,7 +295,7 @@ bool postprocess(Path& path, CollisionChecker& checker, const PostProcessOptions
       // No accepted shortcut: the path is the one the first pass left, nothing more to remove.
       if (options.simplify && sc > 0)
         rem += remove_redundant(path, checker, res, termination, confirm, verified);
-      rem += remove_collinear(path);
+      if (options.simplify) rem += remove_collinear(path);
     }
     return std::pair<int, int>{rem, sc};
   };

@@ -43,7 +43,7 @@ struct PostProcessOptions {
   /// > 1: accept candidates on a check this many times coarser, verify the result at the final
   /// resolution, redo at full resolution if that fails (0, 1: off).
   int lazy_factor = 4;
-  bool simplify = true;           ///< remove redundant waypoints (collinear or skippable)
+  bool simplify = true;  ///< remove redundant waypoints (collinear or skippable); false: keep all
   double resolution_rad = 0.005;  ///< motion-check resolution of new edges [rad]
   /// Resolution of the final re-check of every edge of the returned path [rad]; the finer of
   /// this and resolution_rad is used.

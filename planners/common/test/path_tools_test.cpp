@@ -338,6 +338,36 @@ TEST(PathTools, PostprocessSkipsKnownEdgesInTheFinalCheck) {
   EXPECT_FALSE(postprocess(c, *checker, only_check, rng, nullptr, nullptr, &known));
 }
 
+// simplify: false keeps collinear waypoints (merging them would make a new, unchecked edge):
+// with every edge known, the final re-check has nothing left to do.
+TEST(PathTools, NoSimplifyKeepsCollinearWaypointsAndTheirKnownEdges) {
+  const RobotModel robot = testing::planar_arm();
+  const Scene scene;
+  auto checker = testing::make_checker(robot, scene);
+  const Path p = {q({0, 0, 0}), q({0.2, 0.1, 0}), q({0.4, 0.2, 0}), q({0.4, 0.6, 0})};
+  PostProcessOptions only_check;
+  only_check.shortcut_iterations = 0;
+  only_check.simplify = false;
+  only_check.final_check_resolution_rad = 0.005;
+  VerifiedEdges known;
+  for (std::size_t i = 1; i < p.size(); ++i) known.add(p[i - 1], p[i]);
+  std::mt19937_64 rng(1);
+  Path a = p;
+  const std::uint64_t before = checker->checks();
+  std::map<std::string, double> stats;
+  ASSERT_TRUE(postprocess(a, *checker, only_check, rng, nullptr, &stats, &known));
+  EXPECT_EQ(checker->checks() - before, 0u);
+  EXPECT_EQ(a, p);
+  EXPECT_EQ(stats.at("waypoints_removed"), 0.0);
+  // With simplify waypoints go (collinear, then redundant in free space: new edges, checked).
+  PostProcessOptions simplify = only_check;
+  simplify.simplify = true;
+  Path b = p;
+  ASSERT_TRUE(postprocess(b, *checker, simplify, rng, nullptr, nullptr, &known));
+  EXPECT_LT(b.size(), p.size());
+  EXPECT_GT(checker->checks() - before, 0u);
+}
+
 TEST(PathTools, FinalCheckResolutionDefaultAndValidatorSetting) {
   EXPECT_DOUBLE_EQ(PostProcessOptions{}.final_check_resolution_rad, 0.001);
   const RobotModel robot = testing::planar_arm();
