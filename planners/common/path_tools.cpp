@@ -334,6 +334,8 @@ bool postprocess(Path& path, CollisionChecker& checker, const PostProcessOptions
       std::tie(removed, shortcuts) = steps(options.resolution_rad, fine, &verified);
       ok = final_check(&verified);
     }
+  } else if (!optional) {
+    ok = final_check(known);  // nothing changes the path: the caller's known edges as they are
   } else {
     // Edges accepted below are checked at `fine` (directly or by the confirmation): the final
     // check skips them (same checker, same samples, same verdict).
