@@ -95,23 +95,38 @@ int remove_redundant(Path& path, CollisionChecker& checker, double resolution_ra
                      const Termination* termination, double confirm_resolution_rad,
                      VerifiedEdges* verified) {
   if (path.size() < 3) return 0;
-  const std::size_t before = path.size();
-  Path out;
-  out.reserve(path.size());
-  out.push_back(path.front());
-  for (std::size_t i = 1; i + 1 < path.size(); ++i) {
-    const bool stop = termination != nullptr && termination->expired();
-    if (!stop && checker.motion_valid(out.back(), path[i + 1], resolution_rad) &&
-        (confirm_resolution_rad <= 0.0 || confirm_resolution_rad >= resolution_rad ||
-         checker.motion_valid(out.back(), path[i + 1], confirm_resolution_rad))) {
-      if (verified != nullptr) verified->add(out.back(), path[i + 1]);
-      continue;
+  const std::size_t n = path.size();
+  // An accepted edge passes the motion check (and the confirmation at the finer resolution).
+  auto passes = [&](const JointVector& a, const JointVector& b) {
+    if (termination != nullptr && termination->expired()) return false;
+    if (!checker.motion_valid(a, b, resolution_rad)) return false;
+    if (confirm_resolution_rad > 0.0 && confirm_resolution_rad < resolution_rad &&
+        !checker.motion_valid(a, b, confirm_resolution_rad))
+      return false;
+    if (verified != nullptr) verified->add(a, b);
+    return true;
+  };
+  Path out{path.front()};
+  // From each kept waypoint a: the last waypoint if the edge to it passes, else a bisection
+  // between a + 1 (its own edge, part of the valid input) and the last waypoint for a farther
+  // waypoint the edge to which passes (not necessarily the farthest: validity is not monotone).
+  std::size_t a = 0;
+  while (a + 1 < n) {
+    std::size_t reach = a + 1;
+    if (n - 1 > reach && passes(path[a], path[n - 1])) {
+      reach = n - 1;
+    } else {
+      std::size_t fails = n - 1;
+      while (fails - reach > 1) {
+        const std::size_t mid = reach + (fails - reach) / 2;
+        (passes(path[a], path[mid]) ? reach : fails) = mid;
+      }
     }
-    out.push_back(path[i]);
+    out.push_back(path[reach]);
+    a = reach;
   }
-  out.push_back(path.back());
   path = std::move(out);
-  return static_cast<int>(before - path.size());
+  return static_cast<int>(n - path.size());
 }
 
 namespace {

@@ -76,8 +76,10 @@ class VerifiedEdges {
 /// the swept set is unchanged). Returns the number of waypoints removed.
 int remove_collinear(Path& path, double tol = 1e-9);
 
-/// Greedy single pass: drops waypoint i when the edge from the last kept waypoint to i+1 passes
-/// the motion check. Endpoints are kept. Returns the number removed.
+/// Drops waypoints a straight edge can skip: from each kept waypoint, the edge to the last
+/// waypoint if it passes the motion check, else a bisection over the waypoints in between for
+/// one the edge to which passes (~log2(size) checks per kept waypoint). Endpoints are kept.
+/// Returns the number removed.
 /// `confirm_resolution_rad` > 0: an accepted removal is confirmed at that (finer) resolution
 /// too, so the result passes a final check at it.
 /// `verified` (optional) receives every accepted edge.

@@ -1,5 +1,6 @@
 #include "path_tools.hpp"
 
+#include <cmath>
 #include <map>
 #include <string>
 
@@ -83,16 +84,19 @@ TEST(PathTools, ShortcutRangeRatioLimitsTheSpan) {
   EXPECT_GE(corner.size(), 3u);
 }
 
-// remove_redundant: in free space a zig-zag collapses to its endpoints; around the wall the kept
-// waypoints still form a valid path, and a waypoint the wall forces is kept.
-TEST(PathTools, RemoveRedundantCollapsesFreeSpaceAndKeepsWhatTheWallForces) {
+// remove_redundant: in free space a zig-zag collapses to its endpoints with one motion check
+// (the edge to the last waypoint); around the wall the kept waypoints still form a valid path,
+// and a waypoint the wall forces is kept.
+TEST(PathTools, RemoveRedundantJumpsToTheFarthestPassingWaypoint) {
   const RobotModel robot = testing::planar_arm();
   auto free_checker = testing::make_checker(robot, Scene{});
   Path zig;
   for (int i = 0; i <= 8; ++i) zig.push_back(q({0.2 * i, i % 2 == 0 ? 0.0 : 0.3, 0}));
+  const std::uint64_t c0 = free_checker->checks();
   EXPECT_EQ(remove_redundant(zig, *free_checker, 0.005), 7);
   ASSERT_EQ(zig.size(), 2u);
   EXPECT_TRUE(zig.back() == q({1.6, 0, 0}));
+  EXPECT_LE(free_checker->checks() - c0, 1 + static_cast<std::uint64_t>(std::ceil(1.6 / 0.005)));
   const Scene scene = testing::wall_scene();
   auto checker = testing::make_checker(robot, scene);
   Path p = {q({1.5, 0, 0}),    q({1.5, 1.2, 0}),  q({1.5, 2.5, 0}), q({0, 2.5, 0}),
