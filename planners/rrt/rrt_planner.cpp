@@ -35,6 +35,9 @@ struct RrtOptions {
   std::int64_t max_nodes = 1000000;
   int lazy_search_factor = 16;  ///< > 1: tree edges checked this many times coarser, paths verified
   bool greedy_extend = false;  ///< RRT-Connect: tree a also steps on towards its sample
+  /// RRT-Connect: greedy (as greedy_extend) for a tree whose fraction of advancing sample
+  /// extensions is below this (0: never).
+  double greedy_below_rate = 0.3;
   bool balance = true;         ///< RRT-Connect: extend the smaller tree (else alternate)
   double domain_radius_rad = 0.0;  ///< dynamic domain: a failed node's first radius; 0 = off
   double domain_alpha = 1e-4;      ///< dynamic domain: relative shrink / growth per extension
@@ -78,6 +81,10 @@ struct Tree {
   }
 };
 
+/// The adaptive greedy extension's prior: a tree starts as if kGreedyPrior of as many sample
+/// extensions had advanced (its rate must be measured over many tries before it switches).
+inline constexpr double kGreedyPrior = 32.0;
+
 /// kRejected: the sample lies outside the nearest node's dynamic domain (nothing was checked).
 enum class Extend { kTrapped, kAdvanced, kReached, kRejected };
 
@@ -111,6 +118,7 @@ class RrtPlanner final : public Planner {
     VerifiedEdges known;  ///< edges passed at resolution_rad (lazy search)
     std::int64_t lazy_rejected = 0;
     std::int64_t domain_rejected = 0;  ///< samples outside their nearest node's dynamic domain
+    std::int64_t greedy_steps = 0;     ///< RRT-Connect: extra steps of greedy extensions
     /// 1: the path handed to finish() is already post-processed and passed the final re-check
     /// (accept()'s attempt); -1: that attempt failed (finish post-processes at full resolution).
     int processed = 0;
@@ -269,6 +277,7 @@ class RrtPlanner final : public Planner {
     if (lazy()) r.stats["lazy_search_rejected_edges"] = static_cast<double>(run.lazy_rejected);
     if (dynamic_domain())
       r.stats["domain_rejected_samples"] = static_cast<double>(run.domain_rejected);
+    if (o_.bidirectional) r.stats["greedy_steps"] = static_cast<double>(run.greedy_steps);
   }
 
   PlanResult out_of_budget(const Run& run, PlanResult r) const {
@@ -357,6 +366,7 @@ class RrtPlanner final : public Planner {
     }
     std::int64_t iterations = 0;
     int a = 0;
+    std::int64_t tried[2] = {0, 0}, advanced[2] = {0, 0};  // sample extensions per tree
     while (!term.expired() && run.nodes < o_.max_nodes) {
       ++iterations;
       // Balanced: the smaller tree extends towards the sample (ties: the start tree).
@@ -364,9 +374,20 @@ class RrtPlanner final : public Planner {
       sample_uniform(run);
       int added_a = -1;
       Extend ea = extend(run, trees[a], run.sample, added_a, true);
-      if (o_.greedy_extend)
+      // Adaptive greedy: a tree whose sample extensions rarely advance (cluttered space, e.g.
+      // MBM's cage) steps on along the rare direction that works; counted from a prior of
+      // kGreedyPrior successful tries, so easy problems (tens of iterations) never switch.
+      ++tried[a];
+      if (ea == Extend::kAdvanced || ea == Extend::kReached) ++advanced[a];
+      const bool greedy =
+          o_.greedy_extend ||
+          (o_.greedy_below_rate > 0.0 &&
+           static_cast<double>(advanced[a]) + kGreedyPrior <
+               o_.greedy_below_rate * (static_cast<double>(tried[a]) + kGreedyPrior));
+      if (greedy)
         while (ea == Extend::kAdvanced && run.nodes < o_.max_nodes) {
           int next = -1;
+          ++run.greedy_steps;
           ea = extend_from(run, trees[a], added_a, run.sample, next);
           if (ea != Extend::kTrapped) added_a = next;
         }
@@ -419,6 +440,10 @@ ParamSchema schema() {
             "search goes on). 0, 1: every tree edge at resolution_rad");
   s.boolean("greedy_extend", false,
             "RRT-Connect: the extending tree also steps on towards its sample until blocked");
+  s.real("greedy_below_rate", 0.3, "", 0.0, 1.0,
+         "RRT-Connect: a tree whose fraction of sample extensions that advanced is below this "
+         "(counted from a prior of 32 advancing tries) extends greedily as with greedy_extend; "
+         "0 = never");
   s.boolean(
       "balance_trees", true,
       "RRT-Connect: the smaller tree extends towards each sample (false: the trees take turns)");
@@ -445,6 +470,7 @@ std::unique_ptr<PluginObject> create(const Params& p, Context&) {
   o.max_nodes = p.get_int("max_nodes");
   o.lazy_search_factor = static_cast<int>(p.get_int("lazy_search_factor"));
   o.greedy_extend = p.get_bool("greedy_extend");
+  o.greedy_below_rate = p.get_real("greedy_below_rate");
   o.balance = p.get_bool("balance_trees");
   o.domain_radius_rad = p.get_real("dynamic_domain_radius_rad");
   o.domain_alpha = p.get_real("dynamic_domain_alpha");

@@ -134,7 +134,9 @@ INSTANTIATE_TEST_SUITE_P(
                       // The trees take turns (the default balances them).
                       Case{"alternating_connect", "bidirectional: true\nbalance_trees: false"},
                       // RRT-ConCon: the extending tree steps on until blocked.
-                      Case{"greedy_connect", "bidirectional: true\ngreedy_extend: true"}),
+                      Case{"greedy_connect", "bidirectional: true\ngreedy_extend: true"},
+                      // Never greedy (the adaptive switch off: the default before session 12).
+                      Case{"nongreedy_connect", "bidirectional: true\ngreedy_below_rate: 0"}),
     [](const auto& info) { return std::string(info.param.name); });
 
 // Solves `problem` with each parameter set (20 s): a valid path (independent check) whose stats
@@ -250,6 +252,22 @@ TEST(Rrt, DynamicDomainSkipsSamplesFarFromBoundaryNodes) {
                            "bidirectional: true\n"
                            "dynamic_domain_radius_rad: 0.5\ndynamic_domain_min_radius_rad: 0.1"},
                           "domain_rejected_samples");
+}
+
+// Adaptive greedy extension: a tree whose sample extensions rarely advance steps on greedily
+// (greedy_below_rate: 1 switches after the first failures, beyond the 32-try prior); 0 never.
+TEST(Rrt, AdaptiveGreedyExtensionStepsOnInClutter) {
+  testing::scan_plugins();
+  auto s = testing::make_setup(testing::planar_arm(), testing::narrow_scene());
+  testing::TestContext ctx(s.robot, s.scene);
+  const auto problem = s.problem(q({0, 0, 0}), q({1.2, 0, 0}), 3);
+  expect_solved_with_stat(ctx, s, problem, {"bidirectional: true\ngreedy_below_rate: 1"},
+                          "greedy_steps");
+  auto never = ctx.make_planner("rrt", testing::yaml("bidirectional: true\ngreedy_below_rate: 0"));
+  const PlanResult r = never->plan(problem, Termination(20.0));
+  testing::expect_solution(r, problem, s.robot, s.scene);
+  EXPECT_EQ(r.stats.at("greedy_steps"), 0.0);
+  EXPECT_THROW(ctx.make_planner("rrt", testing::yaml("greedy_below_rate: 1.5")), ConfigError);
 }
 
 }  // namespace
