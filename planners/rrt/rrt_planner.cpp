@@ -34,11 +34,11 @@ struct RrtOptions {
   std::uint64_t seed = 0;
   std::int64_t max_nodes = 1000000;
   int lazy_search_factor = 16;  ///< > 1: tree edges checked this many times coarser, paths verified
-  bool greedy_extend = false;  ///< RRT-Connect: tree a also steps on towards its sample
+  bool greedy_extend = false;   ///< RRT-Connect: tree a also steps on towards its sample
   /// RRT-Connect: greedy (as greedy_extend) for a tree whose fraction of advancing sample
   /// extensions is below this (0: never).
   double greedy_below_rate = 0.3;
-  bool balance = true;         ///< RRT-Connect: extend the smaller tree (else alternate)
+  bool balance = true;             ///< RRT-Connect: extend the smaller tree (else alternate)
   double domain_radius_rad = 0.0;  ///< dynamic domain: a failed node's first radius; 0 = off
   double domain_alpha = 1e-4;      ///< dynamic domain: relative shrink / growth per extension
   double domain_min_radius_rad = 1.0;
