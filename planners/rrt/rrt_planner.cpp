@@ -377,7 +377,8 @@ class RrtPlanner final : public Planner {
       // Adaptive greedy: a tree whose sample extensions rarely advance (cluttered space, e.g.
       // MBM's cage) steps on along the rare direction that works; counted from a prior of
       // kGreedyPrior successful tries, so easy problems (tens of iterations) never switch.
-      ++tried[a];
+      // (a sample outside a dynamic domain was not an extension attempt)
+      if (ea != Extend::kRejected) ++tried[a];
       if (ea == Extend::kAdvanced || ea == Extend::kReached) ++advanced[a];
       const bool greedy =
           o_.greedy_extend ||
