@@ -299,9 +299,11 @@ bool postprocess(Path& path, CollisionChecker& checker, const PostProcessOptions
   // an edge with other samples, which the final check would have to check again (and the
   // caller's known edges would no longer be in the path).
   auto steps = [&](double res, double confirm, VerifiedEdges* verified) {
-    int rem = options.simplify ? remove_collinear(path) : 0;
-    if (options.simplify)
+    int rem = 0;
+    if (options.simplify) {
+      rem = remove_collinear(path);  // first: remove_redundant then sees only corners
       rem += remove_redundant(path, checker, res, termination, confirm, verified);
+    }
     int sc = 0;
     if (options.shortcut_iterations > 0) {
       sc = shortcut(path, checker, res, options.shortcut_iterations, rng, termination, confirm,

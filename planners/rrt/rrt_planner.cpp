@@ -52,11 +52,23 @@ struct Candidate {
   std::vector<std::pair<int, int>> owner;
 };
 
+/// The adaptive greedy extension's prior: a tree starts as if kGreedyPrior of as many sample
+/// extensions had advanced (its rate must be measured over many tries before it switches).
+inline constexpr double kGreedyPrior = 32.0;
+
 /// One search tree: points in a k-d tree, parent indices and dynamic-domain radii beside them.
 struct Tree {
   KdTree nn;
   std::vector<int> parent;
   std::vector<double> domain;  ///< [rad]; infinite until an extension from the node fails
+  std::int64_t tried = 0;      ///< sample extensions attempted (RRT-Connect)
+  std::int64_t advanced = 0;   ///< ... of which advanced or reached the sample
+  /// True when fewer than `rate` of its sample extensions advanced, counted from kGreedyPrior
+  /// advancing tries (rate 0: never).
+  bool rarely_advances(double rate) const {
+    return rate > 0.0 && static_cast<double>(advanced) + kGreedyPrior <
+                             rate * (static_cast<double>(tried) + kGreedyPrior);
+  }
   int add(const JointVector& q, int parent_index) {
     parent.push_back(parent_index);
     domain.push_back(std::numeric_limits<double>::infinity());
@@ -80,10 +92,6 @@ struct Tree {
       if (const int p = parent[static_cast<std::size_t>(i)]; p >= 0 && nn.removed(p)) nn.remove(i);
   }
 };
-
-/// The adaptive greedy extension's prior: a tree starts as if kGreedyPrior of as many sample
-/// extensions had advanced (its rate must be measured over many tries before it switches).
-inline constexpr double kGreedyPrior = 32.0;
 
 /// kRejected: the sample lies outside the nearest node's dynamic domain (nothing was checked).
 enum class Extend { kTrapped, kAdvanced, kReached, kRejected };
@@ -366,7 +374,6 @@ class RrtPlanner final : public Planner {
     }
     std::int64_t iterations = 0;
     int a = 0;
-    std::int64_t tried[2] = {0, 0}, advanced[2] = {0, 0};  // sample extensions per tree
     while (!term.expired() && run.nodes < o_.max_nodes) {
       ++iterations;
       // Balanced: the smaller tree extends towards the sample (ties: the start tree).
@@ -375,17 +382,11 @@ class RrtPlanner final : public Planner {
       int added_a = -1;
       Extend ea = extend(run, trees[a], run.sample, added_a, true);
       // Adaptive greedy: a tree whose sample extensions rarely advance (cluttered space, e.g.
-      // MBM's cage) steps on along the rare direction that works; counted from a prior of
-      // kGreedyPrior successful tries, so easy problems (tens of iterations) never switch.
-      // (a sample outside a dynamic domain was not an extension attempt)
-      if (ea != Extend::kRejected) ++tried[a];
-      if (ea == Extend::kAdvanced || ea == Extend::kReached) ++advanced[a];
-      const bool greedy =
-          o_.greedy_extend ||
-          (o_.greedy_below_rate > 0.0 &&
-           static_cast<double>(advanced[a]) + kGreedyPrior <
-               o_.greedy_below_rate * (static_cast<double>(tried[a]) + kGreedyPrior));
-      if (greedy)
+      // MBM's cage) steps on along the rare direction that works; the prior keeps easy problems
+      // (tens of iterations) from switching. A sample outside a dynamic domain was not a try.
+      if (ea != Extend::kRejected) ++trees[a].tried;
+      if (ea == Extend::kAdvanced || ea == Extend::kReached) ++trees[a].advanced;
+      if (o_.greedy_extend || trees[a].rarely_advances(o_.greedy_below_rate))
         while (ea == Extend::kAdvanced && run.nodes < o_.max_nodes) {
           int next = -1;
           ++run.greedy_steps;
@@ -443,8 +444,9 @@ ParamSchema schema() {
             "RRT-Connect: the extending tree also steps on towards its sample until blocked");
   s.real("greedy_below_rate", 0.3, "", 0.0, 1.0,
          "RRT-Connect: a tree whose fraction of sample extensions that advanced is below this "
-         "(counted from a prior of 32 advancing tries) extends greedily as with greedy_extend; "
-         "0 = never");
+         "(counted from a prior of " +
+             std::to_string(static_cast<int>(kGreedyPrior)) +
+             " advancing tries) extends greedily as with greedy_extend; 0 = never");
   s.boolean(
       "balance_trees", true,
       "RRT-Connect: the smaller tree extends towards each sample (false: the trees take turns)");
