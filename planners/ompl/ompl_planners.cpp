@@ -243,6 +243,7 @@ class Motion final : public ob::MotionValidator {
         deadline_(deadline) {}
   /// For the simplifier after solve() (not while planning threads run).
   void set_resolution(double resolution_rad) { resolution_rad_ = resolution_rad; }
+  double resolution() const { return resolution_rad_; }
   bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
     if (pool_ == nullptr) return true;
     if (deadline_ != nullptr && deadline_->passed()) {
@@ -317,7 +318,8 @@ const std::vector<std::string> kCommonNames = {
     "resolution_rad",         "seed",
     "stop_at_first_solution", "goal_tolerance_rad",
     "shortcut_iterations",    "final_check_resolution_rad",
-    "ompl_log_level",         "simplify_time_s"};
+    "ompl_log_level",         "simplify_time_s",
+    "lazy_search_factor"};
 
 bool looks_real(const std::string& s) {
   return s.find_first_of(".eE") != std::string::npos || s.find("inf") != std::string::npos ||
@@ -427,6 +429,11 @@ ParamSchema make_schema(Allocator alloc, const std::string& plugin) {
   s.real("resolution_rad", 0.005, "rad", 1e-5, 0.1,
          "motion-check resolution: largest per-joint step between checked samples");
   s.boolean("simplify", true, "simplify the solution with OMPL's PathSimplifier");
+  s.integer("lazy_search_factor", 1, 0, 64,
+            "> 1: OMPL's motion checks (search and PathSimplifier) at this many times "
+            "resolution_rad; the returned path is then re-checked at the final resolution and, if "
+            "it fails, the planner starts again with half the factor (1 = exact) in the time left; "
+            "0, 1: every motion check at resolution_rad. For planners that stop at a solution");
   s.real("simplify_time_s", 1.0, "s", 0.0, 3600.0,
          "time budget for the PathSimplifier (also bounded by the planning time left)");
   s.integer(
@@ -464,6 +471,7 @@ struct OmplOptions {
   Allocator alloc = nullptr;
   std::map<std::string, std::string> ompl_values;  // only parameters given in the config
   double resolution_rad = 0.005;
+  int lazy_factor = 1;  ///< > 1: OMPL's motion checks this many times coarser, restarts halve it
   bool simplify = true;
   double simplify_time_s = 1.0;
   std::uint64_t seed = 0;
@@ -542,6 +550,9 @@ class OmplPlanner final : public Planner {
     return n;
   }
 
+  /// Load safety factor on the measured cost of the final re-check's samples.
+  static constexpr double kSafety = 2.5;
+
   PlanResult solve(const PlanningProblem& problem, const Termination& term,
                    const CheckerPool& pool) {
     PlanResult r;
@@ -557,7 +568,7 @@ class OmplPlanner final : public Planner {
     // between two termination checks takes long (and nothing unchecked is accepted). States stay
     // checked: some samplers loop until they draw a valid state (AITstar's addSamples), and a
     // state check is one collision query.
-    constexpr double kReserveRel = 0.15, kSafety = 2.5;
+    constexpr double kReserveRel = 0.15;
     const double check_cost_s = fine_check_cost_s(problem, fine);
     r.stats["fine_check_cost_us"] = check_cost_s * 1e6;
     auto reserve_s = std::make_shared<std::atomic<double>>(kReserveRel * limit);
@@ -595,7 +606,8 @@ class OmplPlanner final : public Planner {
           });
       si = std::make_shared<ob::SpaceInformation>(space);
       si->setStateValidityChecker(std::make_shared<Validity>(si, &pool, dof));
-      motion = std::make_shared<Motion>(si, &pool, dof, o_.resolution_rad, &motion_deadline);
+      motion = std::make_shared<Motion>(si, &pool, dof, o_.resolution_rad * o_.lazy_factor,
+                                        &motion_deadline);
       si->setMotionValidator(motion);
       si->setup();
       pdef = std::make_shared<ob::ProblemDefinition>(si);
@@ -631,29 +643,66 @@ class OmplPlanner final : public Planner {
       planner->setup();
       if (o_.simplify) simplifier = std::make_unique<og::PathSimplifier>(si);
     }
-    const double t_search0 = term.elapsed_s();
-    r.stats["time_setup_s"] = t_search0 - t_setup0;
+    r.stats["time_setup_s"] = term.elapsed_s() - t_setup0;
     const auto search_over = [&term, limit, reserve_s] {
       return term.expired() || term.elapsed_s() >= limit - reserve_s->load();
     };
+    // Lazy search: OMPL's motion checks at factor x resolution_rad; the path's final re-check at
+    // `fine` decides, and a failure starts the planner again with half the factor (down to 1, the
+    // exact checks) in the time left.
+    int factor = o_.lazy_factor;
+    for (int restart = 0;; ++restart) {
+      if (restart > 0) {
+        factor = std::max(1, factor / 2);
+        r.stats["lazy_restarts"] = restart;
+        motion->set_resolution(o_.resolution_rad * factor);
+        motion_deadline.set(limit - reserve_s->load());
+        planner->clear();
+        pdef->clearSolutionPaths();
+      }
+      const Attempt a = attempt(problem, term, *planner, pdef, simplifier.get(), *motion,
+                                motion_deadline, check_cost_s, search_over, r);
+      r.stats["search_reserve_s"] = reserve_s->load();
+      if (a != Attempt::kFailedCheck) return r;
+      if (factor == 1 || search_over()) {
+        r.status = PlanStatus::kInfeasible;
+        r.message += "; the path failed the final fine-resolution re-check";
+        return r;
+      }
+    }
+  }
+
+  enum class Attempt { kDone, kFailedCheck };
+
+  /// One search and its post-processing. kDone: r holds the result (solved, or why not);
+  /// kFailedCheck: a path was found but failed the final re-check.
+  template <class SearchOver>
+  Attempt attempt(const PlanningProblem& problem, const Termination& term, ob::Planner& planner,
+                  const ob::ProblemDefinitionPtr& pdef, og::PathSimplifier* simplifier,
+                  Motion& motion, Deadline& motion_deadline, double check_cost_s,
+                  const SearchOver& search_over, PlanResult& r) const {
+    const int dof = problem.limits->dof();
+    const double limit = term.time_limit_s();
+    const double fine = std::min(o_.resolution_rad, o_.post.final_check_resolution_rad);
+    const double search_resolution = motion.resolution();
+    const double t_search0 = term.elapsed_s();
     ob::PlannerTerminationCondition ptc(search_over);
-    ob::PlannerStatus status = o_.stop_at_first_solution
-                                   ? planner->solve(ob::plannerOrTerminationCondition(
-                                         ptc, ob::exactSolnPlannerTerminationCondition(pdef)))
-                                   : planner->solve(ptc);
+    const ob::PlannerStatus status = o_.stop_at_first_solution
+                                         ? planner.solve(ob::plannerOrTerminationCondition(
+                                               ptc, ob::exactSolnPlannerTerminationCondition(pdef)))
+                                         : planner.solve(ptc);
     const double t_search1 = term.elapsed_s();
-    r.stats["time_search_s"] = t_search1 - t_search0;
-    r.stats["search_reserve_s"] = reserve_s->load();
+    r.stats["time_search_s"] += t_search1 - t_search0;
     r.stats["deadline_rejections"] = static_cast<double>(motion_deadline.rejected());
     motion_deadline.clear();
-    r.message = std::string("OMPL ") + planner->getName() + ": " + status.asString();
+    r.message = std::string("OMPL ") + planner.getName() + ": " + status.asString();
     if (status != ob::PlannerStatus::EXACT_SOLUTION || !pdef->hasExactSolution()) {
       r.status = search_over() ? PlanStatus::kTimeout : PlanStatus::kInfeasible;
       if (status == ob::PlannerStatus::APPROXIMATE_SOLUTION) r.stats["approximate"] = 1.0;
-      return r;
+      return Attempt::kDone;
     }
     auto* geometric = pdef->getSolutionPath()->as<og::PathGeometric>();
-    og::PathGeometric path(*geometric);
+    const og::PathGeometric path(*geometric);
     r.stats["ompl_waypoints"] = static_cast<double>(path.getStateCount());
     auto joint_path = [&] {
       std::vector<JointVector> out;
@@ -667,25 +716,6 @@ class OmplPlanner final : public Planner {
     // What the fine re-check of this path will take (an upper bound: simplifying shortens it).
     const double final_reserve_s = kSafety * check_cost_s * fine_samples(joint_path(), fine);
     r.stats["ompl_final_check_reserve_s"] = final_reserve_s;
-    // Optimised edges graze obstacles between coarse samples: simplify at the final resolution,
-    // within the time left after the re-check's reserve (never "at least once").
-    motion->set_resolution(fine);
-    // The unsimplified path is kept: if the simplified one fails the final re-check (e.g. the
-    // simplifier was cut off by its deadline mid-way), the raw search result is tried instead.
-    const og::PathGeometric raw = path;
-    bool simplified = false;
-    if (simplifier) {
-      const double budget =
-          std::min(o_.simplify_time_s, limit - term.elapsed_s() - final_reserve_s - 0.02 * limit);
-      if (budget > 0) {
-        motion_deadline.set(term.elapsed_s() + budget);
-        simplifier->simplify(path, ob::timedPlannerTerminationCondition(budget), false);
-        motion_deadline.clear();
-        simplified = true;
-      }
-    }
-    const double t_simplify1 = term.elapsed_s();
-    r.stats["time_simplify_s"] = t_simplify1 - t_search1;
     CollisionChecker& checker = *problem.checker;
     // OMPL's states as a recede path with the exact endpoints: a bit-different copy is replaced,
     // a near one is connected (motion-checked). Empty when that fails.
@@ -711,32 +741,75 @@ class OmplPlanner final : public Planner {
       }
       return out;
     };
-    Path out = to_recede(path);
-    if (out.empty() && simplified) out = to_recede(raw);
-    if (out.empty()) {
+    const std::uint64_t post_seed = mix_seed(mix_seed(problem.seed, o_.seed), 0x5eedULL);
+    // recede's post-processing (optional shortcutting, then the re-check, which always runs).
+    auto post_passes = [&](Path& p) {
+      std::mt19937_64 rng(post_seed);
+      return !p.empty() && postprocess(p, checker, o_.post, rng, &term, &r.stats);
+    };
+    // The raw search result, kept: if a simplified path fails the final re-check (e.g. the
+    // simplifier was cut off by its deadline mid-way), the raw one is tried instead.
+    const Path raw = to_recede(path);
+    if (raw.empty()) {
       r.status = PlanStatus::kInfeasible;
       r.message += "; the OMPL path could not be joined to the exact start/goal";
-      return r;
+      return Attempt::kDone;
     }
-    std::mt19937_64 rng(mix_seed(seed, 0x5eedULL));
-    // recede's optional shortcutting stops in time for the re-check (which always runs).
-    bool ok = postprocess(out, checker, o_.post, rng, &term, &r.stats);
-    if (!ok && simplified) {
-      out = to_recede(raw);
-      ok = !out.empty() && path_valid(out, checker, fine);
-      r.stats["final_check_used_raw_path"] = ok ? 1.0 : 0.0;
+    // A copy of the raw path simplified with motion checks at `res` within the time left after
+    // the re-check's reserve (never "at least once"), and post-processed: true when it passes
+    // (then in `out`). Optimised edges graze obstacles between coarse samples, so without the
+    // lazy search the simplifier checks at the final resolution.
+    const double t_post0 = term.elapsed_s();
+    double simplify_s = 0.0;
+    Path out;
+    auto simplified_passes = [&](double res) {
+      const double budget =
+          std::min(o_.simplify_time_s, limit - term.elapsed_s() - final_reserve_s - 0.02 * limit);
+      if (simplifier == nullptr || !(budget > 0)) return false;
+      og::PathGeometric p(path);
+      const double t0 = term.elapsed_s();
+      motion.set_resolution(res);
+      motion_deadline.set(t0 + budget);
+      simplifier->simplify(p, ob::timedPlannerTerminationCondition(budget), false);
+      motion_deadline.clear();
+      motion.set_resolution(search_resolution);
+      simplify_s += term.elapsed_s() - t0;
+      out = to_recede(p);
+      return post_passes(out);
+    };
+    const bool lazy = search_resolution > o_.resolution_rad;
+    bool ok = false;
+    if (simplifier == nullptr) {
+      out = raw;
+      ok = post_passes(out);
+    } else if (lazy && simplified_passes(search_resolution)) {
+      ok = true;  // simplified with the search's coarse checks: the re-check passed it
+    } else {
+      // Lazy: the raw path's own edges decide first (a bad one: the search starts again); then
+      // the fine simplification of a valid raw path passes unless it was cut off.
+      if (lazy) {
+        r.stats["lazy_simplified_rejected"] += 1.0;
+        if (!path_valid(raw, checker, fine)) {
+          r.stats["time_simplify_s"] += simplify_s;
+          r.stats["time_postprocess_s"] += term.elapsed_s() - t_post0 - simplify_s;
+          return Attempt::kFailedCheck;
+        }
+      }
+      ok = simplified_passes(fine);
+      if (!ok) {
+        out = raw;
+        ok = lazy || path_valid(out, checker, fine);
+        r.stats["final_check_used_raw_path"] = ok ? 1.0 : 0.0;
+      }
     }
-    r.stats["time_postprocess_s"] = term.elapsed_s() - t_simplify1;
-    if (!ok) {
-      r.status = PlanStatus::kInfeasible;
-      r.message += "; the path failed the final fine-resolution re-check";
-      return r;
-    }
+    r.stats["time_simplify_s"] += simplify_s;
+    r.stats["time_postprocess_s"] += term.elapsed_s() - t_post0 - simplify_s;
+    if (!ok) return Attempt::kFailedCheck;
     out.front() = problem.start;
     out.back() = problem.goal;
     r.path = std::move(out);
     r.status = PlanStatus::kSolved;
-    return r;
+    return Attempt::kDone;
   }
 
   OmplOptions o_;
@@ -772,6 +845,7 @@ std::unique_ptr<PluginObject> make_planner(const char* name, Allocator alloc, co
   o.name = name;
   o.alloc = alloc;
   o.resolution_rad = p.get_real("resolution_rad");
+  o.lazy_factor = std::max(1, static_cast<int>(p.get_int("lazy_search_factor")));
   o.simplify = p.get_bool("simplify");
   o.simplify_time_s = p.get_real("simplify_time_s");
   o.seed = static_cast<std::uint64_t>(p.get_int("seed"));

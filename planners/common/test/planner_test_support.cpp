@@ -76,6 +76,8 @@ Obstacle box(const std::string& name, double x, double y, double z, double sx, d
 
 Scene wall_scene() { return Scene({box("wall", 0.85, 0.0, 0.0, 0.3, 0.1, 0.2)}); }
 
+Scene thin_wall_scene() { return Scene({box("thin", 0.85, 0.0, 0.0, 0.3, 0.01, 0.2)}); }
+
 Scene narrow_scene() {
   const double gap = 0.11, top = 1.3;
   const double h = top - gap / 2;

@@ -34,6 +34,9 @@ Obstacle box(const std::string& name, double x, double y, double z, double sx, d
 /// A wall on the x axis at x in [0.7, 1.0]: swinging the extended arm from q1 = +1.2 to -1.2 hits
 /// it; the arm must bend joints 2/3 to pass.
 Scene wall_scene();
+/// A box 1 cm thick (in y) centred at x = 0.85 m: thinner than a coarse check's sample spacing
+/// (lazy checks step over it).
+Scene thin_wall_scene();
 /// A wall at x in [0.75, 0.85] with a slot |y| < 0.055 (30 mm clearance per side for the 0.05 m
 /// link); the start (0,0,0) reaches through the slot, the goal (1.2,0,0) is outside: the arm must
 /// withdraw through the slot.

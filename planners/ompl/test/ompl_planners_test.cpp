@@ -143,6 +143,30 @@ TEST(Ompl, DeterministicForTheSameSeed) {
   }
 }
 
+// The lazy search: OMPL's checks at 64 x 0.005 rad step over a 1 cm wall; the final re-check
+// catches every such path, the planner starts again with half the factor, and what it returns
+// passes the independent check. Some seed must have needed a restart.
+TEST(Ompl, LazySearchRestartsWhenTheFinalCheckFails) {
+  testing::scan_plugins();
+  auto s = testing::make_setup(testing::planar_arm(), testing::thin_wall_scene());
+  testing::TestContext ctx(s.robot, s.scene);
+  int restarted = 0;
+  for (const char* params : {"lazy_search_factor: 64\nrange: 3.0",
+                             "lazy_search_factor: 64\nrange: 3.0\nsimplify: false"}) {
+    SCOPED_TRACE(params);
+    auto planner = ctx.make_planner("ompl.RRTConnect", testing::yaml(params));
+    for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+      const auto problem = s.problem(q({1.2, 0, 0}), q({-1.2, 0, 0}), seed);
+      const PlanResult r = planner->plan(problem, Termination(20.0));
+      testing::expect_solution(r, problem, s.robot, s.scene);
+      restarted += r.stats.count("lazy_restarts") != 0 ? 1 : 0;
+    }
+  }
+  EXPECT_GE(restarted, 1) << "no run's coarse search stepped over the wall";
+  EXPECT_THROW(ctx.make_planner("ompl.RRTConnect", testing::yaml("lazy_search_factor: 65")),
+               ConfigError);
+}
+
 TEST(Ompl, PandaAroundAWall) {
   if (!testing::panda_available()) GTEST_SKIP() << "no /work/shared/panda_reference";
   testing::scan_plugins();

@@ -169,10 +169,8 @@ TEST(Rrt, PandaAroundAWall) {
   }
 }
 
-// The planar arm and a box 1 cm thick (in y) centred at x = 0.85 m.
 testing::Setup thin_wall_setup() {
-  return testing::make_setup(testing::planar_arm(),
-                             Scene({testing::box("thin", 0.85, 0.0, 0.0, 0.3, 0.01, 0.2)}));
+  return testing::make_setup(testing::planar_arm(), testing::thin_wall_scene());
 }
 
 // A wall thinner than the coarse search's sample spacing: the lazy search's edges step over it,
