@@ -23,12 +23,15 @@ task:
 # Planning keeps 1 cm from obstacles, so the MPC's small deviation from the straight path
 # segments (< 2e-3 rad) cannot graze them; the validator checks the unpadded model.
 collision: {plugin: fcl, params: {padding_m: 0.01}}
+# rrt re-checks its path at the validator's 0.005 rad (its default 0.001 costs 5x the FCL
+# checks: slower plans, shortcutting cut short by the budget; docs/benchmarks.md F.13).
 planner:
   plugin: best_of_k
   time_limit_s: 10.0
   params:
     inner: rrt
-    inner_params: {bidirectional: true, step_size_rad: 0.3, resolution_rad: 0.005}
+    inner_params: {bidirectional: true, step_size_rad: 0.3, resolution_rad: 0.005,
+                   final_check_resolution_rad: 0.005}
     k: 4
     threads: 2
     scorer: mpc.tracking               # candidates scored by the MPC's path cost

@@ -19,10 +19,13 @@ experiment:
   start_goal_clearance_m: 0.05    # boxes that would touch the arm parked at start/goal are redrawn
 pipeline:
   collision: {plugin: fcl, params: {padding_m: 0.003}}   # > MPC tracking deviation; maps allow it
+  # rrt re-checks its path at the validator's 0.005 rad (its default 0.001 costs 5x the FCL
+  # checks: slower plans, shortcutting cut short by the budget; docs/benchmarks.md F.13).
   planner:
     plugin: rrt
     time_limit_s: 5.0
-    params: {bidirectional: true, step_size_rad: 0.3, resolution_rad: 0.005}
+    params: {bidirectional: true, step_size_rad: 0.3, resolution_rad: 0.005,
+             final_check_resolution_rad: 0.005}
   # moving_replan_budget_s 0.4 s < look-ahead 1.0 s: a replan from the moving state can hand over
   # while the arm still moves (continue 0.4 s, then brake before the contact predicted up to 1 s
   # ahead); an at-rest replan keeps 1.0 s (map 2's narrow passage needs it). Chosen from four

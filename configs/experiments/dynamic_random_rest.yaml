@@ -23,7 +23,8 @@ pipeline:
   planner:
     plugin: rrt
     time_limit_s: 5.0
-    params: {bidirectional: true, step_size_rad: 0.3, resolution_rad: 0.005}
+    params: {bidirectional: true, step_size_rad: 0.3, resolution_rad: 0.005,
+             final_check_resolution_rad: 0.005}
   # moving_replan_budget_s 0.4 s < look-ahead 1.0 s: a replan from the moving state can hand over
   # while the arm still moves (continue 0.4 s, then brake before the contact predicted up to 1 s
   # ahead); an at-rest replan keeps 1.0 s (map 2's narrow passage needs it). Chosen from four

@@ -16,7 +16,8 @@ collision: {plugin: fcl, params: {padding_m: 0.01}}
 planner:
   plugin: rrt
   time_limit_s: 2.0
-  params: {bidirectional: true, step_size_rad: 0.3, resolution_rad: 0.005}
+  params: {bidirectional: true, step_size_rad: 0.3, resolution_rad: 0.005,
+           final_check_resolution_rad: 0.005}
 controller: {plugin: mpc.tracking, params: {time_scale: 0.8}}
 simulator: {plugin: kinematic}
 online:

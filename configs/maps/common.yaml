@@ -16,12 +16,15 @@ robot:
   srdf: ../robots/panda/panda.srdf
 
 collision: {plugin: fcl, params: {padding_m: 0.0}}
+# rrt re-checks its path at the validator's 0.005 rad (its default 0.001 costs 5x the FCL
+# checks: slower plans, shortcutting cut short by the budget; docs/benchmarks.md F.13).
 planner:
   plugin: best_of_k
   time_limit_s: 10.0
   params:
     inner: rrt
-    inner_params: {bidirectional: true, step_size_rad: 0.3, resolution_rad: 0.005}
+    inner_params: {bidirectional: true, step_size_rad: 0.3, resolution_rad: 0.005,
+                   final_check_resolution_rad: 0.005}
     k: 4
     threads: 2
     scorer: mpc.tracking               # "" = path length
