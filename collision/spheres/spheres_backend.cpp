@@ -1137,10 +1137,9 @@ SpheresChecker::SpheresChecker(const RobotModel& robot, const Scene& scene,
   };
   m->md.static_hit = static_hit(m->d.ksphere);
   m->mf.static_hit = static_hit(m->f.ksphere);
-  if (!options.portable_kernel && kernel::avx2_available()) m->isa = Isa::kAvx2;
-  if (!options.portable_kernel && options.simd == SpheresOptions::Simd::kAuto &&
-      kernel::avx512_available())
-    m->isa = Isa::kAvx512;
+  using Simd = SpheresOptions::Simd;
+  if (options.simd != Simd::kPortable && kernel::avx2_available()) m->isa = Isa::kAvx2;
+  if (options.simd == Simd::kAuto && kernel::avx512_available()) m->isa = Isa::kAvx512;
   m->lanes = m->isa == Isa::kAvx512 ? kernel::kWideLanes : kernel::kLanes;
   pair_inflate_.assign(m->pair_frames.size(), 0.0f);
   m->batched_motion = options.batched_motion;

@@ -37,12 +37,10 @@ struct SpheresOptions {
   /// (URDF adjacency + SRDF). An explicit relaxation for pairs that a covering (fatter) model
   /// makes touch although the exact geometry never does; unknown link names are ConfigErrors.
   std::vector<std::pair<std::string, std::string>> extra_allowed_pairs;
-  /// Use the portable batch kernel even where the CPU has AVX2+FMA (tests compare the two).
-  bool portable_kernel = false;
   /// Which float kernel: kAuto = the widest this CPU runs (AVX-512: 16 lanes, else AVX2: 8, else
-  /// portable: 8); kAvx2 caps it at AVX2 (tests and comparisons). portable_kernel overrides both.
-  /// Every choice gives the same verdicts.
-  enum class Simd { kAuto, kAvx2 };
+  /// portable: 8); kAvx2 caps it at AVX2, kPortable is the baseline-ISA kernel even where the CPU
+  /// has AVX2+FMA (tests and comparisons). Every choice gives the same verdicts.
+  enum class Simd { kAuto, kAvx2, kPortable };
   Simd simd = Simd::kAuto;
   /// motion_valid through the batched kernel (false: the core's sample-by-sample default, for
   /// comparisons; the verdicts are identical).

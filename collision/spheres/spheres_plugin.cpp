@@ -52,9 +52,8 @@ std::unique_ptr<recede::PluginObject> create(const recede::Params& p, recede::Co
   o.batched_motion = p.get_bool("batched_motion");
   o.interval_certificates = p.get_bool("interval_certificates");
   const std::string& simd = p.get_string("simd");
-  o.simd = simd == "avx2" ? recede::collision::SpheresOptions::Simd::kAvx2
-                          : recede::collision::SpheresOptions::Simd::kAuto;
-  o.portable_kernel = simd == "portable";
+  using Simd = recede::collision::SpheresOptions::Simd;
+  o.simd = simd == "avx2" ? Simd::kAvx2 : simd == "portable" ? Simd::kPortable : Simd::kAuto;
   o.obstacle_bvh = p.get_bool("obstacle_bvh");
   o.mesh_voxel_m = p.get_real("mesh_voxel_m");
   o.mesh_slab_m = p.get_real("mesh_slab_m");

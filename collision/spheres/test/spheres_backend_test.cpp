@@ -581,7 +581,7 @@ TEST(SpheresAgreement, SelfPairTablesAreExact) {
   ao.simd = SpheresOptions::Simd::kAvx2;
   SpheresChecker capped(robot, Scene(), ao);  // 8 lanes where c runs 16 (AVX-512 CPUs)
   EXPECT_EQ(capped.lanes(), 8);
-  so.portable_kernel = true;
+  so.simd = SpheresOptions::Simd::kPortable;
   SpheresChecker portable(robot, Scene(), so);
   EXPECT_FALSE(portable.uses_avx2());
   EXPECT_EQ(portable.lanes(), 8);
@@ -675,7 +675,7 @@ TEST(SpheresMotion, BatchedEqualsSampleLoop) {
   SpheresOptions so;
   so.model = std::string(RECEDE_SPHERES_DIR) + "/models/panda_reference_spheres.yaml";
   SpheresOptions po = so;
-  po.portable_kernel = true;
+  po.simd = SpheresOptions::Simd::kPortable;
   SpheresOptions ao = so;
   ao.simd = SpheresOptions::Simd::kAvx2;
   for (const std::string family :
