@@ -761,11 +761,13 @@ class OmplPlanner final : public Planner {
     // lazy search the simplifier checks at the final resolution.
     const double t_post0 = term.elapsed_s();
     double simplify_s = 0.0;
+    int simplified = 0;  // simplifier runs
     Path out;
     auto simplified_passes = [&](double res) {
       const double budget =
           std::min(o_.simplify_time_s, limit - term.elapsed_s() - final_reserve_s - 0.02 * limit);
       if (simplifier == nullptr || !(budget > 0)) return false;
+      ++simplified;
       og::PathGeometric p(path);
       const double t0 = term.elapsed_s();
       motion.set_resolution(res);
@@ -788,7 +790,7 @@ class OmplPlanner final : public Planner {
       // Lazy: the raw path's own edges decide first (a bad one: the search starts again); then
       // the fine simplification of a valid raw path passes unless it was cut off.
       if (lazy) {
-        r.stats["lazy_simplified_rejected"] += 1.0;
+        if (simplified > 0) r.stats["lazy_simplified_rejected"] += 1.0;
         if (!path_valid(raw, checker, fine)) {
           r.stats["time_simplify_s"] += simplify_s;
           r.stats["time_postprocess_s"] += term.elapsed_s() - t_post0 - simplify_s;
