@@ -424,16 +424,27 @@ void ompl_params(Allocator alloc, std::vector<ParamSpec>* specs, std::vector<Omp
   });
 }
 
-ParamSchema make_schema(Allocator alloc, const std::string& plugin) {
+/// The lazy search's default factor: 8 for planners that return their first solution, 1 (off)
+/// for optimizing ones (anytime planners use the whole limit and leave no time for a restart;
+/// FMT / BFMT size their one batch by it).
+int default_lazy_factor(const char* capabilities) {
+  const std::string caps(capabilities);
+  return caps.find("anytime") == std::string::npos && caps.find("optimizing") == std::string::npos
+             ? 8
+             : 1;
+}
+
+ParamSchema make_schema(Allocator alloc, const std::string& plugin, const char* capabilities) {
   ParamSchema s;
   s.real("resolution_rad", 0.005, "rad", 1e-5, 0.1,
          "motion-check resolution: largest per-joint step between checked samples");
   s.boolean("simplify", true, "simplify the solution with OMPL's PathSimplifier");
-  s.integer("lazy_search_factor", 1, 0, 64,
+  s.integer("lazy_search_factor", default_lazy_factor(capabilities), 0, 64,
             "> 1: OMPL's motion checks (search and PathSimplifier) at this many times "
             "resolution_rad; the returned path is then re-checked at the final resolution and, if "
             "it fails, the planner starts again with half the factor (1 = exact) in the time left; "
-            "0, 1: every motion check at resolution_rad. For planners that stop at a solution");
+            "0, 1: every motion check at resolution_rad (the default for optimizing planners: the "
+            "anytime ones leave no time for a restart)");
   s.real("simplify_time_s", 1.0, "s", 0.0, 3600.0,
          "time budget for the PathSimplifier (also bounded by the planning time left)");
   s.integer(
@@ -472,6 +483,9 @@ struct OmplOptions {
   std::map<std::string, std::string> ompl_values;  // only parameters given in the config
   double resolution_rad = 0.005;
   int lazy_factor = 1;  ///< > 1: OMPL's motion checks this many times coarser, restarts halve it
+  /// The planner improves its solution until the limit (capabilities; false when told to stop at
+  /// a solution).
+  bool anytime = false;
   bool simplify = true;
   double simplify_time_s = 1.0;
   std::uint64_t seed = 0;
@@ -562,21 +576,23 @@ class OmplPlanner final : public Planner {
     const double fine = std::min(o_.resolution_rad, o_.post.final_check_resolution_rad);
     // Budget: OMPL checks its termination condition only between iterations or batches, and the
     // simplifier and recede's fine re-check run after the search. The search therefore ends
-    // `reserve` before the limit: kReserveRel of it, or more once a solution is known whose
+    // `reserve` before the limit: reserve_rel of it, or more once a solution is known whose
     // re-check (estimated from the measured cost of a check, x kSafety for load) needs more. After
     // its deadline the motion validator reports every motion invalid, so nothing OMPL still does
     // between two termination checks takes long (and nothing unchecked is accepted). States stay
     // checked: some samplers loop until they draw a valid state (AITstar's addSamples), and a
-    // state check is one collision query.
-    constexpr double kReserveRel = 0.15;
+    // state check is one collision query. Anytime planners keep a larger share: BITstar and
+    // ABITstar return up to ~0.3 s after their termination condition once they hold a solution
+    // (graph pruning and queue updates between checks; 2 s limit, the conformance wall).
+    const double reserve_rel = o_.anytime ? 0.3 : 0.15;
     const double check_cost_s = fine_check_cost_s(problem, fine);
     r.stats["fine_check_cost_us"] = check_cost_s * 1e6;
-    auto reserve_s = std::make_shared<std::atomic<double>>(kReserveRel * limit);
+    auto reserve_s = std::make_shared<std::atomic<double>>(reserve_rel * limit);
     Deadline motion_deadline(&term);
     motion_deadline.set(limit - reserve_s->load());
     auto update_reserve = [&, reserve_s](const std::vector<JointVector>& path) {
       const double need = kSafety * check_cost_s * fine_samples(path, fine) + 0.02 * limit;
-      const double reserve = std::max(kReserveRel * limit, std::min(need, 0.5 * limit));
+      const double reserve = std::max(reserve_rel * limit, std::min(need, 0.5 * limit));
       if (reserve > reserve_s->load()) {
         reserve_s->store(reserve);
         motion_deadline.set(limit - reserve);
@@ -842,10 +858,12 @@ std::string to_ompl_value(const Params& p, const OmplParam& op) {
   }
 }
 
-std::unique_ptr<PluginObject> make_planner(const char* name, Allocator alloc, const Params& p) {
+std::unique_ptr<PluginObject> make_planner(const char* name, Allocator alloc,
+                                           const char* capabilities, const Params& p) {
   OmplOptions o;
   o.name = name;
   o.alloc = alloc;
+  o.anytime = std::string(capabilities).find("anytime") != std::string::npos;
   o.resolution_rad = p.get_real("resolution_rad");
   o.lazy_factor = std::max(1, static_cast<int>(p.get_int("lazy_search_factor")));
   o.simplify = p.get_bool("simplify");
@@ -868,6 +886,11 @@ std::unique_ptr<PluginObject> make_planner(const char* name, Allocator alloc, co
     if (!p.was_set(op.recede_name) && default_override(name, op.ompl_name) == nullptr) continue;
     o.ompl_values[op.ompl_name] = to_ompl_value(p, op);
   }
+  // BITstar / ABITstar's own stop_on_each_solution_improvement returns at each solution: for the
+  // time reserve that is not an anytime run.
+  if (const auto it = o.ompl_values.find("stop_on_each_solution_improvement");
+      o.stop_at_first_solution || (it != o.ompl_values.end() && it->second == "1"))
+    o.anytime = false;
   // Let OMPL validate the values now (a ConfigError at load time, not a silent no-op later).
   if (!o.ompl_values.empty()) {
     std::lock_guard<std::mutex> lock(ompl_global_mutex());
@@ -881,13 +904,13 @@ std::unique_ptr<PluginObject> make_planner(const char* name, Allocator alloc, co
   return std::make_unique<OmplPlanner>(std::move(o));
 }
 
-#define RECEDE_OMPL_FUNCTIONS(NAME, CAPS)                                           \
-  ob::PlannerPtr alloc_##NAME(const ob::SpaceInformationPtr& si) {                  \
-    return std::make_shared<og::NAME>(si);                                          \
-  }                                                                                 \
-  ParamSchema schema_##NAME() { return make_schema(&alloc_##NAME, "ompl." #NAME); } \
-  std::unique_ptr<PluginObject> create_##NAME(const Params& p, Context&) {          \
-    return make_planner("ompl." #NAME, &alloc_##NAME, p);                           \
+#define RECEDE_OMPL_FUNCTIONS(NAME, CAPS)                                                 \
+  ob::PlannerPtr alloc_##NAME(const ob::SpaceInformationPtr& si) {                        \
+    return std::make_shared<og::NAME>(si);                                                \
+  }                                                                                       \
+  ParamSchema schema_##NAME() { return make_schema(&alloc_##NAME, "ompl." #NAME, CAPS); } \
+  std::unique_ptr<PluginObject> create_##NAME(const Params& p, Context&) {                \
+    return make_planner("ompl." #NAME, &alloc_##NAME, CAPS, p);                           \
   }
 RECEDE_OMPL_PLANNERS(RECEDE_OMPL_FUNCTIONS)
 #undef RECEDE_OMPL_FUNCTIONS

@@ -44,6 +44,9 @@ TEST(Ompl, SchemaComesFromOmplParamSet) {
   EXPECT_EQ(s.find("intermediate_states")->type, ParamType::kBool);
   for (const char* common : {"simplify", "resolution_rad", "seed", "stop_at_first_solution"})
     EXPECT_NE(s.find(common), nullptr) << common;
+  // The lazy search is on by default where the planner returns its first solution.
+  ASSERT_NE(s.find("lazy_search_factor"), nullptr);
+  EXPECT_EQ(s.find("lazy_search_factor")->default_value, "8");
   const ParamSchema b = Registry::instance().schema(Kind::kPlanner, "ompl.BITstar");
   ASSERT_NE(b.find("samples_per_batch"), nullptr);
   EXPECT_EQ(b.find("samples_per_batch")->type, ParamType::kInt);
@@ -51,6 +54,7 @@ TEST(Ompl, SchemaComesFromOmplParamSet) {
   ASSERT_NE(b.find("rewire_factor"), nullptr);
   EXPECT_EQ(b.find("rewire_factor")->min, 1.0);
   EXPECT_EQ(b.find("rewire_factor")->max, 3.0);
+  EXPECT_EQ(b.find("lazy_search_factor")->default_value, "1");  // optimizing: off
 }
 
 TEST(Ompl, RecedeDefaultsForSstAndBatchSizeForFmt) {
