@@ -427,11 +427,12 @@ void ompl_params(Allocator alloc, std::vector<ParamSpec>* specs, std::vector<Omp
 /// The lazy search's default factor: 8 for planners that return their first solution, 1 (off)
 /// for optimizing ones (anytime planners use the whole limit and leave no time for a restart;
 /// FMT / BFMT size their one batch by it).
+bool has_capability(const char* capabilities, const char* capability) {
+  return std::string(capabilities).find(capability) != std::string::npos;
+}
 int default_lazy_factor(const char* capabilities) {
-  const std::string caps(capabilities);
-  return caps.find("anytime") == std::string::npos && caps.find("optimizing") == std::string::npos
-             ? 8
-             : 1;
+  return has_capability(capabilities, "anytime") || has_capability(capabilities, "optimizing") ? 1
+                                                                                               : 8;
 }
 
 ParamSchema make_schema(Allocator alloc, const std::string& plugin, const char* capabilities) {
@@ -720,18 +721,6 @@ class OmplPlanner final : public Planner {
     auto* geometric = pdef->getSolutionPath()->as<og::PathGeometric>();
     const og::PathGeometric path(*geometric);
     r.stats["ompl_waypoints"] = static_cast<double>(path.getStateCount());
-    auto joint_path = [&] {
-      std::vector<JointVector> out;
-      out.reserve(path.getStateCount() + 2);
-      out.push_back(problem.start);
-      for (std::size_t i = 0; i < path.getStateCount(); ++i)
-        out.push_back(to_joint(path.getState(i), dof));
-      out.push_back(problem.goal);
-      return out;
-    };
-    // What the fine re-check of this path will take (an upper bound: simplifying shortens it).
-    const double final_reserve_s = kSafety * check_cost_s * fine_samples(joint_path(), fine);
-    r.stats["ompl_final_check_reserve_s"] = final_reserve_s;
     CollisionChecker& checker = *problem.checker;
     // OMPL's states as a recede path with the exact endpoints: a bit-different copy is replaced,
     // a near one is connected (motion-checked). Empty when that fails.
@@ -771,6 +760,9 @@ class OmplPlanner final : public Planner {
       r.message += "; the OMPL path could not be joined to the exact start/goal";
       return Attempt::kDone;
     }
+    // What the fine re-check of this path will take (an upper bound: simplifying shortens it).
+    const double final_reserve_s = kSafety * check_cost_s * fine_samples(raw, fine);
+    r.stats["ompl_final_check_reserve_s"] = final_reserve_s;
     // A copy of the raw path simplified with motion checks at `res` within the time left after
     // the re-check's reserve (never "at least once"), and post-processed: true when it passes
     // (then in `out`). Optimised edges graze obstacles between coarse samples, so without the
@@ -800,8 +792,10 @@ class OmplPlanner final : public Planner {
     if (simplifier == nullptr) {
       out = raw;
       ok = post_passes(out);
-    } else if (lazy && simplified_passes(search_resolution)) {
-      ok = true;  // simplified with the search's coarse checks: the re-check passed it
+    } else if (lazy && simplified_passes(std::max(o_.resolution_rad, search_resolution / 2))) {
+      // Simplified with checks at half the search's factor (with the search's own, twice as many
+      // results failed the re-check on MBM cage: longer paths after the redo), and re-checked.
+      ok = true;
     } else {
       // Lazy: the raw path's own edges decide first (a bad one: the search starts again); then
       // the fine simplification of a valid raw path passes unless it was cut off.
@@ -863,7 +857,7 @@ std::unique_ptr<PluginObject> make_planner(const char* name, Allocator alloc,
   OmplOptions o;
   o.name = name;
   o.alloc = alloc;
-  o.anytime = std::string(capabilities).find("anytime") != std::string::npos;
+  o.anytime = has_capability(capabilities, "anytime");
   o.resolution_rad = p.get_real("resolution_rad");
   o.lazy_factor = std::max(1, static_cast<int>(p.get_int("lazy_search_factor")));
   o.simplify = p.get_bool("simplify");
