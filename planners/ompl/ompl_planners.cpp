@@ -769,7 +769,12 @@ class OmplPlanner final : public Planner {
     // lazy search the simplifier checks at the final resolution.
     const double t_post0 = term.elapsed_s();
     double simplify_s = 0.0;
-    int simplified = 0;  // simplifier runs
+    int simplified = 0;            // simplifier runs
+    auto timed = [&](Attempt a) {  // the attempt's post-search times, added to the stats
+      r.stats["time_simplify_s"] += simplify_s;
+      r.stats["time_postprocess_s"] += term.elapsed_s() - t_post0 - simplify_s;
+      return a;
+    };
     Path out;
     auto simplified_passes = [&](double res) {
       const double budget =
@@ -801,11 +806,7 @@ class OmplPlanner final : public Planner {
       // the fine simplification of a valid raw path passes unless it was cut off.
       if (lazy) {
         if (simplified > 0) r.stats["lazy_simplified_rejected"] += 1.0;
-        if (!path_valid(raw, checker, fine)) {
-          r.stats["time_simplify_s"] += simplify_s;
-          r.stats["time_postprocess_s"] += term.elapsed_s() - t_post0 - simplify_s;
-          return Attempt::kFailedCheck;
-        }
+        if (!path_valid(raw, checker, fine)) return timed(Attempt::kFailedCheck);
       }
       ok = simplified_passes(fine);
       if (!ok) {
@@ -814,14 +815,12 @@ class OmplPlanner final : public Planner {
         r.stats["final_check_used_raw_path"] = ok ? 1.0 : 0.0;
       }
     }
-    r.stats["time_simplify_s"] += simplify_s;
-    r.stats["time_postprocess_s"] += term.elapsed_s() - t_post0 - simplify_s;
-    if (!ok) return Attempt::kFailedCheck;
+    if (!ok) return timed(Attempt::kFailedCheck);
     out.front() = problem.start;
     out.back() = problem.goal;
     r.path = std::move(out);
     r.status = PlanStatus::kSolved;
-    return Attempt::kDone;
+    return timed(Attempt::kDone);
   }
 
   OmplOptions o_;
