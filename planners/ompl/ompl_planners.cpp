@@ -536,35 +536,6 @@ class OmplPlanner final : public Planner {
   }
 
  private:
-  /// Seconds per sample of a fine-resolution motion check, measured on this machine now (a short
-  /// edge from the start towards the goal), so that the time the final re-check will take can be
-  /// reserved before it runs.
-  double fine_check_cost_s(const PlanningProblem& problem, double fine) const {
-    const JointVector d = problem.goal - problem.start;
-    const double span = d.cwiseAbs().maxCoeff();
-    if (!(span > 0)) return 0.0;
-    const int samples = 16;
-    const JointVector q1 = problem.start + d * std::min(1.0, samples * fine / span);
-    // The fastest of three (the first query of a fresh checker warms its caches); kSafety in
-    // solve() covers the load.
-    double best = std::numeric_limits<double>::infinity();
-    for (int k = 0; k < 3; ++k) {
-      const auto t0 = std::chrono::steady_clock::now();
-      (void)problem.checker->motion_valid(problem.start, q1, fine);
-      best = std::min(best,
-                      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());
-    }
-    return best / samples;
-  }
-
-  /// Samples of the fine re-check of a path (per edge: ceil(span / fine) + 1).
-  static double fine_samples(const std::vector<JointVector>& path, double fine) {
-    double n = 0;
-    for (std::size_t i = 1; i < path.size(); ++i)
-      n += std::ceil((path[i] - path[i - 1]).cwiseAbs().maxCoeff() / fine) + 1;
-    return n;
-  }
-
   /// Load safety factor on the measured cost of the final re-check's samples.
   static constexpr double kSafety = 2.5;
 
@@ -586,13 +557,16 @@ class OmplPlanner final : public Planner {
     // ABITstar return up to ~0.3 s after their termination condition once they hold a solution
     // (graph pruning and queue updates between checks; 2 s limit, the conformance wall).
     const double reserve_rel = o_.anytime ? 0.3 : 0.15;
-    const double check_cost_s = fine_check_cost_s(problem, fine);
+    // Seconds per fine-resolution check sample, measured now on the start -> goal edge, so the
+    // time the final re-check will take can be reserved before it runs.
+    const double check_cost_s =
+        motion_check_cost_s(Path{problem.start, problem.goal}, *problem.checker, fine);
     r.stats["fine_check_cost_us"] = check_cost_s * 1e6;
     auto reserve_s = std::make_shared<std::atomic<double>>(reserve_rel * limit);
     Deadline motion_deadline(&term);
     motion_deadline.set(limit - reserve_s->load());
     auto update_reserve = [&, reserve_s](const std::vector<JointVector>& path) {
-      const double need = kSafety * check_cost_s * fine_samples(path, fine) + 0.02 * limit;
+      const double need = kSafety * check_cost_s * fine_check_samples(path, fine) + 0.02 * limit;
       const double reserve = std::max(reserve_rel * limit, std::min(need, 0.5 * limit));
       if (reserve > reserve_s->load()) {
         reserve_s->store(reserve);
@@ -761,7 +735,7 @@ class OmplPlanner final : public Planner {
       return Attempt::kDone;
     }
     // What the fine re-check of this path will take (an upper bound: simplifying shortens it).
-    const double final_reserve_s = kSafety * check_cost_s * fine_samples(raw, fine);
+    const double final_reserve_s = kSafety * check_cost_s * fine_check_samples(raw, fine);
     r.stats["ompl_final_check_reserve_s"] = final_reserve_s;
     // A copy of the raw path simplified with motion checks at `res` within the time left after
     // the re-check's reserve (never "at least once"), and post-processed: true when it passes
