@@ -276,6 +276,8 @@ struct FamilySummary {
   /// the tolerance) and collision-free on the validator's meshes.
   int well_posed_runs = 0, well_posed_solved = 0;
   std::vector<double> solved_times, all_times;
+  /// The planner's kSearchTimeStat of the validator-accepted runs that report it [s].
+  std::vector<double> search_times;
   std::vector<std::string> outside_limit_names, invalid_endpoint_names;
 };
 
@@ -439,6 +441,8 @@ int bench(const BenchArgs& args) {
         ++fam.solved;
         ++solved_here;
         fam.solved_times.push_back(row.planning_time_s);
+        if (const auto it = result.stats.find(kSearchTimeStat); it != result.stats.end())
+          fam.search_times.push_back(it->second);
       }
       runs_csv << csv_field(row.family) << "," << csv_field(row.problem) << "," << row.run << ","
                << row.seed << "," << (row.solved ? 1 : 0) << "," << row.planner_status << ","
@@ -477,6 +481,8 @@ int bench(const BenchArgs& args) {
     total.solved_times.insert(total.solved_times.end(), f.solved_times.begin(),
                               f.solved_times.end());
     total.all_times.insert(total.all_times.end(), f.all_times.begin(), f.all_times.end());
+    total.search_times.insert(total.search_times.end(), f.search_times.begin(),
+                              f.search_times.end());
   }
   std::vector<const FamilySummary*> all;
   for (const auto& [name, f] : families) all.push_back(&f);
@@ -486,7 +492,7 @@ int bench(const BenchArgs& args) {
   sum_csv << "family,problems,runs,solved,success_rate,planner_solved,validator_rejected,"
              "median_planning_time_s,p95_planning_time_s,median_planning_time_all_s,"
              "on_limit_problems,outside_limit_problems,invalid_endpoint_problems,over_time_limit,"
-             "well_posed_runs,well_posed_solved,well_posed_success_rate\n";
+             "well_posed_runs,well_posed_solved,well_posed_success_rate,median_search_time_s\n";
   for (const FamilySummary* f : all) {
     const double rate = f->runs > 0 ? static_cast<double>(f->solved) / f->runs : 0.0;
     sum_csv << csv_field(f->family) << "," << f->problems << "," << f->runs << "," << f->solved
@@ -498,7 +504,7 @@ int bench(const BenchArgs& args) {
             << num(f->well_posed_runs > 0
                        ? static_cast<double>(f->well_posed_solved) / f->well_posed_runs
                        : 0.0)
-            << "\n";
+            << "," << num(quantile(f->search_times, 0.5)) << "\n";
   }
 
   std::ofstream js(out / "summary.json");
@@ -517,7 +523,8 @@ int bench(const BenchArgs& args) {
      << ",\n  \"wall_time_s\": "
      << json_num(
             std::chrono::duration<double>(std::chrono::steady_clock::now() - bench_start).count())
-     << ",\n  \"timing_note\": \"median/p95 over validator-accepted runs; *_all over every run\""
+     << ",\n  \"timing_note\": \"median/p95 over validator-accepted runs; *_all over every run; "
+        "search = the planner's search_time_s (planning before post-processing), when reported\""
      << ",\n  \"families\": [\n";
   for (std::size_t i = 0; i < all.size(); ++i) {
     const FamilySummary& f = *all[i];
@@ -529,6 +536,7 @@ int bench(const BenchArgs& args) {
        << ", \"median_planning_time_s\": " << json_num(quantile(f.solved_times, 0.5))
        << ", \"p95_planning_time_s\": " << json_num(quantile(f.solved_times, 0.95))
        << ", \"median_planning_time_all_s\": " << json_num(quantile(f.all_times, 0.5))
+       << ", \"median_search_time_s\": " << json_num(quantile(f.search_times, 0.5))
        << ", \"over_time_limit\": " << f.over_time_limit
        << ", \"well_posed_runs\": " << f.well_posed_runs
        << ", \"well_posed_solved\": " << f.well_posed_solved

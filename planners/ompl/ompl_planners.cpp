@@ -532,6 +532,14 @@ class OmplPlanner final : public Planner {
     }
     r.planning_time_s = term.elapsed_s();
     r.collision_checks += problem.checker->checks() - checks0;
+    if (r.status == PlanStatus::kSolved) {  // everything but OMPL's simplifier and the re-check
+      const auto post = [&r](const char* key) {
+        const auto it = r.stats.find(key);
+        return it != r.stats.end() ? it->second : 0.0;
+      };
+      r.stats[kSearchTimeStat] =
+          r.planning_time_s - post("time_simplify_s") - post("time_postprocess_s");
+    }
     return r;
   }
 

@@ -131,7 +131,18 @@ class RrtPlanner final : public Planner {
     /// (accept()'s attempt); -1: that attempt failed (finish post-processes at full resolution).
     int processed = 0;
     std::map<std::string, double> attempt_stats;  ///< post-processing stats of the attempt
+    double post_s = 0.0;  ///< wall time in postprocess() so far, failed attempts included [s]
   };
+
+  /// postprocess(), its wall time added to run.post_s.
+  bool timed_postprocess(Run& run, Path& path, const PostProcessOptions& post, std::mt19937_64& rng,
+                         std::map<std::string, double>* stats) const {
+    const double t0 = run.term.elapsed_s();
+    const bool ok = postprocess(path, *run.problem.checker, post, rng, &run.term, stats,
+                                known_for_postprocess(run));
+    run.post_s += run.term.elapsed_s() - t0;
+    return ok;
+  }
 
   bool lazy() const { return o_.lazy_search_factor > 1; }
   /// Resolution of the search's motion checks [rad].
@@ -237,8 +248,7 @@ class RrtPlanner final : public Planner {
       std::mt19937_64 post_rng = postprocess_rng(run);
       PostProcessOptions once = o_.post;
       once.fallback = false;
-      if (postprocess(path, *run.problem.checker, once, post_rng, &run.term, &run.attempt_stats,
-                      known_for_postprocess(run))) {
+      if (timed_postprocess(run, path, once, post_rng, &run.attempt_stats)) {
         c.path = std::move(path);
         run.processed = 1;
         return true;
@@ -265,9 +275,9 @@ class RrtPlanner final : public Planner {
         post.lazy_factor = 0;
         r.stats["lazy_attempt_failed"] = 1.0;
       }
-      ok = postprocess(path, *run.problem.checker, post, post_rng, &run.term, &r.stats,
-                       known_for_postprocess(run));
+      ok = timed_postprocess(run, path, post, post_rng, &r.stats);
     }
+    r.stats[kSearchTimeStat] = run.term.elapsed_s() - run.post_s;
     if (!ok) {
       r.status = PlanStatus::kInfeasible;
       r.message = "the found path failed the final fine-resolution re-check";

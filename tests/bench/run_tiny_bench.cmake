@@ -56,8 +56,13 @@ foreach(fam tiny_box tiny_pole ALL)
   endif()
 endforeach()
 # Both problems are well posed (endpoints within the limits, collision-free): 2 runs, 2 solved.
-if(NOT summary MATCHES "(^|\n)ALL,[^\n]*,2,2,1(\n|$)")
-  message(FATAL_ERROR "summary.csv's ALL row should end with well_posed 2,2,1:\n${summary}")
+# ... then the median search time, which rrt reports (a positive number of seconds).
+if(NOT summary MATCHES "(^|\n)ALL,[^\n]*,2,2,1,[0-9.e-]+(\n|$)")
+  message(FATAL_ERROR "summary.csv's ALL row should end with well_posed 2,2,1 and rrt's median "
+                      "search time:\n${summary}")
+endif()
+if(NOT summary MATCHES "median_search_time_s")
+  message(FATAL_ERROR "summary.csv lacks the median_search_time_s column:\n${summary}")
 endif()
 file(READ "${OUT}/summary.json" js)
 if(NOT js MATCHES "\"validator_rejected\": 0")

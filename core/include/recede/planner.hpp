@@ -56,6 +56,11 @@ struct PlanResult {
   std::map<std::string, double> stats;  ///< planner-specific numbers for metrics.json
 };
 
+/// Optional PlanResult::stats key: the part of planning_time_s spent before post-processing
+/// (searching for a path, incl. a lazy search's verification) [s]. `recede bench` reports its
+/// median per family beside the planning time (the time peers that do not post-process quote).
+inline constexpr const char* kSearchTimeStat = "search_time_s";
+
 class Planner : public PluginObject {
  public:
   ~Planner() override;

@@ -94,6 +94,9 @@ TEST_P(OmplWall, SolvesTheWallProblem) {
   const auto problem = s.problem(q({1.2, 0, 0}), q({-1.2, 0, 0}));
   const PlanResult r = planner->plan(problem, Termination(20.0));
   testing::expect_solution(r, problem, s.robot, s.scene);
+  ASSERT_EQ(r.stats.count(kSearchTimeStat), 1u);  // planning minus simplification and re-check
+  EXPECT_GT(r.stats.at(kSearchTimeStat), 0.0);
+  EXPECT_LE(r.stats.at(kSearchTimeStat), r.planning_time_s);
 }
 
 INSTANTIATE_TEST_SUITE_P(Planners, OmplWall,

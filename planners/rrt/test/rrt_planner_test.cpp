@@ -51,6 +51,10 @@ TEST_P(RrtTest, Wall) {
   const PlanResult r = planner->plan(problem, Termination(10.0));
   testing::expect_solution(r, problem, s.robot, s.scene);
   EXPECT_GE(r.path.size(), 3u);
+  // The search's share of the planning time (what `recede bench` reports beside it).
+  ASSERT_EQ(r.stats.count(kSearchTimeStat), 1u);
+  EXPECT_GT(r.stats.at(kSearchTimeStat), 0.0);
+  EXPECT_LT(r.stats.at(kSearchTimeStat), r.planning_time_s);
 }
 
 TEST_P(RrtTest, NarrowPassage) {
