@@ -16,6 +16,15 @@ foreach(sc IN ITEMS slide cross octomap)
             -DOUT=${CMAKE_CURRENT_BINARY_DIR}/out_dynamic_${sc} -P ${CMAKE_CURRENT_SOURCE_DIR}/integration/run_and_check.cmake)
 endforeach()
 
+# `recede self-collision`: the project Panda's fraction of self-colliding uniform samples and
+# its link pairs (link5 / link7 the most frequent: docs/status.md, configs/robots/panda/README.md).
+add_test(NAME cli.self_collision
+  COMMAND ${CMAKE_COMMAND} "-DRECEDE=$<TARGET_FILE:recede>"
+          "-DARGS=self-collision ${PROJECT_SOURCE_DIR}/configs/default.yaml --samples 2000 --seed 3"
+          -DEXIT=0
+          "-DREGEX=self-collision: [1-9][0-9]* / 2000 uniform configurations within the position limits collide \\([0-9.]+ %\\).*seed 3\ncolliding link pairs[^\n]*\n  panda_link5 / panda_link7: [0-9]+"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs/check_cli.cmake)
+
 # Every shipped config validates (configs/ is the user-facing surface: keep it loadable).
 file(GLOB_RECURSE RECEDE_SHIPPED_CONFIGS CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/configs/*.yaml")
 foreach(cfg IN LISTS RECEDE_SHIPPED_CONFIGS)

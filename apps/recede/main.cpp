@@ -9,13 +9,13 @@
 
 #include "bench.hpp"
 #include "bench_sweep.hpp"
-#include "report.hpp"
 #include "commands.hpp"
 #include "conformance.hpp"
-#include "spherize.hpp"
-#include "validate_trajectory.hpp"
 #include "experiment.hpp"
 #include "regions.hpp"
+#include "report.hpp"
+#include "spherize.hpp"
+#include "validate_trajectory.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"recede: plugin-based MPC motion framework for robot arms"};
@@ -68,9 +68,12 @@ int main(int argc, char** argv) {
   conformance->add_flag("--verbose", conf.verbose, "keep the plugins' output");
 
   recede::cli::ExperimentArgs exp;
-  auto* experiment = app.add_subcommand("experiment", "run a controller experiment (p2p: the paper's point-to-point test)");
+  auto* experiment = app.add_subcommand(
+      "experiment", "run a controller experiment (p2p: the paper's point-to-point test)");
   experiment->add_option("kind", exp.kind, "experiment: p2p | dynamic")->required();
-  experiment->add_option("config", exp.config, "experiment YAML, e.g. configs/experiments/p2p_200.yaml")->required();
+  experiment
+      ->add_option("config", exp.config, "experiment YAML, e.g. configs/experiments/p2p_200.yaml")
+      ->required();
   experiment->add_option("--out", exp.out_dir, "output folder (trials.csv, summary.json)");
   experiment->add_option("--pairs", exp.pairs, "number of start/goal pairs (overrides the config)");
   experiment->add_option("--seed", exp.seed, "random seed (overrides the config)");
@@ -114,8 +117,8 @@ int main(int argc, char** argv) {
   recede::cli::ReportArgs report_args;
   auto* report = app.add_subcommand(
       "report", "plots (PNG + SVG) and index.html from a run, p2p, bench or sweep folder");
-  report->add_option("input", report_args.inputs,
-                     "run / experiment / bench folders (repeatable)")->required();
+  report->add_option("input", report_args.inputs, "run / experiment / bench folders (repeatable)")
+      ->required();
   report->add_option("--out", report_args.out_dir, "output folder")->required();
 
   recede::cli::SpherizeArgs sph;
@@ -154,10 +157,24 @@ int main(int argc, char** argv) {
   validate_traj->add_option("--clearance-stride", vt.clearance_stride,
                             "distance every Nth sample (default 1)");
 
+  recede::cli::SelfCollisionArgs selfc;
+  auto* self_collision_cmd = app.add_subcommand(
+      "self-collision",
+      "how much of the joint box the config's robot forbids by self-collision alone: uniform "
+      "samples within the position limits, a fresh fcl checker, the colliding fraction and its "
+      "link pairs");
+  self_collision_cmd->add_option("config", selfc.config, "pipeline YAML (its robot)")->required();
+  self_collision_cmd->add_option("--set", selfc.overrides,
+                                 "override a config value: KEY.PATH=VALUE");
+  self_collision_cmd->add_option("--samples", selfc.samples,
+                                 "uniform configurations to check (default 20000)");
+  self_collision_cmd->add_option("--seed", selfc.seed, "sampling seed (default 1)");
+
   recede::cli::RegionsArgs reg;
-  auto* regions_cmd = app.add_subcommand(
-      "regions", "convex joint-space regions: `regions generate CONFIG --out FILE`, "
-                 "`regions experiment EXPERIMENT.yaml --out DIR`");
+  auto* regions_cmd =
+      app.add_subcommand("regions",
+                         "convex joint-space regions: `regions generate CONFIG --out FILE`, "
+                         "`regions experiment EXPERIMENT.yaml --out DIR`");
   regions_cmd->add_option("action", reg.action, "generate | experiment")->required();
   regions_cmd->add_option("config", reg.config, "pipeline config (generate) or experiment YAML")
       ->required();
@@ -180,6 +197,7 @@ int main(int argc, char** argv) {
     if (*plugins) return recede::cli::plugins(plugin_name, plugin_paths);
     if (*conformance) return recede::cli::conformance(conf);
     if (*validate_traj) return recede::cli::validate_trajectory(vt);
+    if (*self_collision_cmd) return recede::cli::self_collision(selfc);
     if (*spherize) return recede::cli::spherize(sph);
     if (*bench) {
       if (*bench_merge) return recede::cli::bench_merge(merge_args);

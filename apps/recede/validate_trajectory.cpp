@@ -1,8 +1,11 @@
 #include "validate_trajectory.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <limits>
+#include <map>
+#include <random>
 #include <sstream>
 
 #include <recede/collision.hpp>
@@ -76,14 +79,67 @@ std::string fmt(double v) {
   return os.str();
 }
 
-}  // namespace
-
-int validate_trajectory(const ValidateTrajectoryArgs& args) {
-  const ConfigNode config = load_config(args.config, args.overrides);
+void scan_config_plugins(const ConfigNode& config) {
   std::vector<fs::path> plugin_paths;
   if (const ConfigNode* pp = config.find("plugin_paths"))
     for (const auto& e : pp->elements()) plugin_paths.push_back(e.as_path());
   Registry::instance().scan(plugin_paths);
+}
+
+/// The link a body name ("link/geometry") belongs to.
+std::string link_of(const std::string& body) { return body.substr(0, body.find('/')); }
+
+}  // namespace
+
+int self_collision(const SelfCollisionArgs& args) {
+  if (args.samples < 1 || args.samples > 10000000)
+    throw Error("self-collision: --samples must be in [1, 10000000] (got " +
+                    std::to_string(args.samples) + ")",
+                ExitCode::kUsage);
+  const ConfigNode config = load_config(args.config, args.overrides);
+  scan_config_plugins(config);
+  const RobotModel robot = load_robot(config);
+  CheckContext context(robot);  // empty scene: the robot alone
+  ConfigNode fcl_params = ConfigNode::make_map(config.mark(), "self-collision fcl params");
+  fcl_params.set("narrow_phase", ConfigNode::make_scalar("fcl", {}, ""));
+  auto checker =
+      Registry::instance().create<CollisionChecker>(Kind::kCollision, "fcl", fcl_params, context);
+  const JointLimits& limits = robot.limits();
+  std::mt19937_64 rng(args.seed);
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  JointVector q(limits.dof());
+  long colliding = 0;
+  std::map<std::string, long> pairs;  // "link_a / link_b" -> samples reporting that pair
+  for (long k = 0; k < args.samples; ++k) {
+    for (int i = 0; i < q.size(); ++i)
+      q[i] = limits.lower()[i] + (limits.upper()[i] - limits.lower()[i]) * unit(rng);
+    if (!checker->in_collision(q)) continue;
+    ++colliding;
+    const DistanceResult d = checker->distance(q);
+    std::string a = link_of(checker->body_name(d.body_a));
+    std::string b = link_of(checker->body_name(d.body_b));
+    if (b < a) std::swap(a, b);
+    ++pairs[a + " / " + b];
+  }
+  const auto pct = [&args](long n) { return fmt(100.0 * static_cast<double>(n) / args.samples); };
+  std::cout << "self-collision: " << colliding << " / " << args.samples
+            << " uniform configurations within the position limits collide (" << pct(colliding)
+            << " %); robot " << config.at("robot").at("urdf").as_path().string()
+            << ", fresh fcl, seed " << args.seed << "\n";
+  std::vector<std::pair<long, std::string>> sorted;
+  for (const auto& [name, n] : pairs) sorted.emplace_back(n, name);
+  std::sort(sorted.begin(), sorted.end(), [](const auto& x, const auto& y) {
+    return x.first != y.first ? x.first > y.first : x.second < y.second;
+  });
+  if (!sorted.empty()) std::cout << "colliding link pairs (the pair fcl reports per sample):\n";
+  for (const auto& [n, name] : sorted)
+    std::cout << "  " << name << ": " << n << " (" << pct(n) << " % of the samples)\n";
+  return 0;
+}
+
+int validate_trajectory(const ValidateTrajectoryArgs& args) {
+  const ConfigNode config = load_config(args.config, args.overrides);
+  scan_config_plugins(config);
   const RobotModel robot = load_robot(config);
   CheckContext context(robot);
 

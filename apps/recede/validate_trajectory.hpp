@@ -20,4 +20,18 @@ struct ValidateTrajectoryArgs {
 
 int validate_trajectory(const ValidateTrajectoryArgs& args);
 
+/// `recede self-collision CONFIG`: how much of the joint box the config's robot model forbids by
+/// self-collision alone (no scene), checked by the same fresh `fcl` checker: `samples` uniform
+/// configurations within the position limits (seeded), the colliding fraction, and per link pair
+/// how often it is the pair FCL reports. A model-quality figure for URDF authors (a covering
+/// primitive model vs the meshes it covers). Exit 0; 2 on bad input.
+struct SelfCollisionArgs {
+  std::string config;
+  std::vector<std::string> overrides;
+  long samples = 20000;
+  unsigned long long seed = 1;
+};
+
+int self_collision(const SelfCollisionArgs& args);
+
 }  // namespace recede::cli

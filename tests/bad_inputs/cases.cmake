@@ -48,3 +48,6 @@ recede_bad_input(simbody_torque_mode_without_torque 3 "simulator 'simbody': comm
 # Preflight of static runs (the controller's predicted motion checked before execution).
 recede_bad_input(preflight_replans_negative 2 "key 'execution\\.preflight_replans'.*must be in \\[0, 100\\]" validate ${DEFAULT} --set execution.preflight_replans=-1)
 recede_bad_input(preflight_check_not_bool 2 "key 'execution\\.preflight_check'" validate ${DEFAULT} --set execution.preflight_check=perhaps)
+# `recede self-collision` (the robot model alone).
+recede_bad_input(self_collision_zero_samples 2 "self-collision: --samples must be in \\[1, 10000000\\] \\(got 0\\)" self-collision ${DEFAULT} --samples 0)
+recede_bad_input(self_collision_missing_urdf 2 "key 'robot.urdf'.*does not exist" self-collision ${DEFAULT} --set robot.urdf=missing.urdf)
