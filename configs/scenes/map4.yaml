@@ -5,9 +5,9 @@
 # world's second low box obs2 (Gazebo only; the planner never saw it) and its narrower plate
 # (x size 0.2; contained in the planner plate).
 # Start/goal (configs/maps/map4.yaml): labs/lab4/rrt_mpc.py starts[3]/goals[3] at HEAD,
-#   start [0, -1, 0, -2, 0, 1.57, 0], goal [1.4, 1.57, -1.57, -2, 1.57, 1.57, 0.707]. The start
-#   self-collides (link5 vs link7) on recede's conservative primitive Panda (free on the meshes);
-#   the pipeline uses joint 7 = 0.54 rad instead of 0 (see configs/maps/map4.yaml).
+#   start [0, -1, 0, -2, 0, 1.57, 0], goal [1.4, 1.57, -1.57, -2, 1.57, 1.57, 0.707], both used as
+#   given (until 2026-12-18 the start self-collided on recede's primitive Panda, link5 vs link7,
+#   and the pipeline used joint 7 = 0.54 rad; see configs/robots/panda/README.md, self-collision).
 # Frame: panda_link0 (robot base at the origin, z up); metres; box size = full side lengths.
 schema: 1
 frame: base

@@ -312,15 +312,29 @@ XY = (1.0 / math.sqrt(2.0), 1.0 / math.sqrt(2.0), 0.0)
 # (+-y in the link frame for links 1-6); link7's flange carries a bulge along the x=y diagonal.
 # Alternatives with fewer/more capsules were tried (see README); the extra capsule is kept only
 # where it reduced the summed volume by >= 10 %.
+# Links 5 and 7 (2026-12-18): "slabs" — the points are split at the given z values and each slab
+# is clustered on its own (every point, vertices and surface samples; no fillet step): with the
+# housing/fillet fit above, these two links' covers overshot their meshes by > 20 mm where they
+# meet (the primitives self-collided in 86 % of uniform configurations, the meshes in 13 %). Link
+# 5's forearm tube leans towards +y (its cross-sections' y-centre moves from 0.005 m at z = -0.26
+# to 0.065 m at z = 0) and is a stadium, not a circle (x +-0.053, y extent up to 0.138): two
+# parallel cylinders along the lean below z = -0.015, the joint-6 housing (y) above it. Link 7's
+# flange is a chamfered disc (radius 0.05 at z = 0.052 and 0.107, up to 0.09 along x = y at
+# z = 0.08): three z-slabs of two flat cylinders each (the centre, the x = y bulge), where one
+# horizontal cylinder along the diagonal stuck 20 mm out below and above the flange.
+LEAN5 = normalize((0.0, 0.225, 0.974))
 SPECS = {
     "panda_link0": "cylinder_z_flat_bottom",  # fixed base: flat bottom on the mounting plane
     "panda_link1": [(Z, (0, 0, -0.1)), (Y, (0, 0, 0))],
     "panda_link2": [(Z, (0, 0, 0.03)), (Y, (0, -0.12, 0))],
     "panda_link3": [(Z, (0, 0, -0.05)), (Y, (0.0825, 0, 0))],
     "panda_link4": [(Z, (0, 0, 0)), (Y, (-0.0825, 0, 0))],
-    "panda_link5": [(Z, (0, 0, -0.1)), (Y, (0, 0, 0)), (Z, (0, 0.08, -0.2))],
+    "panda_link5": {"slabs": (-0.27, -0.015, 0.06),
+                    "specs": [[(LEAN5, (0, 0.015, -0.13)), (LEAN5, (0, 0.055, -0.13))],
+                              [(Y, (0, 0, 0))]]},
     "panda_link6": [(Z, (0, 0, 0)), (Y, (0.088, 0, 0))],
-    "panda_link7": [(Z, (0, 0, 0.08)), (XY, (0.03, 0.03, 0.08))],
+    "panda_link7": {"slabs": (0.05, 0.064, 0.098, 0.11),
+                    "specs": [[(Z, (0, 0, 0)), (Z, (0.04, 0.04, 0))]] * 3},
     "panda_hand": [(Y, (0, 0, 0.05)), (Y, (0, 0, 0.0))],
     "panda_leftfinger": [(Z, (0, 0.009, 0.02)), (Z, (0, 0.026, 0.01))],
     "panda_rightfinger": [(Z, (0, -0.009, 0.02)), (Z, (0, -0.026, 0.01))],
@@ -339,6 +353,28 @@ def fit_link0(P):
             "length": zmax - zmin, "volume": math.pi * R * R * (zmax - zmin)}
 
 
+def fit_slabs(P, spec):
+    """The "slabs" fit: P split at spec["slabs"] (z, ascending; the first below and the last above
+    every point); per slab, cluster_fit with that slab's (direction, point) list on the slab's
+    points, each cluster then the smaller of a capsule and a flat cylinder along its direction.
+    Every point lies in one slab and every cluster's primitive covers its points with MARGIN, so
+    the union covers P by construction."""
+    cuts = spec["slabs"]
+    assert all(cuts[0] <= p[2] <= cuts[-1] for p in P), "slab bounds must enclose the link"
+    prims = []
+    for i, dirs in enumerate(spec["specs"]):
+        last = i == len(spec["specs"]) - 1
+        Q = [p for p in P if cuts[i] <= p[2] < cuts[i + 1] or (last and p[2] == cuts[-1])]
+        if len(dirs) == 1:
+            prims.append(min(fit_axis(Q, normalize(dirs[0][0])), key=lambda c: c["volume"]))
+            continue
+        _, _, assign = cluster_fit(Q, dirs)
+        for k, (d, _) in enumerate(dirs):
+            C = [p for p, a in zip(Q, assign) if a == k]
+            prims.append(min(fit_axis(C, normalize(d)), key=lambda c: c["volume"]))
+    return prims
+
+
 def main():
     ref = pk.Urdf(os.path.join(pk.REFERENCE_DIR, "panda.urdf"))
     results = {}
@@ -349,6 +385,8 @@ def main():
         spec = SPECS[link]
         if spec == "cylinder_z_flat_bottom":
             prims = [fit_link0(allpts)]
+        elif isinstance(spec, dict):
+            prims = fit_slabs(allpts, spec)
         else:
             # 1) capsules along the hand-chosen directions, clustered on the vertices (tight joint
             #    housings); 2) the mesh surface between housings (large fillet triangles whose

@@ -163,20 +163,25 @@
       <inertia ixx="0.035549" ixy="-0.002117" ixz="-0.004037" iyy="0.029474" iyz="0.000229" izz="0.008627"/>
     </inertial>
     <collision name="panda_link5_cylinder0">
-      <origin xyz="0.000072 0.000084 -0.118163" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.058296" length="0.298783"/></geometry>
+      <origin xyz="0.000033 0.015137 -0.140761" rpy="0 0.22702378619210328 1.5707963267948966"/>
+      <geometry><cylinder radius="0.059958" length="0.267939"/></geometry>
     </collision>
     <collision name="panda_link5_cylinder1">
-      <origin xyz="0.000018 0.072839 0.002315" rpy="0 1.5707963267948966 1.5707963267948966"/>
-      <geometry><cylinder radius="0.053567" length="0.12013"/></geometry>
+      <origin xyz="-0.000143 0.047856 -0.135567" rpy="0 0.22702378619210328 1.5707963267948966"/>
+      <geometry><cylinder radius="0.058949" length="0.276682"/></geometry>
     </collision>
-    <collision name="panda_link5_cylinder2">
-      <origin xyz="-0.00029 0.069758 -0.216034" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.036071" length="0.091937"/></geometry>
+    <!-- capsule 2: segment (-0.000082, 0.034908, -0.000233) - (-0.000082, 0.08499, -0.000233), radius 0.05754 -->
+    <collision name="panda_link5_capsule2_cylinder">
+      <origin xyz="-0.000082 0.059949 -0.000233" rpy="0 1.5707963267948966 1.5707963267948966"/>
+      <geometry><cylinder radius="0.05754" length="0.050082"/></geometry>
     </collision>
-    <collision name="panda_link5_cylinder3">
-      <origin xyz="-0.006082 0.041343 -0.113834" rpy="0 0.25016700032514094 1.3550924859158233"/>
-      <geometry><cylinder radius="0.072953" length="0.29963"/></geometry>
+    <collision name="panda_link5_capsule2_sphere_a">
+      <origin xyz="-0.000082 0.034908 -0.000233" rpy="0 0 0"/>
+      <geometry><sphere radius="0.05754"/></geometry>
+    </collision>
+    <collision name="panda_link5_capsule2_sphere_b">
+      <origin xyz="-0.000082 0.08499 -0.000233" rpy="0 0 0"/>
+      <geometry><sphere radius="0.05754"/></geometry>
     </collision>
   </link>
   <joint name="panda_joint5" type="revolute">
@@ -223,16 +228,28 @@
       <inertia ixx="0.012516" ixy="-0.000428" ixz="-0.001196" iyy="0.010027" iyz="-0.000741" izz="0.004815"/>
     </inertial>
     <collision name="panda_link7_cylinder0">
-      <origin xyz="-0.000018 -0.000008 0.079419" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.047109" length="0.060837"/></geometry>
+      <origin xyz="0.000472 0.000615 0.057978" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.0513" length="0.017969"/></geometry>
     </collision>
     <collision name="panda_link7_cylinder1">
-      <origin xyz="0.013275 0.010793 0.074029" rpy="0 1.5707963267948966 0.7853981633974483"/>
-      <geometry><cylinder radius="0.041558" length="0.147823"/></geometry>
+      <origin xyz="0.021759 0.021506 0.057977" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.042691" length="0.017973"/></geometry>
     </collision>
     <collision name="panda_link7_cylinder2">
-      <origin xyz="0.031277 0.031259 0.075542" rpy="0 1.5707963267948966 -0.7853981633974483"/>
-      <geometry><cylinder radius="0.041288" length="0.091337"/></geometry>
+      <origin xyz="-0.00285 -0.001944 0.081121" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.053595" length="0.03975"/></geometry>
+    </collision>
+    <collision name="panda_link7_cylinder3">
+      <origin xyz="0.035945 0.035898 0.081042" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.048522" length="0.039887"/></geometry>
+    </collision>
+    <collision name="panda_link7_cylinder4">
+      <origin xyz="0.001294 0.002227 0.102434" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.047618" length="0.014807"/></geometry>
+    </collision>
+    <collision name="panda_link7_cylinder5">
+      <origin xyz="0.030512 0.03057 0.102418" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.04144" length="0.0148"/></geometry>
     </collision>
   </link>
   <joint name="panda_joint7" type="revolute">
