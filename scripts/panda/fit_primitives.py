@@ -326,9 +326,17 @@ LEAN5 = normalize((0.0, 0.225, 0.974))
 SPECS = {
     "panda_link0": "cylinder_z_flat_bottom",  # fixed base: flat bottom on the mounting plane
     "panda_link1": [(Z, (0, 0, -0.1)), (Y, (0, 0, 0))],
-    "panda_link2": [(Z, (0, 0, 0.03)), (Y, (0, -0.12, 0))],
-    "panda_link3": [(Z, (0, 0, -0.05)), (Y, (0.0825, 0, 0))],
-    "panda_link4": [(Z, (0, 0, 0)), (Y, (-0.0825, 0, 0))],
+    # Links 2-4 (2026-12-18): one slab (all points clustered, no fillet), a third direction for
+    # what the fillet cylinder used to cover (r 72 / 87 / 88 mm): link 2's upper-arm tube is a
+    # stadium in x-z (x +-0.055, z -0.055..0.075), two y-cylinders; links 3 and 4 a bridge between
+    # their two housings. Self-collision pairs link 2 / link 4 and link 3 / link 5, which the
+    # reference SRDF disables: 5.0 % and 4.7 % of uniform configurations -> below 1 %.
+    "panda_link2": {"slabs": (-0.06, 0.14),
+                    "specs": [[(Y, (0, 0, -0.005)), (Y, (0, 0, 0.045)), (Z, (0, 0, 0.1))]]},
+    "panda_link3": {"slabs": (-0.13, 0.06),
+                    "specs": [[(Z, (0, 0, -0.05)), (Y, (0.0825, 0, 0)), (Z, (0.05, 0.03, -0.03))]]},
+    "panda_link4": {"slabs": (-0.06, 0.12),
+                    "specs": [[(Z, (0, 0, 0.05)), (Y, (-0.0825, 0, 0)), (Y, (-0.03, 0, 0.03))]]},
     "panda_link5": {"slabs": (-0.27, -0.015, 0.06),
                     "specs": [[(LEAN5, (0, 0.015, -0.13)), (LEAN5, (0, 0.055, -0.13))],
                               [(Y, (0, 0, 0))]]},
@@ -354,17 +362,17 @@ def fit_link0(P):
 
 
 def fit_slabs(P, spec):
-    """The "slabs" fit: P split at spec["slabs"] (z, ascending; the first below and the last above
-    every point); per slab, cluster_fit with that slab's (direction, point) list on the slab's
-    points, each cluster then the smaller of a capsule and a flat cylinder along its direction.
-    Every point lies in one slab and every cluster's primitive covers its points with MARGIN, so
-    the union covers P by construction."""
-    cuts = spec["slabs"]
-    assert all(cuts[0] <= p[2] <= cuts[-1] for p in P), "slab bounds must enclose the link"
+    """The "slabs" fit: P split at spec["slabs"] (ascending coordinates along spec["axis"], 0/1/2 =
+    x/y/z, default z; the first below and the last above every point); per slab, cluster_fit with
+    that slab's (direction, point) list on the slab's points, each cluster then the smaller of a
+    capsule and a flat cylinder along its direction. Every point lies in one slab and every
+    cluster's primitive covers its points with MARGIN, so the union covers P by construction."""
+    cuts, ax = spec["slabs"], spec.get("axis", 2)
+    assert all(cuts[0] <= p[ax] <= cuts[-1] for p in P), "slab bounds must enclose the link"
     prims = []
     for i, dirs in enumerate(spec["specs"]):
         last = i == len(spec["specs"]) - 1
-        Q = [p for p in P if cuts[i] <= p[2] < cuts[i + 1] or (last and p[2] == cuts[-1])]
+        Q = [p for p in P if cuts[i] <= p[ax] < cuts[i + 1] or (last and p[ax] == cuts[-1])]
         if len(dirs) == 1:
             prims.append(min(fit_axis(Q, normalize(dirs[0][0])), key=lambda c: c["volume"]))
             continue

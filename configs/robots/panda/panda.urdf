@@ -79,16 +79,25 @@
       <inertia ixx="0.007962" ixy="-0.003925" ixz="0.010254" iyy="0.02811" iyz="0.000704" izz="0.025995"/>
     </inertial>
     <collision name="panda_link2_cylinder0">
-      <origin xyz="0.000034 0.003215 0.094783" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.057969" length="0.075412"/></geometry>
+      <origin xyz="-0.000177 -0.069395 0.003728" rpy="0 1.5707963267948966 1.5707963267948966"/>
+      <geometry><cylinder radius="0.06188" length="0.25523"/></geometry>
     </collision>
-    <collision name="panda_link2_cylinder1">
-      <origin xyz="-0.000086 -0.069395 0.000023" rpy="0 1.5707963267948966 1.5707963267948966"/>
-      <geometry><cylinder radius="0.058301" length="0.25523"/></geometry>
+    <!-- capsule 1: segment (0.000081, -0.135391, 0.048807) - (0.000081, 0.006198, 0.048807), radius 0.063164 -->
+    <collision name="panda_link2_capsule1_cylinder">
+      <origin xyz="0.000081 -0.064596 0.048807" rpy="0 1.5707963267948966 1.5707963267948966"/>
+      <geometry><cylinder radius="0.063164" length="0.141589"/></geometry>
+    </collision>
+    <collision name="panda_link2_capsule1_sphere_a">
+      <origin xyz="0.000081 -0.135391 0.048807" rpy="0 0 0"/>
+      <geometry><sphere radius="0.063164"/></geometry>
+    </collision>
+    <collision name="panda_link2_capsule1_sphere_b">
+      <origin xyz="0.000081 0.006198 0.048807" rpy="0 0 0"/>
+      <geometry><sphere radius="0.063164"/></geometry>
     </collision>
     <collision name="panda_link2_cylinder2">
-      <origin xyz="-0.000141 -0.067758 0.0477" rpy="0 1.5707963267948966 1.5707963267948966"/>
-      <geometry><cylinder radius="0.072205" length="0.251582"/></geometry>
+      <origin xyz="-0.000067 -0.012345 0.07458" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.065912" length="0.115819"/></geometry>
     </collision>
   </link>
   <joint name="panda_joint2" type="revolute">
@@ -107,16 +116,25 @@
       <inertia ixx="0.037242" ixy="-0.004761" ixz="-0.011396" iyy="0.036155" iyz="-0.012805" izz="0.01083"/>
     </inertial>
     <collision name="panda_link3_cylinder0">
-      <origin xyz="-0.000029 0.000254 -0.037777" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.058538" length="0.172482"/></geometry>
+      <origin xyz="0.013958 0.002116 -0.05952" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.07229" length="0.128996"/></geometry>
     </collision>
     <collision name="panda_link3_cylinder1">
-      <origin xyz="0.092322 0.055855 0.008568" rpy="0 1.5707963267948966 1.5707963267948966"/>
-      <geometry><cylinder radius="0.05608" length="0.116696"/></geometry>
+      <origin xyz="0.084485 0.039571 -0.004979" rpy="0 1.5707963267948966 1.5707963267948966"/>
+      <geometry><cylinder radius="0.063582" length="0.149265"/></geometry>
     </collision>
-    <collision name="panda_link3_cylinder2">
-      <origin xyz="0.055494 0.024932 -0.033136" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.086629" length="0.177299"/></geometry>
+    <!-- capsule 2: segment (0.048835, 0.029288, -0.051293) - (0.048835, 0.029288, -0.015251), radius 0.068651 -->
+    <collision name="panda_link3_capsule2_cylinder">
+      <origin xyz="0.048835 0.029288 -0.033272" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.068651" length="0.036043"/></geometry>
+    </collision>
+    <collision name="panda_link3_capsule2_sphere_a">
+      <origin xyz="0.048835 0.029288 -0.051293" rpy="0 0 0"/>
+      <geometry><sphere radius="0.068651"/></geometry>
+    </collision>
+    <collision name="panda_link3_capsule2_sphere_b">
+      <origin xyz="0.048835 0.029288 -0.015251" rpy="0 0 0"/>
+      <geometry><sphere radius="0.068651"/></geometry>
     </collision>
   </link>
   <joint name="panda_joint3" type="revolute">
@@ -135,16 +153,25 @@
       <inertia ixx="0.025853" ixy="0.007796" ixz="-0.001332" iyy="0.019552" iyz="0.008641" izz="0.028323"/>
     </inertial>
     <collision name="panda_link4_cylinder0">
-      <origin xyz="0.009579 -0.008085 0.055787" rpy="0 0 0"/>
-      <geometry><cylinder radius="0.056384" length="0.116531"/></geometry>
+      <origin xyz="0.002038 0.004757 0.039808" rpy="0 0 0"/>
+      <geometry><cylinder radius="0.0634" length="0.148488"/></geometry>
     </collision>
     <collision name="panda_link4_cylinder1">
-      <origin xyz="-0.08227 0.039407 0.000066" rpy="0 1.5707963267948966 1.5707963267948966"/>
-      <geometry><cylinder radius="0.058462" length="0.175204"/></geometry>
+      <origin xyz="-0.069293 0.061205 0.002923" rpy="0 1.5707963267948966 1.5707963267948966"/>
+      <geometry><cylinder radius="0.071666" length="0.131607"/></geometry>
     </collision>
-    <collision name="panda_link4_cylinder2">
-      <origin xyz="-0.028185 0.034583 0.024067" rpy="0 1.5707963267948966 1.5707963267948966"/>
-      <geometry><cylinder radius="0.087483" length="0.180167"/></geometry>
+    <!-- capsule 2: segment (-0.03332, 0.012903, 0.029004) - (-0.03332, 0.053953, 0.029004), radius 0.068354 -->
+    <collision name="panda_link4_capsule2_cylinder">
+      <origin xyz="-0.03332 0.033428 0.029004" rpy="0 1.5707963267948966 1.5707963267948966"/>
+      <geometry><cylinder radius="0.068354" length="0.04105"/></geometry>
+    </collision>
+    <collision name="panda_link4_capsule2_sphere_a">
+      <origin xyz="-0.03332 0.012903 0.029004" rpy="0 0 0"/>
+      <geometry><sphere radius="0.068354"/></geometry>
+    </collision>
+    <collision name="panda_link4_capsule2_sphere_b">
+      <origin xyz="-0.03332 0.053953 0.029004" rpy="0 0 0"/>
+      <geometry><sphere radius="0.068354"/></geometry>
     </collision>
   </link>
   <joint name="panda_joint4" type="revolute">
