@@ -306,10 +306,10 @@ def link_points(ref, link):
 
 
 X, Y, Z = (1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0)
-XY = (1.0 / math.sqrt(2.0), 1.0 / math.sqrt(2.0), 0.0)
 # Hand-chosen capsule directions (and a point on each initial axis line), per link frame: the joint
 # housings of the Panda lie along the link's own joint axis (z) and along the next joint's axis
-# (+-y in the link frame for links 1-6); link7's flange carries a bulge along the x=y diagonal.
+# (+-y in the link frame for links 1-6); link7's flange carries a bulge along the x=y diagonal
+# (its slabs' second cylinder starts on it).
 # Alternatives with fewer/more capsules were tried (see README); the extra capsule is kept only
 # where it reduced the summed volume by >= 10 %.
 # Links 5 and 7 (2026-12-18): "slabs" — the points are split at the given z values and each slab
@@ -362,17 +362,17 @@ def fit_link0(P):
 
 
 def fit_slabs(P, spec):
-    """The "slabs" fit: P split at spec["slabs"] (ascending coordinates along spec["axis"], 0/1/2 =
-    x/y/z, default z; the first below and the last above every point); per slab, cluster_fit with
-    that slab's (direction, point) list on the slab's points, each cluster then the smaller of a
-    capsule and a flat cylinder along its direction. Every point lies in one slab and every
-    cluster's primitive covers its points with MARGIN, so the union covers P by construction."""
-    cuts, ax = spec["slabs"], spec.get("axis", 2)
-    assert all(cuts[0] <= p[ax] <= cuts[-1] for p in P), "slab bounds must enclose the link"
+    """The "slabs" fit: P split at spec["slabs"] (ascending z; the first below and the last above
+    every point); per slab, cluster_fit with that slab's (direction, point) list on the slab's
+    points, each cluster then the smaller of a capsule and a flat cylinder along its direction.
+    Every point lies in one slab and every cluster's primitive covers its points with MARGIN, so
+    the union covers P by construction."""
+    cuts = spec["slabs"]
+    assert all(cuts[0] <= p[2] <= cuts[-1] for p in P), "slab bounds must enclose the link"
     prims = []
     for i, dirs in enumerate(spec["specs"]):
         last = i == len(spec["specs"]) - 1
-        Q = [p for p in P if cuts[i] <= p[ax] < cuts[i + 1] or (last and p[ax] == cuts[-1])]
+        Q = [p for p in P if cuts[i] <= p[2] < cuts[i + 1] or (last and p[2] == cuts[-1])]
         if len(dirs) == 1:
             prims.append(min(fit_axis(Q, normalize(dirs[0][0])), key=lambda c: c["volume"]))
             continue
