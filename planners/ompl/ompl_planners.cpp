@@ -424,12 +424,13 @@ void ompl_params(Allocator alloc, std::vector<ParamSpec>* specs, std::vector<Omp
   });
 }
 
-/// The lazy search's default factor: 8 for planners that return their first solution, 1 (off)
-/// for optimizing ones (anytime planners use the whole limit and leave no time for a restart;
-/// FMT / BFMT size their one batch by it).
+/// True when the planner's capability list (RECEDE_OMPL_PLANNERS' CAPS) names `capability`.
 bool has_capability(const char* capabilities, const char* capability) {
   return std::string(capabilities).find(capability) != std::string::npos;
 }
+/// The lazy search's default factor: 8 for planners that return their first solution, 1 (off)
+/// for optimizing ones (anytime planners use the whole limit and leave no time for a restart;
+/// FMT / BFMT size their one batch by it).
 int default_lazy_factor(const char* capabilities) {
   return has_capability(capabilities, "anytime") || has_capability(capabilities, "optimizing") ? 1
                                                                                                : 8;
