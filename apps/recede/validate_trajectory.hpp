@@ -5,6 +5,7 @@
 // interpolation at validation.resolution_rad), minimum clearance, and position, velocity,
 // acceleration and jerk limits. Reports the first violation with its time.
 // Exit codes: 0 valid, 4 a violation, 2 bad input (config, files, CSV).
+// `recede self-collision CONFIG` lives here too: the same robot loading and fresh fcl checker.
 #include <string>
 #include <vector>
 
