@@ -12,8 +12,10 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <sstream>
 #include <thread>
@@ -300,6 +302,58 @@ class SeededSampler final : public ob::RealVectorStateSampler {
   }
 };
 
+/// Where samples concentrate besides the uniform draw: a share `fraction` of sampleUniform calls
+/// draw a Gaussian sample (per-joint standard deviation sigma_rad [rad], clamped to the bounds)
+/// around the start or the goal, equally often. Off when fraction is 0.
+struct EndpointBias {
+  double fraction = 0.0;
+  double sigma_rad = 0.3;
+  std::vector<double> start, goal;
+  /// Counts the samples drawn around an endpoint (the planner's `endpoint_samples` stat).
+  std::shared_ptr<std::atomic<std::uint64_t>> drawn;
+};
+
+/// SeededSampler with an EndpointBias on sampleUniform (sampleUniformNear / sampleGaussian are
+/// OMPL's): planners that grow one tree from the start (BIT*, RRT*) otherwise reach a goal in a
+/// pocket only through uniform samples that happen to fall there.
+class EndpointBiasedSampler final : public ob::RealVectorStateSampler {
+ public:
+  EndpointBiasedSampler(const ob::StateSpace* space, std::uint32_t seed, EndpointBias bias)
+      : ob::RealVectorStateSampler(space), bias_(std::move(bias)) {
+    rng_.setLocalSeed(seed);
+  }
+  void sampleUniform(ob::State* state) override {
+    if (!(rng_.uniform01() < bias_.fraction)) {
+      ob::RealVectorStateSampler::sampleUniform(state);
+      return;
+    }
+    if (bias_.drawn) bias_.drawn->fetch_add(1, std::memory_order_relaxed);
+    const std::vector<double>& centre = rng_.uniformBool() ? bias_.start : bias_.goal;
+    const auto& bounds = space_->as<ob::RealVectorStateSpace>()->getBounds();
+    auto* rv = state->as<ob::RealVectorStateSpace::StateType>();
+    for (std::size_t i = 0; i < centre.size(); ++i)
+      rv->values[i] = std::clamp(rng_.gaussian(centre[i], bias_.sigma_rad), bounds.low[i],
+                                 bounds.high[i]);
+  }
+
+ private:
+  EndpointBias bias_;
+};
+
+/// The joint space whose *default* sampler is the configured one too: OMPL's informed samplers
+/// (BIT*, ABIT*, Informed RRT*, ...) draw their uninformed samples from allocDefaultStateSampler,
+/// which ignores setStateSamplerAllocator.
+class JointSpace final : public ob::RealVectorStateSpace {
+ public:
+  using SamplerAlloc = std::function<ob::StateSamplerPtr(const ob::StateSpace*)>;
+  JointSpace(unsigned dof, SamplerAlloc alloc)
+      : ob::RealVectorStateSpace(dof), alloc_(std::move(alloc)) {}
+  ob::StateSamplerPtr allocDefaultStateSampler() const override { return alloc_(this); }
+
+ private:
+  SamplerAlloc alloc_;
+};
+
 std::uint32_t seed32(std::uint64_t s) { return static_cast<std::uint32_t>(s % 0xFFFFFFFEULL) + 1U; }
 
 // ------------------------------------------------------------------ parameters from OMPL
@@ -319,7 +373,8 @@ const std::vector<std::string> kCommonNames = {
     "stop_at_first_solution", "goal_tolerance_rad",
     "shortcut_iterations",    "final_check_resolution_rad",
     "ompl_log_level",         "simplify_time_s",
-    "lazy_search_factor"};
+    "lazy_search_factor",     "endpoint_sample_fraction",
+    "endpoint_sample_sigma_rad"};
 
 bool looks_real(const std::string& s) {
   return s.find_first_of(".eE") != std::string::npos || s.find("inf") != std::string::npos ||
@@ -462,6 +517,12 @@ ParamSchema make_schema(Allocator alloc, const std::string& plugin, const char* 
   s.real("final_check_resolution_rad", kDefaultFinalCheckResolutionRad, "rad", 1e-5, 0.1,
          "every edge of the returned path is re-checked at the finer of this and resolution_rad "
          "(0.005 = the independent validator's: 2-3x cheaper on meshes)");
+  s.real("endpoint_sample_fraction", 0.0, "", 0.0, 1.0,
+         "share of uniform samples drawn instead from a Gaussian around the start or the goal "
+         "(equally often; clamped to the limits): lets one-tree planners (BIT*, RRT*) into a goal "
+         "in a pocket; informed samplers use it only before the first solution (0 = off)");
+  s.real("endpoint_sample_sigma_rad", 0.3, "rad", 1e-3, 10.0,
+         "per-joint standard deviation of those samples");
   s.choice("ompl_log_level", "warn", {"debug", "info", "warn", "error", "none"},
            "OMPL console log level (process-wide)");
   std::vector<ParamSpec> specs;
@@ -494,6 +555,7 @@ struct OmplOptions {
   bool stop_at_first_solution = false;
   double goal_tolerance_rad = 1e-3;
   double num_samples_per_s = 0.0;  ///< batch size per second of time limit (FMT, BFMT); 0 = off
+  EndpointBias bias;  ///< fraction and sigma; start and goal are the problem's
   PostProcessOptions post;
 };
 
@@ -521,8 +583,9 @@ class OmplPlanner final : public Planner {
       r = std::move(*bad);
     } else {
       CheckerPool pool(*problem.checker);
+      const auto drawn = std::make_shared<std::atomic<std::uint64_t>>(0);
       try {
-        r = solve(problem, term, pool);
+        r = solve(problem, term, pool, drawn);
       } catch (const ompl::Exception& e) {
         r = PlanResult{};
         r.status = PlanStatus::kInfeasible;
@@ -530,6 +593,7 @@ class OmplPlanner final : public Planner {
       }
       r.collision_checks += pool.clone_checks();
       r.stats["checker_clones"] = static_cast<double>(pool.clones());
+      if (o_.bias.fraction > 0.0) r.stats["endpoint_samples"] = static_cast<double>(drawn->load());
     }
     r.planning_time_s = term.elapsed_s();
     r.collision_checks += problem.checker->checks() - checks0;
@@ -549,7 +613,8 @@ class OmplPlanner final : public Planner {
   static constexpr double kSafety = 2.5;
 
   PlanResult solve(const PlanningProblem& problem, const Termination& term,
-                   const CheckerPool& pool) {
+                   const CheckerPool& pool,
+                   const std::shared_ptr<std::atomic<std::uint64_t>>& drawn) {
     PlanResult r;
     const int dof = problem.limits->dof();
     const std::uint64_t seed = mix_seed(problem.seed, o_.seed);
@@ -591,19 +656,30 @@ class OmplPlanner final : public Planner {
     {
       std::lock_guard<std::mutex> lock(ompl_global_mutex());
       quietly([&] { ompl::RNG::setSeed(seed32(seed)); });
-      auto space = std::make_shared<ob::RealVectorStateSpace>(static_cast<unsigned>(dof));
+      auto counter = std::make_shared<std::atomic<std::uint32_t>>(0);
+      const std::uint32_t sampler_seed = seed32(mix_seed(seed, 0x5a3ULL));
+      EndpointBias bias = o_.bias;
+      bias.start.assign(problem.start.data(), problem.start.data() + dof);
+      bias.goal.assign(problem.goal.data(), problem.goal.data() + dof);
+      bias.drawn = drawn;
+      const JointSpace::SamplerAlloc sampler =
+          [counter, sampler_seed, bias](const ob::StateSpace* s) -> ob::StateSamplerPtr {
+        const std::uint32_t k = sampler_seed + 7919U * counter->fetch_add(1);
+        if (bias.fraction > 0.0) return std::make_shared<EndpointBiasedSampler>(s, k, bias);
+        return std::make_shared<SeededSampler>(s, k);
+      };
+      // Without a bias OMPL's default sampler stays the default (its draws, as before).
+      std::shared_ptr<ob::RealVectorStateSpace> space =
+          bias.fraction > 0.0
+              ? std::make_shared<JointSpace>(static_cast<unsigned>(dof), sampler)
+              : std::make_shared<ob::RealVectorStateSpace>(static_cast<unsigned>(dof));
       ob::RealVectorBounds bounds(static_cast<unsigned>(dof));
       for (int i = 0; i < dof; ++i) {
         bounds.setLow(static_cast<unsigned>(i), problem.limits->lower()[i]);
         bounds.setHigh(static_cast<unsigned>(i), problem.limits->upper()[i]);
       }
       space->setBounds(bounds);
-      auto counter = std::make_shared<std::atomic<std::uint32_t>>(0);
-      const std::uint32_t sampler_seed = seed32(mix_seed(seed, 0x5a3ULL));
-      space->setStateSamplerAllocator(
-          [counter, sampler_seed](const ob::StateSpace* s) -> ob::StateSamplerPtr {
-            return std::make_shared<SeededSampler>(s, sampler_seed + 7919U * counter->fetch_add(1));
-          });
+      space->setStateSamplerAllocator(sampler);
       si = std::make_shared<ob::SpaceInformation>(space);
       si->setStateValidityChecker(std::make_shared<Validity>(si, &pool, dof));
       motion = std::make_shared<Motion>(si, &pool, dof, o_.resolution_rad * o_.lazy_factor,
@@ -847,6 +923,8 @@ std::unique_ptr<PluginObject> make_planner(const char* name, Allocator alloc,
   o.seed = static_cast<std::uint64_t>(p.get_int("seed"));
   o.stop_at_first_solution = p.get_bool("stop_at_first_solution");
   o.goal_tolerance_rad = p.get_real("goal_tolerance_rad");
+  o.bias.fraction = p.get_real("endpoint_sample_fraction");
+  o.bias.sigma_rad = p.get_real("endpoint_sample_sigma_rad");
   o.post.shortcut_iterations = static_cast<int>(p.get_int("shortcut_iterations"));
   o.post.simplify = o.post.shortcut_iterations > 0;
   o.post.resolution_rad = o.resolution_rad;

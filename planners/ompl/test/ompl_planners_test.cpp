@@ -1,5 +1,7 @@
 // planner: ompl.* — through the registry, with the real fcl backend.
 #include <algorithm>
+#include <string>
+#include <utility>
 
 #include <gtest/gtest.h>
 
@@ -120,6 +122,39 @@ TEST(Ompl, BitstarStopsAtItsFirstSolutionWithItsOwnParameter) {
   const auto problem = s.problem(q({1.2, 0, 0}), q({-1.2, 0, 0}));
   const PlanResult r = planner->plan(problem, Termination(20.0));
   testing::expect_solution(r, problem, s.robot, s.scene);
+}
+
+// endpoint_sample_fraction: that share of the uniform samples is drawn around the start or the
+// goal — for BIT* through its informed sampler's default sampler (allocDefaultStateSampler), for
+// RRT-Connect through the sampler allocator; counted in the endpoint_samples stat, deterministic.
+TEST(Ompl, EndpointSamplingReachesTheDefaultAndTheAllocatedSampler) {
+  testing::scan_plugins();
+  const ParamSchema b = Registry::instance().schema(Kind::kPlanner, "ompl.BITstar");
+  ASSERT_NE(b.find("endpoint_sample_fraction"), nullptr);
+  EXPECT_EQ(b.find("endpoint_sample_fraction")->default_value, "0");
+  auto s = testing::make_setup(testing::planar_arm(), testing::wall_scene());
+  testing::TestContext ctx(s.robot, s.scene);
+  const auto problem = s.problem(q({1.2, 0, 0}), q({-1.2, 0, 0}), 5);
+  const std::string bit = "stop_on_each_solution_improvement: true\n";
+  for (const auto& [name, base] : {std::pair<std::string, std::string>{"ompl.BITstar", bit},
+                                   {"ompl.RRTConnect", ""}}) {
+    SCOPED_TRACE(name);
+    const PlanResult plain = ctx.make_planner(name, testing::yaml(base))->plan(problem,
+                                                                               Termination(20.0));
+    testing::expect_solution(plain, problem, s.robot, s.scene);
+    EXPECT_EQ(plain.stats.count("endpoint_samples"), 0u);  // off: OMPL's samplers as they are
+    auto biased = ctx.make_planner(
+        name, testing::yaml(base + "endpoint_sample_fraction: 0.5\nendpoint_sample_sigma_rad: 0.2"));
+    const PlanResult r1 = biased->plan(problem, Termination(20.0));
+    testing::expect_solution(r1, problem, s.robot, s.scene);
+    ASSERT_EQ(r1.stats.count("endpoint_samples"), 1u);
+    EXPECT_GT(r1.stats.at("endpoint_samples"), 0.0);
+    const PlanResult r2 = biased->plan(problem, Termination(20.0));
+    EXPECT_EQ(r1.path, r2.path);
+    EXPECT_EQ(r1.stats.at("endpoint_samples"), r2.stats.at("endpoint_samples"));
+  }
+  EXPECT_THROW(ctx.make_planner("ompl.BITstar", testing::yaml("endpoint_sample_fraction: 1.5")),
+               ConfigError);
 }
 
 TEST(Ompl, InvalidEndpointsAndSealedGoal) {
