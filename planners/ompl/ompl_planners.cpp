@@ -332,8 +332,8 @@ class EndpointBiasedSampler final : public ob::RealVectorStateSampler {
     const auto& bounds = space_->as<ob::RealVectorStateSpace>()->getBounds();
     auto* rv = state->as<ob::RealVectorStateSpace::StateType>();
     for (std::size_t i = 0; i < centre.size(); ++i)
-      rv->values[i] = std::clamp(rng_.gaussian(centre[i], bias_.sigma_rad), bounds.low[i],
-                                 bounds.high[i]);
+      rv->values[i] =
+          std::clamp(rng_.gaussian(centre[i], bias_.sigma_rad), bounds.low[i], bounds.high[i]);
   }
 
  private:
@@ -368,12 +368,12 @@ struct OmplParam {
 constexpr double kDefaultSamplesPerS = 100.0;
 
 const std::vector<std::string> kCommonNames = {
-    "num_samples_per_s",      "simplify",
-    "resolution_rad",         "seed",
-    "stop_at_first_solution", "goal_tolerance_rad",
-    "shortcut_iterations",    "final_check_resolution_rad",
-    "ompl_log_level",         "simplify_time_s",
-    "lazy_search_factor",     "endpoint_sample_fraction",
+    "num_samples_per_s",        "simplify",
+    "resolution_rad",           "seed",
+    "stop_at_first_solution",   "goal_tolerance_rad",
+    "shortcut_iterations",      "final_check_resolution_rad",
+    "ompl_log_level",           "simplify_time_s",
+    "lazy_search_factor",       "endpoint_sample_fraction",
     "endpoint_sample_sigma_rad"};
 
 bool looks_real(const std::string& s) {
@@ -555,7 +555,7 @@ struct OmplOptions {
   bool stop_at_first_solution = false;
   double goal_tolerance_rad = 1e-3;
   double num_samples_per_s = 0.0;  ///< batch size per second of time limit (FMT, BFMT); 0 = off
-  EndpointBias bias;  ///< fraction and sigma; start and goal are the problem's
+  EndpointBias bias;               ///< fraction and sigma; start and goal are the problem's
   PostProcessOptions post;
 };
 
@@ -612,8 +612,7 @@ class OmplPlanner final : public Planner {
   /// Load safety factor on the measured cost of the final re-check's samples.
   static constexpr double kSafety = 2.5;
 
-  PlanResult solve(const PlanningProblem& problem, const Termination& term,
-                   const CheckerPool& pool,
+  PlanResult solve(const PlanningProblem& problem, const Termination& term, const CheckerPool& pool,
                    const std::shared_ptr<std::atomic<std::uint64_t>>& drawn) {
     PlanResult r;
     const int dof = problem.limits->dof();

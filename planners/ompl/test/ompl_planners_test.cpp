@@ -136,15 +136,16 @@ TEST(Ompl, EndpointSamplingReachesTheDefaultAndTheAllocatedSampler) {
   testing::TestContext ctx(s.robot, s.scene);
   const auto problem = s.problem(q({1.2, 0, 0}), q({-1.2, 0, 0}), 5);
   const std::string bit = "stop_on_each_solution_improvement: true\n";
-  for (const auto& [name, base] : {std::pair<std::string, std::string>{"ompl.BITstar", bit},
-                                   {"ompl.RRTConnect", ""}}) {
+  for (const auto& [name, base] :
+       {std::pair<std::string, std::string>{"ompl.BITstar", bit}, {"ompl.RRTConnect", ""}}) {
     SCOPED_TRACE(name);
-    const PlanResult plain = ctx.make_planner(name, testing::yaml(base))->plan(problem,
-                                                                               Termination(20.0));
+    const PlanResult plain =
+        ctx.make_planner(name, testing::yaml(base))->plan(problem, Termination(20.0));
     testing::expect_solution(plain, problem, s.robot, s.scene);
     EXPECT_EQ(plain.stats.count("endpoint_samples"), 0u);  // off: OMPL's samplers as they are
     auto biased = ctx.make_planner(
-        name, testing::yaml(base + "endpoint_sample_fraction: 0.5\nendpoint_sample_sigma_rad: 0.2"));
+        name,
+        testing::yaml(base + "endpoint_sample_fraction: 0.5\nendpoint_sample_sigma_rad: 0.2"));
     const PlanResult r1 = biased->plan(problem, Termination(20.0));
     testing::expect_solution(r1, problem, s.robot, s.scene);
     ASSERT_EQ(r1.stats.count("endpoint_samples"), 1u);
