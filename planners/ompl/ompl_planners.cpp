@@ -495,7 +495,10 @@ ParamSchema make_schema(Allocator alloc, const std::string& plugin, const char* 
   ParamSchema s;
   s.real("resolution_rad", 0.005, "rad", 1e-5, 0.1,
          "motion-check resolution: largest per-joint step between checked samples");
-  s.boolean("simplify", true, "simplify the solution with OMPL's PathSimplifier");
+  s.boolean("simplify", false,
+            "simplify the solution with OMPL's PathSimplifier (before recede's shortcutting, if "
+            "any; off by default: recede's is faster and shorter on MotionBenchMaker, "
+            "docs/benchmarks.md §F.15)");
   s.integer("lazy_search_factor", default_lazy_factor(capabilities), 0, 64,
             "> 1: OMPL's motion checks (search and PathSimplifier) at this many times "
             "resolution_rad; the returned path is then re-checked at the final resolution and, if "
@@ -512,8 +515,9 @@ ParamSchema make_schema(Allocator alloc, const std::string& plugin, const char* 
             "whole time limit)");
   s.real("goal_tolerance_rad", 1e-3, "rad", 0.0, 1.0,
          "OMPL goal threshold; the exact goal is then appended with a motion check");
-  s.integer("shortcut_iterations", 0, 0, 1e7,
-            "recede random shortcutting after OMPL (seeded, motion-checked; 0 = none)");
+  s.integer("shortcut_iterations", 100, 0, 1e7,
+            "recede's post-processing after OMPL: redundant-waypoint removal and this many random "
+            "shortcuts (seeded, motion-checked; 0 = none)");
   s.real("final_check_resolution_rad", kDefaultFinalCheckResolutionRad, "rad", 1e-5, 0.1,
          "every edge of the returned path is re-checked at the finer of this and resolution_rad "
          "(0.005 = the independent validator's: 2-3x cheaper on meshes)");
@@ -549,7 +553,7 @@ struct OmplOptions {
   /// The planner improves its solution until the limit (capabilities; false when told to stop at
   /// a solution).
   bool anytime = false;
-  bool simplify = true;
+  bool simplify = false;  ///< OMPL's PathSimplifier before recede's post-processing
   double simplify_time_s = 1.0;
   std::uint64_t seed = 0;
   bool stop_at_first_solution = false;
