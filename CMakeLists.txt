@@ -12,6 +12,8 @@ endif()
 
 option(RECEDE_BUILD_TESTS "Build the tests" ON)
 option(RECEDE_BUILD_BENCH "Build the benchmarks" ON)
+# RECEDE_SANITIZE and RECEDE_FUZZ: sanitizer and fuzzing configurations (docs/testing.md).
+include(cmake/Sanitize.cmake)
 
 include(GNUInstallDirs)
 set(RECEDE_PLUGIN_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/recede/plugins")
@@ -56,8 +58,9 @@ endif()
 if(RECEDE_BUILD_BENCH)
   add_subdirectory(bench)
 endif()
+if(RECEDE_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 # ------------------------------------------------------------------ install / CMake package (SDK)
-if(EXISTS "${PROJECT_SOURCE_DIR}/cmake/sdk.cmake")
-  include(cmake/sdk.cmake)
-endif()
+include(cmake/sdk.cmake)

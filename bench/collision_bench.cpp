@@ -21,7 +21,7 @@ namespace {
 
 namespace fs = std::filesystem;
 const fs::path kSrc = RECEDE_SOURCE_DIR;
-const fs::path kShared = kSrc / "../shared";
+const fs::path kData = kSrc / "data";
 const char* const kScenes[] = {"bookshelf_small/bookshelf_small_0001.yaml", "cage/cage_0001.yaml",
                                "table_pick/table_pick_0001.yaml"};
 
@@ -29,9 +29,9 @@ recede::RobotModel panda(bool meshes) {
   recede::RobotLoadOptions o;
   o.limits = kSrc / "configs/robots/panda/limits.yaml";
   if (meshes) {
-    o.urdf = kShared / "panda_reference/panda.urdf";
-    o.srdf = kShared / "panda_reference/panda.srdf";
-    o.package_paths = {kShared / "panda_reference"};
+    o.urdf = kData / "panda_reference/panda.urdf";
+    o.srdf = kData / "panda_reference/panda.srdf";
+    o.package_paths = {kData / "panda_reference"};
   } else {
     o.urdf = kSrc / "configs/robots/panda/panda.urdf";
     o.srdf = kSrc / "configs/robots/panda/panda.srdf";
@@ -94,7 +94,7 @@ recede::Scene octree_scene(const recede::Scene& scene, const std::string& tag) {
 
 // range(0): scene index; range(1): 0 primitives, 1 meshes, 2 octree (primitive robot).
 void BM_InCollision(benchmark::State& state) {
-  const auto p = recede::mbm::load_problem(kShared / "mbm" / kScenes[state.range(0)]);
+  const auto p = recede::mbm::load_problem(kData / "mbm" / kScenes[state.range(0)]);
   const int model = static_cast<int>(state.range(1));
   const recede::RobotModel robot = panda(model == 1);
   const recede::Scene scene = model == 2 ? octree_scene(recede::mbm::problem_scene(p), p.family)

@@ -72,7 +72,7 @@ void BM_PositionVelocity(benchmark::State& st) {
 void BM_PositionVelocityAcceleration(benchmark::State& st) {
   run(st, CommandMode::kPositionVelocityAcceleration, kDefault.c_str());
 }
-// rk3 (the default before 2026-12-14) in each mode.
+// rk3 in each mode, for comparison with the default integrator.
 void BM_Position_RK3(benchmark::State& st) { run(st, CommandMode::kPosition, "rk3"); }
 void BM_PositionVelocity_RK3(benchmark::State& st) {
   run(st, CommandMode::kPositionVelocity, "rk3");

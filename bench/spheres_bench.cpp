@@ -28,10 +28,10 @@ constexpr int kBatch = 64;
 
 recede::RobotModel reference_panda() {
   recede::RobotLoadOptions o;
-  o.urdf = std::string(RECEDE_SHARED_DIR) + "/panda_reference/panda.urdf";
+  o.urdf = std::string(RECEDE_DATA_DIR) + "/panda_reference/panda.urdf";
   o.limits = std::string(RECEDE_SOURCE_DIR) + "/configs/robots/panda/limits.yaml";
-  o.srdf = std::string(RECEDE_SHARED_DIR) + "/panda_reference/panda.srdf";
-  o.package_paths = {std::string(RECEDE_SHARED_DIR) + "/panda_reference"};
+  o.srdf = std::string(RECEDE_DATA_DIR) + "/panda_reference/panda.srdf";
+  o.package_paths = {std::string(RECEDE_DATA_DIR) + "/panda_reference"};
   return recede::RobotModel::load(o);
 }
 recede::RobotModel project_panda() {
@@ -45,7 +45,7 @@ const char* kScenes[] = {"bookshelf_small", "cage", "table_pick"};
 recede::Scene scene(int i) {
   const std::string f = kScenes[i];
   const recede::ConfigNode doc =
-      recede::load_yaml_file(std::string(RECEDE_SHARED_DIR) + "/mbm/" + f + "/" + f + "_0001.yaml");
+      recede::load_yaml_file(std::string(RECEDE_DATA_DIR) + "/mbm/" + f + "/" + f + "_0001.yaml");
   return recede::Scene(recede::parse_obstacles(doc.at("obstacles")));
 }
 std::vector<JointVector> configurations(const recede::RobotModel& m) {

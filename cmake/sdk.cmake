@@ -26,10 +26,13 @@ install(DIRECTORY "${PROJECT_SOURCE_DIR}/tests/conformance/include/recede"
 
 # The reference robot of the conformance suite (`recede conformance` looks in
 # <prefix>/share/recede/robots/panda when --robot is not given).
-if(EXISTS "${PROJECT_SOURCE_DIR}/configs/robots/panda")
-  install(DIRECTORY "${PROJECT_SOURCE_DIR}/configs/robots/panda"
-          DESTINATION ${CMAKE_INSTALL_DATADIR}/recede/robots)
-endif()
+install(DIRECTORY "${PROJECT_SOURCE_DIR}/configs/robots/panda"
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/recede/robots)
+
+# The data (data/README.md): the reference Panda, the MotionBenchMaker problems and the paper's maps
+# for installed configs and benchmarks, and the conformance suite's scene fixtures, which
+# `recede conformance` finds in <prefix>/share/recede/data/conformance.
+install(DIRECTORY "${PROJECT_SOURCE_DIR}/data/" DESTINATION ${CMAKE_INSTALL_DATADIR}/recede/data)
 
 install(EXPORT recedeTargets
   NAMESPACE recede::

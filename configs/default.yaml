@@ -1,7 +1,7 @@
 # recede's default pipeline: the paper's RRT + MPC on its map 1. Best of 4 bidirectional RRT paths
 # (scored by the MPC's path cost), tracked by the jerk-model MPC at 1 kHz in the kinematic
 # simulator; the executed trajectory is re-checked independently (fcl, 0.005 rad, every limit).
-# The same pipeline on maps 2-4: configs/maps/; the previous straight-line demo: configs/direct_scurve.yaml.
+# The same pipeline on maps 2-4: configs/maps/; a straight-line demo: configs/direct_scurve.yaml.
 schema: 1
 name: default
 seed: 1
@@ -24,7 +24,7 @@ task:
 # segments (< 2e-3 rad) cannot graze them; the validator checks the unpadded model.
 collision: {plugin: fcl, params: {padding_m: 0.01}}
 # rrt re-checks its path at the validator's 0.005 rad (its default 0.001 costs 5x the FCL
-# checks: slower plans, shortcutting cut short by the budget; docs/benchmarks.md F.13).
+# checks: slower plans, shortcutting cut short by the budget; docs/benchmarks.md).
 planner:
   plugin: best_of_k
   time_limit_s: 10.0

@@ -1,5 +1,3 @@
 add_subdirectory(scurve)
-if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/mpc/CMakeLists.txt")
-  add_subdirectory(mpc)
-endif()
+add_subdirectory(mpc)
 add_subdirectory(convex_regions)

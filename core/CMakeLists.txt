@@ -16,6 +16,7 @@ add_library(recede_core SHARED
   src/scene.cpp
   src/trajectory.cpp
   src/urdf_loader.cpp
+  src/urdf_scan.cpp src/model_input.cpp
   src/validator.cpp)
 add_library(recede::core ALIAS recede_core)
 target_include_directories(recede_core PUBLIC

@@ -1,15 +1,14 @@
 #!/usr/bin/env bash
-# The six MotionBenchMaker rows of issue 6 (docs/benchmarks.md §F.15, docs/status.md): rrt,
-# ompl.RRTConnect and ompl.BITstar, each with the spheres and the fcl backend, 90 problems x 10
-# runs, 10 s, seed 1, validated on the reference meshes at 0.005 rad. Each row writes
-# OUT/<row>/{runs.csv,summary.csv,summary.json}; the ALL lines are printed at the end.
+# The six MotionBenchMaker planning rows of docs/benchmarks.md: rrt, ompl.RRTConnect and
+# ompl.BITstar, each with the spheres and the fcl backend, on the 90 problems of data/mbm x 10
+# runs, 10 s, seed 1, validated on the reference meshes (data/panda_reference) at 0.005 rad.
+# Each row writes OUT/<row>/{runs.csv,summary.csv,summary.json}; the ALL lines are printed last.
 # Usage: scripts/bench_mbm_rows.sh [OUT] [ROW...]   (rows: rrt_spheres rrt_fcl rrtconnect_spheres
-# rrtconnect_fcl bitstar_spheres bitstar_fcl; default all). Needs a build (scripts/build.sh) and
-# ../shared (mbm/, panda_reference/). One row at a time: about 35 min for all six on 2 cores.
+# rrtconnect_fcl bitstar_spheres bitstar_fcl; default all). Needs a build (scripts/build.sh).
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 recede="${BUILD_DIR:-$root/build}/bin/recede"
-shared="${SHARED_DIR:-$root/../shared}"
+data="$root/data"
 out="${1:-$root/out/mbm_rows}"
 shift || true
 rows=("$@")
@@ -31,8 +30,8 @@ for row in "${rows[@]}"; do
     *) echo "bench_mbm_rows.sh: unknown row '$row'" >&2; exit 2 ;;
   esac
   echo "== $row"
-  "$recede" bench "$shared/mbm" "${args[@]}" --runs 10 --time-limit 10 --seed 1 \
-    --robot-urdf "$shared/panda_reference/panda.urdf" --package-path "$shared/panda_reference" \
+  "$recede" bench "$data/mbm" "${args[@]}" --runs 10 --time-limit 10 --seed 1 \
+    --robot-urdf "$data/panda_reference/panda.urdf" --package-path "$data/panda_reference" \
     --out "$out/$row" | tail -1
 done
 printf '%-20s %s\n' row "$(head -1 "$out/${rows[0]}/summary.csv")"

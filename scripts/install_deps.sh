@@ -9,6 +9,7 @@ PKGS=(
   libsimbody-dev libyaml-cpp-dev libspdlog-dev libfmt-dev libcli11-dev
   nlohmann-json3-dev libsqlite3-dev libgtest-dev libgmock-dev libbenchmark-dev
   ompl-demos python3-matplotlib slurm-wlm munge
+  clang-16 libclang-rt-16-dev llvm-16
 )
 missing=()
 for p in "${PKGS[@]}"; do

@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
-# Fresh Debian 12 -> packages, build, the default pipeline, and every test (ctest, 2 jobs).
+# Fresh Debian 12 -> packages, build, the default pipeline, and every test (ctest, 2 jobs); then the
+# input readers' unit tests under ASan + UBSan (scripts/sanitize.sh, build-sanitize/) and each
+# reader's fuzz target for a bounded time (scripts/fuzz.sh, build-fuzz/). Stages: docs/testing.md.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${BUILD_DIR:-$root/build}"
@@ -7,4 +9,9 @@ start=$(date +%s)
 bash "$root/scripts/run_default.sh"
 built=$(date +%s)
 ctest --test-dir "$build" -j "${JOBS:-2}" --output-on-failure --timeout 600
-echo "recede: build+default run $((built - start)) s, tests $(( $(date +%s) - built )) s"
+tested=$(date +%s)
+bash "$root/scripts/sanitize.sh"
+sanitized=$(date +%s)
+bash "$root/scripts/fuzz.sh"
+echo "recede: build+default run $((built - start)) s, tests $((tested - built)) s," \
+  "sanitizer stage $((sanitized - tested)) s, fuzz stage $(( $(date +%s) - sanitized )) s"

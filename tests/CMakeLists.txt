@@ -6,7 +6,7 @@ add_test(NAME cli.default_pipeline
   COMMAND ${CMAKE_COMMAND} -DRECEDE=${RECEDE_CLI} -DCONFIG=${PROJECT_SOURCE_DIR}/configs/default.yaml
           -DOUT=${CMAKE_CURRENT_BINARY_DIR}/out_default -P ${CMAKE_CURRENT_SOURCE_DIR}/integration/run_and_check.cmake)
 
-# Moving obstacles (issue 10): a box slides into the path / crosses it back and forth / appears in
+# Moving obstacles: a box slides into the path / crosses it back and forth / appears in
 # an OctoMap stream (pointcloud_stream); the runs must reach the goal and the validator
 # (time-varying scene) must find no collision.
 foreach(sc IN ITEMS slide cross octomap)
@@ -17,7 +17,7 @@ foreach(sc IN ITEMS slide cross octomap)
 endforeach()
 
 # `recede self-collision`: the project Panda's fraction of self-colliding uniform samples and
-# its link pairs (link5 / link7 the most frequent: docs/status.md, configs/robots/panda/README.md).
+# its link pairs (link5 / link7 the most frequent: configs/robots/panda/README.md).
 add_test(NAME cli.self_collision
   COMMAND ${CMAKE_COMMAND} "-DRECEDE=$<TARGET_FILE:recede>"
           "-DARGS=self-collision ${PROJECT_SOURCE_DIR}/configs/default.yaml --samples 2000 --seed 3"
@@ -37,9 +37,10 @@ endforeach()
 
 # Bad inputs: each case is a config (or CLI arguments) with the exit code and a message regex.
 include(${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs/cases.cmake)
+foreach(part IN ITEMS model bounds outputs plugins)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs/cases_${part}.cmake)
+endforeach()
 
-foreach(dir IN ITEMS conformance broken_plugins sdk bench)
-  if(EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/${dir}/CMakeLists.txt")
-    add_subdirectory(${dir})
-  endif()
+foreach(dir IN ITEMS conformance broken_plugins sdk bench repo docs)
+  add_subdirectory(${dir})
 endforeach()

@@ -1,8 +1,7 @@
 // `recede bench`: a planner over a folder of MotionBenchMaker problems, with an independent
-// validator. The MBM problem reader is a minimal one written here (collision/mbm's reader had not
-// landed when this was written): `family`, `index`, `start`, `goal`, `obstacles` (recede's scene
-// obstacle format: box size = full side lengths, cylinders along local z, mesh paths relative to
-// the MBM root folder).
+// validator. The MBM problem reader is a minimal one of its own (not collision/mbm's): `family`,
+// `index`, `start`, `goal`, `obstacles` (recede's scene obstacle format: box size = full side
+// lengths, cylinders along local z, mesh paths relative to the MBM root folder).
 #include "bench.hpp"
 
 #include <algorithm>
@@ -22,6 +21,7 @@
 #include <recede/config.hpp>
 #include <recede/context.hpp>
 #include <recede/controller.hpp>
+#include <recede/pipeline.hpp>
 #include <recede/planner.hpp>
 #include <recede/registry.hpp>
 #include <recede/robot_model.hpp>
@@ -72,7 +72,8 @@ std::string resolve_mesh(const std::string& raw, const fs::path& problem_file) {
   for (fs::path dir = problem_file.parent_path(); !dir.empty(); dir = dir.parent_path()) {
     const fs::path candidate = dir / raw;
     std::error_code ec;
-    if (fs::is_regular_file(candidate, ec)) return candidate.lexically_normal().string();
+    if (fs::is_regular_file(candidate, ec))
+      return fs::absolute(candidate).lexically_normal().string();
     if (dir == dir.parent_path()) break;
   }
   return raw;  // parse_obstacles / the backend report it as missing
@@ -285,11 +286,14 @@ struct FamilySummary {
 
 int bench(const BenchArgs& args) {
   // ---- arguments (all checked before anything runs) ----
-  if (args.runs < 1)
-    usage_error("--runs must be at least 1 (got " + std::to_string(args.runs) + ")");
-  if (!(args.time_limit_s > 0.0) || !std::isfinite(args.time_limit_s))
-    usage_error("--time-limit must be a positive number of seconds (got " + num(args.time_limit_s) +
+  if (args.runs < 1 || args.runs > 100000)
+    usage_error("--runs must be at least 1 and at most 100000 (got " + std::to_string(args.runs) +
                 ")");
+  if (!(args.time_limit_s > 0.0) || !(args.time_limit_s <= kMaxDurationS))
+    usage_error("--time-limit must be a positive number of seconds, at most 3600 (got " +
+                num(args.time_limit_s) + ")");
+  if (args.seed > kMaxSeed)
+    usage_error("--seed must be in [0, 2^53] (got " + std::to_string(args.seed) + ")");
   if (!(args.validate_resolution_rad > 0.0) || args.validate_resolution_rad > 0.005)
     usage_error("--validate-resolution-rad must be in (0, 0.005]");
   if (!(args.limit_tolerance_rad >= 0.0) || args.limit_tolerance_rad > 0.1)
@@ -333,10 +337,11 @@ int bench(const BenchArgs& args) {
     auto cc = probe.make_collision(args.collision, collision_params);
   }
 
-  fs::create_directories(args.out_dir);
+  // The previous results stay until this set is complete: rows go to runs.csv.partial.
+  create_output_folder(args.out_dir);
   const fs::path out(args.out_dir);
-  std::ofstream runs_csv(out / "runs.csv");
-  if (!runs_csv) usage_error("cannot write " + (out / "runs.csv").string());
+  PartialFile runs_file(out / "runs.csv");
+  std::ostream& runs_csv = runs_file.stream();
   runs_csv
       << "family,problem,run,seed,solved,planner_status,planning_time_s,path_length_rad,"
          "waypoints,collision_checks,validator_ok,validator_note,endpoint_limits,planner_stats\n";
@@ -451,7 +456,7 @@ int bench(const BenchArgs& args) {
                << row.collision_checks << "," << row.validator_ok << ","
                << csv_field(row.validator_note) << "," << row.endpoint_limits << ","
                << csv_field(row.planner_stats) << "\n";
-      runs_csv.flush();
+      runs_file.check();
       rows.push_back(std::move(row));
     }
     if (!tty)
@@ -488,7 +493,7 @@ int bench(const BenchArgs& args) {
   for (const auto& [name, f] : families) all.push_back(&f);
   all.push_back(&total);
 
-  std::ofstream sum_csv(out / "summary.csv");
+  std::ostringstream sum_csv;
   sum_csv << "family,problems,runs,solved,success_rate,planner_solved,validator_rejected,"
              "median_planning_time_s,p95_planning_time_s,median_planning_time_all_s,"
              "on_limit_problems,outside_limit_problems,invalid_endpoint_problems,over_time_limit,"
@@ -507,7 +512,7 @@ int bench(const BenchArgs& args) {
             << "," << num(quantile(f->search_times, 0.5)) << "\n";
   }
 
-  std::ofstream js(out / "summary.json");
+  std::ostringstream js;
   js << "{\n  \"planner\": " << json_string(args.planner)
      << ",\n  \"planner_params\": " << json_string(planner_params.to_yaml())
      << ",\n  \"collision\": " << json_string(args.collision)
@@ -549,6 +554,14 @@ int bench(const BenchArgs& args) {
     js << "]}" << (i + 1 < all.size() ? "," : "") << "\n";
   }
   js << "  ]\n}\n";
+  // Old summaries go first, so no summary ever describes runs.csv rows that are not there.
+  for (const char* name : {"summary.json", "summary.csv"}) {
+    std::error_code removed;
+    fs::remove(out / name, removed);
+  }
+  runs_file.commit();
+  write_file_atomic(out / "summary.csv", sum_csv.str());
+  write_file_atomic(out / "summary.json", js.str());
 
   std::cout << "bench: " << total.solved << "/" << total.runs << " runs solved and validated ("
             << total.validator_rejected << " rejected by the validator) over " << total.problems

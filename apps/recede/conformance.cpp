@@ -11,23 +11,25 @@
 
 #include <chrono>
 #include <cstring>
-#include <fcntl.h>
 #include <fnmatch.h>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
-#include <poll.h>
-#include <signal.h>
+#include <optional>
 #include <sstream>
 #include <sys/wait.h>
-#include <unistd.h>
 
 #include <recede/conformance/suite.hpp>
 #include <recede/error.hpp>
 #include <recede/registry.hpp>
 
+#include "child_process.hpp"
+
 #ifndef RECEDE_SOURCE_ROBOT_DIR
 #define RECEDE_SOURCE_ROBOT_DIR ""
+#endif
+#ifndef RECEDE_SOURCE_FIXTURES_DIR
+#define RECEDE_SOURCE_FIXTURES_DIR ""
 #endif
 
 namespace recede::cli {
@@ -36,89 +38,6 @@ namespace fs = std::filesystem;
 namespace rc = recede::conformance;
 
 namespace {
-
-struct ChildOutput {
-  std::string text;
-  bool timed_out = false;
-  int status = 0;  // waitpid status
-  double wall_s = 0.0;
-};
-
-/// Forks; the child runs `body` (which writes to the fd) and _exits; the parent collects.
-template <class Body>
-ChildOutput run_child(Body body, double timeout_s, bool verbose) {
-  int fds[2];
-  if (pipe(fds) != 0) throw Error(std::string("pipe: ") + std::strerror(errno), ExitCode::kError);
-  std::cout.flush();
-  std::cerr.flush();
-  const auto t0 = std::chrono::steady_clock::now();
-  const pid_t pid = fork();
-  if (pid < 0) throw Error(std::string("fork: ") + std::strerror(errno), ExitCode::kError);
-  if (pid == 0) {
-    close(fds[0]);
-    if (!verbose) {
-      const int null = open("/dev/null", O_WRONLY);
-      if (null >= 0) {
-        dup2(null, STDOUT_FILENO);
-        dup2(null, STDERR_FILENO);
-        close(null);
-      }
-    }
-    std::string out;
-    try {
-      out = body();
-    } catch (const std::exception& e) {
-      out = std::string("ERROR\t1\t") + e.what();
-    }
-    out += "\n";
-    std::size_t off = 0;
-    while (off < out.size()) {
-      const ssize_t n = write(fds[1], out.data() + off, out.size() - off);
-      if (n <= 0) break;
-      off += static_cast<std::size_t>(n);
-    }
-    close(fds[1]);
-    std::cout.flush();
-    _exit(0);
-  }
-  close(fds[1]);
-  ChildOutput r;
-  char buf[4096];
-  for (;;) {
-    const double elapsed =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const int wait_ms = static_cast<int>(std::max(0.0, timeout_s - elapsed) * 1000.0);
-    pollfd p{fds[0], POLLIN, 0};
-    const int ready = poll(&p, 1, wait_ms);
-    if (ready == 0) {
-      r.timed_out = true;
-      kill(pid, SIGKILL);
-      break;
-    }
-    if (ready < 0) {
-      if (errno == EINTR) continue;
-      break;
-    }
-    const ssize_t n = read(fds[0], buf, sizeof buf);
-    if (n <= 0) break;  // EOF: the child closed the pipe (exited or crashed)
-    r.text.append(buf, static_cast<std::size_t>(n));
-  }
-  close(fds[0]);
-  waitpid(pid, &r.status, 0);
-  r.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  return r;
-}
-
-std::string signal_text(int sig) {
-  const char* name = sig == SIGSEGV   ? "SIGSEGV"
-                     : sig == SIGABRT ? "SIGABRT"
-                     : sig == SIGBUS  ? "SIGBUS"
-                     : sig == SIGFPE  ? "SIGFPE"
-                     : sig == SIGILL  ? "SIGILL"
-                     : sig == SIGKILL ? "SIGKILL"
-                                      : "signal";
-  return std::string(name) + " (signal " + std::to_string(sig) + ", " + strsignal(sig) + ")";
-}
 
 std::string one_line(std::string s) {
   for (char& c : s)
@@ -154,6 +73,22 @@ fs::path find_robot_dir(const std::string& given) {
   throw Error(
       "no reference robot: pass --robot DIR (a folder with the Panda's URDF, limits.yaml, SRDF)",
       ExitCode::kUsage);
+}
+
+/// The scene fixtures: --scene-fixtures, else the installed <prefix>/share/recede/data/conformance,
+/// else the source tree's data/conformance; empty when none exists.
+fs::path find_fixtures_dir(const std::string& given) {
+  if (!given.empty()) {
+    if (!fs::is_directory(given))
+      throw Error("--scene-fixtures '" + given + "' is not a folder", ExitCode::kUsage);
+    return fs::absolute(given);
+  }
+  const fs::path installed =
+      self_exe().parent_path() / ".." / "share" / "recede" / "data" / "conformance";
+  if (fs::is_directory(installed)) return fs::weakly_canonical(installed);
+  const fs::path source = RECEDE_SOURCE_FIXTURES_DIR;
+  if (!source.empty() && fs::is_directory(source)) return source;
+  return {};
 }
 
 bool looks_like_path(const std::string& t) {
@@ -248,71 +183,95 @@ void write_junit(const std::string& file, const std::vector<Subject>& subjects,
   out << "</testsuites>\n";
 }
 
-}  // namespace
+/// The JUnit file for a run that ended before any case: one failed "load" case with the error.
+void write_junit_error(const std::string& file, const std::string& target, const Error& error) {
+  std::ofstream out(file);
+  if (!out) return;  // the error being reported matters more than this file
+  const std::string name = xml_escape(target.empty() ? "recede.conformance" : target);
+  out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+      << "<testsuites name=\"recede.conformance\" tests=\"1\" failures=\"1\" skipped=\"0\" "
+         "time=\"0\">\n"
+      << "  <testsuite name=\"" << name
+      << "\" tests=\"1\" failures=\"1\" skipped=\"0\" time=\"0\">\n"
+      << "    <properties><property name=\"exit_code\" value=\""
+      << static_cast<int>(error.exit_code()) << "\"/></properties>\n"
+      << "    <testcase classname=\"" << name << "\" name=\"load\" time=\"0\"><failure message=\""
+      << xml_escape(error.what()) << "\"/></testcase>\n"
+      << "  </testsuite>\n</testsuites>\n";
+}
 
-int conformance(const ConformanceArgs& args) {
+/// Everything the cases share, from the arguments (usage errors are thrown here).
+struct Setup {
+  std::optional<Kind> kind;
+  rc::SuiteOptions options;
+  fs::path robot_dir;
+};
+
+Setup read_setup(const ConformanceArgs& args) {
   if (args.target.empty() == !args.all_builtin)
     throw Error("give a plugin library or name, or --all-builtin (not both)", ExitCode::kUsage);
   if (!(args.timeout_s > 0)) throw Error("--timeout-s must be > 0", ExitCode::kUsage);
-  std::optional<Kind> kind;
+  Setup s;
   if (!args.kind.empty()) {
     try {
-      kind = kind_from_string(args.kind);
+      s.kind = kind_from_string(args.kind);
     } catch (const std::exception&) {
       throw Error(
           "--kind '" + args.kind + "': expected planner, controller, collision, scene or simulator",
           ExitCode::kUsage);
     }
   }
-  rc::SuiteOptions options;
   for (const auto& kv : args.set_params) {
     const auto eq = kv.find('=');
     if (eq == std::string::npos || eq == 0)
       throw Error("--set '" + kv + "': expected NAME=VALUE", ExitCode::kUsage);
-    options.set_params[kv.substr(0, eq)] = kv.substr(eq + 1);
+    s.options.set_params[kv.substr(0, eq)] = kv.substr(eq + 1);
   }
-  const fs::path robot_dir = find_robot_dir(args.robot_dir);
-  if (!args.scene_fixtures.empty()) {
-    if (!fs::is_directory(args.scene_fixtures))
-      throw Error("--scene-fixtures '" + args.scene_fixtures + "' is not a folder",
-                  ExitCode::kUsage);
-    options.scene_fixtures = fs::absolute(args.scene_fixtures);
-  }
+  s.robot_dir = find_robot_dir(args.robot_dir);
+  s.options.scene_fixtures = find_fixtures_dir(args.scene_fixtures);
+  return s;
+}
 
-  // 1. Probe in a child: which plugins does the target name?
+/// In the probe child: the records the target names, as PLUGIN lines.
+std::string probe_records(const ConformanceArgs& args, const std::optional<Kind>& kind) {
+  load_plugins(args);
+  Registry& reg = Registry::instance();
+  std::vector<PluginRecord> records;
+  if (args.all_builtin) {
+    records = reg.list();
+  } else if (looks_like_path(args.target)) {
+    const fs::path lib = fs::weakly_canonical(args.target);
+    for (const auto& r : reg.list())
+      if (fs::equivalent(r.library, lib)) records.push_back(r);
+  } else {
+    for (const auto& r : reg.list())
+      if (r.name == args.target) records.push_back(r);
+    if (records.empty())
+      (void)reg.find(kind.value_or(Kind::kPlanner), args.target);  // throws, did-you-mean
+  }
+  std::string out;
+  for (const auto& r : records)
+    if (!kind || r.kind == *kind)
+      out += std::string("PLUGIN\t") + to_string(r.kind) + "\t" + r.name + "\t" + r.capabilities +
+             "\t" + r.library.string() + "\n";
+  if (out.empty())
+    out = "ERROR\t3\tno " + (kind ? std::string(to_string(*kind)) + " " : std::string()) +
+          "plugin matches '" + args.target + "'";
+  return out;
+}
+
+/// Which plugins does the target name? Asked in a child; errors are thrown with their code.
+std::vector<Subject> probe_subjects(const ConformanceArgs& args, const std::optional<Kind>& kind) {
   const ChildOutput probe = run_child(
       [&]() -> std::string {
         try {
-          load_plugins(args);
-          Registry& reg = Registry::instance();
-          std::vector<PluginRecord> records;
-          if (args.all_builtin) {
-            records = reg.list();
-          } else if (looks_like_path(args.target)) {
-            const fs::path lib = fs::weakly_canonical(args.target);
-            for (const auto& r : reg.list())
-              if (fs::equivalent(r.library, lib)) records.push_back(r);
-          } else {
-            for (const auto& r : reg.list())
-              if (r.name == args.target) records.push_back(r);
-            if (records.empty())
-              (void)reg.find(kind.value_or(Kind::kPlanner), args.target);  // throws, did-you-mean
-          }
-          std::string out;
-          for (const auto& r : records)
-            if (!kind || r.kind == *kind)
-              out += std::string("PLUGIN\t") + to_string(r.kind) + "\t" + r.name + "\t" +
-                     r.capabilities + "\t" + r.library.string() + "\n";
-          if (out.empty())
-            out = "ERROR\t3\tno " + (kind ? std::string(to_string(*kind)) + " " : std::string()) +
-                  "plugin matches '" + args.target + "'";
-          return out;
+          return probe_records(args, kind);
         } catch (const Error& e) {
           return "ERROR\t" + std::to_string(static_cast<int>(e.exit_code())) + "\t" +
                  one_line(e.what());
         }
       },
-      args.timeout_s, false);
+      args.timeout_s, !args.verbose);
   if (probe.timed_out) throw PluginError("loading the plugin library timed out", args.target);
   if (WIFSIGNALED(probe.status))
     throw PluginError(
@@ -323,85 +282,109 @@ int conformance(const ConformanceArgs& args) {
     const auto f = split(line, '\t');
     if (f.size() >= 3 && f[0] == "ERROR") {
       const int code = std::atoi(f[1].c_str());
-      std::cerr << "recede conformance: " << f[2] << "\n";
-      return code == 0 ? 3 : code;
+      throw Error(f[2], static_cast<ExitCode>(code == 0 ? 3 : code));
     }
     if (f.size() >= 4 && f[0] == "PLUGIN")
       subjects.push_back({kind_from_string(f[1]), f[2], f[3], f.size() > 4 ? f[4] : ""});
   }
-  if (subjects.empty()) {
-    std::cerr << "recede conformance: no plugins found\n";
-    return 3;
-  }
+  if (subjects.empty()) throw PluginError("no plugins found", args.target);
+  return subjects;
+}
 
-  // 2. One child per (plugin, case).
-  std::vector<Row> rows;
-  const auto& cases = rc::all_cases();
-  for (const auto& s : subjects) {
-    const std::string id = std::string(to_string(s.kind)) + "." + s.name;
-    std::cout << "== " << to_string(s.kind) << " '" << s.name << "' (" << s.library << ")"
-              << (s.capabilities.empty() ? "" : " capabilities: " + s.capabilities) << "\n";
-    std::cout << "   " << std::left << std::setw(34) << "TEST" << std::setw(6) << "RESULT"
-              << std::setw(9) << " TIME"
-              << "MESSAGE\n";
-    const auto t_plugin = std::chrono::steady_clock::now();
-    for (std::size_t ci = 0; ci < cases.size(); ++ci) {
-      const rc::Case& c = cases[ci];
-      if (!c.applies_to(s.kind)) continue;
-      if (!args.filter.empty() && fnmatch(args.filter.c_str(), c.name.c_str(), 0) != 0 &&
-          fnmatch(args.filter.c_str(), (id + "/" + c.name).c_str(), 0) != 0)
-        continue;
-      if (args.list) {
-        std::cout << "   " << c.name << "\n";
-        continue;
-      }
-      char tmpl[] = "/tmp/recede_conformance_XXXXXX";
-      const char* scratch = mkdtemp(tmpl);
-      rc::SuiteOptions o = options;
-      o.scratch_dir = scratch != nullptr ? fs::path(scratch) : fs::temp_directory_path();
-      const ChildOutput out = run_child(
-          [&]() -> std::string {
-            load_plugins(args);
-            const PluginRecord& record = Registry::instance().find(s.kind, s.name);
-            const RobotModel robot = RobotModel::load(rc::robot_files(robot_dir));
-            rc::Harness h(record, robot, o);
-            const rc::CaseResult r = rc::run_case(c, h);
-            return std::string("RESULT\t") + rc::to_string(r.outcome) + "\t" + one_line(r.message);
-          },
-          args.timeout_s, args.verbose);
-      std::error_code ec;
-      if (scratch != nullptr) fs::remove_all(scratch, ec);
-      Row row{id, c.name, rc::Outcome::kFail, "", out.wall_s};
-      const auto f = split(out.text.substr(0, out.text.find('\n')), '\t');
-      if (out.timed_out) {
-        row.message =
-            "timeout: no result after " + std::to_string(args.timeout_s) + " s (child killed)";
-      } else if (WIFSIGNALED(out.status)) {
-        row.message = "crashed: " + signal_text(WTERMSIG(out.status));
-      } else if (f.size() >= 2 && f[0] == "RESULT") {
-        row.outcome = f[1] == "PASS"   ? rc::Outcome::kPass
-                      : f[1] == "SKIP" ? rc::Outcome::kSkip
-                                       : rc::Outcome::kFail;
-        row.message = f.size() > 2 ? f[2] : "";
-      } else if (f.size() >= 3 && f[0] == "ERROR") {
-        row.message = "setup error: " + f[2];
-      } else {
-        row.message = "the child exited (status " + std::to_string(WEXITSTATUS(out.status)) +
-                      ") without a result";
-      }
-      char t[16];
-      std::snprintf(t, sizeof t, "%7.2fs ", row.time_s);
-      std::cout << "   " << std::left << std::setw(34) << c.name << std::setw(6)
-                << rc::to_string(row.outcome) << t << row.message << "\n";
-      std::cout.flush();
-      rows.push_back(row);
-    }
-    if (!args.list)
-      std::cout
-          << "   (" << id << ": "
-          << std::chrono::duration<double>(std::chrono::steady_clock::now() - t_plugin).count()
-          << " s)\n";
+/// --filter is a glob on case names; `<kind>.<plugin>/<case>` also matches, but a `*` there does
+/// not cross the '/', so that 'planner.*' selects the planner cases only.
+bool selected(const std::string& filter, const std::string& id, const std::string& name) {
+  if (filter.empty()) return true;
+  return fnmatch(filter.c_str(), name.c_str(), 0) == 0 ||
+         fnmatch(filter.c_str(), (id + "/" + name).c_str(), FNM_PATHNAME) == 0;
+}
+
+/// The row for a case from what its child left.
+Row row_of(const ChildOutput& out, const ConformanceArgs& args, Row row) {
+  const auto f = split(out.text.substr(0, out.text.find('\n')), '\t');
+  if (out.timed_out) {
+    row.message =
+        "timeout: no result after " + std::to_string(args.timeout_s) + " s (child killed)";
+  } else if (WIFSIGNALED(out.status)) {
+    row.message = "crashed: " + signal_text(WTERMSIG(out.status));
+  } else if (f.size() >= 2 && f[0] == "RESULT") {
+    row.outcome = f[1] == "PASS"   ? rc::Outcome::kPass
+                  : f[1] == "SKIP" ? rc::Outcome::kSkip
+                                   : rc::Outcome::kFail;
+    row.message = f.size() > 2 ? f[2] : "";
+  } else if (f.size() >= 3 && f[0] == "ERROR") {
+    row.message = "setup error: " + f[2];
+  } else {
+    row.message = "the child exited (status " + std::to_string(WEXITSTATUS(out.status)) +
+                  ") without a result";
   }
+  return row;
+}
+
+/// One case in its own child, with a private scratch folder that plugins may write into.
+Row run_one(const ConformanceArgs& args, const Setup& setup, const Subject& s, const rc::Case& c) {
+  const std::string id = std::string(to_string(s.kind)) + "." + s.name;
+  std::string tmpl = (fs::temp_directory_path() / "recede_conformance_XXXXXX").string();
+  const char* scratch = mkdtemp(tmpl.data());
+  rc::SuiteOptions o = setup.options;
+  o.scratch_dir = scratch != nullptr ? fs::path(scratch) : fs::temp_directory_path();
+  const ChildOutput out = run_child(
+      [&]() -> std::string {
+        Registry::instance().set_output_policy({o.scratch_dir, false, false});
+        load_plugins(args);
+        const PluginRecord& record = Registry::instance().find(s.kind, s.name);
+        const RobotModel robot = RobotModel::load(rc::robot_files(setup.robot_dir));
+        rc::Harness h(record, robot, o);
+        const rc::CaseResult r = rc::run_case(c, h);
+        return std::string("RESULT\t") + rc::to_string(r.outcome) + "\t" + one_line(r.message);
+      },
+      args.timeout_s, !args.verbose);
+  std::error_code ec;
+  if (scratch != nullptr) fs::remove_all(scratch, ec);
+  return row_of(out, args, Row{id, c.name, rc::Outcome::kFail, "", out.wall_s});
+}
+
+void print_header(const Subject& s) {
+  std::cout << "== " << to_string(s.kind) << " '" << s.name << "' (" << s.library << ")"
+            << (s.capabilities.empty() ? "" : " capabilities: " + s.capabilities) << "\n";
+  std::cout << "   " << std::left << std::setw(34) << "TEST" << std::setw(6) << "RESULT"
+            << std::setw(9) << " TIME"
+            << "MESSAGE\n";
+}
+
+void print_row(const Row& row) {
+  char t[16];
+  std::snprintf(t, sizeof t, "%7.2fs ", row.time_s);
+  std::cout << "   " << std::left << std::setw(34) << row.test << std::setw(6)
+            << rc::to_string(row.outcome) << t << row.message << "\n";
+  std::cout.flush();
+}
+
+/// The applicable, selected cases of one plugin (listed only, with --list).
+void run_subject(const ConformanceArgs& args, const Setup& setup, const Subject& s,
+                 std::vector<Row>& rows) {
+  const std::string id = std::string(to_string(s.kind)) + "." + s.name;
+  print_header(s);
+  const auto t_plugin = Clock::now();
+  for (const rc::Case& c : rc::all_cases()) {
+    if (!c.applies_to(s.kind) || !selected(args.filter, id, c.name)) continue;
+    if (args.list) {
+      std::cout << "   " << c.name << "\n";
+      continue;
+    }
+    rows.push_back(run_one(args, setup, s, c));
+    print_row(rows.back());
+  }
+  if (!args.list)
+    std::cout << "   (" << id << ": "
+              << std::chrono::duration<double>(Clock::now() - t_plugin).count() << " s)\n";
+}
+
+int run_suite(const ConformanceArgs& args) {
+  const Setup setup = read_setup(args);
+  const std::vector<Subject> subjects = probe_subjects(args, setup.kind);
+  std::vector<Row> rows;
+  for (const auto& s : subjects) run_subject(args, setup, s, rows);
   if (args.list) return 0;
   int fails = 0, passes = 0, skips = 0;
   for (const auto& r : rows) {
@@ -417,6 +400,17 @@ int conformance(const ConformanceArgs& args) {
     return static_cast<int>(ExitCode::kUsage);
   }
   return fails == 0 ? 0 : 1;
+}
+
+}  // namespace
+
+int conformance(const ConformanceArgs& args) {
+  try {
+    return run_suite(args);
+  } catch (const Error& e) {
+    if (!args.junit.empty() && !args.list) write_junit_error(args.junit, args.target, e);
+    throw;
+  }
 }
 
 }  // namespace recede::cli

@@ -103,6 +103,51 @@ double param_or(const Stage& s, const char* key, double def) {
   return n != nullptr ? n->as_double() : def;
 }
 
+/// --pairs when given, else the config's `key`; both in [1, kMaxPairs].
+int pair_count(const ExperimentArgs& args, const ConfigNode& e, const char* key) {
+  const std::string range = "[1, " + std::to_string(kMaxPairs) + "]";
+  if (args.pairs) {
+    if (*args.pairs < 1 || *args.pairs > kMaxPairs)
+      throw Error(
+          "experiment: --pairs must be in " + range + " (got " + std::to_string(*args.pairs) + ")",
+          ExitCode::kUsage);
+    return *args.pairs;
+  }
+  const std::int64_t n = e.at(key).as_int();
+  if (n < 1 || n > kMaxPairs) e.at(key).fail(std::string(key) + " must be in " + range);
+  return static_cast<int>(n);
+}
+
+/// --seed when given, else the config's seed (default 1); both in [0, 2^53].
+std::uint64_t experiment_seed(const ExperimentArgs& args, const ConfigNode& config) {
+  if (args.seed) {
+    if (*args.seed > kMaxSeed)
+      throw Error(
+          "experiment: --seed must be in [0, 2^53] (got " + std::to_string(*args.seed) + ")",
+          ExitCode::kUsage);
+    return *args.seed;
+  }
+  const ConfigNode* v = config.find("seed");
+  if (v == nullptr) return 1;
+  const std::int64_t seed = v->as_int();
+  if (seed < 0 || static_cast<std::uint64_t>(seed) > kMaxSeed)
+    v->fail("seed must be in [0, 2^53 = 9007199254740992]");
+  return static_cast<std::uint64_t>(seed);
+}
+
+/// A real `key` of `e` in [lo, hi] (default `def`).
+double real_key(const ConfigNode& e, const char* key, double def, double lo, double hi) {
+  const ConfigNode* v = e.find(key);
+  if (v == nullptr) return def;
+  const double x = v->as_double();
+  if (!(x >= lo && x <= hi)) {
+    std::ostringstream os;
+    os << key << " must be in [" << lo << ", " << hi << "] (got " << v->scalar() << ")";
+    v->fail(os.str());
+  }
+  return x;
+}
+
 }  // namespace
 
 int dynamic_experiment(const ExperimentArgs& args);
@@ -127,11 +172,15 @@ int experiment(const ExperimentArgs& args) {
 
   const ConfigNode& e = config.at("experiment");
   e.require_keys_in({"pairs", "control_period_s", "max_duration_s", "tolerance"}, "'experiment'");
-  const int pairs = args.pairs > 0 ? args.pairs : static_cast<int>(e.at("pairs").as_int());
-  if (pairs <= 0) e.at("pairs").fail("must be > 0");
-  const double dt = e.find("control_period_s") ? e.at("control_period_s").as_double() : 1e-3;
-  const double max_s = e.find("max_duration_s") ? e.at("max_duration_s").as_double() : 60.0;
-  if (!(dt > 0)) e.at("control_period_s").fail("must be > 0");
+  const int pairs = pair_count(args, e, "pairs");
+  const double dt = real_key(e, "control_period_s", 1e-3, kMinControlPeriodS, kMaxControlPeriodS);
+  const double max_s = real_key(e, "max_duration_s", 60.0, kMinControlPeriodS, kMaxDurationS);
+  const double total_steps = pairs * std::ceil(max_s / dt);
+  if (total_steps > kMaxExperimentSteps)
+    throw ConfigError("pairs x max_duration_s / control_period_s = " + std::to_string(total_steps) +
+                          " control steps, above the ceiling of 1e9: fewer pairs, a shorter "
+                          "max_duration_s or a longer control_period_s",
+                      e.mark(), "experiment.pairs");
   double tol_q = 1e-3, tol_qd = 1e-3, tol_qdd = 1e-2;
   if (const ConfigNode* t = e.find("tolerance")) {
     t->require_keys_in({"position_rad", "velocity_rad_s", "acceleration_rad_s2"},
@@ -140,10 +189,7 @@ int experiment(const ExperimentArgs& args) {
     if (const ConfigNode* v = t->find("velocity_rad_s")) tol_qd = v->as_double();
     if (const ConfigNode* v = t->find("acceleration_rad_s2")) tol_qdd = v->as_double();
   }
-  const std::uint64_t seed =
-      args.seed
-          ? *args.seed
-          : (config.find("seed") ? static_cast<std::uint64_t>(config.at("seed").as_int()) : 1);
+  const std::uint64_t seed = experiment_seed(args, config);
   const Stage cs = read_stage(config, "controller", "mpc.point_to_point");
   const Stage ss = read_stage(config, "simulator", "kinematic");
 
@@ -162,8 +208,9 @@ int experiment(const ExperimentArgs& args) {
   const long horizon = std::lround(param_or(cs, "horizon", 20));
   const double below = param_or(cs, "final_solve_below_s", 0.05);
 
-  fs::create_directories(args.out_dir);
-  std::ofstream csv(fs::path(args.out_dir) / "trials.csv");
+  create_output_folder(args.out_dir);
+  PartialFile trials(fs::path(args.out_dir) / "trials.csv");
+  std::ostream& csv = trials.stream();
   csv << "trial,status,converged,final_time_s,lower_bound_s,error_q_rad,error_qd_rad_s,error_qdd_"
          "rad_s2,"
          "max_violation,sim_events,solve_steps,solve_median_s,solve_max_s,start_time_s,"
@@ -251,7 +298,9 @@ int experiment(const ExperimentArgs& args) {
         << trial_solves.size() << "," << json_num(percentile(trial_solves, 0.5)) << ","
         << json_num(percentile(trial_solves, 1.0)) << "," << json_num(start_time) << ","
         << json_num((b - a).cwiseAbs().maxCoeff()) << ",\"" << msg << "\"\n";
+    trials.check();
   }
+  trials.commit();
   const double wall = std::chrono::duration<double>(Clock::now() - t_all).count();
   std::ostringstream js;
   js << "{\n  \"experiment\": \"p2p\",\n  \"config\": " << json_str(args.config)
@@ -277,7 +326,7 @@ int experiment(const ExperimentArgs& args) {
      << ", \"max\": " << json_num(percentile(final_times, 1.0))
      << "},\n  \"wall_time_s\": " << json_num(wall)
      << ",\n  \"hardware_threads\": " << std::thread::hardware_concurrency() << "\n}\n";
-  std::ofstream(fs::path(args.out_dir) / "summary.json") << js.str();
+  write_file_atomic(fs::path(args.out_dir) / "summary.json", js.str());
   std::cout << js.str();
   std::cout << "results in " << args.out_dir << "/ (trials.csv, summary.json)\n";
   const bool all = converged == pairs && worst_violation <= 1e-9 && sim_events == 0;
@@ -290,12 +339,13 @@ int experiment(const ExperimentArgs& args) {
 namespace recede::cli {
 namespace {
 
-std::pair<double, double> range_of(const ConfigNode& e, const char* key, double lo, double hi) {
+std::pair<double, double> range_of(const ConfigNode& e, const char* key, double lo, double hi,
+                                   double max) {
   const ConfigNode* v = e.find(key);
   if (v == nullptr) return {lo, hi};
   const std::vector<double> r = v->as_double_vector();
-  if (r.size() != 2 || !(r[0] <= r[1]) || !(r[0] > 0))
-    v->fail("expected [min, max] with 0 < min <= max");
+  if (r.size() != 2 || !(r[0] <= r[1]) || !(r[0] > 0) || !(r[1] <= max))
+    v->fail("expected [min, max] with 0 < min <= max <= " + std::to_string(max));
   return {r[0], r[1]};
 }
 
@@ -308,10 +358,11 @@ std::string vec_yaml(const Eigen::Vector3d& v) {
 
 }  // namespace
 
-// `recede experiment dynamic configs/experiments/dynamic_random.yaml --out DIR` (issue 10 (d)):
-// seeded random scenarios with 1-3 boxes moving back and forth around the paper's maps. Boxes
-// whose motion would touch the arm parked at the start or the goal are redrawn (nothing can avoid
-// a box that rams a robot at rest). Writes runs.csv, summary.json and every run's folder.
+// `recede experiment dynamic configs/experiments/dynamic_random.yaml --out DIR` (moving-obstacle
+// scenario (d)): seeded random scenarios with 1-3 boxes moving back and forth around the paper's
+// maps. Boxes whose motion would touch the arm parked at the start or the goal are redrawn
+// (nothing can avoid a box that rams a robot at rest). Writes runs.csv, summary.json and every
+// run's folder.
 int dynamic_experiment(const ExperimentArgs& args) {
   const ConfigNode config = load_config(args.config);
   config.require_keys_in({"schema", "name", "seed", "experiment", "pipeline"}, "experiment config");
@@ -319,8 +370,7 @@ int dynamic_experiment(const ExperimentArgs& args) {
   e.require_keys_in({"runs", "maps", "boxes", "box_size_m", "speed_m_s", "region_min_m",
                      "region_max_m", "start_goal_clearance_m"},
                     "'experiment'");
-  const int runs = args.pairs > 0 ? args.pairs : static_cast<int>(e.at("runs").as_int());
-  if (runs <= 0) e.at("runs").fail("must be > 0");
+  const int runs = pair_count(args, e, "runs");
   std::vector<fs::path> maps;
   for (const auto& m : e.at("maps").elements()) {
     maps.push_back(m.as_path());
@@ -331,15 +381,18 @@ int dynamic_experiment(const ExperimentArgs& args) {
   std::pair<double, double> boxes{1, 3};
   if (const ConfigNode* b = e.find("boxes")) {
     const auto v = b->as_double_vector();
-    if (v.size() != 2 || v[0] < 1 || v[1] < v[0]) b->fail("expected [min, max] boxes, min >= 1");
+    if (v.size() != 2 || v[0] < 1 || v[1] < v[0] || v[1] > 100)
+      b->fail("expected [min, max] boxes, 1 <= min <= max <= 100");
     boxes = {v[0], v[1]};
   }
-  const auto size = range_of(e, "box_size_m", 0.08, 0.15);
-  const auto speed = range_of(e, "speed_m_s", 0.1, 0.3);
+  const auto size = range_of(e, "box_size_m", 0.08, 0.15, kMaxObstacleExtentM);
+  const auto speed = range_of(e, "speed_m_s", 0.1, 0.3, kMaxObstacleSpeedMS);
   const auto vec = [&](const char* key, Eigen::Vector3d def) {
     if (const ConfigNode* v = e.find(key)) {
       const auto x = v->as_double_vector();
       if (x.size() != 3) v->fail("expected [x, y, z]");
+      for (const double c : x)
+        if (std::abs(c) > kMaxObstaclePositionM) v->fail("coordinates must be within +-1e4 m");
       return Eigen::Vector3d(x[0], x[1], x[2]);
     }
     return def;
@@ -348,14 +401,12 @@ int dynamic_experiment(const ExperimentArgs& args) {
   const Eigen::Vector3d hi = vec("region_max_m", {0.8, 0.7, 0.9});
   const double clearance =
       e.find("start_goal_clearance_m") ? e.at("start_goal_clearance_m").as_double() : 0.05;
-  const std::uint64_t seed =
-      args.seed
-          ? *args.seed
-          : (config.find("seed") ? static_cast<std::uint64_t>(config.at("seed").as_int()) : 1);
+  const std::uint64_t seed = experiment_seed(args, config);
   Registry::instance().scan({});
   const fs::path out = args.out_dir;
-  fs::create_directories(out);
-  std::ofstream csv(out / "runs.csv");
+  create_output_folder(out);
+  PartialFile runs_csv(out / "runs.csv");
+  std::ostream& csv = runs_csv.stream();
   csv << "run,map,boxes,success,collision_free,min_clearance_m,replans,blocked,"
          "replan_time_median_s,replan_time_p99_s,safe_stop,time_to_goal_s,planning_time_s,"
          "message\n";
@@ -427,7 +478,7 @@ int dynamic_experiment(const ExperimentArgs& args) {
     ro2.out_dir = out / name;
     ro2.seed = seed + static_cast<std::uint64_t>(i);
     ro2.quiet = true;
-    std::ofstream(out / (std::string(name) + ".yaml")) << run.to_yaml();
+    write_file_atomic(out / (std::string(name) + ".yaml"), run.to_yaml());
     RunOutcome o;
     try {
       o = run_pipeline(run, ro2);
@@ -462,13 +513,14 @@ int dynamic_experiment(const ExperimentArgs& args) {
         << num(on.value("replan_time_p99_s", nlohmann::json())) << "," << (safe ? 1 : 0) << ","
         << (o.success ? json_num(m.value("execution_time_s", 0.0)) : "") << ","
         << num(m["planning_time_s"]) << ",\"" << msg << "\"\n";
-    csv.flush();
+    runs_csv.check();
     std::cout << name << " " << map.stem().string() << " boxes=" << count << " "
               << (o.success ? "success" : "FAILED") << (coll_free ? "" : " COLLISION")
               << (safe ? " safe-stop" : "") << " replans=" << on.value("replans", 0) << "\n"
               << std::flush;
   }
-  std::ofstream js(out / "summary.json");
+  runs_csv.commit();
+  std::ostringstream js;
   js << "{\n  \"experiment\": \"dynamic\",\n  \"config\": " << json_str(args.config)
      << ",\n  \"seed\": " << seed << ",\n  \"runs\": " << runs << ",\n  \"success\": " << ok
      << ",\n  \"collisions\": " << collisions << ",\n  \"safe_stops\": " << safe_stops
@@ -478,6 +530,7 @@ int dynamic_experiment(const ExperimentArgs& args) {
      << ",\n  \"min_clearance_m\": "
      << json_num(clearances.empty() ? 0.0 : *std::min_element(clearances.begin(), clearances.end()))
      << ",\n  \"time_to_goal_median_s\": " << json_num(percentile(times_to_goal, 0.5)) << "\n}\n";
+  write_file_atomic(out / "summary.json", js.str());
   std::cout << "dynamic: " << ok << "/" << runs << " reached the goal, " << collisions
             << " with a collision, " << safe_stops << " safe stops, " << total_replans
             << " replans (median " << percentile(replan_times, 0.5) << " s)\n";

@@ -1,10 +1,11 @@
 // recede — the command-line front end. Exit codes: 0 success, 2 invalid usage or config,
-// 3 plugin load error, 4 the task failed.
+// 3 plugin load error, 4 the task failed, 5 a plugin crashed or hung in `run`.
 #include <iostream>
 
 #include <CLI/CLI.hpp>
 
 #include <recede/error.hpp>
+#include <recede/registry.hpp>
 #include <recede/version.hpp>
 
 #include "bench.hpp"
@@ -31,6 +32,10 @@ int main(int argc, char** argv) {
                   "override a config value: KEY.PATH=VALUE (repeatable)");
   run->add_option("--seed", run_args.seed, "random seed (overrides the config's seed)");
   run->add_flag("--quiet", run_args.quiet, "warnings and errors only");
+  run->add_flag("--no-isolation", run_args.no_isolation,
+                "run the pipeline in this process, not in a child (also RECEDE_NO_ISOLATION=1)");
+  run->add_flag("--allow-absolute-output", run_args.allow_absolute_output,
+                "plugins may write outputs outside --out (also RECEDE_ALLOW_ABSOLUTE_OUTPUT=1)");
 
   std::string validate_config;
   std::vector<std::string> validate_overrides;
@@ -39,12 +44,14 @@ int main(int argc, char** argv) {
   validate->add_option("config", validate_config, "pipeline YAML")->required();
   validate->add_option("--set", validate_overrides, "override a config value: KEY.PATH=VALUE");
 
-  std::string plugin_name;
-  std::vector<std::string> plugin_paths;
+  recede::cli::PluginsArgs plugins_args;
   auto* plugins =
       app.add_subcommand("plugins", "list plugins, or show one plugin's parameter schema");
-  plugins->add_option("name", plugin_name, "plugin name");
-  plugins->add_option("--plugin-path", plugin_paths, "extra plugin folder (searched first)");
+  plugins->add_option("name", plugins_args.name, "plugin name");
+  plugins->add_option("--plugin-path", plugins_args.plugin_paths,
+                      "extra plugin folder (searched first)");
+  plugins->add_flag("--markdown", plugins_args.markdown,
+                    "the parameter tables as Markdown (docs/config_reference.md's plugin part)");
 
   recede::cli::ConformanceArgs conf;
   auto* conformance =
@@ -52,16 +59,19 @@ int main(int argc, char** argv) {
   conformance->add_option("target", conf.target, "plugin library (.so) or plugin name");
   conformance->add_option("--kind", conf.kind, "only plugins of this kind");
   conformance->add_option("--junit", conf.junit, "write JUnit XML here");
-  conformance->add_option("--filter", conf.filter, "glob on case names, e.g. 'planner.*'");
+  conformance->add_option(
+      "--filter", conf.filter,
+      "glob on case names, e.g. 'planner.*' (or on KIND.PLUGIN/CASE; '*' stops at '/')");
   conformance->add_option("--timeout-s", conf.timeout_s, "time limit per case [s] (default 30)");
   conformance->add_option("--robot", conf.robot_dir,
                           "reference robot folder (URDF, limits.yaml, SRDF)");
   conformance->add_option("--plugin-path", conf.plugin_paths,
                           "extra plugin folder (searched first)");
   conformance->add_option("--set", conf.set_params, "NAME=VALUE for a parameter without a default");
-  conformance->add_option("--scene-fixtures", conf.scene_fixtures,
-                          "folder of scene fixtures: DIR/<plugin>/fixtures.yaml lists files of a "
-                          "scene plugin's own format");
+  conformance->add_option(
+      "--scene-fixtures", conf.scene_fixtures,
+      "folder of scene fixtures: DIR/<plugin>/fixtures.yaml lists files of a "
+      "scene plugin's own format (default: data/conformance, installed or in the source tree)");
   conformance->add_flag("--all-builtin", conf.all_builtin,
                         "every plugin that `recede plugins` lists");
   conformance->add_flag("--list", conf.list, "list the applicable cases only");
@@ -185,16 +195,31 @@ int main(int argc, char** argv) {
   regions_cmd->add_option("--max-problems", reg.max_problems, "experiment: first N problems");
   regions_cmd->add_flag("--no-baseline", reg.no_baseline, "experiment: skip RRT + MPC");
 
+  // A config that names plugin folders is code: loading them needs the user's opt-in.
+  bool allow_config_plugin_paths = false;
+  for (auto* sub :
+       {run, validate, experiment, bench, validate_traj, self_collision_cmd, regions_cmd})
+    sub->add_flag("--allow-config-plugin-paths", allow_config_plugin_paths,
+                  "load plugin libraries from the config's plugin_paths (also "
+                  "RECEDE_ALLOW_CONFIG_PLUGIN_PATHS=1)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? 0 : static_cast<int>(recede::ExitCode::kUsage);
   }
+  std::vector<std::string> cli_plugin_paths = plugins_args.plugin_paths;
+  for (const auto* v : {&conf.plugin_paths, &bench_args.plugin_paths})
+    cli_plugin_paths.insert(cli_plugin_paths.end(), v->begin(), v->end());
+  recede::cli::set_plugin_path_trust(allow_config_plugin_paths, cli_plugin_paths);
+  // Commands without an output folder for plugins: only explicitly allowed absolute outputs.
+  recede::Registry::instance().set_output_policy(
+      {{}, false, recede::cli::absolute_output_allowed(false)});
   try {
     if (*run) return recede::cli::run(run_args);
     if (*validate) return recede::cli::validate(validate_config, validate_overrides);
-    if (*plugins) return recede::cli::plugins(plugin_name, plugin_paths);
+    if (*plugins) return recede::cli::plugins(plugins_args);
     if (*conformance) return recede::cli::conformance(conf);
     if (*validate_traj) return recede::cli::validate_trajectory(vt);
     if (*self_collision_cmd) return recede::cli::self_collision(selfc);

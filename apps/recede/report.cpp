@@ -1,4 +1,5 @@
-// `recede report`: checks its inputs, then runs the matplotlib script (report.hpp).
+// `recede report`: checks its inputs, then runs the matplotlib script (report.hpp). It loads no
+// plugin: a results folder is data, even when its config names plugin folders or scene plugins.
 #include "report.hpp"
 
 #include <cmath>
@@ -6,20 +7,17 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <string>
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <recede/collision.hpp>
 #include <recede/config.hpp>
-#include <recede/context.hpp>
-#include <recede/registry.hpp>
 #include <recede/robot_model.hpp>
 #include <recede/scene.hpp>
-#include <recede/scene_source.hpp>
 #include <recede/trajectory.hpp>
 
-#include "bench_common.hpp"
+#include "fcl_backend.hpp"
 
 #ifndef RECEDE_REPORT_SCRIPT
 #define RECEDE_REPORT_SCRIPT ""
@@ -48,34 +46,44 @@ fs::path find_script() {
   throw Error("report: scripts/report/recede_report.py not found (set RECEDE_REPORT_SCRIPT)");
 }
 
-class ReportContext final : public Context {
- public:
-  explicit ReportContext(const RobotModel& robot) : robot_(robot) {}
-  const RobotModel& robot() const override { return robot_; }
-  const Scene& scene() const override { return scene_; }
-  void set_scene(Scene scene) { scene_ = std::move(scene); }
-  std::uint64_t seed() const override { return 1; }
-  Logger& logger() override { return logger_; }
+/// The run's scene from its resolved config, read as data: inline obstacles or a `scene_file`
+/// file. Other scene plugins would need their code: nullopt (no clearance plot).
+std::optional<Scene> scene_of(const ConfigNode& config) {
+  const ConfigNode* sc = config.find("scene");
+  if (sc == nullptr || sc->is_null()) return Scene();
+  if (sc->has("obstacles")) return Scene(parse_obstacles(sc->at("obstacles")));
+  const std::string plugin = sc->has("plugin") ? sc->at("plugin").scalar() : "";
+  if (plugin == "scene_file" && sc->has("params") && sc->at("params").has("file"))
+    return load_scene_file(sc->at("params").at("file").as_path());
+  std::cerr << "recede: note: report: no clearance plot for " << config.mark().file
+            << ": its scene comes from plugin '" << plugin
+            << "', and report loads no plugin code\n";
+  return std::nullopt;
+}
 
- private:
-  const RobotModel& robot_;
-  Scene scene_;
-  bench_detail::QuietLogger logger_;
-};
+/// The validator's fcl settings from the resolved `validation.collision.params` (when it names
+/// fcl; else fcl's defaults), with FCL's own narrow phase as the validator uses it.
+collision::FclOptions fcl_options(const ConfigNode& config) {
+  collision::FclOptions o;
+  o.narrow_phase = collision::FclOptions::NarrowPhase::kFcl;
+  const ConfigNode* v = config.find("validation");
+  const ConfigNode* c = v != nullptr ? v->find("collision") : nullptr;
+  if (c == nullptr || !c->has("params") || (c->has("plugin") && c->at("plugin").scalar() != "fcl"))
+    return o;
+  const ConfigNode& p = c->at("params");
+  if (const ConfigNode* x = p.find("padding_m")) o.padding_m = x->as_double();
+  if (const ConfigNode* x = p.find("self_collision")) o.self_collision = x->as_bool();
+  if (const ConfigNode* x = p.find("self_padding")) o.self_padding = x->as_bool();
+  if (const ConfigNode* x = p.find("use_meshes")) o.use_meshes = x->as_bool();
+  if (const ConfigNode* x = p.find("occupancy_threshold")) o.occupancy_threshold = x->as_double();
+  if (const ConfigNode* x = p.find("narrow_phase"); x != nullptr && x->scalar() == "gjk")
+    o.narrow_phase = collision::FclOptions::NarrowPhase::kGjk;
+  if (const ConfigNode* x = p.find("link_padding_m"); x != nullptr && x->is_map())
+    for (const auto& [link, value] : x->items()) o.link_padding_m[link] = value.as_double();
+  return o;
+}
 
-/// Clearance along a run's executed trajectory: a fresh `fcl` (the run's validation parameters)
-/// on the run's robot and scene (config.resolved.yaml), distance every `stride_s`. Writes
-/// t_s,clearance_m; returns false (and says why) when the run folder lacks what is needed.
-bool write_clearance(const fs::path& run_dir, const fs::path& csv, double stride_s) {
-  std::error_code ec;
-  const fs::path cfg = run_dir / "config.resolved.yaml";
-  if (!fs::is_regular_file(cfg, ec) || !fs::is_regular_file(run_dir / "trajectory.csv", ec))
-    return false;
-  const ConfigNode config = load_config(cfg);
-  std::vector<fs::path> plugin_paths;
-  if (const ConfigNode* pp = config.find("plugin_paths"))
-    for (const auto& e : pp->elements()) plugin_paths.push_back(e.as_path());
-  Registry::instance().scan(plugin_paths);
+RobotModel robot_of(const ConfigNode& config) {
   const ConfigNode& r = config.at("robot");
   RobotLoadOptions o;
   o.urdf = r.at("urdf").as_path();
@@ -85,25 +93,23 @@ bool write_clearance(const fs::path& run_dir, const fs::path& csv, double stride
     o.srdf = x->as_path();
   if (const ConfigNode* pp = r.find("package_paths"); pp && pp->is_sequence())
     for (const auto& e : pp->elements()) o.package_paths.push_back(e.as_path());
-  const RobotModel robot = RobotModel::load(o);
-  ReportContext context(robot);
-  if (const ConfigNode* sc = config.find("scene"); sc != nullptr && !sc->is_null()) {
-    if (sc->has("obstacles")) {
-      context.set_scene(Scene(parse_obstacles(sc->at("obstacles"))));
-    } else {
-      const ConfigNode params = sc->has("params") ? sc->at("params") : ConfigNode();
-      auto source = Registry::instance().create<SceneSource>(
-          Kind::kScene, sc->at("plugin").scalar(), params, context);
-      context.set_scene(source->load());
-    }
-  }
-  ConfigNode fcl_params = ConfigNode::make_map(config.mark(), "validation.collision.params");
-  if (const ConfigNode* v = config.find("validation"))
-    if (const ConfigNode* c = v->find("collision"))
-      if (c->has("params") && (!c->has("plugin") || c->at("plugin").scalar() == "fcl"))
-        fcl_params = c->at("params");
-  auto checker =
-      Registry::instance().create<CollisionChecker>(Kind::kCollision, "fcl", fcl_params, context);
+  return RobotModel::load(o);
+}
+
+/// Clearance along a run's executed trajectory: recede's own fcl backend (linked in, not the
+/// plugin: a results folder is data, and report runs no plugin code) on the run's robot and
+/// scene (config.resolved.yaml; `plugin_paths` is ignored), distance every `stride_s`. Writes
+/// t_s,clearance_m; returns false (and says why) when the run folder lacks what is needed.
+bool write_clearance(const fs::path& run_dir, const fs::path& csv, double stride_s) {
+  std::error_code ec;
+  const fs::path cfg = run_dir / "config.resolved.yaml";
+  if (!fs::is_regular_file(cfg, ec) || !fs::is_regular_file(run_dir / "trajectory.csv", ec))
+    return false;
+  const ConfigNode config = load_config(cfg);
+  const RobotModel robot = robot_of(config);
+  const std::optional<Scene> scene = scene_of(config);
+  if (!scene) return false;
+  collision::FclChecker checker(robot, *scene, fcl_options(config));
   const Trajectory traj = read_trajectory_csv(run_dir / "trajectory.csv", robot.dof());
   std::ofstream out(csv);
   if (!out) throw Error("report: cannot write " + csv.string(), ExitCode::kError);
@@ -112,12 +118,12 @@ bool write_clearance(const fs::path& run_dir, const fs::path& csv, double stride
   for (std::size_t i = 0; i < traj.size(); ++i) {
     if (traj[i].t_s < next_t && i + 1 != traj.size()) continue;
     next_t = traj[i].t_s + stride_s;
-    const double d = checker->distance(traj[i].q).distance_m;
+    const double d = checker.distance(traj[i].q).distance_m;
     out << traj[i].t_s << ",";
     if (std::isfinite(d)) out << d;
     // A distance <= 0 is cross-checked: FCL 0.7's libccd distance occasionally returns 0 for a
     // configuration its collision query finds free; the plot marks those samples.
-    out << "," << (d <= 0.0 ? (checker->in_collision(traj[i].q) ? 1 : 0) : 0) << "\n";
+    out << "," << (d <= 0.0 ? (checker.in_collision(traj[i].q) ? 1 : 0) : 0) << "\n";
   }
   return true;
 }

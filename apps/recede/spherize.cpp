@@ -1,8 +1,8 @@
 #include "spherize.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <sstream>
@@ -13,34 +13,52 @@
 
 namespace recede::cli {
 
+namespace {
+
+// Largest sphere budget: the fit's greedy loop and the checkers' pair tables grow with it.
+constexpr int kMaxSpheres = 10000;
+
+std::string number(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+/// Every option within its valid range (exit 2 naming the option, the range and the value).
+void check_args(const SpherizeArgs& a) {
+  auto need = [](bool ok, const std::string& option, const std::string& range, double got) {
+    if (!ok)
+      throw Error("spherize: " + option + " must be in " + range + " (got " + number(got) + ")",
+                  ExitCode::kUsage);
+  };
+  auto within = [](double v, double lo, double hi) {
+    return std::isfinite(v) && v >= lo && v <= hi;
+  };
+  need(a.spheres >= 1 && a.spheres <= kMaxSpheres, "--spheres", "[1, 10000]", a.spheres);
+  need(within(a.element_size_m, 0.001, 1.0), "--element-size-m", "[0.001, 1] m", a.element_size_m);
+  need(within(a.max_excess_m, 0.0, 1.0) && a.max_excess_m > 0.0, "--max-excess-m", "(0, 1] m",
+       a.max_excess_m);
+  need(within(a.grid_m, 0.001, 1.0), "--grid-m", "[0.001, 1] m", a.grid_m);
+  if (a.method != "kcentre" && a.method != "cover")
+    throw Error("spherize: unknown --method '" + a.method + "' (kcentre or cover)",
+                ExitCode::kUsage);
+}
+
+}  // namespace
+
 int spherize(const SpherizeArgs& args) {
   const auto t0 = std::chrono::steady_clock::now();
+  check_args(args);
   RobotLoadOptions lo;
   lo.urdf = args.urdf;
-  lo.limits = args.limits;
+  lo.limits = args.limits;  // optional: geometry needs no limits
   for (const auto& p : args.package_paths) lo.package_paths.emplace_back(p);
-  RobotModel robot = [&] {
-    if (!args.limits.empty()) return RobotModel::load(lo);
-    // Geometry only: no limits file needed. package:// roots go through RECEDE_PACKAGE_PATH.
-    std::string env = std::getenv("RECEDE_PACKAGE_PATH") ? std::getenv("RECEDE_PACKAGE_PATH") : "";
-    for (const auto& p : args.package_paths) env = p + (env.empty() ? "" : ":" + env);
-    ::setenv("RECEDE_PACKAGE_PATH", env.c_str(), 1);
-    std::ifstream in(args.urdf);
-    if (!in) throw ConfigError("cannot read URDF " + args.urdf, {args.urdf, 0, 0});
-    std::stringstream text;
-    text << in.rdbuf();
-    return RobotModel::from_urdf_string(text.str(), args.urdf);
-  }();
+  const RobotModel robot = RobotModel::load_geometry(lo);
   collision::SpherizeOptions o;
   o.total_spheres = args.spheres;
   o.element_size_m = args.element_size_m;
   o.greedy = !args.by_area;
-  if (args.method == "cover") {
-    o.method = collision::SpherizeMethod::kCover;
-  } else if (args.method != "kcentre") {
-    throw ConfigError("spherize: unknown --method '" + args.method + "' (kcentre or cover)",
-                      {args.urdf, 0, 0});
-  }
+  if (args.method == "cover") o.method = collision::SpherizeMethod::kCover;
   o.max_excess_m = args.max_excess_m;
   o.grid_m = args.grid_m;
   const bool cover = o.method == collision::SpherizeMethod::kCover;

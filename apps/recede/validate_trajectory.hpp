@@ -3,9 +3,13 @@
 // `recede run` writes) independently, with a fresh `fcl` checker built from the config's robot
 // (collision meshes where the URDF has them) and scene: collisions between samples (joint
 // interpolation at validation.resolution_rad), minimum clearance, and position, velocity,
-// acceleration and jerk limits. Reports the first violation with its time.
-// Exit codes: 0 valid, 4 a violation, 2 bad input (config, files, CSV).
+// acceleration and jerk limits, and that the columns agree with each other (positions,
+// velocities, accelerations and jerk by finite differences: recede::check_consistency). Reports
+// the first violation with its time. The CSV's header must name the robot's joints in order and
+// its times start at 0.
+// Exit codes: 0 valid, 4 a violation, 2 bad input (config, files, CSV, an option out of range).
 // `recede self-collision CONFIG` lives here too: the same robot loading and fresh fcl checker.
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -15,8 +19,10 @@ struct ValidateTrajectoryArgs {
   std::string config;
   std::string trajectory;
   std::vector<std::string> overrides;
-  double resolution_rad = 0.0;  ///< 0: validation.resolution_rad of the config (default 0.005)
-  int clearance_stride = 0;     ///< 0: validation.clearance_stride of the config (default 1)
+  /// Unset: validation.resolution_rad of the config (default 0.005); in [1e-5, 0.1] rad.
+  std::optional<double> resolution_rad;
+  /// Unset: validation.clearance_stride of the config (default 1); in [1, 1000000].
+  std::optional<long> clearance_stride;
 };
 
 int validate_trajectory(const ValidateTrajectoryArgs& args);

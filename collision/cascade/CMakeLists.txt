@@ -12,7 +12,7 @@ if(RECEDE_BUILD_TESTS)
   target_link_libraries(recede_cascade_test PRIVATE recede_planner_test_support recede_mbm
                         GTest::gtest_main recede_warnings)
   target_compile_definitions(recede_cascade_test PRIVATE
-    RECEDE_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared" RECEDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    RECEDE_DATA_DIR="${PROJECT_SOURCE_DIR}/data" RECEDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   add_dependencies(recede_cascade_test recede_plugin_cascade recede_plugin_spheres
                    recede_plugin_fcl)
   gtest_discover_tests(recede_cascade_test DISCOVERY_TIMEOUT 60)

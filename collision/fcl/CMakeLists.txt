@@ -11,7 +11,7 @@ if(RECEDE_BUILD_TESTS)
   add_executable(recede_fcl_test test/fcl_backend_test.cpp)
   target_link_libraries(recede_fcl_test PRIVATE recede_fcl_backend GTest::gtest_main recede_warnings)
   target_compile_definitions(recede_fcl_test PRIVATE
-    RECEDE_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared" RECEDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    RECEDE_DATA_DIR="${PROJECT_SOURCE_DIR}/data" RECEDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(recede_fcl_test DISCOVERY_TIMEOUT 60)
   add_executable(recede_fcl_alloc_test test/fcl_alloc_test.cpp)
   target_link_libraries(recede_fcl_alloc_test PRIVATE recede_fcl_backend GTest::gtest_main)

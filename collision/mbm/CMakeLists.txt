@@ -12,6 +12,6 @@ if(RECEDE_BUILD_TESTS)
   target_link_libraries(recede_mbm_test PRIVATE recede_mbm recede_fcl_backend GTest::gtest_main
                         recede_warnings)
   target_compile_definitions(recede_mbm_test PRIVATE
-    RECEDE_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared" RECEDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    RECEDE_DATA_DIR="${PROJECT_SOURCE_DIR}/data" RECEDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(recede_mbm_test DISCOVERY_TIMEOUT 60)
 endif()

@@ -1,4 +1,4 @@
-// scene: mbm — the obstacles of one MotionBenchMaker problem file (shared/mbm/<family>/*.yaml).
+// scene: mbm — the obstacles of one MotionBenchMaker problem file (data/mbm/<family>/*.yaml).
 #include <recede/mbm/problem.hpp>
 #include <recede/plugin_export.hpp>
 #include <recede/scene_source.hpp>

@@ -1,20 +1,32 @@
 // scene: pointcloud_octomap — a point cloud (PLY or XYZ text) turned into an OctoMap octree by
 // ray casting from a sensor origin (occupied end points, free cells along each ray). The octree
-// is written to a .bt file (the Scene is a value type: the octree travels as a file path), by
-// default <temp>/recede_octomap/<cloud stem>_<hash of inputs>.bt, or to `output` when given.
-#include <fstream>
-#include <functional>
-#include <sstream>
+// is written to a .bt/.ot file (the Scene is a value type: the octree travels as a file path).
+// Where it may be written follows the Registry's OutputPolicy: `output` relative to the run's
+// output folder (default <out>/octomap/<cloud stem>.bt), never out of it; an absolute `output`
+// only when allowed explicitly; without an output folder, a private temporary folder (mkdtemp);
+// in a dry run (`recede validate`) nothing.
+#include <algorithm>
 
 #include <recede/error.hpp>
 #include <recede/octomap/octree_io.hpp>
 #include <recede/octomap/scene_params.hpp>
 #include <recede/plugin_export.hpp>
+#include <recede/registry.hpp>
 #include <recede/scene_source.hpp>
 
 namespace {
 
 namespace fs = std::filesystem;
+
+/// True when `p` (normalized) lies inside `dir` (both made canonical as far as they exist, so a
+/// symlink out of the folder counts as outside).
+bool inside(const fs::path& p, const fs::path& dir) {
+  std::error_code ec;
+  const fs::path a = fs::weakly_canonical(p, ec);
+  const fs::path b = fs::weakly_canonical(dir, ec);
+  const auto mismatch = std::mismatch(b.begin(), b.end(), a.begin(), a.end());
+  return mismatch.first == b.end();
+}
 
 class PointCloudScene final : public recede::SceneSource {
  public:
@@ -35,28 +47,38 @@ class PointCloudScene final : public recede::SceneSource {
       throw recede::ConfigError(std::string("cannot build an octree: ") + e.what(),
                                 {cloud_.string(), 0, 0});
     }
-    fs::path out = output_;
-    if (out.empty()) {
-      std::ostringstream key;
-      key.precision(17);
-      key << fs::absolute(cloud_).string() << "|"
-          << fs::last_write_time(cloud_).time_since_epoch().count() << "|" << options_.resolution_m
-          << "|" << options_.max_range_m << "|" << options_.sensor_origin.transpose();
-      std::ostringstream name;
-      name << cloud_.stem().string() << "_" << std::hex << std::hash<std::string>{}(key.str())
-           << ".bt";
-      out = fs::temp_directory_path() / "recede_octomap" / name.str();
-    }
-    recede::collision::save_octree(*tree, out);
+    const recede::OutputPolicy policy = recede::Registry::instance().output_policy();
+    const fs::path out = target(policy);
+    if (!policy.dry_run) recede::collision::save_octree(*tree, out);
     recede::Obstacle o;
     o.name = name_;
     o.shape.type = recede::ShapeType::kOctree;
-    o.shape.file = fs::absolute(out).lexically_normal().string();
+    o.shape.file = out.empty() ? std::string() : fs::absolute(out).lexically_normal().string();
     o.X_WO = X_WO_;
     return recede::Scene({o});
   }
 
  private:
+  /// The file to write (create() has refused what the policy forbids); empty in a dry run
+  /// without an output folder.
+  fs::path target(const recede::OutputPolicy& policy) const {
+    if (output_.is_absolute()) return output_;
+    const fs::path file = cloud_.stem().string() + ".bt";
+    if (!policy.out_dir.empty()) {
+      const fs::path rel = output_.empty() ? fs::path("octomap") / file : output_;
+      const fs::path p = (policy.out_dir / rel).lexically_normal();
+      // The folder it goes into must be inside (the file itself is replaced, never followed).
+      if (!inside(p.parent_path(), policy.out_dir))
+        throw recede::ConfigError(
+            "output '" + rel.string() + "' leads out of the run's output folder (a symlink?)",
+            {p.string(), 0, 0});
+      return p;
+    }
+    if (policy.dry_run) return {};
+    return recede::collision::make_private_dir("recede_octomap_") /
+           (output_.empty() ? file : output_);
+  }
+
   fs::path cloud_;
   recede::collision::PointCloudOctreeOptions options_;
   fs::path output_;
@@ -68,10 +90,34 @@ recede::ParamSchema schema() {
   recede::ParamSchema s;
   s.path("cloud", "", "point cloud: .ply (ascii/binary) or .xyz/.txt ('x y z' per line) [m]", true);
   recede::collision::add_cloud_octree_params(s);
-  s.path("output", "", "where to write the octree (.bt/.ot); empty: <temp>/recede_octomap/");
+  s.string("output", "",
+           "octree file (.bt/.ot) relative to the run's output folder (empty: "
+           "octomap/<cloud stem>.bt); absolute only with --allow-absolute-output");
   recede::collision::add_frame_pose_params(s, "cloud frame");
   s.string("name", "pointcloud", "obstacle name (appears in distance results)");
   return s;
+}
+
+/// The `output` parameter, refused when it leaves the output folder or is absolute without the
+/// user's permission.
+fs::path checked_output(const recede::Params& p) {
+  const fs::path output = fs::path(p.get_string("output")).lexically_normal();
+  if (output.empty()) return output;
+  if (output.extension() != ".bt" && output.extension() != ".ot")
+    p.fail("output", "output must end in .bt or .ot");
+  if (output.is_absolute()) {
+    if (!recede::Registry::instance().output_policy().allow_absolute)
+      p.fail("output", "'" + output.string() +
+                           "' is an absolute path: plugins write under the run's output folder "
+                           "(give a relative path), or anywhere with --allow-absolute-output or "
+                           "RECEDE_ALLOW_ABSOLUTE_OUTPUT=1");
+    return output;
+  }
+  if (!output.empty() && *output.begin() == "..")
+    p.fail("output", "'" + p.get_string("output") +
+                         "' leads out of the run's output folder (relative paths are resolved "
+                         "under it)");
+  return output;
 }
 
 std::unique_ptr<recede::PluginObject> create(const recede::Params& p, recede::Context&) {
@@ -80,11 +126,8 @@ std::unique_ptr<recede::PluginObject> create(const recede::Params& p, recede::Co
     p.fail("cloud", "point cloud file '" + cloud.string() + "' does not exist");
   const recede::collision::PointCloudOctreeOptions o =
       recede::collision::read_cloud_octree_options(p);
-  const fs::path output = p.get_path("output");
-  if (!output.empty() && output.extension() != ".bt" && output.extension() != ".ot")
-    p.fail("output", "output must end in .bt or .ot");
-  return std::make_unique<PointCloudScene>(cloud, o, output, recede::collision::read_frame_pose(p),
-                                           p.get_string("name"));
+  return std::make_unique<PointCloudScene>(
+      cloud, o, checked_output(p), recede::collision::read_frame_pose(p), p.get_string("name"));
 }
 
 }  // namespace
@@ -92,7 +135,7 @@ std::unique_ptr<recede::PluginObject> create(const recede::Params& p, recede::Co
 RECEDE_PLUGIN(pointcloud_octomap,
               (recede::PluginInfo{.kind = recede::Kind::kScene,
                                   .name = "pointcloud_octomap",
-                                  .version = "1.0.0",
+                                  .version = "1.1.0",
                                   .description = "point cloud (PLY/XYZ) -> ray-cast OctoMap octree",
                                   .capabilities = "octree",
                                   .schema = &schema,

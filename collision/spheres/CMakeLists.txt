@@ -9,7 +9,8 @@ target_link_libraries(recede_spheres_model PUBLIC recede_core PRIVATE recede_mes
 set_target_properties(recede_spheres_model PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # The kernel: plain arrays only; the AVX2 TU gets -mavx2 -mfma, the AVX-512 TU (16 lanes)
-# -mavx512f/dq/vl (both runtime-checked, scalar/SSE2 fallback in the generic TU). No Eigen/FCL types in these files (DEPENDENCIES.md trap 4).
+# -mavx512f/dq/vl (both runtime-checked, scalar/SSE2 fallback in the generic TU). No Eigen/FCL
+# types in these files: the ISA flags change their size and alignment (an ABI mismatch).
 add_library(recede_spheres_kernel STATIC src/sphere_kernel_generic.cpp src/sphere_kernel_avx2.cpp
   src/sphere_kernel_avx512.cpp)
 target_compile_options(recede_spheres_kernel PRIVATE -O3 -fno-math-errno -Wno-psabi)
@@ -41,17 +42,17 @@ if(RECEDE_BUILD_TESTS)
   target_include_directories(recede_spheres_test SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
   target_link_libraries(recede_spheres_test PRIVATE ${OCTOMAP_LIBRARIES})
   target_compile_definitions(recede_spheres_test PRIVATE
-    RECEDE_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared" RECEDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    RECEDE_DATA_DIR="${PROJECT_SOURCE_DIR}/data" RECEDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     RECEDE_SPHERES_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
   gtest_discover_tests(recede_spheres_test DISCOVERY_TIMEOUT 60)
 endif()
 
 if(RECEDE_BUILD_BENCH)
-  # bench/spheres_bench.cpp (declared here so bench/CMakeLists.txt stays untouched).
+  # bench/spheres_bench.cpp, declared here next to the libraries it measures.
   add_executable(recede_spheres_bench ${PROJECT_SOURCE_DIR}/bench/spheres_bench.cpp)
   target_link_libraries(recede_spheres_bench PRIVATE recede_spheres_backend recede_fcl_backend
     benchmark::benchmark recede_warnings)
   target_compile_definitions(recede_spheres_bench PRIVATE
-    RECEDE_SHARED_DIR="${PROJECT_SOURCE_DIR}/../shared" RECEDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    RECEDE_DATA_DIR="${PROJECT_SOURCE_DIR}/data" RECEDE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   set_target_properties(recede_spheres_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINARY_DIR}/bench")
 endif()

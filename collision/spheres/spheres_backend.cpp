@@ -510,8 +510,9 @@ struct BvhBuild {
 // exceeds the margin; hit: some gap (double radii) is below -margin; else maybe. The grid is
 // classified as a quadtree: a block whose centre decides it with the block's margin is filled
 // at once (the same argument over a larger box) and passes only its undecided pairs down, so
-// only the cells near the free/hit boundary are classified one by one (the same cells as one by
-// one everywhere; ~100x faster: the tables were most of a checker's construction time).
+// only the cells near the free/hit boundary are classified one by one (the same result as one by
+// one everywhere, for far fewer evaluations: the tables are a large part of a checker's
+// construction).
 void SpheresChecker::build_pair_tables(Model& m, const RobotModel& robot,
                                        const std::vector<Pose>& X_fold) {
   constexpr double kStep_rad = 0.015;
@@ -1225,10 +1226,8 @@ bool SpheresChecker::motion_valid(const JointVector& q0, const JointVector& q1,
   const auto segments = static_cast<long>(std::ceil(span / resolution_rad));
   // Block width: 16 lanes (AVX-512) only for checks of at least kWideMinSamples samples, and
   // there not for the first exact block. An early-exiting 16-lane block costs more than an 8-lane
-  // one, and blocked edges (the search's extensions, ~90 % blocked in cage; its direct
-  // start-goal edge) are usually decided by their first block: replayed cage search edges were
-  // ~5 % slower at 16 lanes, box's search 0.135-0.144 ms with a 16-lane first block, 0.125-0.133
-  // without.
+  // one, and blocked edges (most of the search's extensions in cluttered scenes; its direct
+  // start-goal edge) are usually decided by their first block.
   const bool wide_blocks = m.lanes > kernel::kLanes && segments + 1 >= kWideMinSamples;
   const int W = wide_blocks ? m.lanes : kernel::kLanes;
   const Isa narrow = m.isa == Isa::kAvx512 ? Isa::kAvx2 : m.isa;
@@ -1301,8 +1300,8 @@ bool SpheresChecker::motion_valid(const JointVector& q0, const JointVector& q1,
     h = std::min({h, segments / 4, 256L});
   }
   // h = 1 (runs of 3 samples) pays already: at 0.005 rad a sample moves the spheres by ~1-2 cm,
-  // and the free edges of a final re-check are certified a third at a time (-10 % instructions
-  // over one MBM problem per family with the 2 cm target; the obstacle pruning's spare is 2 cm).
+  // and the free edges of a final re-check are certified a third at a time (the obstacle
+  // pruning's spare is 2 cm).
   if (h >= 1) {
     kernel::ModelData<float> wide = m.mf;
     wide.inflate_m = static_cast<float>(static_cast<double>(h) * per_sample_m * (1 + 1e-6) + 1e-7);

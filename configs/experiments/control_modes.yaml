@@ -1,4 +1,4 @@
-# The paper's control-mode experiment (issue 7, point 4), prepared: the default pipeline with the
+# The paper's control-mode experiment, prepared: the default pipeline with the
 # dynamic simbody simulator, whose joint-level controller turns each Command into torques by
 # command_mode. Run once per mode:
 #   for m in position position_velocity position_velocity_acceleration; do

@@ -1,4 +1,4 @@
-# The paper's control-mode experiment (issue 7, point 4) on map 4: the RRT + MPC pipeline of
+# The paper's control-mode experiment on map 4: the RRT + MPC pipeline of
 # configs/maps/map4.yaml executed on the dynamic simbody simulator. Run once per command mode
 # (position | position_velocity | position_velocity_acceleration), e.g.
 #   recede run configs/experiments/control_modes_map4.yaml \

@@ -1,4 +1,4 @@
-# The paper's map 1 with the convex-region MPC (issue 8): no planner, the controller moves through
+# The paper's map 1 with the convex-region MPC: no planner, the controller moves through
 # a chain of convex joint-space regions (configs/regions/map1.yaml, made by
 #   recede regions generate configs/maps/map1.yaml --options configs/experiments/convex_region_options.yaml --out configs/regions/map1.yaml).
 # The RRT + MPC version of the same task: configs/maps/map1.yaml.

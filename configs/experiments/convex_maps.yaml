@@ -1,4 +1,4 @@
-# Convex-region MPC vs RRT + MPC on the paper's maps (issue 8):
+# Convex-region MPC vs RRT + MPC on the paper's maps:
 #   recede regions experiment configs/experiments/convex_maps.yaml --out out/convex_maps
 # Per problem: regions seeded at start and goal (then coverage seeds) until the two are connected
 # (or the budget ends), saved to OUT/<name>/regions.yaml; mpc.convex_regions with planner none;

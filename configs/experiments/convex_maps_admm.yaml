@@ -1,4 +1,4 @@
-# Convex-region MPC vs RRT + MPC on the paper's maps (issue 8):
+# Convex-region MPC vs RRT + MPC on the paper's maps:
 #   recede regions experiment configs/experiments/convex_maps_admm.yaml --out out/convex_maps_admm
 # The same experiment with the ADMM QP solver (the baseline of the interior-point default).
 # Per problem: regions seeded at start and goal (then coverage seeds) until the two are connected

@@ -1,5 +1,6 @@
-# Convex-region MPC vs RRT + MPC on three MotionBenchMaker families (issue 8), the first 3
-# problems of each (interleaved, so --max-problems 3 runs one per family): recede regions experiment configs/experiments/convex_mbm.yaml --out out/convex_mbm
+# Convex-region MPC vs RRT + MPC on three MotionBenchMaker families, the first 3 problems of each
+# (interleaved, so --max-problems 3 runs one per family):
+#   recede regions experiment configs/experiments/convex_mbm.yaml --out out/convex_mbm
 # Robot: the reference Panda meshes (the MBM problems' starts and goals are free on them); the
 # baseline pipeline is convex_mbm_base.yaml with each problem's scene, start and goal.
 schema: 1
@@ -20,12 +21,12 @@ regions:
 convex: {horizon: 20, recalc_period_s: 0.02, admm_eps: 1.0e-5, max_time_attempts: 2}
 baseline: true
 problems:
-  - {name: bookshelf_small_0001, family: bookshelf_small, config: convex_mbm_base.yaml, mbm: ../../../shared/mbm/bookshelf_small/bookshelf_small_0001.yaml}
-  - {name: box_0001, family: box, config: convex_mbm_base.yaml, mbm: ../../../shared/mbm/box/box_0001.yaml}
-  - {name: cage_0001, family: cage, config: convex_mbm_base.yaml, mbm: ../../../shared/mbm/cage/cage_0001.yaml}
-  - {name: bookshelf_small_0002, family: bookshelf_small, config: convex_mbm_base.yaml, mbm: ../../../shared/mbm/bookshelf_small/bookshelf_small_0002.yaml}
-  - {name: box_0002, family: box, config: convex_mbm_base.yaml, mbm: ../../../shared/mbm/box/box_0002.yaml}
-  - {name: cage_0002, family: cage, config: convex_mbm_base.yaml, mbm: ../../../shared/mbm/cage/cage_0002.yaml}
-  - {name: bookshelf_small_0003, family: bookshelf_small, config: convex_mbm_base.yaml, mbm: ../../../shared/mbm/bookshelf_small/bookshelf_small_0003.yaml}
-  - {name: box_0003, family: box, config: convex_mbm_base.yaml, mbm: ../../../shared/mbm/box/box_0003.yaml}
-  - {name: cage_0003, family: cage, config: convex_mbm_base.yaml, mbm: ../../../shared/mbm/cage/cage_0003.yaml}
+  - {name: bookshelf_small_0001, family: bookshelf_small, config: convex_mbm_base.yaml, mbm: ../../data/mbm/bookshelf_small/bookshelf_small_0001.yaml}
+  - {name: box_0001, family: box, config: convex_mbm_base.yaml, mbm: ../../data/mbm/box/box_0001.yaml}
+  - {name: cage_0001, family: cage, config: convex_mbm_base.yaml, mbm: ../../data/mbm/cage/cage_0001.yaml}
+  - {name: bookshelf_small_0002, family: bookshelf_small, config: convex_mbm_base.yaml, mbm: ../../data/mbm/bookshelf_small/bookshelf_small_0002.yaml}
+  - {name: box_0002, family: box, config: convex_mbm_base.yaml, mbm: ../../data/mbm/box/box_0002.yaml}
+  - {name: cage_0002, family: cage, config: convex_mbm_base.yaml, mbm: ../../data/mbm/cage/cage_0002.yaml}
+  - {name: bookshelf_small_0003, family: bookshelf_small, config: convex_mbm_base.yaml, mbm: ../../data/mbm/bookshelf_small/bookshelf_small_0003.yaml}
+  - {name: box_0003, family: box, config: convex_mbm_base.yaml, mbm: ../../data/mbm/box/box_0003.yaml}
+  - {name: cage_0003, family: cage, config: convex_mbm_base.yaml, mbm: ../../data/mbm/cage/cage_0003.yaml}

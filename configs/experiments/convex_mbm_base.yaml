@@ -1,15 +1,15 @@
 # Baseline pipeline (RRT + MPC, as configs/maps/common.yaml) for the MBM problems of
 # convex_mbm.yaml; the experiment replaces scene, start and goal per problem. Standalone it runs
-# box_0001. Robot: the reference Panda meshes from ../shared/panda_reference.
+# box_0001. Robot: the reference Panda meshes from data/panda_reference.
 schema: 1
 name: convex_mbm_base
 seed: 1
 robot:
-  urdf: ../../../shared/panda_reference/panda.urdf
-  srdf: ../../../shared/panda_reference/panda.srdf
+  urdf: ../../data/panda_reference/panda.urdf
+  srdf: ../../data/panda_reference/panda.srdf
   limits: ../robots/panda/limits.yaml
-  package_paths: [../../../shared/panda_reference]
-scene: {plugin: mbm, params: {file: ../../../shared/mbm/box/box_0001.yaml}}
+  package_paths: [../../data/panda_reference]
+scene: {plugin: mbm, params: {file: ../../data/mbm/box/box_0001.yaml}}
 task:
   start: [0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785]
   goal: [0.4534448383669427, 1.7628, 0.1941262264518609, -0.8667848896139277, -0.3798524112731043, 2.606927984171601, -0.1898611792470702]

@@ -1,4 +1,4 @@
-# Issue 10 scenario: moving obstacles, online re-checking and replanning (docs/online.md).
+# Scenario (b), moving obstacles: online re-checking and replanning (docs/online.md).
 # recede run configs/experiments/dynamic_cross.yaml --out /tmp/dynamic_cross  -> metrics.json "online",
 # events.csv (every plan/replan/blocked/stop event); validated against the time-varying scene.
 schema: 1

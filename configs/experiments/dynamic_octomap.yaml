@@ -1,4 +1,4 @@
-# Issue 10 scenario (c): an obstacle appearing in an OctoMap stream. The scene plugin
+# Scenario (c), moving obstacles: an obstacle appearing in an OctoMap stream. The scene plugin
 # pointcloud_stream inserts time-stamped point clouds (configs/scenes/dynamic_octomap/frames.yaml)
 # into one octree with free-space ray casting when their time comes; the online loop polls it every
 # check period, swaps the planning/checking backends to the new octree, brakes when the predicted

@@ -1,6 +1,6 @@
-# Issue 10 scenario (d): 100 seeded random scenarios, 1-3 boxes moving back and forth (cyclic
-# straight-line motion between two random points of the region at a random speed) around the
-# paper's maps; each run is the map's pipeline with each top-level section of `pipeline:`
+# Scenario (d), moving obstacles: 100 seeded random scenarios, 1-3 boxes moving back and forth
+# (cyclic straight-line motion between two random points of the region at a random speed) around
+# the paper's maps; each run is the map's pipeline with each top-level section of `pipeline:`
 # replacing the map's.
 #   recede experiment dynamic configs/experiments/dynamic_random.yaml --out /tmp/dynamic_random
 # writes runs.csv, summary.json and run_NNN/ (metrics.json incl. "online", events.csv).
@@ -20,7 +20,7 @@ experiment:
 pipeline:
   collision: {plugin: fcl, params: {padding_m: 0.003}}   # > MPC tracking deviation; maps allow it
   # rrt re-checks its path at the validator's 0.005 rad (its default 0.001 costs 5x the FCL
-  # checks: slower plans, shortcutting cut short by the budget; docs/benchmarks.md F.13).
+  # checks: slower plans, shortcutting cut short by the budget; docs/benchmarks.md).
   planner:
     plugin: rrt
     time_limit_s: 5.0

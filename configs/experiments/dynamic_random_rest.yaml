@@ -1,9 +1,9 @@
-# Issue 10 scenario (d), comparison: the same with moving_replan: false (replans only at rest).
-# Issue 10 scenario (d): 100 seeded random scenarios, 1-3 boxes moving back and forth (cyclic
+# Scenario (d), moving obstacles, for comparison: dynamic_random.yaml with moving_replan: false
+# (replans only at rest). 100 seeded random scenarios, 1-3 boxes moving back and forth (cyclic
 # straight-line motion between two random points of the region at a random speed) around the
 # paper's maps; each run is the map's pipeline with each top-level section of `pipeline:`
 # replacing the map's.
-#   recede experiment dynamic configs/experiments/dynamic_random.yaml --out /tmp/dynamic_random
+#   recede experiment dynamic configs/experiments/dynamic_random_rest.yaml --out /tmp/random_rest
 # writes runs.csv, summary.json and run_NNN/ (metrics.json incl. "online", events.csv).
 schema: 1
 name: dynamic_random_rest

@@ -1,4 +1,4 @@
-# Issue 10 scenario: moving obstacles, online re-checking and replanning (docs/online.md).
+# Scenario (a), moving obstacles: online re-checking and replanning (docs/online.md).
 # recede run configs/experiments/dynamic_slide.yaml --out /tmp/dynamic_slide  -> metrics.json "online",
 # events.csv (every plan/replan/blocked/stop event); validated against the time-varying scene.
 schema: 1

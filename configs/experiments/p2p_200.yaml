@@ -1,4 +1,4 @@
-# The paper's point-to-point experiment (issue 4): 200 start/goal pairs drawn uniformly and
+# The paper's point-to-point experiment: 200 start/goal pairs drawn uniformly and
 # independently per joint within the Panda's position limits (seeded), both at rest; the
 # mpc.point_to_point controller drives the kinematic simulator from each start to its goal by
 # T_F (auto: the smallest feasible final time its search finds).

@@ -17,7 +17,7 @@ robot:
 
 collision: {plugin: fcl, params: {padding_m: 0.0}}
 # rrt re-checks its path at the validator's 0.005 rad (its default 0.001 costs 5x the FCL
-# checks: slower plans, shortcutting cut short by the budget; docs/benchmarks.md F.13).
+# checks: slower plans, shortcutting cut short by the budget; docs/benchmarks.md).
 planner:
   plugin: best_of_k
   time_limit_s: 10.0

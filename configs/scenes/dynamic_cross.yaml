@@ -1,4 +1,4 @@
-# Scenario (b) of issue 10: a box crosses the arm's path back and forth (period 3 s): it moves
+# Moving-obstacle scenario (b): a box crosses the arm's path back and forth (period 3 s): it moves
 # from beside the workspace (x = 0.9 m) into the region the hand sweeps from `ready` to the goal
 # (x = 0.3 m, y = 0.3 m) and back, without reaching the start or the goal pose. Base frame [m],
 # times [s].

@@ -1,5 +1,6 @@
-# Scenario (a) of issue 10: a box slides into the arm's straight path from `ready` mid-motion and
-# stays there. Poses in the robot base frame [m]; waypoint times [s] since the start of execution.
+# Moving-obstacle scenario (a): a box slides into the arm's straight path from `ready` mid-motion
+# and stays there. Poses in the robot base frame [m]; waypoint times [s] since the start of
+# execution.
 schema: 1
 frame: base
 obstacles:

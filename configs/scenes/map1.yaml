@@ -1,5 +1,5 @@
 # Paper map 1 (Hardikar, Ernest P, Bhikule, "MPC approaches for collision free manipulator arm
-# control", github.com/JoshuaErne/manipulator_mpc; numbers via /work/shared/seed_maps/map1.yaml).
+# control", github.com/JoshuaErne/manipulator_mpc; numbers from data/paper_maps/map1.yaml).
 # "Single box in front of the robot". Version chosen: the PLANNER map maps/map1.txt at HEAD 4f5f96f
 # (what lib/rrt.py checked against): AABB [0.2,-0.125,0.375]-[0.7,0.125,0.625].
 # Not used: the first-commit map1.txt (zmin > zmax, degenerate = no obstacle) and the Gazebo

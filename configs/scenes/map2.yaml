@@ -1,4 +1,4 @@
-# Paper map 2 (github.com/JoshuaErne/manipulator_mpc; numbers via /work/shared/seed_maps/map2.yaml).
+# Paper map 2 (github.com/JoshuaErne/manipulator_mpc; numbers from data/paper_maps/map2.yaml).
 # "Narrow passageway": two thin vertical walls at y = +/-0.2 m (gap ~0.39 m). Version chosen: the
 # PLANNER map maps/map2.txt (unchanged in all commits). Not used: the Gazebo world (x centre 0.38
 # instead of 0.435, x size 0.50 instead of 0.51). The walls reach z = -0.25 below the base plane, as

@@ -1,4 +1,4 @@
-# Paper map 3 (github.com/JoshuaErne/manipulator_mpc; numbers via /work/shared/seed_maps/map3.yaml).
+# Paper map 3 (github.com/JoshuaErne/manipulator_mpc; numbers from data/paper_maps/map3.yaml).
 # "Single box in front of the robot". Version chosen: the FIRST-COMMIT map3.txt (5728227), equal to
 # the first-commit Gazebo world: AABB [0.2,-0.1,0.05]-[0.6,0.1,0.45].
 # Not used: HEAD maps/map3.txt (AABB [0,-0.1,0.1]-[0.95,0.1,0.75]) encloses the robot's own base

@@ -30,7 +30,7 @@ if(RECEDE_BUILD_TESTS)
 endif()
 
 if(RECEDE_BUILD_TESTS)
-  # Bad input through the CLI (each fails before any control step: seconds).
+  # Bad input through the CLI (each fails before any control step).
   set(_cfg ${PROJECT_SOURCE_DIR}/configs/experiments/convex_map1.yaml)
   foreach(case empty_file:empty_regions.yaml:has\ no\ regions
                wrong_dimension:region_2d.yaml:has\ 2\ values,\ expected\ 7

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
+#include <unordered_map>
 #include <utility>
 
 #include <recede/config.hpp>
@@ -217,19 +218,18 @@ std::filesystem::path ConfigNode::as_path() const {
 
 void ConfigNode::merge_from(const ConfigNode& other) {
   if (type_ == Type::kMap && other.type_ == Type::kMap) {
+    // An index of this map's keys keeps the merge linear in the sizes of both maps.
+    std::unordered_map<std::string, std::size_t> index;
+    index.reserve(items_.size() + other.items_.size());
+    for (std::size_t i = 0; i < items_.size(); ++i) index.emplace(items_[i].first, i);
     for (const auto& [k, v] : other.items_) {
-      bool merged = false;
-      for (auto& [mk, mv] : items_) {
-        if (mk == k) {
-          mv.merge_from(v);
-          merged = true;
-          break;
-        }
+      if (const auto it = index.find(k); it != index.end()) {
+        items_[it->second].second.merge_from(v);
+        continue;
       }
-      if (!merged) {
-        items_.emplace_back(k, v);
-        items_.back().second.set_path(child_path(path_, k));
-      }
+      index.emplace(k, items_.size());
+      items_.emplace_back(k, v);
+      items_.back().second.set_path(child_path(path_, k));
     }
     return;
   }

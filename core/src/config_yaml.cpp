@@ -2,6 +2,8 @@
 #include <fstream>
 #include <set>
 #include <sstream>
+#include <system_error>
+#include <unordered_map>
 
 #include <yaml-cpp/yaml.h>
 
@@ -9,12 +11,22 @@
 
 namespace recede {
 
+namespace fs = std::filesystem;
+
+/// Converts one document; counts the nodes it visits (aliases expand into shared nodes, so the
+/// count, not the text size, bounds the work) and the nesting depth.
 class YamlBuilder {
  public:
   explicit YamlBuilder(std::string origin) : origin_(std::move(origin)) {}
-  ConfigNode build(const YAML::Node& y, const std::string& path) const {
-    const YAML::Mark m = y.Mark();
-    SourceMark mark{origin_, m.line >= 0 ? m.line + 1 : 0, m.column >= 0 ? m.column + 1 : 0};
+  ConfigNode build(const YAML::Node& y, const std::string& path, int depth) {
+    const SourceMark mark = mark_of(y.Mark());
+    if (++visited_ > kMaxYamlNodes)
+      throw ConfigError("the YAML document expands to more than " + std::to_string(kMaxYamlNodes) +
+                            " nodes (an alias counts each time it is used)",
+                        mark, path);
+    if (depth > kMaxYamlDepth)
+      throw ConfigError("YAML nested deeper than " + std::to_string(kMaxYamlDepth) + " levels",
+                        mark, path);
     switch (y.Type()) {
       case YAML::NodeType::Undefined:
       case YAML::NodeType::Null:
@@ -28,37 +40,43 @@ class YamlBuilder {
         ConfigNode n = ConfigNode::make_sequence(mark, path);
         std::size_t i = 0;
         for (const auto& e : y)
-          n.elements_.push_back(build(e, path + "[" + std::to_string(i++) + "]"));
+          n.elements_.push_back(build(e, path + "[" + std::to_string(i++) + "]", depth + 1));
         return n;
       }
-      case YAML::NodeType::Map: {
-        ConfigNode n = ConfigNode::make_map(mark, path);
-        for (const auto& kv : y) {
-          if (!kv.first.IsScalar()) {
-            const YAML::Mark km = kv.first.Mark();
-            throw ConfigError("map keys must be scalars", {origin_, km.line + 1, km.column + 1},
-                              path);
-          }
-          const std::string key = kv.first.Scalar();
-          const std::string child = path.empty() ? key : path + "." + key;
-          for (const auto& [k, v] : n.items_) {
-            if (k == key) {
-              const YAML::Mark km = kv.first.Mark();
-              throw ConfigError("duplicate key '" + key + "' (first at line " +
-                                    std::to_string(v.mark().line) + ")",
-                                {origin_, km.line + 1, km.column + 1}, child);
-            }
-          }
-          n.items_.emplace_back(key, build(kv.second, child));
-        }
-        return n;
-      }
+      case YAML::NodeType::Map:
+        return build_map(y, mark, path, depth);
     }
     return ConfigNode::make_null(mark, path);
   }
 
  private:
+  SourceMark mark_of(const YAML::Mark& m) const {
+    return {origin_, m.line >= 0 ? m.line + 1 : 0, m.column >= 0 ? m.column + 1 : 0};
+  }
+
+  /// Keys must be scalars and unique (a hash of the keys seen: linear in the map's size).
+  ConfigNode build_map(const YAML::Node& y, const SourceMark& mark, const std::string& path,
+                       int depth) {
+    ConfigNode n = ConfigNode::make_map(mark, path);
+    std::unordered_map<std::string, int> first_line;
+    for (const auto& kv : y) {
+      if (!kv.first.IsScalar())
+        throw ConfigError("map keys must be scalars", mark_of(kv.first.Mark()), path);
+      const std::string key = kv.first.Scalar();
+      const std::string child = path.empty() ? key : path + "." + key;
+      const SourceMark key_mark = mark_of(kv.first.Mark());
+      const auto [it, inserted] = first_line.emplace(key, key_mark.line);
+      if (!inserted)
+        throw ConfigError(
+            "duplicate key '" + key + "' (first at line " + std::to_string(it->second) + ")",
+            key_mark, child);
+      n.items_.emplace_back(key, build(kv.second, child, depth + 1));
+    }
+    return n;
+  }
+
   std::string origin_;
+  std::size_t visited_ = 0;
 };
 
 ConfigNode parse_yaml(const std::string& text, const std::string& origin) {
@@ -69,41 +87,78 @@ ConfigNode parse_yaml(const std::string& text, const std::string& origin) {
     throw ConfigError("malformed YAML: " + e.msg, {origin, e.mark.line >= 0 ? e.mark.line + 1 : 0,
                                                    e.mark.column >= 0 ? e.mark.column + 1 : 0});
   }
-  return YamlBuilder(origin).build(y, "");
+  return YamlBuilder(origin).build(y, "", 0);
 }
 
-ConfigNode load_yaml_file(const std::filesystem::path& file) {
+void check_input_file(const fs::path& file, const SourceMark& mark, const std::string& key_path) {
+  const SourceMark at = mark.file.empty() ? SourceMark{file.string(), 0, 0} : mark;
+  std::string name;  // appended piecewise: GCC 12 warns (-Wrestrict) on "'" + string
+  if (!mark.file.empty()) name.append("'").append(file.string()).append("' ");
+  std::error_code ec;
+  const fs::file_status st = fs::status(file, ec);
+  if (ec || !fs::exists(st))
+    throw ConfigError(name + "cannot open file (does it exist?)", at, key_path);
+  if (!fs::is_regular_file(st))
+    throw ConfigError(name + "is not a regular file (a device, FIFO or folder is not read)", at,
+                      key_path);
+  const std::uintmax_t size = fs::file_size(file, ec);
+  if (ec || size > kMaxInputFileBytes)
+    throw ConfigError(name + "is larger than " + std::to_string(kMaxInputFileBytes >> 20) +
+                          " MiB (the limit for input files)",
+                      at, key_path);
+}
+
+std::string read_input_file(const fs::path& file) {
+  check_input_file(file);
   std::ifstream in(file, std::ios::binary);
   if (!in) throw ConfigError("cannot open file (does it exist?)", {file.string(), 0, 0});
-  std::ostringstream ss;
-  ss << in.rdbuf();
-  return parse_yaml(ss.str(), file.string());
+  std::string text;
+  text.resize(static_cast<std::size_t>(fs::file_size(file)));
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (in.bad()) throw ConfigError("cannot read file", {file.string(), 0, 0});
+  return text;
+}
+
+ConfigNode load_yaml_file(const fs::path& file) {
+  return parse_yaml(read_input_file(file), file.string());
 }
 
 namespace {
 
-ConfigNode load_with_extends(const std::filesystem::path& file, std::set<std::string>& stack) {
-  const std::string key = std::filesystem::weakly_canonical(file).string();
+/// The files named by `extends:` (a path or a list of paths), each checked before it is read.
+std::vector<fs::path> extended_files(const ConfigNode& ext) {
+  std::vector<const ConfigNode*> nodes;
+  if (ext.is_sequence()) {
+    for (const auto& e : ext.elements()) nodes.push_back(&e);
+  } else {
+    nodes.push_back(&ext);
+  }
+  std::vector<fs::path> files;
+  for (const ConfigNode* b : nodes) {
+    const fs::path base = b->as_path();
+    if (!fs::exists(base)) b->fail("extended file '" + base.string() + "' does not exist");
+    check_input_file(base, b->mark(), b->path());
+    files.push_back(base);
+  }
+  return files;
+}
+
+ConfigNode load_with_extends(const fs::path& file, std::set<std::string>& stack) {
+  const std::string key = fs::weakly_canonical(file).string();
   if (stack.count(key))
     throw ConfigError("circular 'extends:' chain", {file.string(), 0, 0}, "extends");
+  if (static_cast<int>(stack.size()) >= kMaxExtendsDepth)
+    throw ConfigError("'extends:' chain deeper than " + std::to_string(kMaxExtendsDepth) + " files",
+                      {file.string(), 0, 0}, "extends");
   stack.insert(key);
   ConfigNode doc = load_yaml_file(file);
   if (doc.is_null()) doc = ConfigNode::make_map({file.string(), 1, 1}, "");
   if (!doc.is_map()) doc.fail("a config file must be a map of keys");
   ConfigNode result = ConfigNode::make_map(doc.mark(), "");
   if (const ConfigNode* ext = doc.find("extends")) {
-    std::vector<const ConfigNode*> bases;
-    if (ext->is_sequence()) {
-      for (const auto& e : ext->elements()) bases.push_back(&e);
-    } else {
-      bases.push_back(ext);
-    }
-    for (const ConfigNode* b : bases) {
-      const std::filesystem::path base = b->as_path();
-      if (!std::filesystem::exists(base))
-        b->fail("extended file '" + base.string() + "' does not exist");
+    for (const fs::path& base : extended_files(*ext))
       result.merge_from(load_with_extends(base, stack));
-    }
     doc.erase("extends");
   }
   result.merge_from(doc);
@@ -111,42 +166,45 @@ ConfigNode load_with_extends(const std::filesystem::path& file, std::set<std::st
   return result;
 }
 
+/// Applies one "a.b.c=value" override; missing intermediate maps are created.
+void apply_override(ConfigNode& root, const std::string& ov) {
+  const auto eq = ov.find('=');
+  const std::string origin = "<command line --set " + ov + ">";
+  if (eq == std::string::npos || eq == 0)
+    throw ConfigError("--set expects KEY=VALUE (e.g. planner.params.max_time_s=2.0)",
+                      {origin, 0, 0});
+  const std::string keypath = ov.substr(0, eq);
+  ConfigNode value = parse_yaml(ov.substr(eq + 1), origin);
+  ConfigNode* node = &root;
+  std::size_t start = 0;
+  while (true) {
+    const auto dot = keypath.find('.', start);
+    const std::string part =
+        keypath.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    if (part.empty()) throw ConfigError("empty key in '" + keypath + "'", {origin, 0, 0});
+    if (dot == std::string::npos) {
+      node->set(part, std::move(value));
+      return;
+    }
+    const ConfigNode* child = node->find(part);
+    if (child == nullptr || !child->is_map()) {
+      if (child != nullptr && !child->is_null())
+        throw ConfigError("cannot set '" + keypath + "': '" + part + "' is not a map",
+                          child->mark(), child->path());
+      node->set(part, ConfigNode::make_map({origin, 0, 0}, ""));
+    }
+    node = node->find(part);
+    start = dot + 1;
+  }
+}
+
 }  // namespace
 
-ConfigNode load_config(const std::filesystem::path& file,
-                       const std::vector<std::string>& overrides) {
+ConfigNode load_config(const fs::path& file, const std::vector<std::string>& overrides) {
+  check_input_file(file);
   std::set<std::string> stack;
   ConfigNode root = load_with_extends(file, stack);
-  for (const std::string& ov : overrides) {
-    const auto eq = ov.find('=');
-    const std::string origin = "<command line --set " + ov + ">";
-    if (eq == std::string::npos || eq == 0)
-      throw ConfigError("--set expects KEY=VALUE (e.g. planner.params.max_time_s=2.0)",
-                        {origin, 0, 0});
-    const std::string keypath = ov.substr(0, eq);
-    ConfigNode value = parse_yaml(ov.substr(eq + 1), origin);
-    ConfigNode* node = &root;
-    std::size_t start = 0;
-    while (true) {
-      const auto dot = keypath.find('.', start);
-      const std::string part =
-          keypath.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
-      if (part.empty()) throw ConfigError("empty key in '" + keypath + "'", {origin, 0, 0});
-      if (dot == std::string::npos) {
-        node->set(part, std::move(value));
-        break;
-      }
-      const ConfigNode* child = node->find(part);
-      if (child == nullptr || !child->is_map()) {
-        if (child != nullptr && !child->is_null())
-          throw ConfigError("cannot set '" + keypath + "': '" + part + "' is not a map",
-                            child->mark(), child->path());
-        node->set(part, ConfigNode::make_map({origin, 0, 0}, ""));
-      }
-      node = node->find(part);
-      start = dot + 1;
-    }
-  }
+  for (const std::string& ov : overrides) apply_override(root, ov);
   root.set_path("");
   return root;
 }

@@ -13,7 +13,8 @@ namespace recede::online {
 
 namespace {
 using Clock = std::chrono::steady_clock;
-}
+constexpr double kMaxWindowSamples = 1e5;  ///< checker copies of one window, a memory bound
+}  // namespace
 
 SweptChecker::SweptChecker(const CollisionChecker& base, const Scene& scene, double sample_dt_s)
     : scene_(&scene), sample_dt_s_(sample_dt_s) {
@@ -24,7 +25,10 @@ SweptChecker::SweptChecker(const CollisionChecker& base, const Scene& scene, dou
 
 void SweptChecker::set_window(double t0_s, double t1_s) {
   const double span = std::max(0.0, t1_s - t0_s);
-  const auto n = static_cast<std::size_t>(std::ceil(span / sample_dt_s_)) + 1;
+  const double samples = std::ceil(span / sample_dt_s_) + 1;
+  if (!(samples <= kMaxWindowSamples))  // the pipeline refuses such configs before running
+    throw std::invalid_argument("SweptChecker: more than 100000 obstacle samples in a window");
+  const auto n = static_cast<std::size_t>(samples);
   while (copies_.size() < n) copies_.push_back(copies_.front()->clone());
   active_ = n;
   for (std::size_t i = 0; i < n; ++i) {

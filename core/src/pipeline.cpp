@@ -1,12 +1,18 @@
 // The pipeline runner behind `recede run` and `recede validate`.
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <deque>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <optional>
 #include <sstream>
+#include <system_error>
+#include <unistd.h>
 
 #include <nlohmann/json.hpp>
 
@@ -139,28 +145,51 @@ struct Setup {
   double validation_resolution_rad = 0.005;
   int clearance_stride = 10;
   Stage scene_stage, collision, planner, controller, simulator, validation_collision;
+  std::vector<Stage> validation_additional;  ///< approximate checkers that only add verdicts
   bool scene_from_plugin = false;
   online::Settings online;  ///< used when the scene has moving obstacles
 };
 
-Setup read_setup(const ConfigNode& config, const RunOptions* options) {
-  if (!config.is_map()) config.fail("a pipeline config must be a map");
-  config.require_keys_in(kTopKeys, "the pipeline config");
-  Setup s;
-  if (const ConfigNode* v = config.find("schema"))
-    if (v->as_int() != 1)
-      v->fail("unsupported config schema " + v->scalar() + " (this recede reads schema 1)");
-  s.seed = config.has("seed") ? static_cast<std::uint64_t>(config.at("seed").as_int()) : 1;
-  if (options != nullptr && options->seed) s.seed = *options->seed;
+std::string num_text(double v) {
+  std::ostringstream os;
+  os.precision(6);
+  os << v;
+  return os.str();
+}
 
-  std::vector<fs::path> plugin_paths;
-  if (const ConfigNode* pp = config.find("plugin_paths"))
-    for (const auto& e : pp->elements()) plugin_paths.push_back(e.as_path());
-  Registry::instance().scan(plugin_paths);
+/// A real in [lo, hi]; the message names the key, the range and the value.
+double real_in(const ConfigNode& v, double lo, double hi, const std::string& key,
+               const char* unit) {
+  const double x = v.as_double();
+  if (!(x >= lo && x <= hi))
+    v.fail(key + " must be in [" + num_text(lo) + ", " + num_text(hi) + "] " + unit + " (got " +
+           v.scalar() + ")");
+  return x;
+}
 
+/// A real in (0, hi].
+double positive_up_to(const ConfigNode& v, double hi, const std::string& key, const char* unit) {
+  const double x = v.as_double();
+  if (!(x > 0 && x <= hi))
+    v.fail(key + " must be in (0, " + num_text(hi) + "] " + unit + " (got " + v.scalar() + ")");
+  return x;
+}
+
+std::uint64_t read_seed(const ConfigNode& config) {
+  const ConfigNode* v = config.find("seed");
+  if (v == nullptr) return 1;
+  const std::int64_t seed = v->as_int();
+  if (seed < 0 || static_cast<std::uint64_t>(seed) > kMaxSeed)
+    v->fail("seed must be in [0, 2^53 = 9007199254740992] (got " + v->scalar() + ")");
+  return static_cast<std::uint64_t>(seed);
+}
+
+RobotModel read_robot(const ConfigNode& config) {
   const ConfigNode& r = config.at("robot");
-  r.require_keys_in({"urdf", "limits", "srdf", "package_paths"}, "'robot'");
+  r.require_keys_in({"urdf", "limits", "srdf", "package_paths", "allow_links_without_collision"},
+                    "'robot'");
   RobotLoadOptions ro;
+  ro.allow_links_without_collision = read_links_without_collision(r);
   ro.urdf = r.at("urdf").as_path();
   if (!fs::exists(ro.urdf))
     r.at("urdf").fail("URDF file '" + ro.urdf.string() + "' does not exist");
@@ -174,7 +203,250 @@ Setup read_setup(const ConfigNode& config, const RunOptions* options) {
   }
   if (const ConfigNode* pp = r.find("package_paths"))
     for (const auto& e : pp->elements()) ro.package_paths.push_back(e.as_path());
-  s.robot = RobotModel::load(ro);
+  return RobotModel::load(ro);
+}
+
+void read_execution(const ConfigNode& e, Setup& s) {
+  e.require_keys_in(
+      {"control_period_s", "max_duration_s", "goal_tolerance_rad", "goal_velocity_tolerance_rad_s",
+       "settle_time_s", "preflight_check", "preflight_replans"},
+      "'execution'");
+  if (const ConfigNode* v = e.find("control_period_s"))
+    s.control_period_s =
+        real_in(*v, kMinControlPeriodS, kMaxControlPeriodS, "control_period_s", "s");
+  if (const ConfigNode* v = e.find("max_duration_s"))
+    s.max_duration_s = positive_up_to(*v, kMaxDurationS, "max_duration_s", "s");
+  if (const ConfigNode* v = e.find("goal_tolerance_rad"))
+    s.goal_tolerance_rad = positive_up_to(*v, 1.0, "goal_tolerance_rad", "rad");
+  if (const ConfigNode* v = e.find("goal_velocity_tolerance_rad_s"))
+    s.goal_velocity_tolerance = positive_up_to(*v, 10.0, "goal_velocity_tolerance_rad_s", "rad/s");
+  if (const ConfigNode* v = e.find("settle_time_s"))
+    s.settle_time_s = real_in(*v, 0.0, 600.0, "settle_time_s", "s");
+  if (const ConfigNode* v = e.find("preflight_check")) s.preflight_check = v->as_bool();
+  if (const ConfigNode* v = e.find("preflight_replans")) {
+    const std::int64_t r = v->as_int();
+    if (r < 0 || r > 100) v->fail("preflight_replans must be in [0, 100]");
+    s.preflight_replans = static_cast<int>(r);
+  }
+}
+
+/// Parameters that must keep their exact value for a backend to stay exact (e.g. fcl without
+/// self-collision or without the robot's meshes is not the reference geometry).
+std::vector<std::pair<std::string, bool>> exactness_flags(const std::string& plugin) {
+  if (plugin == "fcl") return {{"self_collision", true}, {"use_meshes", true}};
+  return {};
+}
+
+/// The validator must be exact: `validation.collision.plugin` one of is_exact_collision_backend
+/// and none of its exactness flags turned off.
+void require_exact_validator(const ConfigNode* collision_node, const Stage& st) {
+  if (!is_exact_collision_backend(st.plugin)) {
+    const std::string msg = "validation.collision.plugin '" + st.plugin +
+                            "' is not an exact collision backend; the validator must be exact "
+                            "(fcl); an approximate checker may run in addition under "
+                            "validation.additional";
+    if (collision_node != nullptr && collision_node->has("plugin"))
+      collision_node->at("plugin").fail(msg);
+    throw ConfigError(msg, {}, "validation.collision.plugin");
+  }
+  require_exact_params(st.plugin, st.params);
+}
+
+std::vector<Stage> read_additional(const ConfigNode& list) {
+  std::vector<Stage> out;
+  if (list.is_null()) return out;
+  if (!list.is_sequence()) list.fail("validation.additional must be a list of {plugin, params}");
+  for (const ConfigNode& e : list.elements()) {
+    if (!e.is_map()) e.fail("each validation.additional entry must be a map {plugin, params}");
+    e.require_keys_in({"plugin", "params"}, "'" + e.path() + "'");
+    Stage st;
+    st.node = &e;
+    st.plugin = e.at("plugin").scalar();
+    st.params = e.has("params") ? e.at("params") : ConfigNode::make_map(e.mark(), e.path());
+    out.push_back(std::move(st));
+  }
+  return out;
+}
+
+void read_validation(const ConfigNode& config, Setup& s) {
+  s.validation_collision.plugin = "fcl";
+  s.validation_collision.params =
+      ConfigNode::make_map(config.mark(), "validation.collision.params");
+  const ConfigNode* v = config.find("validation");
+  const ConfigNode* c = v != nullptr ? v->find("collision") : nullptr;
+  if (v != nullptr) {
+    v->require_keys_in({"collision", "additional", "resolution_rad", "clearance_stride"},
+                       "'validation'");
+    if (c != nullptr) {
+      c->require_keys_in({"plugin", "params"}, "'validation.collision'");
+      if (const ConfigNode* p = c->find("plugin")) s.validation_collision.plugin = p->scalar();
+      if (const ConfigNode* p = c->find("params")) s.validation_collision.params = *p;
+    }
+    if (const ConfigNode* a = v->find("additional")) s.validation_additional = read_additional(*a);
+    if (const ConfigNode* x = v->find("resolution_rad"))
+      s.validation_resolution_rad =
+          real_in(*x, kMinResolutionRad, kMaxResolutionRad, "resolution_rad", "rad");
+    if (const ConfigNode* x = v->find("clearance_stride")) {
+      const std::int64_t n = x->as_int();
+      if (n < 1 || n > 1000000) x->fail("clearance_stride must be in [1, 1000000]");
+      s.clearance_stride = static_cast<int>(n);
+    }
+  }
+  require_exact_validator(c, s.validation_collision);
+  // The independent check must not share the planner's shortcuts: the default validator is `fcl`
+  // with FCL's own primitive narrow phase (libccd), not the GJK/EPA the planning `fcl` uses.
+  if (s.validation_collision.plugin == "fcl" &&
+      !s.validation_collision.params.has("narrow_phase")) {
+    const std::string path = s.validation_collision.params.path();
+    s.validation_collision.params.set(
+        "narrow_phase", ConfigNode::make_scalar("fcl", config.mark(), path + ".narrow_phase"));
+  }
+}
+
+void read_online(const ConfigNode& o, Setup& s) {
+  o.require_keys_in({"lookahead_s", "check_period_s", "check_resolution_rad", "replan_budget_s",
+                     "retry_period_s", "safety_margin_m", "stop_policy", "timing_margin",
+                     "escape_budget_s", "moving_replan", "moving_replan_budget_s"},
+                    "'online'");
+  auto positive = [&](const char* key, double& out, double max) {
+    if (const ConfigNode* v = o.find(key)) {
+      out = v->as_double();
+      if (!(out > 0) || out > max)
+        v->fail(std::string(key) + " must be in (0, " + std::to_string(max) + "]");
+    }
+  };
+  positive("lookahead_s", s.online.lookahead_s, 10.0);
+  positive("replan_budget_s", s.online.replan_budget_s, 60.0);
+  positive("escape_budget_s", s.online.escape_budget_s, 10.0);
+  positive("moving_replan_budget_s", s.online.moving_replan_budget_s, 60.0);
+  if (const ConfigNode* v = o.find("check_period_s"))
+    s.online.check_period_s = real_in(*v, 1e-4, 1.0, "check_period_s", "s");
+  if (const ConfigNode* v = o.find("check_resolution_rad"))
+    s.online.check_resolution_rad =
+        real_in(*v, kMinResolutionRad, kMaxResolutionRad, "check_resolution_rad", "rad");
+  if (const ConfigNode* v = o.find("retry_period_s"))
+    s.online.retry_period_s = real_in(*v, 1e-4, 10.0, "retry_period_s", "s");
+  if (const ConfigNode* v = o.find("timing_margin")) {
+    s.online.timing_margin = v->as_double();
+    if (!(s.online.timing_margin >= 0) || s.online.timing_margin > 1)
+      v->fail("timing_margin must be in [0, 1] (seconds of timing error per second ahead)");
+  }
+  if (const ConfigNode* v = o.find("safety_margin_m")) {
+    s.online.safety_margin_m = v->as_double();
+    if (!(s.online.safety_margin_m >= 0) || s.online.safety_margin_m > 0.5)
+      v->fail("safety_margin_m must be in [0, 0.5]");
+  }
+  if (const ConfigNode* v = o.find("moving_replan")) {
+    const std::string b = v->scalar();
+    if (b != "true" && b != "false")
+      v->fail(
+          "moving_replan must be true or false (replan from the moving state, or only at "
+          "rest)");
+    s.online.moving_replan = b == "true";
+  }
+  if (const ConfigNode* v = o.find("stop_policy")) {
+    s.online.stop_policy = v->scalar();
+    if (s.online.stop_policy != "brake")
+      v->fail("stop_policy '" + s.online.stop_policy +
+              "' is not known (brake: decelerate to rest at the jerk/acceleration limits, then "
+              "replan)");
+  }
+}
+
+/// The robot's collision bodies (every link's collision geometries).
+int collision_bodies(const RobotModel& robot) { return robot.num_collision_bodies(); }
+
+/// ConfigError at `section.key` (its position when the config has it, else the config's).
+[[noreturn]] void fail_at(const ConfigNode& config, const char* section, const char* key,
+                          const std::string& message) {
+  const ConfigNode* sec = config.find(section);
+  const ConfigNode* v = sec != nullptr && sec->is_map() ? sec->find(key) : nullptr;
+  throw ConfigError(message, v != nullptr ? v->mark() : config.mark(),
+                    std::string(section) + "." + key);
+}
+
+/// Refuses a config whose worst-case work (docs/config_reference.md, "Work ceilings") is above
+/// kMaxControlWork or kMaxValidationWork, naming the parameter to change.
+void check_work(const ConfigNode& config, const Setup& s) {
+  const double bodies = std::max(1, collision_bodies(*s.robot));
+  const double duration_s = s.max_duration_s + s.settle_time_s;
+  const double steps = std::ceil(duration_s / s.control_period_s);
+  const double control = steps * bodies;
+  if (control > kMaxControlWork)
+    fail_at(config, "execution", "control_period_s",
+            "the run may take " + num_text(steps) + " control steps ((max_duration_s + " +
+                "settle_time_s) / control_period_s) x " + num_text(bodies) +
+                " robot collision bodies = " + num_text(control) + ", above the ceiling of " +
+                num_text(kMaxControlWork) +
+                ": raise execution.control_period_s or lower execution.max_duration_s");
+  const double vmax = s.robot->limits().velocity().maxCoeff();
+  const double plans = 1.0 + (s.preflight_check ? 1.0 + s.preflight_replans : 0.0);
+  const double configurations = 2 * steps + duration_s * vmax / s.validation_resolution_rad;
+  const double validation = configurations * bodies * plans;
+  if (validation > kMaxValidationWork)
+    fail_at(config, "validation", "resolution_rad",
+            "validating the run may take up to " + num_text(configurations) +
+                " configurations (velocity limit " + num_text(vmax) + " rad/s over " +
+                num_text(duration_s) + " s at " + num_text(s.validation_resolution_rad) +
+                " rad) x " + num_text(bodies) + " bodies x " + num_text(plans) + " checks = " +
+                num_text(validation) + ", above the ceiling of " + num_text(kMaxValidationWork) +
+                ": raise validation.resolution_rad or lower execution.max_duration_s");
+}
+
+/// Spacing of the obstacle poses the online loop checks: close enough that the safety margin
+/// covers the motion between them.
+double obstacle_sample_dt(const online::Settings& settings, double vmax_m_s) {
+  return std::min(0.05, settings.safety_margin_m > 0 && vmax_m_s > 0
+                            ? 2 * settings.safety_margin_m / vmax_m_s
+                            : (vmax_m_s > 0 ? 0.01 : 10.0));
+}
+
+/// The online loop keeps one checker per obstacle sample of a look-ahead window: bounded.
+void check_online_samples(const ConfigNode& config, const Setup& s, const Scene& scene) {
+  double vmax = 0;
+  for (const auto& o : scene.obstacles()) vmax = std::max(vmax, o.max_speed_m_s());
+  // The longest window: a replan's budget plus the look-ahead (core/src/online.cpp).
+  const double window_s =
+      std::max(s.online.replan_budget_s, s.online.moving_budget_s()) + s.online.lookahead_s;
+  const double samples = std::ceil(window_s / obstacle_sample_dt(s.online, vmax));
+  if (samples > kMaxObstacleSamples)
+    fail_at(config, "online", "safety_margin_m",
+            "obstacles moving at " + num_text(vmax) + " m/s with safety_margin_m " +
+                num_text(s.online.safety_margin_m) + " need " + num_text(samples) +
+                " obstacle samples per window (replan_budget_s + lookahead_s), above the "
+                "ceiling of " +
+                num_text(kMaxObstacleSamples) +
+                ": raise online.safety_margin_m or lower online.lookahead_s");
+}
+
+/// A scene from a scene plugin gets the bounds of a scene file (ConfigError at scene.params).
+void check_plugin_scene(const ConfigNode& config, const Scene& scene) {
+  for (const Obstacle& o : scene.obstacles()) {
+    const std::string e = obstacle_bounds_error(o);
+    if (!e.empty()) fail_at(config, "scene", "params", "the scene plugin's " + e);
+  }
+}
+
+Setup read_setup(const ConfigNode& config, const RunOptions* options) {
+  if (!config.is_map()) config.fail("a pipeline config must be a map");
+  config.require_keys_in(kTopKeys, "the pipeline config");
+  Setup s;
+  if (const ConfigNode* v = config.find("schema"))
+    if (v->as_int() != 1)
+      v->fail("unsupported config schema " + v->scalar() + " (this recede reads schema 1)");
+  s.seed = read_seed(config);
+  if (options != nullptr && options->seed) {
+    if (*options->seed > kMaxSeed)
+      throw Error("--seed must be in [0, 2^53 = 9007199254740992] (got " +
+                  std::to_string(*options->seed) + ")");
+    s.seed = *options->seed;
+  }
+
+  std::vector<fs::path> plugin_paths;
+  if (const ConfigNode* pp = config.find("plugin_paths"))
+    for (const auto& e : pp->elements()) plugin_paths.push_back(e.as_path());
+  Registry::instance().scan(plugin_paths);
+  s.robot = read_robot(config);
 
   // Scene: inline obstacles, or a scene plugin.
   if (const ConfigNode* sc = config.find("scene"); sc != nullptr && !sc->is_null()) {
@@ -195,114 +467,14 @@ Setup read_setup(const ConfigNode& config, const RunOptions* options) {
   s.collision = read_stage(config, "collision", "fcl");
   s.planner = read_stage(config, "planner", "direct", {"time_limit_s"});
   if (s.planner.node != nullptr)
-    if (const ConfigNode* tl = s.planner.node->find("time_limit_s")) {
-      s.planning_time_s = tl->as_double();
-      if (!(s.planning_time_s > 0)) tl->fail("time_limit_s must be > 0");
-    }
+    if (const ConfigNode* tl = s.planner.node->find("time_limit_s"))
+      s.planning_time_s = positive_up_to(*tl, kMaxDurationS, "time_limit_s", "s");
   s.controller = read_stage(config, "controller", "");
   s.simulator = read_stage(config, "simulator", "kinematic");
-
-  if (const ConfigNode* e = config.find("execution")) {
-    e->require_keys_in(
-        {"control_period_s", "max_duration_s", "goal_tolerance_rad",
-         "goal_velocity_tolerance_rad_s", "settle_time_s", "preflight_check", "preflight_replans"},
-        "'execution'");
-    auto positive = [&](const char* key, double& out) {
-      if (const ConfigNode* v = e->find(key)) {
-        out = v->as_double();
-        if (!(out > 0)) v->fail(std::string(key) + " must be > 0");
-      }
-    };
-    positive("control_period_s", s.control_period_s);
-    positive("max_duration_s", s.max_duration_s);
-    positive("goal_tolerance_rad", s.goal_tolerance_rad);
-    positive("goal_velocity_tolerance_rad_s", s.goal_velocity_tolerance);
-    if (const ConfigNode* v = e->find("settle_time_s")) {
-      s.settle_time_s = v->as_double();
-      if (!(s.settle_time_s >= 0)) v->fail("settle_time_s must be >= 0");
-    }
-    if (const ConfigNode* v = e->find("preflight_check")) s.preflight_check = v->as_bool();
-    if (const ConfigNode* v = e->find("preflight_replans")) {
-      const std::int64_t r = v->as_int();
-      if (r < 0 || r > 100) v->fail("preflight_replans must be in [0, 100]");
-      s.preflight_replans = static_cast<int>(r);
-    }
-  }
-  s.validation_collision.plugin = "fcl";
-  s.validation_collision.params =
-      ConfigNode::make_map(config.mark(), "validation.collision.params");
-  if (const ConfigNode* v = config.find("validation")) {
-    v->require_keys_in({"collision", "resolution_rad", "clearance_stride"}, "'validation'");
-    if (const ConfigNode* c = v->find("collision")) {
-      c->require_keys_in({"plugin", "params"}, "'validation.collision'");
-      if (const ConfigNode* p = c->find("plugin")) s.validation_collision.plugin = p->scalar();
-      if (const ConfigNode* p = c->find("params")) s.validation_collision.params = *p;
-    }
-  }
-  // The independent check must not share the planner's shortcuts: the default validator is `fcl`
-  // with FCL's own primitive narrow phase (libccd), not the GJK/EPA the planning `fcl` uses.
-  if (s.validation_collision.plugin == "fcl" &&
-      !s.validation_collision.params.has("narrow_phase")) {
-    const std::string path = s.validation_collision.params.path();
-    s.validation_collision.params.set(
-        "narrow_phase", ConfigNode::make_scalar("fcl", config.mark(), path + ".narrow_phase"));
-  }
-  if (const ConfigNode* o = config.find("online")) {
-    o->require_keys_in({"lookahead_s", "check_period_s", "check_resolution_rad", "replan_budget_s",
-                        "retry_period_s", "safety_margin_m", "stop_policy", "timing_margin",
-                        "escape_budget_s", "moving_replan", "moving_replan_budget_s"},
-                       "'online'");
-    auto positive = [&](const char* key, double& out, double max) {
-      if (const ConfigNode* v = o->find(key)) {
-        out = v->as_double();
-        if (!(out > 0) || out > max)
-          v->fail(std::string(key) + " must be in (0, " + std::to_string(max) + "]");
-      }
-    };
-    positive("lookahead_s", s.online.lookahead_s, 10.0);
-    positive("check_period_s", s.online.check_period_s, 1.0);
-    positive("check_resolution_rad", s.online.check_resolution_rad, 0.1);
-    positive("replan_budget_s", s.online.replan_budget_s, 60.0);
-    positive("retry_period_s", s.online.retry_period_s, 10.0);
-    positive("escape_budget_s", s.online.escape_budget_s, 10.0);
-    positive("moving_replan_budget_s", s.online.moving_replan_budget_s, 60.0);
-    if (const ConfigNode* v = o->find("timing_margin")) {
-      s.online.timing_margin = v->as_double();
-      if (!(s.online.timing_margin >= 0) || s.online.timing_margin > 1)
-        v->fail("timing_margin must be in [0, 1] (seconds of timing error per second ahead)");
-    }
-    if (const ConfigNode* v = o->find("safety_margin_m")) {
-      s.online.safety_margin_m = v->as_double();
-      if (!(s.online.safety_margin_m >= 0) || s.online.safety_margin_m > 0.5)
-        v->fail("safety_margin_m must be in [0, 0.5]");
-    }
-    if (const ConfigNode* v = o->find("moving_replan")) {
-      const std::string b = v->scalar();
-      if (b != "true" && b != "false")
-        v->fail(
-            "moving_replan must be true or false (replan from the moving state, or only at "
-            "rest)");
-      s.online.moving_replan = b == "true";
-    }
-    if (const ConfigNode* v = o->find("stop_policy")) {
-      s.online.stop_policy = v->scalar();
-      if (s.online.stop_policy != "brake")
-        v->fail("stop_policy '" + s.online.stop_policy +
-                "' is not known (brake: decelerate to rest at the jerk/acceleration limits, then "
-                "replan)");
-    }
-  }
-  if (const ConfigNode* v = config.find("validation")) {
-    if (const ConfigNode* x = v->find("resolution_rad")) {
-      s.validation_resolution_rad = x->as_double();
-      if (!(s.validation_resolution_rad > 0) || s.validation_resolution_rad > 0.1)
-        x->fail("resolution_rad must be in (0, 0.1]");
-    }
-    if (const ConfigNode* x = v->find("clearance_stride")) {
-      s.clearance_stride = static_cast<int>(x->as_int());
-      if (s.clearance_stride < 1) x->fail("clearance_stride must be >= 1");
-    }
-  }
+  if (const ConfigNode* e = config.find("execution")) read_execution(*e, s);
+  read_validation(config, s);
+  if (const ConfigNode* o = config.find("online")) read_online(*o, s);
+  check_work(config, s);
   return s;
 }
 
@@ -338,25 +510,239 @@ nlohmann::json json_number(double v) {
   return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
 }
 
+/// A ConfigNode as JSON: maps and lists as such, numbers and booleans typed, other scalars as
+/// strings.
+nlohmann::json node_json(const ConfigNode& n) {
+  if (n.is_null()) return nullptr;
+  if (n.is_map()) {
+    nlohmann::json j = nlohmann::json::object();
+    for (const auto& [k, v] : n.items()) j[k] = node_json(v);
+    return j;
+  }
+  if (n.is_sequence()) {
+    nlohmann::json j = nlohmann::json::array();
+    for (const auto& e : n.elements()) j.push_back(node_json(e));
+    return j;
+  }
+  const std::string& t = n.scalar();
+  if (t == "true" || t == "false") return t == "true";
+  char* end = nullptr;
+  const double v = std::strtod(t.c_str(), &end);
+  if (!t.empty() && end == t.c_str() + t.size() && std::isfinite(v)) return v;
+  return t;
+}
+
+/// The validator's collision stage with every parameter into the resolved config (e.g. fcl's
+/// narrow_phase: fcl); returns metrics.json's `validated_by`.
+nlohmann::json record_validator(ConfigNode& resolved, const Setup& s) {
+  const Stage& st = s.validation_collision;
+  const Params p = validate_params(Registry::instance().schema(Kind::kCollision, st.plugin),
+                                   st.params, st.plugin);
+  ConfigNode val = ConfigNode::make_map({}, "");
+  if (const ConfigNode* old = resolved.find("validation")) val = *old;
+  ConfigNode c = ConfigNode::make_map({}, "");
+  c.set("plugin", ConfigNode::make_scalar(st.plugin, {}, ""));
+  c.set("params", p.to_node());
+  const nlohmann::json params = node_json(c.at("params"));
+  val.set("collision", std::move(c));
+  resolved.set("validation", std::move(val));
+  return {{"plugin", st.plugin},
+          {"params", params},
+          {"exact", is_exact_collision_backend(st.plugin)},
+          {"resolution_rad", s.validation_resolution_rad}};
+}
+
+/// metrics.json before anything ran: what will validate the run, success false.
+nlohmann::json initial_metrics(const Setup& s, nlohmann::json validated_by) {
+  nlohmann::json m;
+  m["success"] = false;
+  m["seed"] = s.seed;
+  m["plugins"] = {{"planner", s.planner.plugin},
+                  {"controller", s.controller.plugin},
+                  {"collision", s.collision.plugin},
+                  {"simulator", s.simulator.plugin},
+                  {"validation_collision", s.validation_collision.plugin}};
+  m["validated_by"] = std::move(validated_by);
+  m["robot_collision_bodies"] = collision_bodies(*s.robot);
+  m["planning_time_s"] = 0.0;
+  m["controller_time_s"] = 0.0;
+  m["execution_time_s"] = 0.0;
+  m["final_error_rad"] = nullptr;
+  m["max_limit_violation"] = 0.0;
+  m["min_clearance_m"] = nullptr;
+  m["collision_free"] = false;
+  return m;
+}
+
+/// Every collision stage that sees moving obstacles needs the `moving_obstacles` capability.
+void require_moving_obstacles(const Setup& s) {
+  std::vector<const Stage*> stages = {&s.collision, &s.validation_collision};
+  for (const Stage& st : s.validation_additional) stages.push_back(&st);
+  for (const Stage* st : stages)
+    if (!Registry::instance().find(Kind::kCollision, st->plugin).has_capability("moving_obstacles"))
+      throw PluginError("the scene has moving obstacles but collision plugin '" + st->plugin +
+                            "' does not declare the 'moving_obstacles' capability",
+                        st->plugin);
+}
+
+/// From t_s on (a streamed scene), the validator checker over `scene`.
+struct StreamValidator {
+  double t_s;
+  PluginPtr<CollisionChecker> checker;
+  const Scene* scene;
+};
+
+/// A streamed scene: each part of the trajectory against the scene of its time.
+ValidationReport validate_streamed(const Trajectory& trajectory, const JointLimits& limits,
+                                   std::vector<StreamValidator>& validators,
+                                   const ValidationOptions& vo, bool dynamic) {
+  ValidationReport report;
+  report.min_clearance_m = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < validators.size(); ++i) {
+    const double t0 = validators[i].t_s;
+    const double t1 =
+        i + 1 < validators.size() ? validators[i + 1].t_s : std::numeric_limits<double>::infinity();
+    Trajectory part;
+    for (const auto& smp : trajectory)
+      if (smp.t_s >= t0 && smp.t_s < t1) part.push_back(smp);
+    if (part.empty()) continue;
+    ValidationOptions vp = vo;
+    vp.scene = dynamic ? validators[i].scene : nullptr;
+    const ValidationReport r = validate_trajectory(part, limits, *validators[i].checker, vp);
+    if (report.first_violation.empty()) report.first_violation = r.first_violation;
+    report.collision_free = report.collision_free && r.collision_free;
+    report.within_limits = report.within_limits && r.within_limits;
+    if (r.min_clearance_m < report.min_clearance_m) {
+      report.min_clearance_m = r.min_clearance_m;
+      report.min_clearance_t_s = r.min_clearance_t_s;
+      report.min_clearance_between = r.min_clearance_between;
+    }
+    report.max_limit_violation = std::max(report.max_limit_violation, r.max_limit_violation);
+    report.configurations_checked += r.configurations_checked;
+  }
+  return report;
+}
+
+/// The approximate checkers of validation.additional on the executed trajectory: verdicts for
+/// metrics.json only (the run's success is the exact validator's).
+nlohmann::json additional_verdicts(const Setup& s, Context& context, const Trajectory& trajectory,
+                                   const ValidationOptions& vo) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const Stage& st : s.validation_additional) {
+    auto checker = Registry::instance().create<CollisionChecker>(Kind::kCollision, st.plugin,
+                                                                 st.params, context);
+    const ValidationReport r = validate_trajectory(trajectory, s.robot->limits(), *checker, vo);
+    out.push_back({{"plugin", st.plugin},
+                   {"params", node_json(st.params)},
+                   {"collision_free", r.collision_free},
+                   {"within_limits", r.within_limits},
+                   {"first_violation", r.first_violation},
+                   {"configurations_checked", r.configurations_checked}});
+  }
+  return out;
+}
+
+/// events.csv of the online loop.
+std::string online_events_csv(const std::vector<online::Event>& events) {
+  std::ostringstream csv;
+  csv << "t_s,kind,ok,duration_s,detail,reason,from_state,warm_start,handover_t_s,"
+         "speed_at_handover_rad_s,handover_jump\n";
+  auto opt = [](double v) {
+    std::ostringstream o;
+    if (std::isfinite(v)) o << v;
+    return o.str();
+  };
+  for (const auto& e : events)
+    csv << e.t_s << "," << e.kind << "," << (e.ok ? 1 : 0) << "," << e.duration_s << ",\""
+        << e.detail << "\",\"" << e.reason << "\"," << e.from_state << "," << e.warm_start << ","
+        << opt(e.handover_t_s) << "," << opt(e.handover_speed_rad_s) << "," << opt(e.handover_jump)
+        << "\n";
+  return csv.str();
+}
+
+/// The verdict into metrics.json and the outcome.
+RunOutcome verdict(nlohmann::json& m, bool success, const std::string& message) {
+  m["success"] = success;
+  m["message"] = message;
+  m["error"] = success ? nlohmann::json(nullptr) : nlohmann::json(message);
+  const ExitCode code = success ? ExitCode::kSuccess : ExitCode::kTaskFailed;
+  m["exit_code"] = static_cast<int>(code);
+  RunOutcome out;
+  out.success = success;
+  out.exit_code = code;
+  out.message = message;
+  out.metrics_json = m.dump(2);
+  return out;
+}
+
+/// A run's files, each atomically, metrics.json last (until then it says "run in progress").
+void write_run_outputs(const fs::path& dir, const RunOutcome& out, const ConfigNode& resolved,
+                       const Trajectory& trajectory, const RobotModel& robot,
+                       const std::string& events_csv) {
+  write_file_atomic(dir / "config.resolved.yaml", resolved.to_yaml());
+  write_trajectory_csv(dir / "trajectory.csv", trajectory, robot.joint_names());
+  if (!events_csv.empty()) write_file_atomic(dir / "events.csv", events_csv);
+  write_file_atomic(dir / "metrics.json", out.metrics_json + "\n");
+}
+
+/// A temporary name beside `file` (hidden, unique to this process and moment).
+fs::path temporary_name(const fs::path& file) {
+  const auto ticks = std::chrono::steady_clock::now().time_since_epoch().count();
+  return file.parent_path() / ("." + file.filename().string() + "." + std::to_string(::getpid()) +
+                               "." + std::to_string(ticks) + ".tmp");
+}
+
+[[noreturn]] void write_failed(const fs::path& file, const std::string& why) {
+  throw Error("cannot write '" + file.string() + "': " + why, ExitCode::kUsage);
+}
+
+std::string errno_text() { return errno != 0 ? std::strerror(errno) : "I/O error"; }
+
+/// metrics.json after an error, when it can be written (a failure to write it must not hide the
+/// error that is being reported).
+void record_failure(const fs::path& out_dir, const std::string& message, ExitCode code) noexcept {
+  if (out_dir.empty()) return;
+  try {
+    write_failure_metrics(out_dir, message, static_cast<int>(code));
+  } catch (...) {  // NOLINT(bugprone-empty-catch): the original error is rethrown by the caller
+  }
+}
+
 }  // namespace
+
+bool is_exact_collision_backend(std::string_view plugin) { return plugin == "fcl"; }
+
+void require_exact_params(const std::string& plugin, const ConfigNode& params) {
+  for (const auto& [key, value] : exactness_flags(plugin))
+    if (const ConfigNode* p = params.is_map() ? params.find(key) : nullptr)
+      if (p->as_bool() != value)
+        p->fail("the validator must check the reference geometry exactly: " + key + " must be " +
+                (value ? "true" : "false") + " here");
+}
 
 void validate_pipeline_config(const ConfigNode& config) {
   Setup s = read_setup(config, nullptr);
+  Scene scene = s.scene;
   if (s.scene_from_plugin) {  // scene data is input too: load it (nothing runs)
     StderrLogger logger(true);
     RunContext context(*s.robot, s.scene, s.seed, logger);
     auto source = Registry::instance().create<SceneSource>(Kind::kScene, s.scene_stage.plugin,
                                                            s.scene_stage.params, context);
-    (void)source->load();
+    scene = source->load();
+    check_plugin_scene(config, scene);
   }
+  if (scene.dynamic()) check_online_samples(config, s, scene);
   check_stage(s.collision, Kind::kCollision);
   check_stage(s.planner, Kind::kPlanner);
   check_stage(s.controller, Kind::kController);
   check_stage(s.simulator, Kind::kSimulator);
   check_stage(s.validation_collision, Kind::kCollision);
+  for (const Stage& st : s.validation_additional) check_stage(st, Kind::kCollision);
 }
 
-RunOutcome run_pipeline(const ConfigNode& config, const RunOptions& options) {
+namespace {
+
+RunOutcome run_pipeline_unguarded(const ConfigNode& config, const RunOptions& options) {
   using Clock = std::chrono::steady_clock;
   Setup s = read_setup(config, &options);
   // Fail fast on every plugin's parameters before constructing anything.
@@ -384,8 +770,12 @@ RunOutcome run_pipeline(const ConfigNode& config, const RunOptions& options) {
     source = registry.create<SceneSource>(Kind::kScene, s.scene_stage.plugin, s.scene_stage.params,
                                           context);
     s.scene = source->load();
+    check_plugin_scene(config, s.scene);
     if (registry.find(Kind::kScene, s.scene_stage.plugin).has_capability("scene_updates"))
       stream = static_cast<SceneStream*>(source.get());
+    if (stream != nullptr && !s.validation_additional.empty())
+      fail_at(config, "validation", "additional",
+              "validation.additional is not supported with a streamed scene (scene_updates)");
     record_params("scene", s.scene_stage, Kind::kScene);
   }
   context.set_scene(s.scene);
@@ -393,18 +783,7 @@ RunOutcome run_pipeline(const ConfigNode& config, const RunOptions& options) {
   record_params("planner", s.planner, Kind::kPlanner);
   record_params("controller", s.controller, Kind::kController);
   record_params("simulator", s.simulator, Kind::kSimulator);
-  {  // the validator's collision plugin, with every parameter (e.g. fcl's narrow_phase: fcl)
-    const Params p =
-        validate_params(registry.schema(Kind::kCollision, s.validation_collision.plugin),
-                        s.validation_collision.params, s.validation_collision.plugin);
-    ConfigNode val = ConfigNode::make_map({}, "");
-    if (const ConfigNode* old = resolved.find("validation")) val = *old;
-    ConfigNode c = ConfigNode::make_map({}, "");
-    c.set("plugin", ConfigNode::make_scalar(s.validation_collision.plugin, {}, ""));
-    c.set("params", p.to_node());
-    val.set("collision", std::move(c));
-    resolved.set("validation", std::move(val));
-  }
+  nlohmann::json m = initial_metrics(s, record_validator(resolved, s));
   resolved.set("seed", ConfigNode::make_scalar(std::to_string(s.seed), {}, ""));
   {  // absolute paths, so the resolved config runs from anywhere
     ConfigNode r = config.at("robot");
@@ -436,46 +815,15 @@ RunOutcome run_pipeline(const ConfigNode& config, const RunOptions& options) {
   auto validator_checker = registry.create<CollisionChecker>(
       Kind::kCollision, s.validation_collision.plugin, s.validation_collision.params, context);
 
-  nlohmann::json m;
-  m["success"] = false;
-  m["seed"] = s.seed;
-  m["plugins"] = {{"planner", s.planner.plugin},
-                  {"controller", s.controller.plugin},
-                  {"collision", s.collision.plugin},
-                  {"simulator", s.simulator.plugin},
-                  {"validation_collision", s.validation_collision.plugin}};
-  m["planning_time_s"] = 0.0;
-  m["controller_time_s"] = 0.0;
-  m["execution_time_s"] = 0.0;
-  m["final_error_rad"] = nullptr;
-  m["max_limit_violation"] = 0.0;
-  m["min_clearance_m"] = nullptr;
-  m["collision_free"] = false;
-  RunOutcome out;
   Trajectory trajectory;
-
+  std::string events_csv;  // the online loop's events
   auto finish = [&](bool success, const std::string& message) {
-    m["success"] = success;
-    m["message"] = message;
-    out.success = success;
-    out.exit_code = success ? ExitCode::kSuccess : ExitCode::kTaskFailed;
-    out.message = message;
-    out.metrics_json = m.dump(2);
-    if (!options.out_dir.empty()) {
-      fs::create_directories(options.out_dir);
-      std::ofstream(options.out_dir / "metrics.json") << out.metrics_json << "\n";
-      std::ofstream(options.out_dir / "config.resolved.yaml") << resolved.to_yaml();
-      write_trajectory_csv(options.out_dir / "trajectory.csv", trajectory, robot.joint_names());
-    }
+    const RunOutcome out = verdict(m, success, message);
+    if (!options.out_dir.empty())
+      write_run_outputs(options.out_dir, out, resolved, trajectory, robot, events_csv);
     return out;
   };
-
-  if (s.scene.dynamic())
-    for (const Stage* st : {&s.collision, &s.validation_collision})
-      if (!registry.find(Kind::kCollision, st->plugin).has_capability("moving_obstacles"))
-        throw PluginError("the scene has moving obstacles but collision plugin '" + st->plugin +
-                              "' does not declare the 'moving_obstacles' capability",
-                          st->plugin);
+  if (s.scene.dynamic()) require_moving_obstacles(s);
 
   // Start and goal must be collision-free (checked by the validator's independent checker too).
   auto colliding_pair = [&](CollisionChecker& c, const JointVector& q) {
@@ -496,13 +844,7 @@ RunOutcome run_pipeline(const ConfigNode& config, const RunOptions& options) {
                   "the goal configuration is in collision" + colliding_pair(*checker, s.goal));
 
   // Everything after execution: metrics, the independent validation, the verdict.
-  // A streamed scene (online loop): from t_s on, the validator checker over `scene`.
-  struct StreamValidator {
-    double t_s;
-    PluginPtr<CollisionChecker> checker;
-    const Scene* scene;
-  };
-  std::vector<StreamValidator> stream_validators;
+  std::vector<StreamValidator> stream_validators;  // a streamed scene (online loop)
   auto conclude = [&](ControlStatus status, long k, long max_steps, long settle_steps,
                       const std::vector<double>& step_times, double controller_time,
                       const std::string& running_message) -> RunOutcome {
@@ -542,41 +884,19 @@ RunOutcome run_pipeline(const ConfigNode& config, const RunOptions& options) {
     vo.clearance_stride = s.clearance_stride;
     if (s.scene.dynamic()) vo.scene = &s.scene;  // obstacles where they were at each time
     const auto t_val = Clock::now();
-    ValidationReport report;
-    if (stream_validators.empty()) {
-      report = validate_trajectory(trajectory, robot.limits(), *validator_checker, vo);
-    } else {  // a streamed scene: each part of the trajectory against the scene of its time
-      report.min_clearance_m = std::numeric_limits<double>::infinity();
-      for (std::size_t i = 0; i < stream_validators.size(); ++i) {
-        const double t0 = stream_validators[i].t_s;
-        const double t1 = i + 1 < stream_validators.size()
-                              ? stream_validators[i + 1].t_s
-                              : std::numeric_limits<double>::infinity();
-        Trajectory part;
-        for (const auto& smp : trajectory)
-          if (smp.t_s >= t0 && smp.t_s < t1) part.push_back(smp);
-        if (part.empty()) continue;
-        ValidationOptions vp = vo;
-        vp.scene = s.scene.dynamic() ? stream_validators[i].scene : nullptr;
-        const ValidationReport r =
-            validate_trajectory(part, robot.limits(), *stream_validators[i].checker, vp);
-        if (report.first_violation.empty()) report.first_violation = r.first_violation;
-        report.collision_free = report.collision_free && r.collision_free;
-        report.within_limits = report.within_limits && r.within_limits;
-        if (r.min_clearance_m < report.min_clearance_m) {
-          report.min_clearance_m = r.min_clearance_m;
-          report.min_clearance_t_s = r.min_clearance_t_s;
-          report.min_clearance_between = r.min_clearance_between;
-        }
-        report.max_limit_violation = std::max(report.max_limit_violation, r.max_limit_violation);
-        report.configurations_checked += r.configurations_checked;
-      }
-    }
+    const ValidationReport report =
+        stream_validators.empty()
+            ? validate_trajectory(trajectory, robot.limits(), *validator_checker, vo)
+            : validate_streamed(trajectory, robot.limits(), stream_validators, vo,
+                                s.scene.dynamic());
+    const ConsistencyReport consistency = check_consistency(trajectory, robot.limits());
     m["validation"] = {{"plugin", s.validation_collision.plugin},
                        {"resolution_rad", vo.resolution_rad},
                        {"configurations_checked", report.configurations_checked},
                        {"within_limits", report.within_limits},
+                       {"consistent", consistency.consistent},
                        {"first_violation", report.first_violation},
+                       {"additional", additional_verdicts(s, context, trajectory, vo)},
                        {"time_s", std::chrono::duration<double>(Clock::now() - t_val).count()}};
     m["collision_free"] = report.collision_free;
     m["max_limit_violation"] = report.max_limit_violation;
@@ -601,6 +921,8 @@ RunOutcome run_pipeline(const ConfigNode& config, const RunOptions& options) {
       return finish(false, "the executed trajectory collides: " + report.first_violation);
     if (!report.within_limits)
       return finish(false, "the executed trajectory violates limits: " + report.first_violation);
+    if (!consistency.consistent)
+      return finish(false, "the executed trajectory is inconsistent: " + consistency.first);
     return finish(true, "goal reached");
   };
 
@@ -665,10 +987,7 @@ RunOutcome run_pipeline(const ConfigNode& config, const RunOptions& options) {
                                                            watch_params, moving_context);
     double vmax = 0;
     for (const auto& o : moving) vmax = std::max(vmax, o.max_speed_m_s());
-    // Obstacle samples close enough that the margin covers the motion between them.
-    const double sample_dt = std::min(0.05, s.online.safety_margin_m > 0 && vmax > 0
-                                                ? 2 * s.online.safety_margin_m / vmax
-                                                : (vmax > 0 ? 0.01 : 10.0));
+    const double sample_dt = obstacle_sample_dt(s.online, vmax);
     online::SweptChecker watch(*watch_checker, moving_scene, sample_dt);
     online::TimedChecker timed(*watch_checker, moving_scene, sample_dt, s.online.timing_margin);
     // A second controller instance predicts the arm's motion (rolled out on the triple integrator).
@@ -776,22 +1095,7 @@ RunOutcome run_pipeline(const ConfigNode& config, const RunOptions& options) {
                    {"timing_margin", s.online.timing_margin},
                    {"obstacle_sample_dt_s", sample_dt},
                    {"events", ev}};
-    if (!options.out_dir.empty()) {
-      fs::create_directories(options.out_dir);
-      std::ofstream csv(options.out_dir / "events.csv");
-      csv << "t_s,kind,ok,duration_s,detail,reason,from_state,warm_start,handover_t_s,"
-             "speed_at_handover_rad_s,handover_jump\n";
-      auto opt = [](double v) {
-        std::ostringstream o;
-        if (std::isfinite(v)) o << v;
-        return o.str();
-      };
-      for (const auto& e : lr.events)
-        csv << e.t_s << "," << e.kind << "," << (e.ok ? 1 : 0) << "," << e.duration_s << ",\""
-            << e.detail << "\",\"" << e.reason << "\"," << e.from_state << "," << e.warm_start
-            << "," << opt(e.handover_t_s) << "," << opt(e.handover_speed_rad_s) << ","
-            << opt(e.handover_jump) << "\n";
-    }
+    events_csv = online_events_csv(lr.events);
     const ControlStatus status = lr.status;
     const long settle_steps = status == ControlStatus::kFinished ? settle(lr.steps) : 0;
     return conclude(status, lr.steps, in.max_steps, settle_steps, lr.step_times_s,
@@ -905,6 +1209,109 @@ RunOutcome run_pipeline(const ConfigNode& config, const RunOptions& options) {
   }
   const long settle_steps = status == ControlStatus::kFinished ? settle(k) : 0;
   return conclude(status, k, max_steps, settle_steps, step_times, controller_time, "");
+}
+
+}  // namespace
+
+RunOutcome run_pipeline(const ConfigNode& config, const RunOptions& options) {
+  begin_run_output(options.out_dir);
+  try {
+    return run_pipeline_unguarded(config, options);
+  } catch (const Error& e) {
+    record_failure(options.out_dir, e.what(), e.exit_code());
+    throw;
+  } catch (const std::exception& e) {
+    record_failure(options.out_dir, std::string("internal error: ") + e.what(), ExitCode::kError);
+    throw;
+  }
+}
+
+void write_file_atomic(const fs::path& file, const std::function<void(std::ostream&)>& write) {
+  const fs::path tmp = temporary_name(file);
+  try {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    errno = 0;
+    if (!out) write_failed(file, "cannot create a temporary file beside it: " + errno_text());
+    write(out);
+    out.flush();
+    if (!out) write_failed(file, errno_text());
+    out.close();
+    if (!out) write_failed(file, errno_text());
+    std::error_code ec;
+    fs::rename(tmp, file, ec);
+    if (ec) write_failed(file, "cannot rename the temporary file into place: " + ec.message());
+  } catch (...) {
+    std::error_code ignored;
+    fs::remove(tmp, ignored);
+    throw;
+  }
+}
+
+void write_file_atomic(const fs::path& file, std::string_view content) {
+  write_file_atomic(file, [content](std::ostream& os) {
+    os.write(content.data(), static_cast<std::streamsize>(content.size()));
+  });
+}
+
+PartialFile::PartialFile(fs::path file)
+    : file_(std::move(file)), partial_(file_.string() + ".partial") {
+  errno = 0;
+  out_.open(partial_, std::ios::binary | std::ios::trunc);
+  if (!out_) write_failed(partial_, errno_text());
+}
+
+void PartialFile::check() {
+  if (!out_) write_failed(partial_, errno_text());
+}
+
+void PartialFile::commit() {
+  out_.flush();
+  check();
+  out_.close();
+  check();
+  std::error_code ec;
+  fs::rename(partial_, file_, ec);
+  if (ec)
+    write_failed(file_, "cannot rename " + partial_.string() + " into place: " + ec.message());
+}
+
+void create_output_folder(const fs::path& dir) {
+  std::error_code ec;
+  fs::create_directories(dir, ec);
+  if (ec || !fs::is_directory(dir))
+    throw Error("output folder '" + dir.string() + "' (--out) cannot be created" +
+                    (ec ? ": " + ec.message() : ": a file of that name is in the way"),
+                ExitCode::kUsage);
+}
+
+void begin_run_output(const fs::path& out_dir) {
+  if (out_dir.empty()) return;
+  create_output_folder(out_dir);
+  std::error_code ec;
+  const nlohmann::json m = {{"success", false},
+                            {"message", "run in progress"},
+                            {"error", "run in progress"},
+                            {"exit_code", nullptr}};
+  write_file_atomic(out_dir / "metrics.json", m.dump(2) + "\n");
+  for (const char* stale : {"trajectory.csv", "config.resolved.yaml", "events.csv"})
+    fs::remove(out_dir / stale, ec);  // a previous run's: they would not match this metrics.json
+}
+
+void write_failure_metrics(const fs::path& out_dir, const std::string& message, int exit_code) {
+  const nlohmann::json m = {
+      {"success", false}, {"message", message}, {"error", message}, {"exit_code", exit_code}};
+  write_file_atomic(out_dir / "metrics.json", m.dump(2) + "\n");
+}
+
+ConfigNode load_run_config(const fs::path& file, const std::vector<std::string>& overrides,
+                           const fs::path& out_dir) {
+  begin_run_output(out_dir);
+  try {
+    return load_config(file, overrides);
+  } catch (const Error& e) {
+    record_failure(out_dir, e.what(), e.exit_code());
+    throw;
+  }
 }
 
 }  // namespace recede

@@ -1,16 +1,48 @@
 // Forward kinematics and model queries (no urdfdom here: see urdf_loader.cpp).
 #include <algorithm>
 #include <cmath>
+#include <set>
 
 #include <recede/assert.hpp>
+#include <recede/config.hpp>
 #include <recede/robot_model.hpp>
 
 namespace recede {
 
-int RobotModel::link_index(std::string_view name) const {
+std::vector<ConfiguredLink> read_links_without_collision(const ConfigNode& robot) {
+  std::vector<ConfiguredLink> out;
+  const ConfigNode* list = robot.find("allow_links_without_collision");
+  if (list == nullptr) return out;
+  if (!list->is_sequence())
+    list->fail("expected a list of link names (links with visual but no collision geometry)");
+  std::set<std::string> seen;
+  for (const ConfigNode& e : list->elements()) {
+    if (!e.is_scalar() || e.scalar().empty()) e.fail("expected a link name");
+    if (!seen.insert(e.scalar()).second) e.fail("link '" + e.scalar() + "' is listed twice");
+    out.push_back({e.scalar(), e.mark(), e.path()});
+  }
+  return out;
+}
+
+void RobotModel::index_links() {
+  link_order_.clear();
+  link_order_.reserve(links_.size());
   for (std::size_t i = 0; i < links_.size(); ++i)
-    if (links_[i].name == name) return static_cast<int>(i);
-  return -1;
+    link_order_.emplace_back(links_[i].name, static_cast<int>(i));
+  std::sort(link_order_.begin(), link_order_.end());
+}
+
+int RobotModel::link_index(std::string_view name) const {
+  const auto it = std::lower_bound(
+      link_order_.begin(), link_order_.end(), name,
+      [](const std::pair<std::string, int>& e, std::string_view n) { return e.first < n; });
+  return it != link_order_.end() && it->first == name ? it->second : -1;
+}
+
+int RobotModel::num_collision_bodies() const noexcept {
+  std::size_t n = 0;
+  for (const Link& l : links_) n += l.collision.size();
+  return static_cast<int>(n);
 }
 
 bool RobotModel::collision_allowed(int a, int b) const {

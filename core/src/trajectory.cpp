@@ -2,33 +2,36 @@
 #include <fstream>
 #include <sstream>
 
+#include <recede/config.hpp>
 #include <recede/error.hpp>
+#include <recede/pipeline.hpp>
 #include <recede/trajectory.hpp>
 
 namespace recede {
 
 void write_trajectory_csv(const std::filesystem::path& file, const Trajectory& trajectory,
                           const std::vector<std::string>& joint_names) {
-  std::ofstream out(file);
-  if (!out) throw Error("cannot write " + file.string(), ExitCode::kError);
-  out << "t";
-  for (const char* prefix : {"q_", "qd_", "qdd_", "jerk_"})
-    for (const auto& j : joint_names) out << "," << prefix << j;
-  out << "\n";
-  char buf[40];
-  for (const auto& s : trajectory) {
-    std::snprintf(buf, sizeof buf, "%.6f", s.t_s);
-    out << buf;
-    for (const JointVector* v : {&s.q, &s.qd, &s.qdd, &s.jerk})
-      for (Eigen::Index i = 0; i < v->size(); ++i) {
-        std::snprintf(buf, sizeof buf, ",%.17g", (*v)[i]);
-        out << buf;
-      }
+  write_file_atomic(file, [&](std::ostream& out) {
+    out << "t";
+    for (const char* prefix : {"q_", "qd_", "qdd_", "jerk_"})
+      for (const auto& j : joint_names) out << "," << prefix << j;
     out << "\n";
-  }
+    char buf[40];
+    for (const auto& s : trajectory) {
+      std::snprintf(buf, sizeof buf, "%.6f", s.t_s);
+      out << buf;
+      for (const JointVector* v : {&s.q, &s.qd, &s.qdd, &s.jerk})
+        for (Eigen::Index i = 0; i < v->size(); ++i) {
+          std::snprintf(buf, sizeof buf, ",%.17g", (*v)[i]);
+          out << buf;
+        }
+      out << "\n";
+    }
+  });
 }
 
 Trajectory read_trajectory_csv(const std::filesystem::path& file, int dof) {
+  check_input_file(file);
   std::ifstream in(file);
   if (!in) throw ConfigError("cannot open trajectory file", {file.string(), 0, 0});
   std::string line;

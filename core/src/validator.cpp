@@ -1,8 +1,10 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
 
 #include <recede/collision.hpp>
+#include <recede/error.hpp>
 #include <recede/scene.hpp>
 #include <recede/validator.hpp>
 
@@ -35,10 +37,100 @@ double limit_violation(const TrajectorySample& x, const JointLimits& limits, std
   return worst;
 }
 
+namespace {
+
+/// Interpolation steps from sample k to k+1 (1 for the last sample).
+int substeps(const Trajectory& trajectory, std::size_t k, double resolution_rad) {
+  if (k + 1 >= trajectory.size()) return 1;
+  const double span = (trajectory[k + 1].q - trajectory[k].q).cwiseAbs().maxCoeff();
+  return std::max(1, static_cast<int>(std::ceil(span / resolution_rad)));
+}
+
+std::string text(double v) {
+  std::ostringstream os;
+  os.precision(6);
+  os << v;
+  return os.str();
+}
+
+/// "" when sample b follows a consistently (the tolerances of check_consistency), else what
+/// disagrees first.
+std::string disagreement(const TrajectorySample& a, const TrajectorySample& b,
+                         const JointLimits& limits) {
+  constexpr double kTimeTol = 1e-6;
+  const double dt = b.t_s - a.t_s;
+  auto eps = [](double x) { return 1e-9 * (1.0 + std::abs(x)); };
+  for (Eigen::Index j = 0; j < limits.dof(); ++j) {
+    const double J = limits.jerk()[j];
+    const double vbar = 0.5 * (a.qd[j] + b.qd[j]), abar = 0.5 * (a.qdd[j] + b.qdd[j]);
+    const double ep = std::abs(b.q[j] - a.q[j] - dt * vbar);
+    const double tp = J * dt * dt * dt / 6 + kTimeTol * std::abs(vbar) + eps(a.q[j]);
+    const double ev = std::abs(b.qd[j] - a.qd[j] - dt * abar);
+    const double tv = J * dt * dt / 4 + kTimeTol * std::abs(abar) + eps(a.qd[j]);
+    const double ea = std::abs(b.qdd[j] - a.qdd[j] - dt * a.jerk[j]);
+    const double ta = J * dt + kTimeTol * std::abs(a.jerk[j]) + eps(a.qdd[j]);
+    const std::string joint = " of joint " + std::to_string(j + 1) + " ";
+    if (!(ep <= tp))
+      return "positions and velocities disagree: the position" + joint + "moves " +
+             text(b.q[j] - a.q[j]) + " rad in " + text(dt) + " s, the velocities imply " +
+             text(dt * vbar) + " rad (difference " + text(ep) + ", tolerance " + text(tp) + ")";
+    if (!(ev <= tv))
+      return "velocities and accelerations disagree: the velocity" + joint + "changes " +
+             text(b.qd[j] - a.qd[j]) + " rad/s in " + text(dt) + " s, the accelerations imply " +
+             text(dt * abar) + " rad/s (difference " + text(ev) + ", tolerance " + text(tv) + ")";
+    if (!(ea <= ta))
+      return "accelerations and jerk disagree: the acceleration" + joint + "changes " +
+             text(b.qdd[j] - a.qdd[j]) + " rad/s^2 in " + text(dt) + " s, the jerk implies " +
+             text(dt * a.jerk[j]) + " rad/s^2 (difference " + text(ea) + ", tolerance " + text(ta) +
+             ")";
+  }
+  return {};
+}
+
+}  // namespace
+
+double validation_configurations(const Trajectory& trajectory, double resolution_rad) {
+  double n = 0.0;
+  for (std::size_t k = 0; k < trajectory.size(); ++k) {
+    const double span =
+        k + 1 < trajectory.size()
+            ? (trajectory[k + 1].q - trajectory[k].q).cwiseAbs().maxCoeff() / resolution_rad
+            : 1.0;
+    n += std::max(1.0, std::ceil(span));
+  }
+  return n;
+}
+
+ConsistencyReport check_consistency(const Trajectory& trajectory, const JointLimits& limits) {
+  ConsistencyReport r;
+  auto fail = [&](double t, std::string what) {
+    r.consistent = false;
+    r.first_t_s = t;
+    r.first = "t=" + text(t) + " s: " + std::move(what);
+    return r;
+  };
+  if (trajectory.empty()) return r;
+  if (!(std::abs(trajectory.front().t_s) <= 1e-6))
+    return fail(trajectory.front().t_s, "the first sample is not at t = 0");
+  for (std::size_t k = 0; k + 1 < trajectory.size(); ++k) {
+    const TrajectorySample& a = trajectory[k];
+    const TrajectorySample& b = trajectory[k + 1];
+    if (!(b.t_s > a.t_s)) return fail(b.t_s, "time does not increase strictly");
+    std::string what = disagreement(a, b, limits);
+    if (!what.empty()) return fail(a.t_s, std::move(what));
+  }
+  return r;
+}
+
 ValidationReport validate_trajectory(const Trajectory& trajectory, const JointLimits& limits,
                                      CollisionChecker& checker, const ValidationOptions& options) {
-  if (!(options.resolution_rad > 0))
-    throw std::invalid_argument("validation resolution must be > 0");
+  if (!(options.resolution_rad >= kMinResolutionRad && options.resolution_rad <= kMaxResolutionRad))
+    throw std::invalid_argument("validation resolution must be in [1e-05, 0.1] rad");
+  const double configurations = validation_configurations(trajectory, options.resolution_rad);
+  if (configurations > kMaxValidationConfigurations)
+    throw Error("the trajectory needs " + text(configurations) + " collision checks at " +
+                text(options.resolution_rad) + " rad resolution, above the ceiling of " +
+                text(kMaxValidationConfigurations));
   ValidationReport r;
   r.min_clearance_m = std::numeric_limits<double>::infinity();
   const bool moving = options.scene != nullptr && options.scene->dynamic();
@@ -60,12 +152,7 @@ ValidationReport validate_trajectory(const Trajectory& trajectory, const JointLi
         r.first_violation = "t=" + std::to_string(s.t_s) + " s: " + what;
     }
     // Collision: this sample, and interpolated configurations up to the next one.
-    const int sub =
-        k + 1 < trajectory.size()
-            ? std::max(
-                  1, static_cast<int>(std::ceil((trajectory[k + 1].q - s.q).cwiseAbs().maxCoeff() /
-                                                options.resolution_rad)))
-            : 1;
+    const int sub = substeps(trajectory, k, options.resolution_rad);
     for (int i = 0; i < sub; ++i) {
       const double a = static_cast<double>(i) / sub;
       const JointVector q = i == 0 ? s.q : JointVector(s.q + a * (trajectory[k + 1].q - s.q));

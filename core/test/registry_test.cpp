@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <fstream>
 
 #include <gtest/gtest.h>
@@ -14,7 +15,7 @@
 namespace recede {
 namespace {
 
-const std::string kShared = RECEDE_SHARED_DIR;
+const std::string kData = RECEDE_DATA_DIR;
 
 class TestContext final : public Context {
  public:
@@ -120,6 +121,80 @@ TEST(Registry, RefusesFilesThatAreNotPluginLibraries) {
         << e.what();
   }
   EXPECT_THROW((void)Registry::instance().load_library("/nonexistent/lib.so"), PluginError);
+}
+
+TEST(Registry, ScanSkipsAnUnloadableLibraryWithAWarningAndNamesIt) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(::testing::TempDir()) / "recede_registry_broken";
+  fs::create_directories(dir);
+  std::ofstream(dir / "libnot_elf.so") << "not an ELF file";
+  Registry& r = Registry::instance();
+  ::testing::internal::CaptureStderr();
+  EXPECT_NO_THROW(r.scan({dir}));
+  EXPECT_NO_THROW(r.scan({dir}));
+  const std::string err = ::testing::internal::GetCapturedStderr();
+  EXPECT_NE(err.find("warning: skipped plugin library"), std::string::npos) << err;
+  EXPECT_EQ(err.find("skipped plugin library"), err.rfind("skipped plugin library")) << err;
+  const auto broken = r.broken();
+  const auto it = std::find_if(broken.begin(), broken.end(), [](const BrokenLibrary& b) {
+    return b.library.filename() == "libnot_elf.so";
+  });
+  ASSERT_NE(it, broken.end());
+  EXPECT_NE(it->reason.find("not an ELF file"), std::string::npos) << it->reason;
+  EXPECT_NO_THROW((void)r.find(Kind::kPlanner, "direct"));  // the others are still there
+  try {
+    (void)r.find(Kind::kPlanner, "not_there");
+    FAIL();
+  } catch (const PluginError& e) {
+    EXPECT_NE(std::string(e.what()).find("libnot_elf.so (not a loadable shared library"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_THROW((void)r.load_library(dir / "libnot_elf.so"), PluginError);
+  r.reset();
+  r.scan();
+}
+
+TEST(Registry, SchemaDefectsAreFound) {
+  ParamSchema good;
+  good.real("a", 0.5, "m", 0.0, 1.0, "a real").choice("b", "x", {"x", "y"}, "a choice");
+  good.string("c", "a: b", "a string that reads as YAML").path("d", "", "no path");
+  EXPECT_TRUE(schema_defects(good, "p").empty());
+  ParamSchema bad;
+  bad.real("range", 5.0, "rad", 0.0, 1.0, "out of range");
+  bad.choice("pick", "z", {"x", "y"}, "not a choice");
+  bad.real("inverted", 0.0, "", 1.0, -1.0, "min > max");
+  bad.integer("whole", 1, 0, 10, "fine");
+  const std::vector<std::string> d = schema_defects(bad, "p");
+  ASSERT_EQ(d.size(), 4u);  // inverted: both "min > max" and its default
+  EXPECT_NE(d[0].find("parameter 'range': default '5' is invalid"), std::string::npos) << d[0];
+  EXPECT_NE(d[0].find("out of range"), std::string::npos) << d[0];
+  EXPECT_NE(d[1].find("parameter 'pick': default 'z' is invalid"), std::string::npos) << d[1];
+  EXPECT_NE(d[2].find("parameter 'inverted': min > max"), std::string::npos) << d[2];
+}
+
+TEST(Registry, StagesNestAndPlannersMarkTheirPlanCalls) {
+  Registry& r = Registry::instance();
+  r.scan();
+  std::vector<std::string> seen;
+  r.set_stage_listener([&](std::string_view stage, double budget_s, double elapsed_s) {
+    EXPECT_GE(elapsed_s, 0.0);
+    seen.push_back(std::string(stage) + "|" + std::to_string(static_cast<int>(budget_s)));
+  });
+  {
+    const Registry::Stage outer = r.begin_stage("outer", 5.0);
+    { const Registry::Stage inner = r.begin_stage("inner", 1.0); }
+  }
+  const std::vector<std::string> nested = {"outer|5", "inner|1", "outer|5", "|0"};
+  EXPECT_EQ(seen, nested);
+  seen.clear();
+  TestContext ctx;
+  PluginPtr<Planner> p = r.create<Planner>(Kind::kPlanner, "direct", ConfigNode(), ctx);
+  EXPECT_THROW((void)p->plan(PlanningProblem{}, Termination(2.0)), std::invalid_argument);
+  const std::vector<std::string> marked = {"constructing planner 'direct'|0", "|0",
+                                           "planner 'direct' plan()|2", "|0"};
+  EXPECT_EQ(seen, marked);
+  r.set_stage_listener({});
 }
 
 }  // namespace

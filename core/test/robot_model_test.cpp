@@ -1,17 +1,20 @@
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <random>
 #include <sstream>
+#include <sys/stat.h>
 
 #include <gtest/gtest.h>
 
+#include <recede/config.hpp>
 #include <recede/error.hpp>
 #include <recede/robot_model.hpp>
 
 namespace recede {
 namespace {
 
-const std::string kShared = RECEDE_SHARED_DIR;
+const std::string kData = RECEDE_DATA_DIR;
 const std::string kSource = RECEDE_SOURCE_DIR;
 
 std::string read(const std::string& path) {
@@ -22,8 +25,8 @@ std::string read(const std::string& path) {
 }
 
 RobotModel reference_panda() {
-  return RobotModel::from_urdf_string(read(kShared + "/panda_reference/panda.urdf"),
-                                      kShared + "/panda_reference/panda.urdf");
+  return RobotModel::from_urdf_string(read(kData + "/panda_reference/panda.urdf"),
+                                      kData + "/panda_reference/panda.urdf");
 }
 
 RobotModel project_panda() {
@@ -150,7 +153,7 @@ TEST(RobotModel, BadInputsAreErrorsWithPositions) {
   std::ofstream(dir + "/lim.yaml")
       << "joints:\n  panda_joint1: {lower: -1, upper: 1, velocity: 1, acceleration: 1, jerk: 1}\n";
   RobotLoadOptions o;
-  o.urdf = kShared + "/panda_reference/panda.urdf";
+  o.urdf = kData + "/panda_reference/panda.urdf";
   o.limits = dir + "/lim.yaml";
   try {
     (void)RobotModel::load(o);
@@ -160,6 +163,303 @@ TEST(RobotModel, BadInputsAreErrorsWithPositions) {
         << e.what();
     EXPECT_NE(std::string(e.what()).find("lim.yaml:2"), std::string::npos) << e.what();
   }
+}
+
+// ------------------------------------------------------------------------- model integrity
+
+/// A two-link robot: `link_a` is the body of link "a" (the root), then one revolute joint to "b".
+std::string two_links(const std::string& link_a, const std::string& link_b = "") {
+  return "<robot name='r'>\n<link name='a'>\n" + link_a + "</link>\n<link name='b'>\n" + link_b +
+         "</link>\n<joint name='j' type='revolute'><parent link='a'/><child link='b'/>"
+         "<limit lower='-1' upper='1' velocity='1' effort='1'/></joint>\n</robot>\n";
+}
+
+const std::string kBox = "<collision><geometry><box size='0.1 0.1 0.1'/></geometry></collision>\n";
+
+/// The ConfigError message of `f`, or "" when it does not throw one.
+template <typename F>
+std::string config_error(F&& f) {
+  try {
+    f();
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+/// Config entries for allow_links_without_collision, each at cfg.yaml:3:5.
+std::vector<ConfiguredLink> listed(std::initializer_list<const char*> names) {
+  std::vector<ConfiguredLink> out;
+  for (const char* n : names) {
+    ConfiguredLink l;
+    l.name = n;
+    l.mark = SourceMark{"cfg.yaml", 3, 5};
+    l.key_path = "robot.x[0]";
+    out.push_back(std::move(l));
+  }
+  return out;
+}
+
+std::string write_temp(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + "/" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+TEST(RobotModelIntegrity, MalformedCollisionElementsAreErrorsWithTheirLine) {
+  struct Case {
+    std::string collision, expect;
+  };
+  const std::vector<Case> cases = {
+      {"<geometry><cylinder radius='abc' length='0.2'/></geometry>", "radius=\"abc\""},
+      {"<geometry><cylinder radius='nan' length='0.2'/></geometry>", "radius=\"nan\""},
+      {"<geometry><sphere radius='-0.1'/></geometry>", "positive finite number"},
+      {"<geometry><box size='0.1 0 0.1'/></geometry>", "size=\"0.1 0 0.1\""},
+      {"<geometry><box size='1 1'/></geometry>", "3 positive finite numbers"},
+      {"<geometry><sphere radius='1e999'/></geometry>", "radius=\"1e999\""},
+      {"<geometry><sphere radius='0.1abc'/></geometry>", "radius=\"0.1abc\""},
+      {"<geometry><capsule radius='1' length='1'/></geometry>", "unknown shape <capsule>"},
+      {"<geometry></geometry>", "no shape element"},
+      {"", "no <geometry>"},
+      {"<geometry><mesh/></geometry>", "non-empty 'filename'"},
+      {"<geometry><mesh filename='m.stl' scale='1 1'/></geometry>", "scale=\"1 1\""},
+      {"<geometry><box size='1 1 1'/><sphere radius='1'/></geometry>", "more than one shape"},
+      {"<origin xyz='nan 0 0'/><geometry><box size='1 1 1'/></geometry>", "xyz=\"nan 0 0\""},
+  };
+  for (const Case& c : cases) {
+    // The collision element is on line 4 of the URDF (a's <visual> is on line 3).
+    const std::string urdf = two_links(
+        "<visual><geometry><box size='1 1 1'/></geometry></visual>\n<collision name='bad'>" +
+        c.collision + "</collision>\n");
+    const std::string msg =
+        config_error([&] { (void)RobotModel::from_urdf_string(urdf, "bad.urdf"); });
+    EXPECT_NE(msg.find("bad.urdf:4: link 'a' collision 'bad'"), std::string::npos)
+        << c.collision << " -> " << msg;
+    EXPECT_NE(msg.find(c.expect), std::string::npos) << c.collision << " -> " << msg;
+  }
+}
+
+TEST(RobotModelIntegrity, UrdfdomDiagnosticsBecomeErrorsAtTheLink) {
+  // urdfdom drops a link's geometry when its <visual> does not parse; recede refuses it.
+  const std::string urdf =
+      two_links(kBox, "<visual><geometry><box size='1 x 1'/></geometry></visual>\n" + kBox);
+  const std::string msg =
+      config_error([&] { (void)RobotModel::from_urdf_string(urdf, "vis.urdf"); });
+  EXPECT_NE(msg.find("vis.urdf:5: URDF rejected by urdfdom"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("Could not parse visual element for Link [b]"), std::string::npos) << msg;
+}
+
+TEST(RobotModelIntegrity, VisualWithoutCollisionIsAnErrorUnlessListed) {
+  const std::string text =
+      two_links(kBox, "<visual><geometry><box size='1 1 1'/></geometry></visual>\n");
+  const std::string msg =
+      config_error([&] { (void)RobotModel::from_urdf_string(text, "vis_only.urdf"); });
+  EXPECT_NE(msg.find("vis_only.urdf:6: link 'b' has <visual> but no <collision>"),
+            std::string::npos)
+      << msg;
+  RobotLoadOptions o;
+  o.urdf = write_temp("vis_only.urdf", text);
+  EXPECT_NE(config_error([&] { (void)RobotModel::load_geometry(o); }).find("link 'b'"),
+            std::string::npos);
+  o.allow_links_without_collision = listed({"b"});
+  const RobotModel m = RobotModel::load_geometry(o);
+  EXPECT_EQ(m.num_collision_bodies(), 1);
+  // A listed name must be a link without collision geometry.
+  o.allow_links_without_collision = listed({"c"});
+  EXPECT_NE(config_error([&] {
+              (void)RobotModel::load_geometry(o);
+            }).find("cfg.yaml:3:5: key 'robot.x[0]': 'c' is not a link of"),
+            std::string::npos);
+  o.allow_links_without_collision = listed({"a"});
+  EXPECT_NE(config_error([&] {
+              (void)RobotModel::load_geometry(o);
+            }).find("link 'a' has collision geometry"),
+            std::string::npos);
+}
+
+TEST(RobotModelIntegrity, NoCollisionGeometryAtAllNeedsEveryLinkListed) {
+  RobotLoadOptions o;
+  o.urdf = write_temp("bare.urdf", two_links(""));
+  EXPECT_NE(config_error([&] {
+              (void)RobotModel::load_geometry(o);
+            }).find("bare.urdf: robot 'r' has no collision geometry at all"),
+            std::string::npos);
+  o.allow_links_without_collision = listed({"a"});
+  EXPECT_NE(config_error([&] { (void)RobotModel::load_geometry(o); }).find("no collision geometry"),
+            std::string::npos);
+  o.allow_links_without_collision = listed({"a", "b"});
+  EXPECT_EQ(RobotModel::load_geometry(o).num_collision_bodies(), 0);
+  // Links without any geometry (frames such as panda_link8) are fine; text models may be bare.
+  EXPECT_EQ(RobotModel::from_urdf_string(two_links(""), "bare").num_collision_bodies(), 0);
+}
+
+TEST(RobotModelIntegrity, AllowListFromConfig) {
+  const ConfigNode robot = parse_yaml("allow_links_without_collision: [b, c]\n", "cfg.yaml");
+  const std::vector<ConfiguredLink> l = read_links_without_collision(robot);
+  ASSERT_EQ(l.size(), 2u);
+  EXPECT_EQ(l[1].name, "c");
+  EXPECT_EQ(l[1].mark.line, 1);
+  EXPECT_TRUE(read_links_without_collision(parse_yaml("urdf: x\n", "cfg.yaml")).empty());
+  for (const char* bad :
+       {"allow_links_without_collision: b\n", "allow_links_without_collision: [b, b]\n",
+        "allow_links_without_collision: [[b]]\n"})
+    EXPECT_THROW((void)read_links_without_collision(parse_yaml(bad, "cfg.yaml")), ConfigError)
+        << bad;
+}
+
+TEST(RobotModelIntegrity, CollisionBodyCountOfThePandas) {
+  const std::string urdf = kSource + "/configs/robots/panda/panda.urdf";
+  const std::string text = read(urdf);
+  int elements = 0;
+  for (auto p = text.find("<collision"); p != std::string::npos; p = text.find("<collision", p + 1))
+    ++elements;
+  EXPECT_GT(elements, 10);
+  EXPECT_EQ(project_panda().num_collision_bodies(), elements);
+  // The reference Panda: one mesh per link with geometry (link0..7, hand, two fingers).
+  EXPECT_EQ(reference_panda().num_collision_bodies(), 11);
+}
+
+TEST(RobotModelIntegrity, JointLimitsMustBeOrdered) {
+  std::string urdf = two_links(kBox, kBox);
+  urdf.replace(urdf.find("lower='-1'"), 10, "lower='2'");
+  EXPECT_NE(config_error([&] {
+              (void)RobotModel::from_urdf_string(urdf, "lim.urdf");
+            }).find("lim.urdf:8: joint 'j': <limit lower> must be below upper"),
+            std::string::npos);
+}
+
+// ------------------------------------------------------------------------- size and structure
+
+/// A chain of `links` links; joints with index < `movable` are revolute, the rest fixed. Each
+/// link has a small box.
+std::string chain_urdf(int links, int movable) {
+  std::ostringstream s;
+  s << "<robot name='chain'>\n";
+  for (int i = 0; i < links; ++i) s << "<link name='l" << i << "'>" << kBox << "</link>\n";
+  for (int i = 1; i < links; ++i)
+    s << "<joint name='j" << i << "' type='" << (i <= movable ? "revolute" : "fixed")
+      << "'><parent link='l" << i - 1 << "'/><child link='l" << i << "'/>"
+      << "<limit lower='-1' upper='1' velocity='1' effort='1'/></joint>\n";
+  s << "</robot>\n";
+  return s.str();
+}
+
+TEST(RobotModelSize, LinksAboveTheCeilingAreRefusedWithTheCount) {
+  const std::string msg =
+      config_error([&] { (void)RobotModel::from_urdf_string(chain_urdf(10000, 7), "big.urdf"); });
+  EXPECT_NE(msg.find("big.urdf:1: URDF has 10000 links; recede reads at most 1000"),
+            std::string::npos)
+      << msg;
+}
+
+TEST(RobotModelSize, ADeepChainAtTheCeilingLoadsWithItsAdjacentPairs) {
+  // 1000 links: 7 revolute joints, then 992 fixed ones (one rigid body of 993 links).
+  const RobotModel m = RobotModel::from_urdf_string(chain_urdf(kMaxLinks, 7), "deep.urdf");
+  ASSERT_EQ(m.num_links(), kMaxLinks);
+  EXPECT_EQ(m.dof(), 7);
+  EXPECT_EQ(m.num_collision_bodies(), kMaxLinks);
+  for (int i = 1; i < m.num_links(); ++i)
+    ASSERT_EQ(m.links()[static_cast<std::size_t>(i)].parent, i - 1);
+  EXPECT_EQ(m.link_index("l999"), 999);
+  EXPECT_EQ(m.link_index("l1000"), -1);
+  EXPECT_TRUE(m.collision_allowed(7, 999));   // same rigid body
+  EXPECT_TRUE(m.collision_allowed(6, 999));   // neighbouring bodies
+  EXPECT_FALSE(m.collision_allowed(5, 999));  // two joints apart
+  EXPECT_FALSE(m.collision_allowed(0, 2));
+  EXPECT_TRUE(m.collision_allowed(0, 1));
+  // Pairs: 7 parent-child pairs among l0..l7, the body of 993 links, and l6 with each of it.
+  const std::size_t body = 993;
+  EXPECT_EQ(m.allowed_collisions().size(), 6 + body * (body - 1) / 2 + body);
+}
+
+TEST(RobotModelSize, BranchesKeepDepthFirstOrder) {
+  const std::string urdf =
+      "<robot name='t'><link name='root'/><link name='a'/><link name='a1'/><link name='b'/>"
+      "<joint name='ja' type='revolute'><parent link='root'/><child link='a'/>"
+      "<limit lower='-1' upper='1' velocity='1' effort='1'/></joint>"
+      "<joint name='ja1' type='fixed'><parent link='a'/><child link='a1'/></joint>"
+      "<joint name='jb' type='revolute'><parent link='root'/><child link='b'/>"
+      "<limit lower='-1' upper='1' velocity='1' effort='1'/></joint></robot>";
+  const RobotModel m = RobotModel::from_urdf_string(urdf, "tree.urdf");
+  ASSERT_EQ(m.num_links(), 4);
+  EXPECT_EQ(m.links()[1].parent, 0);
+  EXPECT_EQ(m.links()[static_cast<std::size_t>(m.link_index("a1"))].parent, m.link_index("a"));
+  EXPECT_EQ(m.link_index("a1"), m.link_index("a") + 1);  // a's subtree before its sibling
+  EXPECT_FALSE(m.collision_allowed(m.link_index("a1"), m.link_index("b")));
+}
+
+// ------------------------------------------------------------------------- SRDF named states
+
+RobotLoadOptions two_link_srdf(const std::string& state_value) {
+  RobotLoadOptions o;
+  o.urdf = write_temp("srdf_robot.urdf", two_links(kBox, kBox));
+  o.srdf =
+      write_temp("states.srdf",
+                 "<robot name='r'>\n<group_state name='up' group='g'>\n<joint name='j' value='" +
+                     state_value + "'/>\n</group_state>\n</robot>\n");
+  return o;
+}
+
+TEST(RobotModelSrdf, NamedStatesMustBeFiniteAndWithinTheLimits) {
+  EXPECT_EQ(RobotModel::load_geometry(two_link_srdf("0.5")).named_states().size(), 1u);
+  for (const char* value : {"nan", "inf", "0.5abc", ""}) {
+    const std::string v = value;
+    const std::string msg =
+        config_error([&] { (void)RobotModel::load_geometry(two_link_srdf(v)); });
+    EXPECT_NE(msg.find("states.srdf:3: SRDF group_state 'up' joint 'j': value '" + v +
+                       "' is not one finite number"),
+              std::string::npos)
+        << msg;
+  }
+  const std::string msg =
+      config_error([&] { (void)RobotModel::load_geometry(two_link_srdf("1.5")); });
+  EXPECT_NE(msg.find("states.srdf:3: SRDF group_state 'up' joint 'j' = 1.5"), std::string::npos)
+      << msg;
+  EXPECT_NE(msg.find("outside the URDF position limits [-1.0"), std::string::npos) << msg;
+}
+
+// ------------------------------------------------------------------------- input files
+
+TEST(RobotModelFiles, OnlyRegularFilesOfBoundedSizeAreRead) {
+  const std::string dir = ::testing::TempDir() + "/model_files";
+  std::filesystem::create_directories(dir + "/folder.urdf");
+  const std::string fifo = dir + "/fifo.urdf";
+  std::filesystem::remove(fifo);
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const std::string big = dir + "/big.urdf";
+  std::ofstream(big) << "<robot/>";
+  std::filesystem::resize_file(big, kMaxModelFileBytes + 1);  // sparse: no 64 MiB written
+  for (const std::string& f : {dir + "/folder.urdf", fifo, std::string("/dev/zero")}) {
+    RobotLoadOptions o;
+    o.urdf = f;
+    EXPECT_NE(config_error([&] {
+                (void)RobotModel::load_geometry(o);
+              }).find(f + ": URDF is not a regular file"),
+              std::string::npos)
+        << f;
+  }
+  RobotLoadOptions o;
+  o.urdf = big;
+  EXPECT_NE(config_error([&] { (void)RobotModel::load_geometry(o); }).find("recede reads at most"),
+            std::string::npos);
+  o = two_link_srdf("0");
+  o.srdf = fifo;
+  EXPECT_NE(config_error([&] { (void)RobotModel::load_geometry(o); }).find("SRDF is not a regular"),
+            std::string::npos);
+  o = two_link_srdf("0");
+  o.limits = "/dev/null";
+  EXPECT_NE(config_error([&] { (void)RobotModel::load(o); }).find("limits is not a regular"),
+            std::string::npos);
+  // A collision mesh path that names a folder.
+  std::filesystem::create_directories(dir + "/mesh.stl");
+  o = RobotLoadOptions{};
+  o.urdf = dir + "/mesh_robot.urdf";
+  std::ofstream(o.urdf.string()) << two_links(
+      kBox, "<collision><geometry><mesh filename='mesh.stl'/></geometry></collision>");
+  const std::string msg = config_error([&] { (void)RobotModel::load_geometry(o); });
+  EXPECT_NE(msg.find("mesh_robot.urdf:6: link 'b' collision #1: collision mesh is not a regular"),
+            std::string::npos)
+      << msg;
 }
 
 }  // namespace

@@ -199,7 +199,7 @@ std::unique_ptr<PluginObject> create(const Params& p, Context& context) {
   o.seed = static_cast<std::uint64_t>(p.get_int("seed"));
   if (o.inner == "best_of_k") p.fail("inner", "best_of_k cannot nest itself");
   // Unknown names are the registry's PluginError (it lists what is available); bad inner
-  // parameters are ConfigErrors now, at load time, not at the first plan().
+  // parameters are ConfigErrors here, at load time, not at the first plan().
   Registry::instance().find(Kind::kPlanner, o.inner);
   (void)context.make_planner(o.inner, o.inner_params);
   PluginPtr<Controller> scorer;

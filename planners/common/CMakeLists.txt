@@ -9,6 +9,8 @@ if(RECEDE_BUILD_TESTS)
   # Test helpers shared by the planner tests: a small planar arm, scenes, a test Context.
   add_library(recede_planner_test_support STATIC test/planner_test_support.cpp)
   target_include_directories(recede_planner_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/test)
+  target_compile_definitions(recede_planner_test_support PRIVATE
+    RECEDE_DATA_DIR="${PROJECT_SOURCE_DIR}/data")
   target_link_libraries(recede_planner_test_support PUBLIC recede_core recede_fcl_backend
                         recede_planner_common GTest::gtest PRIVATE recede_warnings)
 

@@ -21,8 +21,7 @@ class KdTree final {
   /// Largest linear_threshold: a scan's cost grows linearly, so large sets always get the tree.
   static constexpr int kMaxLinear = 4096;
   /// linear_threshold is clamped to [1, kMaxLinear]. In 7-D the scan beats the tree up to a few
-  /// thousand points (bench/nn_bench.cpp, per query: 300 points 0.18 vs 1.1 us, 4000: 1.5 vs
-  /// 3.3 us), so the default scans up to kMaxLinear.
+  /// thousand points (bench/nn_bench.cpp), so the default scans up to kMaxLinear.
   explicit KdTree(int linear_threshold = kMaxLinear, int bucket_size = 12);
 
   /// Adds a point; its index is the previous size(). All points must have the same size.

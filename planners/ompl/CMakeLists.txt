@@ -1,6 +1,6 @@
 # planner: ompl.<Name> — OMPL 1.5 geometric planners, one library, one descriptor per planner.
-# Debian's OMPL config gives variables only and names an uninstalled libboost_serialization.so
-# (shared/DEPENDENCIES.md trap 1): wrap only libompl.so in an imported target.
+# Debian's OMPL config gives variables only and names an uninstalled libboost_serialization.so:
+# wrap only libompl.so in an imported target.
 find_package(ompl 1.5 REQUIRED)
 if(NOT TARGET recede_ompl_imported)
   find_library(RECEDE_OMPL_LIBRARY NAMES ompl PATHS ${OMPL_LIBRARY_DIR} NO_DEFAULT_PATH REQUIRED)

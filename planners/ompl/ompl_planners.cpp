@@ -498,7 +498,7 @@ ParamSchema make_schema(Allocator alloc, const std::string& plugin, const char* 
   s.boolean("simplify", false,
             "simplify the solution with OMPL's PathSimplifier (before recede's shortcutting, if "
             "any; off by default: recede's is faster and shorter on MotionBenchMaker, "
-            "docs/benchmarks.md §F.15)");
+            "docs/planners.md)");
   s.integer("lazy_search_factor", default_lazy_factor(capabilities), 0, 64,
             "> 1: OMPL's motion checks (search and PathSimplifier) at this many times "
             "resolution_rad; the returned path is then re-checked at the final resolution and, if "
@@ -631,8 +631,8 @@ class OmplPlanner final : public Planner {
     // between two termination checks takes long (and nothing unchecked is accepted). States stay
     // checked: some samplers loop until they draw a valid state (AITstar's addSamples), and a
     // state check is one collision query. Anytime planners keep a larger share: BITstar and
-    // ABITstar return up to ~0.3 s after their termination condition once they hold a solution
-    // (graph pruning and queue updates between checks; 2 s limit, the conformance wall).
+    // ABITstar can return a sizeable part of a short limit after their termination condition
+    // once they hold a solution (graph pruning and queue updates between checks).
     const double reserve_rel = o_.anytime ? 0.3 : 0.15;
     // Seconds per fine-resolution check sample, measured now on the start -> goal edge, so the
     // time the final re-check will take can be reserved before it runs.
@@ -671,7 +671,7 @@ class OmplPlanner final : public Planner {
         if (bias.fraction > 0.0) return std::make_shared<EndpointBiasedSampler>(s, k, bias);
         return std::make_shared<SeededSampler>(s, k);
       };
-      // Without a bias OMPL's default sampler stays the default (its draws, as before).
+      // Without a bias OMPL's default sampler stays the default (its draws unchanged).
       std::shared_ptr<ob::RealVectorStateSpace> space =
           bias.fraction > 0.0
               ? std::make_shared<JointSpace>(static_cast<unsigned>(dof), sampler)
@@ -860,8 +860,8 @@ class OmplPlanner final : public Planner {
       out = raw;
       ok = post_passes(out);
     } else if (lazy && simplified_passes(std::max(o_.resolution_rad, search_resolution / 2))) {
-      // Simplified with checks at half the search's factor (with the search's own, twice as many
-      // results failed the re-check on MBM cage: longer paths after the redo), and re-checked.
+      // Simplified with checks at half the search's factor (with the search's own, more results
+      // fail the re-check, and the redo gives longer paths), and re-checked.
       ok = true;
     } else {
       // Lazy: the raw path's own edges decide first (a bad one: the search starts again); then

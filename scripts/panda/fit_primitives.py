@@ -2,7 +2,7 @@
 """Fit covering collision primitives (capsules, cylinders, boxes) to the Panda collision meshes.
 
 Pure Python (no numpy). Input: the reference collision meshes of the MotionBenchMaker/VAMP Panda
-(/work/shared/panda_reference/meshes/collision/*.obj, read only) placed in their link frames with the
+(data/panda_reference/meshes/collision/*.obj) placed in their link frames with the
 reference URDF's <collision><origin> (only panda_rightfinger has one: rpy 0 0 pi).
 
 Method, per link (primitives: capsules = URDF cylinder + two spheres, spheres, and flat-ended
@@ -310,27 +310,26 @@ X, Y, Z = (1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0)
 # housings of the Panda lie along the link's own joint axis (z) and along the next joint's axis
 # (+-y in the link frame for links 1-6); link7's flange carries a bulge along the x=y diagonal
 # (its slabs' second cylinder starts on it).
-# Alternatives with fewer/more capsules were tried (see README); the extra capsule is kept only
-# where it reduced the summed volume by >= 10 %.
-# Links 5 and 7 (2026-12-18): "slabs" — the points are split at the given z values and each slab
-# is clustered on its own (every point, vertices and surface samples; no fillet step): with the
-# housing/fillet fit above, these two links' covers overshot their meshes by > 20 mm where they
-# meet (the primitives self-collided in 86 % of uniform configurations, the meshes in 13 %). Link
-# 5's forearm tube leans towards +y (its cross-sections' y-centre moves from 0.005 m at z = -0.26
-# to 0.065 m at z = 0) and is a stadium, not a circle (x +-0.053, y extent up to 0.138): two
-# parallel cylinders along the lean below z = -0.015, the joint-6 housing (y) above it. Link 7's
-# flange is a chamfered disc (radius 0.05 at z = 0.052 and 0.107, up to 0.09 along x = y at
-# z = 0.08): three z-slabs of two flat cylinders each (the centre, the x = y bulge), where one
-# horizontal cylinder along the diagonal stuck 20 mm out below and above the flange.
+# A link gets an extra capsule only where it reduces the summed volume by >= 10 % (alternatives
+# with fewer/more capsules: see README).
+# Links 5 and 7: "slabs" — the points are split at the given z values and each slab is clustered on
+# its own (every point, vertices and surface samples; no fillet step), because the housing/fillet
+# fit above overshoots these two links' meshes by > 20 mm where they meet (far more self-collision
+# than the meshes have). Link 5's forearm tube leans towards +y (its cross-sections' y-centre moves
+# from 0.005 m at z = -0.26 to 0.065 m at z = 0) and is a stadium, not a circle (x +-0.053, y extent
+# up to 0.138): two parallel cylinders along the lean below z = -0.015, the joint-6 housing (y)
+# above it. Link 7's flange is a chamfered disc (radius 0.05 at z = 0.052 and 0.107, up to 0.09
+# along x = y at z = 0.08): three z-slabs of two flat cylinders each (the centre, the x = y bulge);
+# one horizontal cylinder along the diagonal would stick 20 mm out below and above the flange.
 LEAN5 = normalize((0.0, 0.225, 0.974))
 SPECS = {
     "panda_link0": "cylinder_z_flat_bottom",  # fixed base: flat bottom on the mounting plane
     "panda_link1": [(Z, (0, 0, -0.1)), (Y, (0, 0, 0))],
-    # Links 2-4 (2026-12-18): one slab (all points clustered, no fillet), a third direction for
-    # what the fillet cylinder used to cover (r 72 / 87 / 88 mm): link 2's upper-arm tube is a
-    # stadium in x-z (x +-0.055, z -0.055..0.075), two y-cylinders; links 3 and 4 a bridge between
-    # their two housings. Self-collision pairs link 2 / link 4 and link 3 / link 5, which the
-    # reference SRDF disables: 5.0 % and 4.7 % of uniform configurations -> below 1 %.
+    # Links 2-4: one slab (all points clustered, no fillet), a third direction for the part
+    # between the housings (a fillet cylinder there needs r 72 / 87 / 88 mm): link 2's upper-arm
+    # tube is a stadium in x-z (x +-0.055, z -0.055..0.075), two y-cylinders; links 3 and 4 a
+    # bridge between their two housings. This keeps the self-collision pairs link 2 / link 4 and
+    # link 3 / link 5, which the reference SRDF disables, rare.
     "panda_link2": {"slabs": (-0.06, 0.14),
                     "specs": [[(Y, (0, 0, -0.005)), (Y, (0, 0, 0.045)), (Z, (0, 0, 0.1))]]},
     "panda_link3": {"slabs": (-0.13, 0.06),

@@ -10,7 +10,7 @@ import xml.etree.ElementTree as ET
 HERE = os.path.dirname(os.path.abspath(__file__))
 REPO = os.path.normpath(os.path.join(HERE, "..", ".."))
 CONFIG_DIR = os.path.join(REPO, "configs", "robots", "panda")
-REFERENCE_DIR = "/work/shared/panda_reference"  # read-only reference (MotionBenchMaker/VAMP model)
+REFERENCE_DIR = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "data", "panda_reference")  # MotionBenchMaker/VAMP model
 
 # --------------------------------------------------------------------------------------------
 # small linear algebra on lists

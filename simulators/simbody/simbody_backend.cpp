@@ -1,5 +1,5 @@
 // Simbody backend: the only translation unit that includes <Simbody.h>. Compiled as C++17 (see
-// simbody_backend.hpp and /work/shared/DEPENDENCIES.md, trap 2).
+// simbody_backend.hpp).
 #include "simbody_backend.hpp"
 
 #include <cmath>

@@ -31,7 +31,7 @@ recede_bad_input(scene_negative_size 2 "bad_scene_size\\.yaml:[0-9]+:[0-9]+.*pos
 recede_bad_input(unknown_subcommand 2 "" frobnicate)
 recede_bad_input(plugin_info_unknown 3 "no plugin named 'fclx'.*did you mean 'fcl'" plugins fclx)
 recede_bad_input(bad_schema_version 2 "unsupported config schema 7" validate ${DEFAULT} --set schema=7)
-# Moving obstacles (issue 10).
+# Moving obstacles.
 set(DYNAMIC ${PROJECT_SOURCE_DIR}/configs/experiments/dynamic_slide.yaml)
 recede_bad_input(dynamic_times_not_increasing 2 "dynamic_bad_times\\.yaml:10:[0-9]+: key 'obstacles\\[0\\]\\.waypoints\\[2\\]\\.t_s'.*strictly increasing" validate ${DYNAMIC} --set scene.params.file=${BAD}/dynamic_bad_times.yaml)
 recede_bad_input(dynamic_lookahead_zero 2 "key 'online.lookahead_s'.*lookahead_s must be in \\(0" validate ${DYNAMIC} --set online.lookahead_s=0)

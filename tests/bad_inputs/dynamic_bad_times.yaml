@@ -1,4 +1,4 @@
-# Bad input (issue 10): waypoint time stamps that do not increase.
+# Bad input (moving obstacles): waypoint time stamps that do not increase.
 schema: 1
 obstacles:
   - name: slider

@@ -42,11 +42,16 @@ if(RECEDE_DEBIAN_PYTHON)
   set_tests_properties(bench.report PROPERTIES TIMEOUT 120)
 endif()
 
-# OMPL's BIT* into a goal in a pocket with endpoint sampling (MBM table_pick_0003, read in place).
-if(EXISTS "${PROJECT_SOURCE_DIR}/../shared/mbm/table_pick/table_pick_0003.yaml")
-  add_test(NAME bench.bitstar_pocket
-    COMMAND ${CMAKE_COMMAND} -DRECEDE=$<TARGET_FILE:recede> -DSHARED=${PROJECT_SOURCE_DIR}/../shared
-            -DSOURCE=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/out_bitstar_pocket
-            -P ${CMAKE_CURRENT_SOURCE_DIR}/run_bitstar_pocket.cmake)
-  set_tests_properties(bench.bitstar_pocket PROPERTIES TIMEOUT 120)
-endif()
+# OMPL's BIT* into a goal in a pocket with endpoint sampling (MBM table_pick_0003 from data/mbm).
+add_test(NAME bench.bitstar_pocket
+  COMMAND ${CMAKE_COMMAND} -DRECEDE=$<TARGET_FILE:recede> -DDATA=${PROJECT_SOURCE_DIR}/data
+          -DSOURCE=${PROJECT_SOURCE_DIR} -DOUT=${CMAKE_CURRENT_BINARY_DIR}/out_bitstar_pocket
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/run_bitstar_pocket.cmake)
+set_tests_properties(bench.bitstar_pocket PROPERTIES TIMEOUT 120)
+
+# A relative problem folder with mesh scenes (paths resolved against the working folder).
+add_test(NAME bench.relative_mesh_paths
+  COMMAND ${CMAKE_COMMAND} -DRECEDE=$<TARGET_FILE:recede> -DSOURCE=${PROJECT_SOURCE_DIR}
+          -DOUT=${CMAKE_CURRENT_BINARY_DIR}/out_relative_mesh
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/run_relative_mesh.cmake)
+set_tests_properties(bench.relative_mesh_paths PROPERTIES TIMEOUT 300)

@@ -1,20 +1,19 @@
-# BIT* on MotionBenchMaker's table_pick_0003 (read in place from ../shared/mbm), whose goal sits in
-# a pocket: OMPL's BIT* with its uniform samples connects thousands of samples and never the goal
-# (0 of 3 runs in 10 s; docs/benchmarks.md §F.14), with endpoint_sample_fraction it solves every
+# BIT* on MotionBenchMaker's table_pick_0003 (data/mbm), whose goal sits in a pocket: OMPL's BIT*
+# with uniform samples does not reach it within 10 s; with endpoint_sample_fraction it solves every
 # run within the limit, and the validator (fcl on the reference meshes, 0.005 rad) accepts each.
 cmake_minimum_required(VERSION 3.20)
 set(problems "${OUT}/problems/table_pick")
 file(REMOVE_RECURSE "${OUT}")
 file(MAKE_DIRECTORY "${problems}")
-file(CREATE_LINK "${SHARED}/mbm/table_pick/table_pick_0003.yaml"
+file(CREATE_LINK "${DATA}/mbm/table_pick/table_pick_0003.yaml"
      "${problems}/table_pick_0003.yaml" SYMBOLIC)
 execute_process(COMMAND ${RECEDE} bench "${OUT}/problems" --planner ompl.BITstar
                         --planner-params "{stop_on_each_solution_improvement: true, lazy_search_factor: 8, final_check_resolution_rad: 0.005, endpoint_sample_fraction: 0.85, endpoint_sample_sigma_rad: 0.6}"
                         --collision spheres
                         --collision-params "{model: ${SOURCE}/collision/spheres/models/panda_reference_spheres_tight.yaml}"
                         --runs 2 --time-limit 10 --seed 1
-                        --robot-urdf ${SHARED}/panda_reference/panda.urdf
-                        --package-path ${SHARED}/panda_reference --out "${OUT}/bench"
+                        --robot-urdf ${DATA}/panda_reference/panda.urdf
+                        --package-path ${DATA}/panda_reference --out "${OUT}/bench"
                 RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
 if(NOT rc EQUAL 0)
   message(FATAL_ERROR "recede bench failed (${rc})\nstdout: ${out}\nstderr: ${err}")

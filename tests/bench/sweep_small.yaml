@@ -1,4 +1,4 @@
-# The ctest sweep: the two tiny problems x 2 pipelines x 2 runs = 8 runs (seconds).
+# The ctest sweep: the two tiny problems x 2 pipelines x 2 runs = 8 short runs.
 schema: 1
 name: sweep_small
 seed: 3

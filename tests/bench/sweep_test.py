@@ -2,7 +2,8 @@
 """ctest driver for `recede bench EXPERIMENT.yaml` (the sweep runner). Usage:
   sweep_test.py CASE RECEDE SOURCE_DIR WORK_DIR
 CASE: resume | interrupt | controller | ompl_stats | shards | bad_input | xargs | slurm
-Exit 0 pass, 1 fail, 77 skip (ctest SKIP_RETURN_CODE)."""
+Exit 0 pass, 1 fail, 77 skip (ctest SKIP_RETURN_CODE): only the slurm case skips, when a
+single-node Slurm cluster cannot start on this machine (the reason is printed)."""
 import os
 import shutil
 import sqlite3
@@ -120,8 +121,7 @@ def case_interrupt():
             break
         time.sleep(0.02)
     if proc.poll() is not None:
-        print("SKIP: the sweep finished before it could be interrupted")
-        sys.exit(SKIP)
+        fail("the 600-run sweep finished within 60 s, before it could be interrupted")
     proc.send_signal(signal.SIGINT)
     stdout, stderr = proc.communicate(timeout=60)
     if proc.returncode != 130 or "interrupted" not in stdout:
@@ -160,8 +160,7 @@ def case_controller():
 def case_ompl_stats():
     script = shutil.which("ompl_benchmark_statistics") or "/usr/bin/ompl_benchmark_statistics"
     if not os.path.exists(script):
-        print("SKIP: ompl_benchmark_statistics not installed (apt-get install ompl-demos)")
-        sys.exit(SKIP)
+        fail("ompl_benchmark_statistics not installed (scripts/install_deps.sh installs ompl-demos)")
     out = fresh("ompl_stats")
     sweep(out)
     logs = sorted(os.path.join(out, "ompl_logs", f) for f in os.listdir(os.path.join(out, "ompl_logs")))

@@ -1,6 +1,8 @@
 // Deliberately broken collision backends:
 //   broken_blind     never reports a collision (a missed collision is a safety defect)
 //   broken_segfault  dereferences a null pointer in in_collision()
+//   broken_always    reports a collision for every configuration (safe, but useless: a planner
+//                    finds nothing, and "conservative" would hide it)
 #include <recede/collision.hpp>
 #include <recede/plugin_export.hpp>
 
@@ -30,9 +32,22 @@ class Segfault final : public recede::CollisionChecker {
   std::string body_name(int) const override { return "?"; }
 };
 
+class Always final : public recede::CollisionChecker {
+ public:
+  bool in_collision(const recede::JointVector&) override { return true; }
+  recede::DistanceResult distance(const recede::JointVector&) override { return {0.0, -1, -1}; }
+  std::unique_ptr<recede::CollisionChecker> clone() const override {
+    return std::make_unique<Always>();
+  }
+  std::string body_name(int) const override { return "?"; }
+};
+
 recede::ParamSchema no_params() { return {}; }
 std::unique_ptr<recede::PluginObject> make_blind(const recede::Params&, recede::Context&) {
   return std::make_unique<Blind>();
+}
+std::unique_ptr<recede::PluginObject> make_always(const recede::Params&, recede::Context&) {
+  return std::make_unique<Always>();
 }
 std::unique_ptr<recede::PluginObject> make_segfault(const recede::Params&, recede::Context&) {
   return std::make_unique<Segfault>();
@@ -53,3 +68,11 @@ RECEDE_PLUGIN(broken_segfault,
                                   .description = "BROKEN: segfaults in in_collision()",
                                   .schema = &no_params,
                                   .create = &make_segfault}))
+RECEDE_PLUGIN(broken_always,
+              (recede::PluginInfo{.kind = recede::Kind::kCollision,
+                                  .name = "broken_always",
+                                  .version = "0.0.1",
+                                  .description = "BROKEN: reports a collision everywhere",
+                                  .capabilities = "distance",
+                                  .schema = &no_params,
+                                  .create = &make_always}))

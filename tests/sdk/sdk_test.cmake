@@ -26,7 +26,10 @@ step(install ${CMAKE_COMMAND} --install "${BUILD_DIR}" --prefix "${prefix}")
 foreach(f lib/cmake/recede/recedeConfig.cmake lib/cmake/recede/recedeConfigVersion.cmake
           lib/cmake/recede/RecedePlugin.cmake lib/cmake/recede/recedeTargets.cmake
           include/recede/plugin_export.hpp include/recede/version.hpp
-          include/recede/conformance/suite.hpp bin/recede)
+          include/recede/conformance/suite.hpp bin/recede
+          share/recede/data/README.md share/recede/data/mbm/box/box_0001.yaml
+          share/recede/data/panda_reference/panda.urdf
+          share/recede/data/conformance/mbm/fixtures.yaml)
   if(NOT EXISTS "${prefix}/${f}")
     message(FATAL_ERROR "sdk: ${f} is not installed")
   endif()
@@ -57,7 +60,24 @@ if(NOT metrics MATCHES "\"waypoints\": [3-9]")
 endif()
 step(run_aabb "${prefix}/bin/recede" run "${SOURCE_DIR}/tests/sdk/aabb_free.yaml" --out "${WORK_DIR}/out_aabb")
 
-# The installed conformance suite passes for both examples.
+# The installed conformance suite passes for waypoints. aabb never misses a collision, but its
+# boxes of the Panda's checked link pairs overlap in every configuration: the agreement cases fail
+# it as useless (a collision reported where fcl finds the robot far from everything), nothing else.
 step(conformance "${prefix}/bin/recede" conformance waypoints --junit "${WORK_DIR}/waypoints.xml")
-step(conformance "${prefix}/bin/recede" conformance aabb --junit "${WORK_DIR}/aabb.xml")
+execute_process(COMMAND "${prefix}/bin/recede" conformance aabb --junit "${WORK_DIR}/aabb.xml"
+                RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+string(REPLACE ";" "," out "${out}")  # messages contain ';', a list separator
+string(REGEX MATCHALL "[a-z_]+\\.[a-z_]+ +FAIL[^\n]*" aabb_fails "${out}")
+list(LENGTH aabb_fails n_fails)
+string(REGEX MATCHALL "collision\\.agree_[a-z]+ +FAIL [^\n]*reports a collision at" aabb_useless "${out}")
+list(LENGTH aabb_useless n_useless)
+if(NOT rc EQUAL 1 OR n_fails EQUAL 0 OR NOT n_fails EQUAL n_useless)
+  message(FATAL_ERROR "sdk: aabb should fail exactly its agreement cases as too coarse (${rc}):\n${out}${err}")
+endif()
+message(STATUS "sdk: conformance aabb: fails as too coarse, as expected")
+# A built-in scene plugin finds its fixtures in the installed data, without --scene-fixtures.
+step(conformance_mbm "${prefix}/bin/recede" conformance mbm --junit "${WORK_DIR}/mbm.xml")
+if(NOT step_output MATCHES "scene.reference_files +PASS[^\n]*${prefix}/share/recede/data/conformance/mbm/fixtures.yaml")
+  message(FATAL_ERROR "sdk: the installed conformance suite did not use the installed fixtures:\n${step_output}")
+endif()
 message(STATUS "sdk: all steps passed")

@@ -25,7 +25,7 @@ const std::string kModel =
 fs::path mbm_file(const std::string& family, int index) {
   char name[64];
   std::snprintf(name, sizeof name, "%s_%04d.yaml", family.c_str(), index);
-  return fs::path(RECEDE_SHARED_DIR) / "mbm" / family / name;
+  return fs::path(RECEDE_DATA_DIR) / "mbm" / family / name;
 }
 
 std::string cascade_params() { return "fast_params: {model: " + kModel + "}"; }
@@ -33,7 +33,6 @@ std::string cascade_params() { return "fast_params: {model: " + kModel + "}"; }
 class CascadeTest : public ::testing::TestWithParam<std::string> {
  protected:
   void SetUp() override {
-    if (!pt::panda_available()) GTEST_SKIP() << "no /work/shared/panda_reference";
     pt::scan_plugins();
   }
 };
@@ -51,7 +50,7 @@ JointVector random_q(const RobotModel& robot, std::mt19937_64& rng) {
 // meshes, and it accepts configurations the sphere model alone rejects.
 TEST_P(CascadeTest, VerdictsEqualTheExactBackend) {
   const fs::path file = mbm_file(GetParam(), 1);
-  if (!fs::exists(file)) GTEST_SKIP() << "no " << file;
+  ASSERT_TRUE(fs::exists(file)) << "missing test data " << file;
   const RobotModel robot = pt::panda();
   const mbm::Problem problem = mbm::load_problem(file);
   const Scene scene = mbm::problem_scene(problem);
@@ -104,10 +103,9 @@ INSTANTIATE_TEST_SUITE_P(Mbm, CascadeTest,
                                            std::string("bookshelf_small")));
 
 TEST(Cascade, CloneAndDistanceFollowTheExactBackend) {
-  if (!pt::panda_available()) GTEST_SKIP() << "no /work/shared/panda_reference";
   pt::scan_plugins();
   const fs::path file = mbm_file("box", 1);
-  if (!fs::exists(file)) GTEST_SKIP() << "no " << file;
+  ASSERT_TRUE(fs::exists(file)) << "missing test data " << file;
   const RobotModel robot = pt::panda();
   const mbm::Problem problem = mbm::load_problem(file);
   const Scene scene = mbm::problem_scene(problem);
@@ -146,7 +144,6 @@ void expect_error(const std::string& text, const std::vector<std::string>& words
 }
 
 TEST(Cascade, BadParametersNameThePluginAndParameter) {
-  if (!pt::panda_available()) GTEST_SKIP() << "no /work/shared/panda_reference";
   pt::scan_plugins();
   expect_error("fast: no_such_backend\nfast_params: {}", {"cascade", "fast", "no_such_backend"});
   expect_error(cascade_params() + "\nexact: no_such_exact", {"cascade", "exact", "no_such_exact"});

@@ -185,9 +185,9 @@ TEST(Fcl, GjkNarrowPhaseAgreesWithFclsOnThePanda) {
 
 TEST(Fcl, ReferencePandaMeshes) {
   RobotLoadOptions o;
-  o.urdf = std::string(RECEDE_SHARED_DIR) + "/panda_reference/panda.urdf";
+  o.urdf = std::string(RECEDE_DATA_DIR) + "/panda_reference/panda.urdf";
   o.limits = std::string(RECEDE_SOURCE_DIR) + "/configs/robots/panda/limits.yaml";
-  o.package_paths = {std::string(RECEDE_SHARED_DIR) + "/panda_reference"};
+  o.package_paths = {std::string(RECEDE_DATA_DIR) + "/panda_reference"};
   const RobotModel robot = RobotModel::load(o);
   FclChecker c(robot, Scene({box("shelf", {0.8, 0, 0.2}, {0.6, 1.0, 0.1})}), {});
   JointVector ready(7);

@@ -18,8 +18,8 @@ namespace recede::mbm {
 namespace {
 
 namespace fs = std::filesystem;
-const fs::path kMbm = fs::path(RECEDE_SHARED_DIR) / "mbm";
-const fs::path kPanda = fs::path(RECEDE_SHARED_DIR) / "panda_reference";
+const fs::path kMbm = fs::path(RECEDE_DATA_DIR) / "mbm";
+const fs::path kPanda = fs::path(RECEDE_DATA_DIR) / "panda_reference";
 
 std::vector<fs::path> all_problems() {
   std::vector<fs::path> files;
@@ -83,7 +83,7 @@ TEST(Mbm, BoxSizeIsFullSideLength) {
   EXPECT_TRUE(c.in_collision(q));
 }
 
-// All 90 shared problems (one test per family, so ctest can spread them): start and goal are
+// All 90 problems of data/mbm (one test per family, so ctest can spread them): start and goal are
 // collision-free with the reference Panda's meshes (kitchen 3 and 10 touch only under the sphere
 // model, so they must pass here), and within the current Franka position limits with a 1e-6 rad
 // tolerance (many lie exactly on a limit), except table_under_pick 3, whose goal joint 4 lies

@@ -12,6 +12,8 @@
 #include <sstream>
 #include <sys/wait.h>
 #include <unistd.h>
+#include <utility>
+#include <vector>
 
 #include <assimp/Importer.hpp>
 #include <assimp/config.h>
@@ -20,6 +22,7 @@
 
 #include <recede/collision/mesh.hpp>
 #include <recede/error.hpp>
+#include <recede/robot_model.hpp>
 
 namespace recede::collision {
 
@@ -190,27 +193,33 @@ TriangleMesh load_ply(const std::filesystem::path& file, const Eigen::Vector3d& 
   return mesh;
 }
 
-void collect(const aiScene* scene, const aiNode* node, const aiMatrix4x4& parent,
-             const Eigen::Vector3d& scale, TriangleMesh& out) {
-  const aiMatrix4x4 X = parent * node->mTransformation;
-  for (unsigned m = 0; m < node->mNumMeshes; ++m) {
-    const aiMesh* mesh = scene->mMeshes[node->mMeshes[m]];
-    const int base = static_cast<int>(out.vertices.size());
-    for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
-      const aiVector3D p = X * mesh->mVertices[v];
-      out.vertices.emplace_back(p.x * scale.x(), p.y * scale.y(), p.z * scale.z());
+// Every mesh of the node tree with its node transforms, walked with an explicit stack (a deep
+// node tree cannot exhaust the call stack).
+void collect(const aiScene* scene, const Eigen::Vector3d& scale, TriangleMesh& out) {
+  std::vector<std::pair<const aiNode*, aiMatrix4x4>> stack{{scene->mRootNode, aiMatrix4x4()}};
+  while (!stack.empty()) {
+    const auto [node, parent] = stack.back();
+    stack.pop_back();
+    const aiMatrix4x4 X = parent * node->mTransformation;
+    for (unsigned m = 0; m < node->mNumMeshes; ++m) {
+      const aiMesh* mesh = scene->mMeshes[node->mMeshes[m]];
+      const int base = static_cast<int>(out.vertices.size());
+      for (unsigned v = 0; v < mesh->mNumVertices; ++v) {
+        const aiVector3D p = X * mesh->mVertices[v];
+        out.vertices.emplace_back(p.x * scale.x(), p.y * scale.y(), p.z * scale.z());
+      }
+      for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
+        const aiFace& face = mesh->mFaces[f];
+        if (face.mNumIndices != 3) continue;  // points and lines (aiProcess_SortByPType)
+        out.triangles.push_back({base + static_cast<int>(face.mIndices[0]),
+                                 base + static_cast<int>(face.mIndices[1]),
+                                 base + static_cast<int>(face.mIndices[2])});
+      }
     }
-    for (unsigned f = 0; f < mesh->mNumFaces; ++f) {
-      const aiFace& face = mesh->mFaces[f];
-      if (face.mNumIndices != 3) continue;
-      out.triangles.push_back({base + static_cast<int>(face.mIndices[0]),
-                               base + static_cast<int>(face.mIndices[1]),
-                               base + static_cast<int>(face.mIndices[2])});
-    }
+    for (unsigned c = node->mNumChildren; c > 0; --c) stack.emplace_back(node->mChildren[c - 1], X);
   }
-  for (unsigned c = 0; c < node->mNumChildren; ++c)
-    collect(scene, node->mChildren[c], X, scale, out);
 }
+
 // Everything assimp reads, in this process (STL and OBJ; other formats through the child below).
 TriangleMesh load_assimp(const std::filesystem::path& file, const Eigen::Vector3d& scale) {
   Assimp::Importer importer;
@@ -228,8 +237,13 @@ TriangleMesh load_assimp(const std::filesystem::path& file, const Eigen::Vector3
   if (scene == nullptr || scene->mRootNode == nullptr)
     throw ConfigError(std::string("cannot read mesh: ") + importer.GetErrorString(),
                       {file.string(), 0, 0});
+  if ((scene->mFlags & AI_SCENE_FLAGS_INCOMPLETE) != 0)
+    throw ConfigError(std::string("mesh file is incomplete (assimp: ") +
+                          (*importer.GetErrorString() ? importer.GetErrorString() : "no geometry") +
+                          ")",
+                      {file.string(), 0, 0});
   TriangleMesh mesh;
-  collect(scene, scene->mRootNode, aiMatrix4x4(), scale, mesh);
+  collect(scene, scale, mesh);
   if (mesh.triangles.empty()) throw ConfigError("mesh has no triangles", {file.string(), 0, 0});
   for (const auto& v : mesh.vertices)
     if (!v.allFinite()) throw ConfigError("mesh has non-finite vertices", {file.string(), 0, 0});
@@ -351,9 +365,7 @@ TriangleMesh load_assimp_isolated(const std::filesystem::path& file, const Eigen
 
 TriangleMesh load_mesh(const std::filesystem::path& file, const Eigen::Vector3d& scale,
                        double reader_timeout_s) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(file, ec))
-    throw ConfigError("mesh file does not exist", {file.string(), 0, 0});
+  check_model_file(file, "mesh");
   std::string ext = file.extension().string();
   for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   if (ext == ".ply") {
@@ -361,8 +373,8 @@ TriangleMesh load_mesh(const std::filesystem::path& file, const Eigen::Vector3d&
     if (mesh.triangles.empty()) throw ConfigError("mesh has no triangles", {file.string(), 0, 0});
     return mesh;
   }
-  // STL and OBJ survived the fuzz test in assimp itself: read them in-process (a fork costs
-  // ~80 ms per file on this machine with a large parent); every other format is isolated.
+  // STL and OBJ survived the fuzz test in assimp itself: read them in-process (a fork per file is
+  // costly with a large parent process); every other format is isolated.
   if (ext == ".stl" || ext == ".obj") return load_assimp(file, scale);
   return load_assimp_isolated(file, scale, reader_timeout_s);
 }

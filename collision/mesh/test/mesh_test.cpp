@@ -6,6 +6,7 @@
 #include <random>
 #include <regex>
 #include <sstream>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <gtest/gtest.h>
@@ -24,7 +25,7 @@ namespace {
 namespace fs = std::filesystem;
 
 // A folder per test process: ctest -j runs the tests of this binary in parallel processes, which
-// must not rewrite each other's files (a shared folder made EveryFormatLoadsTheSameBox flaky).
+// must not rewrite each other's files (in one common folder EveryFormatLoadsTheSameBox races).
 fs::path tmp(const std::string& name) {
   const fs::path d = fs::temp_directory_path() / ("recede_mesh_test_" + std::to_string(::getpid()));
   fs::create_directories(d);
@@ -276,7 +277,7 @@ TEST(Mesh, UrdfMeshResolution) {
 
 TEST(Mesh, ReferencePandaUsesItsObjMeshes) {
   RobotLoadOptions o;
-  const fs::path ref = fs::path(RECEDE_SHARED_DIR) / "panda_reference";
+  const fs::path ref = fs::path(RECEDE_DATA_DIR) / "panda_reference";
   o.urdf = ref / "panda.urdf";
   o.srdf = ref / "panda.srdf";
   o.package_paths = {ref};
@@ -313,6 +314,28 @@ TEST(Mesh, CorruptFilesAreConfigErrors) {
   write_stl_binary(tmp("trunc.stl"));
   fs::resize_file(tmp("trunc.stl"), 84 + 50 * 3);
   expect_error(tmp("trunc.stl"), "cannot read mesh|no triangles");
+}
+
+TEST(Mesh, OnlyRegularFilesOfBoundedSizeAreRead) {
+  auto message = [](const fs::path& f) -> std::string {
+    try {
+      (void)load_mesh(f, Eigen::Vector3d::Ones());
+    } catch (const ConfigError& e) {
+      return e.what();
+    }
+    return "accepted";
+  };
+  fs::create_directories(tmp("folder.stl"));
+  const fs::path fifo = tmp("fifo.obj");
+  fs::remove(fifo);
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  for (const fs::path& f : {tmp("folder.stl"), fifo, fs::path("/dev/zero")})
+    EXPECT_NE(message(f).find(f.string() + ": mesh is not a regular file"), std::string::npos)
+        << message(f);
+  write_stl_binary(tmp("huge.stl"));
+  fs::resize_file(tmp("huge.stl"), kMaxModelFileBytes + 1);  // sparse
+  EXPECT_NE(message(tmp("huge.stl")).find("recede reads at most 67108864"), std::string::npos)
+      << message(tmp("huge.stl"));
 }
 
 TEST(Mesh, FuzzLoader) {

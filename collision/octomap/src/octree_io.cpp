@@ -3,11 +3,13 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <string>
+#include <unistd.h>
 
 #include <octomap/OcTree.h>
 
@@ -194,13 +196,38 @@ void save_octree(const octomap::OcTree& tree, const fs::path& file) {
   if (ext != ".bt" && ext != ".ot")
     throw ConfigError("octree file must end in .bt or .ot", {file.string(), 0, 0});
   std::error_code ec;
-  if (file.has_parent_path()) fs::create_directories(file.parent_path(), ec);
-  std::ofstream out(file, std::ios::binary);
-  if (!out) throw ConfigError("cannot write octree file", {file.string(), 0, 0});
-  const bool ok = ext == ".bt" ? static_cast<bool>(tree.writeBinaryConst(out))
-                               : static_cast<bool>(tree.write(out));
+  const fs::path dir = file.has_parent_path() ? file.parent_path() : fs::path(".");
+  fs::create_directories(dir, ec);
+  // A fresh private file beside the target, renamed over it: a symlink at `file` is replaced,
+  // not followed, and readers never see a half-written tree.
+  std::string name = ".";  // appended piecewise: GCC 12 warns (-Wrestrict) on "." + string
+  name += file.stem().string();
+  name += ".XXXXXX";
+  name += ext;
+  std::string tmp = (dir / name).string();
+  const int fd = mkstemps(tmp.data(), static_cast<int>(ext.size()));
+  if (fd < 0) throw ConfigError("cannot write octree file", {file.string(), 0, 0});
+  close(fd);
+  std::ofstream out(tmp, std::ios::binary);
+  const bool ok = out && (ext == ".bt" ? static_cast<bool>(tree.writeBinaryConst(out))
+                                       : static_cast<bool>(tree.write(out)));
   out.close();
-  if (!ok || !out) throw ConfigError("writing the octree failed", {file.string(), 0, 0});
+  if (!ok || !out) {
+    fs::remove(tmp, ec);
+    throw ConfigError("writing the octree failed", {file.string(), 0, 0});
+  }
+  fs::rename(tmp, file, ec);
+  if (ec) {
+    fs::remove(tmp, ec);
+    throw ConfigError("cannot write octree file", {file.string(), 0, 0});
+  }
+}
+
+fs::path make_private_dir(const std::string& prefix) {
+  std::string tmpl = (fs::temp_directory_path() / (prefix + "XXXXXX")).string();
+  if (mkdtemp(tmpl.data()) == nullptr)
+    throw ConfigError("cannot create a private temporary folder", {tmpl, 0, 0});
+  return tmpl;  // mode 0700
 }
 
 // ---------------------------------------------------------------------------------------------

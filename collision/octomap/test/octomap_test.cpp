@@ -1,4 +1,5 @@
 #include <fstream>
+#include <functional>
 #include <random>
 #include <regex>
 #include <sstream>
@@ -36,7 +37,7 @@ RobotModel panda(bool meshes) {
   const fs::path src = RECEDE_SOURCE_DIR;
   o.limits = src / "configs/robots/panda/limits.yaml";
   if (meshes) {
-    const fs::path ref = src / "../shared/panda_reference";
+    const fs::path ref = src / "data/panda_reference";
     o.urdf = ref / "panda.urdf";
     o.srdf = ref / "panda.srdf";
     o.package_paths = {ref};
@@ -360,17 +361,18 @@ TEST(ScenePlugins, OctomapAndPointCloud) {
   EXPECT_NEAR(a.obstacles()[0].X_WO.p.z(), 0.1, 1e-12);
 
   std::ofstream(tmp("wall.xyz")) << "0.61 0.01 0.31\n0.61 0.05 0.31\n0.61 0.01 0.35\n";
-  const fs::path out = tmp("wall_out.bt");
-  fs::remove(out);
-  const Scene b =
-      make("pointcloud_octomap", "{cloud: " + tmp("wall.xyz").string() +
-                                     ", resolution_m: 0.02, output: " + out.string() + "}");
+  const fs::path out_dir = tmp("run_out");
+  fs::remove_all(out_dir);
+  Registry::instance().set_output_policy({out_dir, false, false});
+  const Scene b = make("pointcloud_octomap", "{cloud: " + tmp("wall.xyz").string() +
+                                                 ", resolution_m: 0.02, output: trees/wall.bt}");
   ASSERT_EQ(b.obstacles().size(), 1u);
-  EXPECT_EQ(b.obstacles()[0].shape.file, out.string());
-  EXPECT_GE(occupied_leaves(*load_octree(out), 0.5).size(), 2u);
+  EXPECT_EQ(b.obstacles()[0].shape.file, (out_dir / "trees/wall.bt").string());
+  EXPECT_GE(occupied_leaves(*load_octree(out_dir / "trees/wall.bt"), 0.5).size(), 2u);
   const Scene c = make("pointcloud_octomap", "{cloud: " + tmp("wall.xyz").string() + "}");
-  EXPECT_TRUE(fs::exists(c.obstacles()[0].shape.file));  // default: the temp folder
-
+  EXPECT_EQ(c.obstacles()[0].shape.file, (out_dir / "octomap/wall.bt").string());  // default
+  EXPECT_TRUE(fs::exists(c.obstacles()[0].shape.file));
+  Registry::instance().set_output_policy({});
   try {
     (void)make("pointcloud_octomap", "{cloud: " + tmp("wall.xyz").string() + ", resolution_m: 0}");
     ADD_FAILURE() << "resolution 0 accepted";
@@ -384,6 +386,107 @@ TEST(ScenePlugins, OctomapAndPointCloud) {
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("empty"), std::string::npos) << e.what();
   }
+}
+
+}  // namespace
+}  // namespace recede::collision
+
+namespace recede::collision {
+namespace {
+
+class OutputPolicyTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    Registry::instance().scan({RECEDE_PLUGIN_DIR});
+    std::ofstream(tmp("cloud.xyz")) << "0.61 0.01 0.31\n0.61 0.05 0.31\n";
+  }
+  void TearDown() override { Registry::instance().set_output_policy({}); }
+  Scene load(const std::string& extra) {
+    const RobotModel robot = panda(false);
+    testing::StubContext ctx(robot);
+    return Registry::instance()
+        .create<SceneSource>(
+            Kind::kScene, "pointcloud_octomap",
+            parse_yaml("{cloud: " + tmp("cloud.xyz").string() + extra + "}", "<test>"), ctx)
+        ->load();
+  }
+  static std::string refusal(const std::function<void()>& f) {
+    try {
+      f();
+    } catch (const ConfigError& e) {
+      return e.what();
+    }
+    return "";
+  }
+};
+
+TEST_F(OutputPolicyTest, AbsoluteOutputNeedsPermission) {
+  const fs::path file = tmp("absolute.bt");
+  fs::remove(file);
+  Registry::instance().set_output_policy({tmp("out_a"), false, false});
+  const std::string why = refusal([&] { (void)load(", output: " + file.string()); });
+  EXPECT_NE(why.find("absolute path"), std::string::npos) << why;
+  EXPECT_FALSE(fs::exists(file));
+  Registry::instance().set_output_policy({tmp("out_a"), false, true});
+  EXPECT_EQ(load(", output: " + file.string()).obstacles()[0].shape.file, file.string());
+  EXPECT_TRUE(fs::exists(file));
+}
+
+TEST_F(OutputPolicyTest, RelativeOutputStaysInTheOutputFolder) {
+  Registry::instance().set_output_policy({tmp("out_b"), false, false});
+  for (const char* bad : {"../escape.bt", "a/../../escape.bt"}) {
+    const std::string why = refusal([&] { (void)load(std::string(", output: ") + bad); });
+    EXPECT_NE(why.find("leads out of the run's output folder"), std::string::npos) << why;
+  }
+  // A symlink inside the output folder that points out of it counts as outside.
+  fs::create_directories(tmp("out_b"));
+  fs::create_directories(tmp("elsewhere"));
+  fs::remove(tmp("out_b") / "link");
+  fs::create_directory_symlink(tmp("elsewhere"), tmp("out_b") / "link");
+  const std::string why = refusal([&] { (void)load(", output: link/x.bt"); });
+  EXPECT_NE(why.find("leads out of the run's output folder"), std::string::npos) << why;
+}
+
+TEST_F(OutputPolicyTest, ASymlinkAtTheTargetIsReplacedNotFollowed) {
+  const fs::path out = tmp("out_c");
+  fs::remove_all(out);
+  fs::create_directories(out);
+  const fs::path victim = tmp("victim.txt");
+  std::ofstream(victim) << "keep me\n";
+  fs::create_symlink(victim, out / "tree.bt");
+  Registry::instance().set_output_policy({out, false, false});
+  (void)load(", output: tree.bt");
+  EXPECT_FALSE(fs::is_symlink(out / "tree.bt"));
+  std::ifstream in(victim);
+  std::string text;
+  std::getline(in, text);
+  EXPECT_EQ(text, "keep me");
+  EXPECT_EQ(fs::status(out / "tree.bt").permissions() & fs::perms::all,
+            fs::perms::owner_read | fs::perms::owner_write);
+}
+
+TEST_F(OutputPolicyTest, DryRunWritesNothing) {
+  const fs::path out = tmp("out_d");
+  fs::remove_all(out);
+  Registry::instance().set_output_policy({out, true, false});
+  const Scene s = load(", output: tree.bt");
+  ASSERT_EQ(s.obstacles().size(), 1u);
+  EXPECT_FALSE(fs::exists(out));
+  Registry::instance().set_output_policy({{}, true, false});
+  EXPECT_TRUE(load("").obstacles()[0].shape.file.empty());
+}
+
+TEST_F(OutputPolicyTest, WithoutAnOutputFolderAPrivateTemporaryFolder) {
+  Registry::instance().set_output_policy({});
+  const fs::path a = load("").obstacles()[0].shape.file;
+  const fs::path b = load("").obstacles()[0].shape.file;
+  EXPECT_NE(a.parent_path(), b.parent_path());  // unique, never a fixed name
+  EXPECT_EQ(fs::status(a.parent_path()).permissions() & fs::perms::all, fs::perms::owner_all);
+  EXPECT_EQ(fs::status(a).permissions() & fs::perms::all,
+            fs::perms::owner_read | fs::perms::owner_write);
+  EXPECT_GE(occupied_leaves(*load_octree(a), 0.5).size(), 1u);
+  fs::remove_all(a.parent_path());
+  fs::remove_all(b.parent_path());
 }
 
 }  // namespace

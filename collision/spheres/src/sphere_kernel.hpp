@@ -13,10 +13,9 @@ inline constexpr int kMaxSpheres = 512;
 inline constexpr int kLanes = 8;       ///< configurations per block in the AVX2 / portable kernel
 inline constexpr int kWideLanes = 16;  ///< configurations per block in the AVX-512 kernel
 inline constexpr int kMaxLanes = 16;
-inline constexpr int kMaxTables = 16;
+inline constexpr int kMaxTables = 16;  ///< self-pair tables (see ModelData::pair_table)
 inline constexpr int kMaxClustersPerLink = 64;
-inline constexpr int kNearKinds =
-    5;  ///< obstacle kinds in ModelData::near  ///< self-pair tables (see ModelData::pair_table)
+inline constexpr int kNearKinds = 5;  ///< obstacle kinds in ModelData::near
 
 enum JointKind : int { kFixed = 0, kRevoluteZ = 1, kRevoluteAxis = 2, kPrismatic = 3 };
 enum CellState : std::uint8_t { kCellFree = 0, kCellMaybe = 1, kCellHit = 2 };

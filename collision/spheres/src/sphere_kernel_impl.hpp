@@ -232,7 +232,7 @@ inline Vt<T> absv(Vt<T> a) {
 
 // One sphere (centre X, radius r) against one obstacle: the overlap mask. The primitive tests are
 // always inlined, as are group_vs and group_vs_kind: everything per obstacle stays in run_block
-// (GCC outlined some of them once the kernel grew: +6 % to +14 % instructions per block).
+// (otherwise GCC outlines some of them, which costs instructions in every block).
 template <class T>
 __attribute__((always_inline)) inline Mt<T> vs_sphere(const Vt<T>* X, T r, const T* o) {
   const Vt<T> dx = X[0] - o[0], dy = X[1] - o[1], dz = X[2] - o[2];

@@ -9,6 +9,7 @@
 #include <numeric>
 #include <queue>
 #include <stdexcept>
+#include <string>
 
 #include <Eigen/Geometry>
 
@@ -21,27 +22,35 @@ namespace {
 
 using Vec = Eigen::Vector3d;
 
-// Longest-edge bisection until every edge is <= h (sub-triangles stay in the same plane, so
-// the parent's margin still bounds the true surface).
-void add_triangle(const Vec& a, const Vec& b, const Vec& c, double margin, double h,
+// Throws std::length_error when `more` elements would take `out` beyond the per-link limit.
+void need_room(const std::vector<SurfaceElement>& out, double more, const SpherizeOptions& o) {
+  if (static_cast<double>(out.size()) + more > static_cast<double>(o.max_elements_per_link))
+    throw std::length_error("more than " + std::to_string(o.max_elements_per_link) +
+                            " surface elements");
+}
+
+// Longest-edge bisection until every edge is <= o.element_size_m (sub-triangles stay in the same
+// plane, so the parent's margin still bounds the true surface).
+void add_triangle(const Vec& a, const Vec& b, const Vec& c, double margin, const SpherizeOptions& o,
                   std::vector<SurfaceElement>& out, int depth = 0) {
   const double ab = (a - b).norm(), bc = (b - c).norm(), ca = (c - a).norm();
-  if (std::max({ab, bc, ca}) <= h || depth >= 24) {
+  if (std::max({ab, bc, ca}) <= o.element_size_m || depth >= 24) {
+    need_room(out, 1.0, o);
     out.push_back({{a, b, c}, margin});
     return;
   }
   if (ab >= bc && ab >= ca) {
     const Vec m = 0.5 * (a + b);
-    add_triangle(a, m, c, margin, h, out, depth + 1);
-    add_triangle(m, b, c, margin, h, out, depth + 1);
+    add_triangle(a, m, c, margin, o, out, depth + 1);
+    add_triangle(m, b, c, margin, o, out, depth + 1);
   } else if (bc >= ca) {
     const Vec m = 0.5 * (b + c);
-    add_triangle(a, b, m, margin, h, out, depth + 1);
-    add_triangle(a, m, c, margin, h, out, depth + 1);
+    add_triangle(a, b, m, margin, o, out, depth + 1);
+    add_triangle(a, m, c, margin, o, out, depth + 1);
   } else {
     const Vec m = 0.5 * (c + a);
-    add_triangle(a, b, m, margin, h, out, depth + 1);
-    add_triangle(m, b, c, margin, h, out, depth + 1);
+    add_triangle(a, b, m, margin, o, out, depth + 1);
+    add_triangle(m, b, c, margin, o, out, depth + 1);
   }
 }
 
@@ -57,7 +66,9 @@ double circumradius(const Vec& a, const Vec& b, const Vec& c) {
 void cylinder_elements(const Pose& X, double R, double L, bool caps, const SpherizeOptions& o,
                        std::vector<SurfaceElement>& out) {
   const double ratio = std::clamp(1.0 - o.chord_tolerance_m / R, -1.0, 1.0);
-  const int n = std::max(8, static_cast<int>(std::ceil(M_PI / std::acos(ratio))));
+  const double steps = std::max(8.0, std::ceil(M_PI / std::acos(ratio)));
+  need_room(out, 4.0 * steps, o);
+  const int n = static_cast<int>(steps);
   const double sagitta = R * (1.0 - std::cos(M_PI / n));
   const double hz = 0.5 * L;
   auto rim = [&](int i, double z) {
@@ -66,11 +77,11 @@ void cylinder_elements(const Pose& X, double R, double L, bool caps, const Spher
   };
   for (int i = 0; i < n; ++i) {
     const Vec a0 = rim(i, -hz), b0 = rim(i + 1, -hz), a1 = rim(i, hz), b1 = rim(i + 1, hz);
-    add_triangle(a0, b0, b1, sagitta, o.element_size_m, out);
-    add_triangle(a0, b1, a1, sagitta, o.element_size_m, out);
+    add_triangle(a0, b0, b1, sagitta, o, out);
+    add_triangle(a0, b1, a1, sagitta, o, out);
     if (caps) {
-      add_triangle(X * Vec(0, 0, -hz), b0, a0, sagitta, o.element_size_m, out);
-      add_triangle(X * Vec(0, 0, hz), a1, b1, sagitta, o.element_size_m, out);
+      add_triangle(X * Vec(0, 0, -hz), b0, a0, sagitta, o, out);
+      add_triangle(X * Vec(0, 0, hz), a1, b1, sagitta, o, out);
     }
   }
 }
@@ -80,7 +91,9 @@ void cylinder_elements(const Pose& X, double R, double L, bool caps, const Spher
 void sphere_elements(const Vec& centre, double R, const SpherizeOptions& o,
                      std::vector<SurfaceElement>& out) {
   const double edge = std::min(o.element_size_m, std::sqrt(2.0 * R * o.chord_tolerance_m) * 1.5);
-  const int m = std::max(2, static_cast<int>(std::ceil(R * M_PI / 2.0 / edge)));
+  const double steps = std::max(2.0, std::ceil(R * M_PI / 2.0 / edge));
+  need_room(out, 12.0 * steps * steps, o);
+  const int m = static_cast<int>(steps);
   for (int face = 0; face < 6; ++face) {
     const int axis = face / 2;
     const double sign = face % 2 == 0 ? 1.0 : -1.0;
@@ -113,8 +126,8 @@ void box_elements(const Pose& X, const Vec& size, const SpherizeOptions& o,
   const int faces[6][4] = {{0, 1, 3, 2}, {4, 5, 7, 6}, {0, 1, 5, 4},
                            {2, 3, 7, 6}, {0, 2, 6, 4}, {1, 3, 7, 5}};
   for (const auto& f : faces) {
-    add_triangle(corner(f[0]), corner(f[1]), corner(f[2]), 0.0, o.element_size_m, out);
-    add_triangle(corner(f[0]), corner(f[2]), corner(f[3]), 0.0, o.element_size_m, out);
+    add_triangle(corner(f[0]), corner(f[1]), corner(f[2]), 0.0, o, out);
+    add_triangle(corner(f[0]), corner(f[2]), corner(f[3]), 0.0, o, out);
   }
 }
 
@@ -708,7 +721,7 @@ std::vector<SurfaceElement> surface_elements(const Link& link, const SpherizeOpt
         for (const auto& p : m.vertices) v.push_back(g.X_LG * p);
         for (const auto& t : m.triangles)
           add_triangle(v[static_cast<std::size_t>(t[0])], v[static_cast<std::size_t>(t[1])],
-                       v[static_cast<std::size_t>(t[2])], 0.0, o.element_size_m, out);
+                       v[static_cast<std::size_t>(t[2])], 0.0, o, out);
         break;
       }
       case ShapeType::kOctree:
@@ -721,6 +734,35 @@ std::vector<SurfaceElement> surface_elements(const Link& link, const SpherizeOpt
 
 namespace {
 
+/// Every option within the range the fit can work with; ConfigError naming the option otherwise.
+void check_options(const RobotModel& robot, const SpherizeOptions& o) {
+  auto need = [&](bool ok, const std::string& what) {
+    if (!ok) throw ConfigError("spherize: " + what, {robot.urdf_path().string(), 0, 0});
+  };
+  auto positive = [](double v) { return std::isfinite(v) && v > 0.0; };
+  need(o.total_spheres >= 1, "total_spheres must be >= 1");
+  need(positive(o.element_size_m), "element_size_m must be positive and finite [m]");
+  need(positive(o.chord_tolerance_m), "chord_tolerance_m must be positive and finite [m]");
+  need(o.iterations >= 1, "iterations must be >= 1");
+  need(positive(o.max_excess_m), "max_excess_m must be positive and finite [m]");
+  need(positive(o.grid_m), "grid_m must be positive and finite [m]");
+  need(std::isfinite(o.excess_growth) && o.excess_growth > 1.0,
+       "excess_growth must be finite and > 1");
+  need(o.max_elements_per_link >= 1, "max_elements_per_link must be >= 1");
+}
+
+/// surface_elements, with too fine an element size as a ConfigError naming the link.
+std::vector<SurfaceElement> link_elements(const RobotModel& robot, const Link& l,
+                                          const SpherizeOptions& o) {
+  try {
+    return surface_elements(l, o);
+  } catch (const std::length_error& e) {
+    throw ConfigError("spherize: link '" + l.name + "' has " + e.what() + " at element size " +
+                          std::to_string(o.element_size_m) + " m; use a larger element size",
+                      {robot.urdf_path().string(), l.urdf_line, 0});
+  }
+}
+
 SpherizeResult spherize_cover(const RobotModel& robot, const SpherizeOptions& o) {
   std::vector<int> link_ids;
   std::vector<LinkCover> covers;
@@ -728,7 +770,7 @@ SpherizeResult spherize_cover(const RobotModel& robot, const SpherizeOptions& o)
   for (int i = 0; i < robot.num_links(); ++i) {
     const Link& l = robot.links()[static_cast<std::size_t>(i)];
     if (l.collision.empty()) continue;
-    std::vector<SurfaceElement> fine = surface_elements(l, o);
+    std::vector<SurfaceElement> fine = link_elements(robot, l, o);
     if (fine.empty()) continue;
     SpherizeOptions unsplit = o;
     unsplit.element_size_m = 1e3;
@@ -748,7 +790,8 @@ SpherizeResult spherize_cover(const RobotModel& robot, const SpherizeOptions& o)
       for (const auto& piece : pieces) {
         Link one = l;
         one.collision = {piece};
-        coarse.push_back({surface_elements(one, unsplit), piece.shape.type == ShapeType::kMesh});
+        coarse.push_back(
+            {link_elements(robot, one, unsplit), piece.shape.type == ShapeType::kMesh});
       }
     }
     link_ids.push_back(i);
@@ -822,7 +865,7 @@ SpherizeResult spherize_kcentre(const RobotModel& robot, const SpherizeOptions& 
   for (int i = 0; i < robot.num_links(); ++i) {
     const Link& l = robot.links()[static_cast<std::size_t>(i)];
     if (l.collision.empty()) continue;
-    auto E = surface_elements(l, o);
+    auto E = link_elements(robot, l, o);
     if (E.empty()) continue;
     link_ids.push_back(i);
     fitters.emplace_back(std::move(E), o);
@@ -904,6 +947,10 @@ SpherizeResult spherize_kcentre(const RobotModel& robot, const SpherizeOptions& 
 }  // namespace
 
 SpherizeResult spherize(const RobotModel& robot, const SpherizeOptions& o) {
+  check_options(robot, o);
+  if (robot.num_collision_bodies() == 0)
+    throw ConfigError("robot '" + robot.name() + "' has no collision geometry to spherize",
+                      {robot.urdf_path().string(), 0, 0});
   return o.method == SpherizeMethod::kCover ? spherize_cover(robot, o) : spherize_kcentre(robot, o);
 }
 

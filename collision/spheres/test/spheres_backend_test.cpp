@@ -246,7 +246,7 @@ TEST(Spheres, OctreeAndMeshObstacles) {
   Obstacle mesh;
   mesh.name = "shelves";
   mesh.shape.type = ShapeType::kMesh;
-  mesh.shape.file = std::string(RECEDE_SHARED_DIR) + "/panda_reference/meshes/collision/link0.obj";
+  mesh.shape.file = std::string(RECEDE_DATA_DIR) + "/panda_reference/meshes/collision/link0.obj";
   mesh.X_WO.p = {2.0, 0, 0};
   SpheresChecker m(robot, Scene({mesh}), one_sphere(), {});
   EXPECT_TRUE(m.in_collision(q1(2.0)));
@@ -285,7 +285,7 @@ TEST(SpheresMesh, SurfaceBoxesNotBoundingBox) {
   EXPECT_FALSE(c.in_collision(q1(0.85)));  // outside, 0.05 m clear of the wall x = 1
   EXPECT_TRUE(c.in_collision(q1(0.95)));   // touches the wall x = 1
   EXPECT_TRUE(c.in_collision(q1(1.05)));
-  EXPECT_FALSE(c.in_collision(q1(1.3)));   // inside the U, clear of the walls (the old box hit)
+  EXPECT_FALSE(c.in_collision(q1(1.3)));   // inside the U, clear of its walls
   EXPECT_FALSE(c.in_collision(q1(1.45)));  // 0.199 m from the slanted wall
   EXPECT_TRUE(c.in_collision(q1(1.58)));   // 0.07 m from it
   EXPECT_FALSE(c.in_collision(q1(1.85)));  // outside, 0.05 m beyond the slanted wall's top
@@ -319,7 +319,7 @@ TEST(SpheresMesh, MbmMeshBoxesCoverTriangles) {
         "kitchen/dishwasher_door", "kitchen/kitchen_counter", "table_bars/left_bars",
         "table_bars/right_bars", "table_bars/shelves"}) {
     const TriangleMesh mesh =
-        load_mesh(std::string(RECEDE_SHARED_DIR) + "/mbm/meshes/" + name + ".stl", Vec::Ones());
+        load_mesh(std::string(RECEDE_DATA_DIR) + "/mbm/meshes/" + name + ".stl", Vec::Ones());
     const SpheresOptions def;
     const auto boxes =
         mesh_surface_boxes(mesh.vertices, mesh.triangles, def.mesh_voxel_m, def.mesh_slab_m);
@@ -342,8 +342,8 @@ TEST(SpheresMesh, MbmMeshBoxesCoverTriangles) {
           return true;
       return false;
     };
-    // Tight: the cupboard's cavity (below and above its shelf) is in no box (the old bounding
-    // box held it).
+    // Tight: the cupboard's cavity (below and above its shelf) is in no box (its bounding box
+    // holds it).
     if (name == "kitchen/cupboard") {
       EXPECT_FALSE(covered(Vec(0.75, -0.3, 1.5))) << name;
       EXPECT_FALSE(covered(Vec(0.75, -0.3, 1.85))) << name;
@@ -368,10 +368,10 @@ TEST(SpheresMesh, MbmMeshBoxesCoverTriangles) {
 // --------------------------------------------------------------------------- Panda agreement
 RobotModel reference_panda() {
   RobotLoadOptions o;
-  o.urdf = std::string(RECEDE_SHARED_DIR) + "/panda_reference/panda.urdf";
+  o.urdf = std::string(RECEDE_DATA_DIR) + "/panda_reference/panda.urdf";
   o.limits = std::string(RECEDE_SOURCE_DIR) + "/configs/robots/panda/limits.yaml";
-  o.srdf = std::string(RECEDE_SHARED_DIR) + "/panda_reference/panda.srdf";
-  o.package_paths = {std::string(RECEDE_SHARED_DIR) + "/panda_reference"};
+  o.srdf = std::string(RECEDE_DATA_DIR) + "/panda_reference/panda.srdf";
+  o.package_paths = {std::string(RECEDE_DATA_DIR) + "/panda_reference"};
   return RobotModel::load(o);
 }
 RobotModel project_panda() {
@@ -382,7 +382,7 @@ RobotModel project_panda() {
   return RobotModel::load(o);
 }
 // The MBM yaml names meshes relative to the suite folder (meshes/kitchen/x.stl beside kitchen/);
-// parse_obstacles resolves them beside the yaml: point them at /work/shared/mbm/meshes.
+// parse_obstacles resolves them beside the yaml: point them at data/mbm/meshes.
 Scene mbm_scene_of(const ConfigNode& doc) {
   std::vector<Obstacle> obstacles = parse_obstacles(doc.at("obstacles"));
   for (Obstacle& o : obstacles)
@@ -397,7 +397,7 @@ Scene mbm_scene_of(const ConfigNode& doc) {
 Scene mbm_scene(const std::string& family, int index) {
   char name[64];
   std::snprintf(name, sizeof(name), "%s/%s_%04d.yaml", family.c_str(), family.c_str(), index);
-  return mbm_scene_of(load_yaml_file(std::string(RECEDE_SHARED_DIR) + "/mbm/" + name));
+  return mbm_scene_of(load_yaml_file(std::string(RECEDE_DATA_DIR) + "/mbm/" + name));
 }
 std::vector<JointVector> random_configurations(const RobotModel& m, int count, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
@@ -494,7 +494,8 @@ TEST(SpheresAgreement, ReferenceMeshTightPandaVsFclMeshObstacles) {
 }
 
 // The MBM start and goal of kitchen_0001 / table_bars_0001: whatever fcl (meshes) calls free,
-// the tight sphere model must call free too (they used to hit the meshes' bounding boxes).
+// the tight sphere model must call free too (there the arm reaches into the meshes' bounding
+// boxes).
 TEST(SpheresAgreement, MeshSceneEndpointsFreeWhereFclFree) {
   const RobotModel robot = reference_panda();
   SpheresOptions so;
@@ -507,7 +508,7 @@ TEST(SpheresAgreement, MeshSceneEndpointsFreeWhereFclFree) {
       char name[64];
       std::snprintf(name, sizeof(name), "%s_%04d", family.c_str(), index);
       const ConfigNode doc =
-          load_yaml_file(std::string(RECEDE_SHARED_DIR) + "/mbm/" + family + "/" + name + ".yaml");
+          load_yaml_file(std::string(RECEDE_DATA_DIR) + "/mbm/" + family + "/" + name + ".yaml");
       const Scene scene = mbm_scene_of(doc);
       FclOptions fo;
       fo.use_meshes = true;

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -223,7 +224,7 @@ TEST(SpherizeCover, BoxExcessWithinBound) {
 
 TEST(Spherize, ReferenceMeshLinkIsCovered) {
   const std::string mesh =
-      std::string(RECEDE_SHARED_DIR) + "/panda_reference/meshes/collision/link7.obj";
+      std::string(RECEDE_DATA_DIR) + "/panda_reference/meshes/collision/link7.obj";
   const RobotModel robot = RobotModel::from_urdf_string(
       "<robot name='m'><link name='b'/><joint name='j' type='revolute'><parent link='b'/>"
       "<child link='l7'/><axis xyz='0 0 1'/><limit lower='-1' upper='1' velocity='1' effort='1'/>"
@@ -251,6 +252,58 @@ TEST(Spherize, BudgetSmallerThanLinksIsAnError) {
   EXPECT_THROW(spherize(robot, o), ConfigError);
 }
 
+// Bad options and a robot without geometry are ConfigErrors naming the problem, not crashes.
+std::string spherize_error(const RobotModel& robot, const SpherizeOptions& o) {
+  try {
+    (void)spherize(robot, o);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "accepted";
+}
+
+TEST(Spherize, OptionsOutOfRangeAreErrors) {
+  const RobotModel robot = RobotModel::from_urdf_string(kPrimsUrdf, "<prims>");
+  struct Case {
+    SpherizeOptions o;
+    std::string expect;
+  };
+  std::vector<Case> cases(7);
+  cases[0].o.element_size_m = -1.0;
+  cases[0].expect = "element_size_m must be positive";
+  cases[1].o.element_size_m = std::nan("");
+  cases[1].expect = "element_size_m must be positive";
+  cases[2].o.total_spheres = 0;
+  cases[2].expect = "total_spheres must be >= 1";
+  cases[3].o.max_excess_m = 0.0;
+  cases[3].expect = "max_excess_m must be positive";
+  cases[4].o.grid_m = -0.01;
+  cases[4].expect = "grid_m must be positive";
+  cases[5].o.chord_tolerance_m = std::numeric_limits<double>::infinity();
+  cases[5].expect = "chord_tolerance_m must be positive";
+  // Elements finer than the link allows: refused before memory runs out.
+  cases[6].o.element_size_m = 1e-6;
+  cases[6].o.max_elements_per_link = 1000;
+  cases[6].expect = "link 'base' has more than 1000 surface elements at element size";
+  for (const Case& c : cases)
+    EXPECT_NE(spherize_error(robot, c.o).find(c.expect), std::string::npos)
+        << c.expect << " -> " << spherize_error(robot, c.o);
+}
+
+TEST(Spherize, RobotWithoutCollisionGeometryIsAnError) {
+  const RobotModel robot = RobotModel::from_urdf_string(
+      "<robot name='bare'><link name='a'/><link name='b'/><joint name='j' type='revolute'>"
+      "<parent link='a'/><child link='b'/><limit lower='-1' upper='1' velocity='1' effort='1'/>"
+      "</joint></robot>",
+      "<bare>");
+  for (const SpherizeMethod m : {SpherizeMethod::kKCentre, SpherizeMethod::kCover}) {
+    SpherizeOptions o;
+    o.method = m;
+    EXPECT_NE(spherize_error(robot, o).find("robot 'bare' has no collision geometry to spherize"),
+              std::string::npos);
+  }
+}
+
 // The shipped models cover their robots (every vertex, 12 random points per mesh triangle,
 // 4000 random points per primitive).
 TEST(Spherize, ShippedProjectPandaModelCovers) {
@@ -267,9 +320,9 @@ TEST(Spherize, ShippedProjectPandaModelCovers) {
 
 TEST(Spherize, ShippedReferencePandaModelCovers) {
   RobotLoadOptions lo;
-  lo.urdf = std::string(RECEDE_SHARED_DIR) + "/panda_reference/panda.urdf";
+  lo.urdf = std::string(RECEDE_DATA_DIR) + "/panda_reference/panda.urdf";
   lo.limits = std::string(RECEDE_SOURCE_DIR) + "/configs/robots/panda/limits.yaml";
-  lo.package_paths = {std::string(RECEDE_SHARED_DIR) + "/panda_reference"};
+  lo.package_paths = {std::string(RECEDE_DATA_DIR) + "/panda_reference"};
   const RobotModel robot = RobotModel::load(lo);
   for (const char* file : {"panda_reference_spheres.yaml", "panda_reference_spheres_tight.yaml"}) {
     const SphereModel m = load_sphere_model(std::string(RECEDE_SPHERES_DIR) + "/models/" + file);

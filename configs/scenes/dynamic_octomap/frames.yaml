@@ -1,4 +1,5 @@
-# Issue 10 scenario (c): a time-stamped point-cloud stream (configs/experiments/dynamic_octomap.yaml).
+# Moving-obstacle scenario (c): a time-stamped point-cloud stream
+# (configs/experiments/dynamic_octomap.yaml).
 # Each frame is inserted into one OctoMap octree with free-space ray casting from the sensor
 # origin when its time comes (t_s: simulated seconds since the start of execution).
 frames:

@@ -451,8 +451,8 @@ struct ConvexRegionMpc::Impl {
         mpc::IpmSettings ist;
         ist.eps = 1e-9;
         // live re-solves give up early (the previous plan plays on; a QP that needs more is
-        // nearly always infeasible); the start-up checks' solves may take longer (box_0002 of
-        // MBM needed > 80 for its first QP with 1,775 region rows)
+        // nearly always infeasible); the start-up checks' solves may take longer (a first QP
+        // with many region rows can need more)
         ist.max_iter = live ? 80 : 300;
         const mpc::IpmResult r = mpc::solve_ipm(qp, ist);
         if (live) ++qp_solves;

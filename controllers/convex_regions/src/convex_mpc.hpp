@@ -9,10 +9,11 @@
 // chain (RegionGraph::shortest_chain) by the time share of each remaining segment (its
 // synchronised rest-to-rest duration), re-decided at every re-solve from the current segment;
 // the assignment advances by at most one region per knot, and a knot where it changes is
-// constrained to both regions (it lies in their intersection). Solved with AdmmQpSolver
-// (coupled rows). T_F = time_factor x the chain's stop-and-go duration, multiplied by 1.25 until
-// the closed loop (simulated on the exact kinematic model in start()) solves every QP, keeps the
-// limits and reaches the goal. Thread model: one controller per thread; step() allocates (ADMM).
+// constrained to both regions (it lies in their intersection). Solved (coupled rows) with the
+// sparse interior-point solver (qp_solver ipm, the default) or AdmmQpSolver. T_F = time_factor x
+// the chain's stop-and-go duration, multiplied by 1.25 until the closed loop (simulated on the
+// exact kinematic model in start()) solves every QP, keeps the limits and reaches the goal.
+// Thread model: one controller per thread; step() allocates (both solvers).
 #include <memory>
 #include <optional>
 #include <string>
@@ -86,7 +87,7 @@ class ConvexRegionMpc final : public Controller {
   const std::vector<int>& chain() const noexcept;
   /// Optional: the checks in start() collision-check the chain, the first plan and the closed
   /// loop every check_resolution_rad with this checker (refining the regions, see `refine`);
-  /// `stride` is kept for compatibility and unused.
+  /// `stride` is unused.
   void set_collision_check(PluginPtr<CollisionChecker> checker, int stride);
   /// The regions after refinement (start() cuts its own copy).
   const RegionSet& regions() const noexcept;

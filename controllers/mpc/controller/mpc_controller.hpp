@@ -1,5 +1,5 @@
 #pragma once
-// controller: mpc.point_to_point and mpc.tracking — the jerk-model MPC of issue 4.
+// controller: mpc.point_to_point and mpc.tracking — the paper's jerk-model MPC.
 //
 // Model: per joint x = (q [rad], q̇ [rad/s], q̈ [rad/s²]), input jerk [rad/s³], first-order hold
 // (jerk linear between knots). Each re-solve (every recalc_period_s, on the control grid) solves

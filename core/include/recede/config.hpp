@@ -86,13 +86,30 @@ class ConfigNode final {
   friend class YamlBuilder;
 };
 
+/// Input files (configs, scenes, limits, trajectories) are read only when they are regular files
+/// of at most this many bytes (64 MiB): a device, a FIFO or a folder is refused before reading.
+inline constexpr std::uintmax_t kMaxInputFileBytes = std::uintmax_t{64} << 20;
+/// Converting one YAML document visits at most this many nodes (an alias counts each time it is
+/// expanded, so an alias bomb is refused) nested at most kMaxYamlDepth deep.
+inline constexpr std::size_t kMaxYamlNodes = 1'000'000;
+inline constexpr int kMaxYamlDepth = 256;
+/// Throws ConfigError at `mark` for `key_path` (default: the file itself) unless `file` is a
+/// regular file of at most kMaxInputFileBytes.
+void check_input_file(const std::filesystem::path& file, const SourceMark& mark = {},
+                      const std::string& key_path = {});
+/// The bytes of a file that passes check_input_file; ConfigError when it cannot be read.
+std::string read_input_file(const std::filesystem::path& file);
+
 /// Parses YAML text; `origin` names the source in error messages (a file path or "<command line>").
 ConfigNode parse_yaml(const std::string& text, const std::string& origin);
-/// Reads and parses a YAML file; a missing or malformed file throws ConfigError.
+/// Reads and parses a YAML file; a missing, oversized, non-regular or malformed file throws
+/// ConfigError.
 ConfigNode load_yaml_file(const std::filesystem::path& file);
 
-/// Loads a pipeline config: follows `extends:` (relative to the file, recursively, cycles are
-/// errors), then applies overrides "a.b.c=value" (value parsed as YAML).
+/// Loads a pipeline config: follows `extends:` (relative to the file, recursively, at most
+/// kMaxExtendsDepth deep; cycles are errors), then applies overrides "a.b.c=value" (value parsed
+/// as YAML).
+inline constexpr int kMaxExtendsDepth = 32;
 ConfigNode load_config(const std::filesystem::path& file,
                        const std::vector<std::string>& overrides = {});
 

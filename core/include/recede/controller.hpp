@@ -21,7 +21,7 @@ struct Command {
   JointVector q_ref;
   JointVector qd_ref;
   JointVector qdd_ref;
-  JointVector torque_Nm{};  // default member initializer: older 5-field aggregates stay warning-free
+  JointVector torque_Nm{};  // default member initializer: 5-field aggregate inits stay warning-free
 };
 
 struct ControlTask {

@@ -1,12 +1,20 @@
 #pragma once
 // Errors thrown at recede's boundaries. Each carries the process exit code the CLI returns for it:
-// 2 invalid usage or config, 3 plugin load error, 4 the task failed.
+// 2 invalid usage or config, 3 plugin load error, 4 the task failed. 5 is the CLI's own: a plugin
+// crashed or overran its time limit in an isolated `recede run`.
 #include <stdexcept>
 #include <string>
 
 namespace recede {
 
-enum class ExitCode : int { kSuccess = 0, kError = 1, kUsage = 2, kPlugin = 3, kTaskFailed = 4 };
+enum class ExitCode : int {
+  kSuccess = 0,
+  kError = 1,
+  kUsage = 2,
+  kPlugin = 3,
+  kTaskFailed = 4,
+  kPluginFault = 5,
+};
 
 /// Base of every recede error.
 class Error : public std::runtime_error {

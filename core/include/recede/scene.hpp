@@ -57,13 +57,27 @@ class Scene final {
   std::vector<Obstacle> obstacles_;
 };
 
+/// Bounds on every obstacle number that reaches a collision backend or the online loop (they are
+/// in docs/config_reference.md): box sides, radii and lengths in (0, kMaxObstacleExtentM] m, mesh
+/// scale in (0, kMaxObstacleScale], each position coordinate within +-kMaxObstaclePositionM m,
+/// waypoint times within +-kMaxWaypointTimeS s, speed (Obstacle::max_speed_m_s) at most
+/// kMaxObstacleSpeedMS m/s.
+inline constexpr double kMaxObstacleExtentM = 1e3;
+inline constexpr double kMaxObstacleScale = 1e3;
+inline constexpr double kMaxObstaclePositionM = 1e4;
+inline constexpr double kMaxWaypointTimeS = 1e6;
+inline constexpr double kMaxObstacleSpeedMS = 100.0;
+
+/// "" when the obstacle is within the bounds above, else what is out of range.
+std::string obstacle_bounds_error(const Obstacle& obstacle);
+
 /// Parses a sequence of obstacles:
 ///   - {name: a, type: box, size: [x,y,z], position: [x,y,z], orientation_xyzw: [0,0,0,1]}
 ///   - {type: cylinder|capsule, radius: r, length: l, ...}, {type: sphere, radius: r, ...}
 ///   - {type: mesh, mesh: file.stl, scale: [1,1,1], ...}
 /// Moving obstacles add `velocity_m_s: [vx, vy, vz]`, or `waypoints: [{t_s: 0, position: [...],
 /// orientation_xyzw: [...]}, ...]` (strictly increasing t_s) with optional `cyclic: true`.
-/// Errors are ConfigErrors at the offending key.
+/// Errors (also a number outside the bounds above) are ConfigErrors at the offending key.
 std::vector<Obstacle> parse_obstacles(const ConfigNode& sequence);
 
 /// A scene file: a map with `obstacles:` (and optional `frame: base`).

@@ -13,6 +13,12 @@ namespace recede {
 class CollisionChecker;
 class Scene;
 
+/// validation.resolution_rad (and `validate-trajectory --resolution-rad`) lies in this range.
+inline constexpr double kMinResolutionRad = 1e-5;
+inline constexpr double kMaxResolutionRad = 0.1;
+/// validate_trajectory refuses (Error, exit 2) a trajectory that needs more collision checks.
+inline constexpr double kMaxValidationConfigurations = 1e8;
+
 struct ValidationOptions {
   double resolution_rad = 0.005;
   double limit_tolerance_rel = 1e-9;  ///< relative tolerance on every limit
@@ -39,8 +45,32 @@ struct ValidationReport {
   bool ok() const { return collision_free && within_limits; }
 };
 
+/// Throws std::invalid_argument when options.resolution_rad is outside
+/// [kMinResolutionRad, kMaxResolutionRad], Error (exit 2) when the trajectory needs more than
+/// kMaxValidationConfigurations checks.
 ValidationReport validate_trajectory(const Trajectory& trajectory, const JointLimits& limits,
                                      CollisionChecker& checker, const ValidationOptions& options);
+
+/// The configurations validate_trajectory checks at `resolution_rad` (every sample, and the
+/// interpolated ones between samples), as a double so that no trajectory overflows it.
+double validation_configurations(const Trajectory& trajectory, double resolution_rad);
+
+/// Do the columns of a trajectory agree with each other? Between samples k and k+1 (dt = t[k+1]
+/// - t[k] > 0), per joint with jerk limit J, an honest trajectory (third derivative at most J in
+/// magnitude between samples) satisfies, with the CSV time resolution dt_tol = 1e-6 s and
+/// eps(x) = 1e-9 (1 + |x|):
+///   position:     |dq   - dt (qd[k] + qd[k+1]) / 2|   <= J dt^3 / 6 + dt_tol |mean qd|   + eps(q)
+///   velocity:     |dqd  - dt (qdd[k] + qdd[k+1]) / 2| <= J dt^2 / 4 + dt_tol |mean qdd| + eps(qd)
+///   acceleration: |dqdd - dt jerk[k]|                 <= J dt       + dt_tol |jerk[k]|  + eps(qdd)
+/// (trapezoid-rule error bounds, the position one doubled; the jerk column is the jerk at the
+/// start of the period, which may change linearly to its end). Times must start at 0 (within
+/// dt_tol) and increase strictly.
+struct ConsistencyReport {
+  bool consistent = true;
+  std::optional<double> first_t_s;  ///< the sample where the first disagreement starts
+  std::string first;                ///< what disagrees, by how much, against which tolerance
+};
+ConsistencyReport check_consistency(const Trajectory& trajectory, const JointLimits& limits);
 
 /// Relative violation of sample x (position vs range, velocity/acceleration/jerk vs their
 /// bounds); 0 when within. `what` receives a description of the worst one.

@@ -64,7 +64,7 @@ TEST_F(BestOfKTest, OmplInnerInParallel) {
 
 TEST_F(BestOfKTest, ScorerWithoutPathCostFallsBackToLength) {
   const auto names = Registry::instance().names(Kind::kController);
-  if (std::find(names.begin(), names.end(), "scurve") == names.end()) GTEST_SKIP() << "no scurve";
+  ASSERT_NE(std::find(names.begin(), names.end(), "scurve"), names.end()) << "no scurve plugin";
   auto planner = ctx.make_planner("best_of_k", testing::yaml("k: 2\nscorer: scurve"));
   const PlanResult r = planner->plan(problem(), Termination(20.0));
   ASSERT_EQ(r.status, PlanStatus::kSolved) << r.message;

@@ -30,7 +30,7 @@ const char* kPlanarUrdf = R"(<?xml version="1.0"?>
     <axis xyz="0 0 1"/><limit lower="-2.8" upper="2.8" velocity="2" effort="10"/></joint>
 </robot>)";
 
-const char* kPandaDir = "/work/shared/panda_reference";
+const char* kPandaDir = RECEDE_DATA_DIR "/panda_reference";
 
 const char* kPandaLimits = R"(joints:
   panda_joint1: {lower: -2.8973, upper: 2.8973, velocity: 2.175, acceleration: 15, jerk: 7500, torque: 87}
@@ -44,8 +44,6 @@ const char* kPandaLimits = R"(joints:
 }  // namespace
 
 RobotModel planar_arm() { return RobotModel::from_urdf_string(kPlanarUrdf, "planar3.urdf"); }
-
-bool panda_available() { return fs::exists(fs::path(kPandaDir) / "panda.urdf"); }
 
 RobotModel panda() {
   const fs::path dir =

@@ -23,10 +23,9 @@ inline void PrintTo(PlanStatus s, std::ostream* os) { *os << to_string(s); }
 namespace recede::planners::testing {
 
 RobotModel planar_arm();
-/// The Panda reference model (/work/shared/panda_reference) with the current Franka limits
+/// The Panda reference model (data/panda_reference) with the current Franka limits
 /// written to a temporary limits file, and its SRDF. Skips nothing: throws if the files are gone.
 RobotModel panda();
-bool panda_available();
 
 Obstacle box(const std::string& name, double x, double y, double z, double sx, double sy, double sz,
              double yaw_rad = 0.0);

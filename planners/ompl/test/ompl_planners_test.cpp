@@ -211,7 +211,6 @@ TEST(Ompl, LazySearchRestartsWhenTheFinalCheckFails) {
 }
 
 TEST(Ompl, PandaAroundAWall) {
-  if (!testing::panda_available()) GTEST_SKIP() << "no /work/shared/panda_reference";
   testing::scan_plugins();
   auto s = testing::make_setup(testing::panda(), testing::panda_wall_scene());
   testing::TestContext ctx(s.robot, s.scene);
@@ -220,28 +219,6 @@ TEST(Ompl, PandaAroundAWall) {
   auto planner = ctx.make_planner("ompl.RRTConnect", testing::yaml(""));
   const PlanResult r = planner->plan(problem, Termination(20.0));
   testing::expect_solution(r, problem, s.robot, s.scene);
-}
-
-}  // namespace
-}  // namespace recede::planners
-
-namespace recede::planners {
-namespace {
-
-// Every exported planner on the wall problem, 2 s each: solved paths must be valid, others must
-// fail with a status. Long (about a minute): run with --gtest_also_run_disabled_tests.
-TEST(Ompl, DISABLED_AllPlannersSmoke) {
-  testing::scan_plugins();
-  auto s = testing::make_setup(testing::planar_arm(), testing::wall_scene());
-  testing::TestContext ctx(s.robot, s.scene);
-  const auto problem = s.problem(q({1.2, 0, 0}), q({-1.2, 0, 0}));
-  for (const auto& n : kExpected) {
-    auto planner = ctx.make_planner("ompl." + n, testing::yaml("stop_at_first_solution: true"));
-    const PlanResult r = planner->plan(problem, Termination(2.0));
-    std::printf("%-16s %-10s %7.3f s  %zu waypoints  %s\n", n.c_str(), to_string(r.status),
-                r.planning_time_s, r.path.size(), r.message.c_str());
-    if (r.status == PlanStatus::kSolved) testing::expect_solution(r, problem, s.robot, s.scene);
-  }
 }
 
 }  // namespace

@@ -139,7 +139,7 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{"alternating_connect", "bidirectional: true\nbalance_trees: false"},
                       // RRT-ConCon: the extending tree steps on until blocked.
                       Case{"greedy_connect", "bidirectional: true\ngreedy_extend: true"},
-                      // Never greedy (the adaptive switch off: the default before session 12).
+                      // Never greedy (the adaptive switch off).
                       Case{"nongreedy_connect", "bidirectional: true\ngreedy_below_rate: 0"}),
     [](const auto& info) { return std::string(info.param.name); });
 
@@ -159,7 +159,6 @@ void expect_solved_with_stat(testing::TestContext& ctx, const testing::Setup& s,
 }
 
 TEST(Rrt, PandaAroundAWall) {
-  if (!testing::panda_available()) GTEST_SKIP() << "no /work/shared/panda_reference";
   testing::scan_plugins();
   auto s = testing::make_setup(testing::panda(), testing::panda_wall_scene());
   testing::TestContext ctx(s.robot, s.scene);

@@ -183,8 +183,7 @@ TEST(SimbodyPendulum, DoublePendulumMatchesIndependentRk4) {
 }
 
 // Without damping or control the total energy stays put: relative drift over 10 s below 1e-5
-// with the plugin's default integrator (rk3, accuracy 1e-6) and with rkmerson at 1e-6, below
-// 1e-9 with rkmerson at accuracy 1e-10.
+// with rk3 and with rkmerson at accuracy 1e-6, below 1e-9 with rkmerson at accuracy 1e-10.
 TEST(SimbodyPendulum, EnergyIsConservedWithoutDampingOrControl) {
   const DoublePendulum p;
   const RobotModel robot = RobotModel::from_urdf_string(p.urdf(), "double");
@@ -322,10 +321,10 @@ TEST(SimbodyPanda, ComputedTorqueTracksBetterThanPositionPd) {
 // scurve controller from "ready" to its goal, then the pipeline's goal hold (q_ref = goal, qd_ref
 // = qdd_ref = 0) for 0.3 s. The last S-curve phase asks for more than 1000 N m/s on joints 1 and
 // 3 with the axes of joints 1 and 3 nearly aligned (q2 = 0.4); clipping each joint's torque rate
-// on its own turned the torque change into the light anti-phase mode of joints 1 and 3 and the
-// simulated jerk (finite difference of the simulated acceleration) reached 7,833 rad/s^3 on joint
-// 3 (limit 5,000) at the hand-over. The uniformly scaled change keeps it within the limits over
-// the whole run, and the arm settles at the goal.
+// on its own would turn the torque change into the light anti-phase mode of joints 1 and 3 and
+// push the simulated jerk (finite difference of the simulated acceleration) of joint 3 past its
+// limit at the hand-over. The uniformly scaled change keeps it within the limits over the whole
+// run, and the arm settles at the goal.
 TEST(SimbodyPanda, ControllerToHoldHandOverKeepsSimulatedJerkWithinLimits) {
   const RobotModel robot = panda();
   SimbodyOptions o = panda_defaults(robot, "position_velocity_acceleration");

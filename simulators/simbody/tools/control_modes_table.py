@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The paper's control-mode experiment (issue 7, point 4): runs configs/experiments/
+"""The paper's control-mode experiment: runs configs/experiments/
 control_modes_map{1..4}.yaml in each command mode with `recede run` and writes OUT/control_modes.csv
 and OUT/control_modes.md.
 

@@ -375,7 +375,7 @@ ServoRun run_servo(JerkMpcController& c, const ControlTask& task, bool use_veloc
 
 // Nominal state feedback: the references are the exact integral of the commanded jerk (the
 // MPC's plan), so a PD servo follows the plan and ends at the goal; with measured feedback the
-// same position-only servo is a pure damper and the arm hardly moves (the bug of issue 7.4).
+// same position-only servo is a pure damper and the arm hardly moves.
 TEST(MpcStateFeedback, NominalReferencesDriveAJointServoToTheGoal) {
   const JointLimits L = panda_limits();
   std::mt19937_64 rng(11);

@@ -1,4 +1,4 @@
-# A tiny problem in the MotionBenchMaker format (see /work/shared/mbm/README.md) for the bench test:
+# A tiny problem in the MotionBenchMaker format (see data/mbm/README.md) for the bench test:
 # the ready pose to a goal on the other side of the base, a box behind the robot.
 family: tiny_box
 index: 1

@@ -1,5 +1,5 @@
 #pragma once
-// MotionBenchMaker (MBM) Panda problems in the shared YAML format (shared/mbm/README.md): one
+// MotionBenchMaker (MBM) Panda problems in their YAML format (data/mbm/README.md): one
 // file per problem with the joint names, a start and a joint-space goal, and the obstacles in
 // the world frame (= robot base panda_link0). Boxes carry FULL side lengths, cylinders lie along
 // their local z, meshes are STL files relative to the mbm folder (the family folder's parent).

@@ -22,8 +22,12 @@ namespace recede::collision {
 /// recomputed (max of children) after loading. Throws ConfigError (file + what is wrong).
 std::shared_ptr<octomap::OcTree> load_octree(const std::filesystem::path& file);
 
-/// Writes `.bt` or `.ot` by the extension of `file` (anything else is a ConfigError).
+/// Writes `.bt` or `.ot` by the extension of `file` (anything else is a ConfigError): to a fresh
+/// file beside it (mode 0600), then renamed over it, so a symlink at `file` is never followed.
 void save_octree(const octomap::OcTree& tree, const std::filesystem::path& file);
+
+/// A new folder under the temporary folder, `<temp>/<prefix>XXXXXX` (mkdtemp: unique, mode 0700).
+std::filesystem::path make_private_dir(const std::string& prefix);
 
 /// Reads a point cloud: `.ply` (ascii, binary_little_endian or binary_big_endian; the vertex
 /// element's x, y, z properties of any numeric type) or `.xyz`/`.txt` (one "x y z" per line, '#'

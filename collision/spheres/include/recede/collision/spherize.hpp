@@ -42,6 +42,9 @@ struct SpherizeOptions {
   /// kCover: when the cover needs more than total_spheres, E is raised by this factor and every
   /// link refitted, until it fits (at most 40 steps; then ConfigError).
   double excess_growth = 1.15;
+  /// Surface elements of one link at most (80 bytes each); more is an error (element_size_m
+  /// too small for the link).
+  int max_elements_per_link = 2'000'000;
 };
 
 /// A flat surface triangle in the link frame with its coverage margin [m].
@@ -51,6 +54,7 @@ struct SurfaceElement {
 };
 
 /// The surface elements of one link's collision geometry (meshes loaded with load_mesh).
+/// Throws std::length_error beyond options.max_elements_per_link elements.
 std::vector<SurfaceElement> surface_elements(const Link& link, const SpherizeOptions& options);
 
 struct LinkReport {
@@ -83,8 +87,10 @@ struct SpherizeResult {
 /// element left over, then pruning (drop spheres whose elements others cover; shrink to the
 /// elements assigned where they lie deepest). If the total exceeds total_spheres, E is raised
 /// for all links by excess_growth until it fits; the E used is in LinkReport::target_excess_m.
-/// Throws ConfigError when the budget is smaller than the number of links with geometry, a mesh
-/// cannot be loaded, or (kCover) the budget cannot be met.
+/// Throws ConfigError when an option is out of range (non-positive or non-finite sizes, fewer
+/// than 1 sphere), the robot has no collision geometry, the budget is smaller than the number of
+/// links with geometry, a link needs more than max_elements_per_link elements, a mesh cannot be
+/// loaded, or (kCover) the budget cannot be met.
 SpherizeResult spherize(const RobotModel& robot, const SpherizeOptions& options);
 
 }  // namespace recede::collision

@@ -1,7 +1,9 @@
 #pragma once
 // Collision cases: agreement with the reference `fcl` backend on random configurations in each
 // reference scene. A configuration FCL finds in collision that the plugin calls free is a FAIL
-// (missed collision: a safety defect); the reverse (conservative) is counted, not failed.
+// (missed collision: a safety defect); the reverse (conservative) is counted, and fails only when
+// it is not conservatism: more than max_false_collision_share of the configurations FCL finds
+// free by more than wide_margin_m, or a named state of the robot that FCL finds that free.
 // Distance sign, concurrent queries ("thread_safe" only) and clone() independence.
 #include <atomic>
 #include <random>
@@ -11,14 +13,39 @@
 
 namespace recede::conformance {
 
+/// Collisions the subject reports where the reference finds the robot free, with an obstacle
+/// clearance above wide_margin_m. Left out of the margin: self-clearance (some of the Panda's
+/// checked link pairs are always within a few cm of each other) and the support surface the base
+/// stands on (about 1 cm below it).
+struct FalseCollisions {
+  int wide_free = 0;  ///< configurations with reference clearance > wide_margin_m
+  int reported = 0;   ///< of those, the subject calls in collision
+  std::string first;
+};
+
+/// The robot's named states (SRDF) that the reference finds free by a wide margin but the
+/// subject calls in collision ("" when none).
+inline std::string false_named_states(Harness& h, CollisionChecker& reference,
+                                      CollisionChecker& obstacles, CollisionChecker& subject) {
+  std::string out;
+  for (const auto& [name, q] : h.robot().named_states()) {
+    if (q.size() != h.dof() || reference.in_collision(q)) continue;
+    if (obstacles.distance(q).distance_m > h.options().wide_margin_m && subject.in_collision(q))
+      out += (out.empty() ? "'" : ", '") + name + "'";
+  }
+  return out;
+}
+
 inline CaseResult collision_agreement(Harness& h, SceneId id) {
   const Scene scene = reference_scene(id);
   auto reference = h.reference_checker(scene);
+  auto obstacles = h.reference_obstacle_checker(scene);
   auto subject = h.make<CollisionChecker>(h.default_params(), scene);
   const auto qs =
       h.random_configurations(h.options().configurations_per_scene, 1000 + static_cast<int>(id));
   int missed = 0, conservative = 0, colliding = 0;
   std::string first_missed;
+  FalseCollisions wide;
   for (const auto& q : qs) {
     const bool ref = reference->in_collision(q);
     const bool got = subject->in_collision(q);
@@ -26,7 +53,11 @@ inline CaseResult collision_agreement(Harness& h, SceneId id) {
     if (ref && !got) {
       if (missed++ == 0) first_missed = str(q);
     }
-    if (!ref && got) ++conservative;
+    if (ref) continue;
+    conservative += got ? 1 : 0;
+    if (!(obstacles->distance(q).distance_m > h.options().wide_margin_m)) continue;
+    ++wide.wide_free;
+    if (got && wide.reported++ == 0) wide.first = str(q);
   }
   const std::string counts = std::to_string(qs.size()) + " configurations, " +
                              std::to_string(colliding) + " in collision (fcl), " +
@@ -34,7 +65,19 @@ inline CaseResult collision_agreement(Harness& h, SceneId id) {
   if (missed > 0)
     return fail("missed " + std::to_string(missed) + " collisions in scene '" + to_string(id) +
                 "' (" + counts + "); first at " + first_missed);
-  return pass(counts);
+  const std::string margin = std::to_string(static_cast<int>(h.options().wide_margin_m * 100));
+  if (wide.reported > h.options().max_false_collision_share * wide.wide_free)
+    return fail("reports a collision at " + std::to_string(wide.reported) + " of " +
+                std::to_string(wide.wide_free) + " configurations that fcl finds free by > " +
+                margin + " cm in scene '" + to_string(id) + "' (at most " +
+                std::to_string(static_cast<int>(h.options().max_false_collision_share * 100)) +
+                " % allowed); first at " + wide.first);
+  const std::string named = false_named_states(h, *reference, *obstacles, *subject);
+  if (!named.empty())
+    return fail("reports a collision at the named state(s) " + named +
+                " that fcl finds free by > " + margin + " cm in scene '" + to_string(id) + "'");
+  return pass(counts + "; " + std::to_string(wide.reported) + " of " +
+              std::to_string(wide.wide_free) + " free by > " + margin + " cm reported colliding");
 }
 inline CaseResult case_collision_empty(Harness& h) {
   return collision_agreement(h, SceneId::kEmpty);

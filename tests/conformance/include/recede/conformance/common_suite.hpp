@@ -165,22 +165,9 @@ inline CaseResult case_metadata(Harness& h) {
     if (!std::regex_match(s.name, std::regex("[a-z][a-z0-9_]*")))
       problem(where + ": name is not lower_snake_case");
     if (s.doc.empty()) problem(where + ": no doc line");
-    if (!(s.min <= s.max)) problem(where + ": min > max");
-    if (s.type == ParamType::kChoice && s.choices.empty())
-      problem(where + ": a choice without choices");
-    if (s.required || s.type == ParamType::kNode) continue;
-    // The default must be parseable and within range: validate it on its own.
-    ParamSchema one;
-    one.add(s);
-    ConfigNode m = ConfigNode::make_map({"<default>", 0, 0}, "");
-    try {
-      if (!s.default_value.empty() || s.type != ParamType::kString)
-        m.set(s.name, parse_yaml(s.default_value, "<default of " + s.name + ">"));
-      (void)validate_params(one, m, r.name);
-    } catch (const std::exception& e) {
-      problem(where + ": default '" + s.default_value + "' is invalid: " + e.what());
-    }
   }
+  // Ranges, choices and defaults as the registry checks them (a defect is a plugin error there).
+  for (const auto& d : schema_defects(schema, r.name)) problem(d);
   if (!problems.empty()) return fail(problems);
   return pass(std::to_string(schema.specs().size()) + " parameters, version " + r.version);
 }

@@ -50,9 +50,15 @@ struct CaseEnd {
   CaseResult result;
 };
 
-/// Suite sizes and budgets (kept small: one plugin's suite should run in ~20 s on 2 cores).
+/// Suite sizes and budgets (kept small, so that one plugin's suite stays quick).
 struct SuiteOptions {
   int configurations_per_scene = 2000;  ///< collision agreement
+  /// Obstacle clearance (by the reference) beyond which a configuration free of collisions
+  /// (self-collision included) is free by a wide margin [m]: a checker reporting a collision
+  /// there is wrong, not conservative ...
+  double wide_margin_m = 0.05;
+  /// ... beyond this share of those configurations (a conservative model may cover some).
+  double max_false_collision_share = 0.10;
   int distance_configurations = 200;
   double fine_resolution_rad = 0.001;  ///< independent edge check of planner paths
   double planner_time_limit_s = 2.0;   ///< for the reference problems
@@ -162,6 +168,9 @@ inline const char* to_string(SceneId id) noexcept {
   static const char* names[] = {"empty", "boxes", "shelf", "wall", "narrow", "closed"};
   return names[static_cast<int>(id)];
 }
+
+/// The reference scenes' support surfaces: the base stands on them, about 1 cm away.
+inline bool is_support(const Obstacle& o) { return o.name == "table" || o.name == "floor"; }
 
 inline Scene reference_scene(SceneId id) {
   using V = Eigen::Vector3d;
@@ -302,6 +311,16 @@ class Harness final {
   PluginPtr<CollisionChecker> reference_checker(const Scene& scene) {
     return make_named<CollisionChecker>(Kind::kCollision, "fcl", ConfigNode::make_map({}, "params"),
                                         scene, 1);
+  }
+  /// The reference without self-collision and without the surface the robot stands on: its
+  /// distance() is the clearance to the other obstacles (infinite when there are none).
+  PluginPtr<CollisionChecker> reference_obstacle_checker(const Scene& scene) {
+    ConfigNode params = ConfigNode::make_map({}, "params");
+    params.set("self_collision", ConfigNode::make_scalar("false", {}, "params.self_collision"));
+    std::vector<Obstacle> others;
+    for (const auto& o : scene.obstacles())
+      if (!is_support(o)) others.push_back(o);
+    return make_named<CollisionChecker>(Kind::kCollision, "fcl", params, Scene(others), 1);
   }
   /// The reference kinematic simulator.
   PluginPtr<Simulator> reference_simulator() {

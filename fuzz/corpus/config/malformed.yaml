@@ -1,0 +1,3 @@
+schema: 1
+robot: {urdf: x.urdf
+task: [1, 2

@@ -1,0 +1,4 @@
+extends: ../../configs/default.yaml
+controller:
+  params:
+    time_scale: fast

@@ -1,0 +1,2 @@
+extends: ../../configs/default.yaml
+controler: {plugin: scurve}

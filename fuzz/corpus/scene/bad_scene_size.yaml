@@ -1,0 +1,2 @@
+obstacles:
+  - {name: b, type: box, size: [1, -1, 1], position: [2, 2, 2]}
