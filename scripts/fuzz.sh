@@ -12,15 +12,10 @@ seconds="${FUZZ_SECONDS:-30}"
 parallel="${FUZZ_JOBS:-2}"
 start=$(date +%s)
 
-# The targets CI runs.
-CI_TARGETS=(config srdf scene mbm octree pointcloud trajectory)
+# The targets CI runs: every reader's.
+CI_TARGETS=(config config_roundtrip urdf srdf scene mbm octree pointcloud trajectory)
 # Built but kept out of CI until their reader is fixed: target -> its reproducers (fuzz/findings/).
-declare -A PENDING=(
-  # A joint whose child is its own parent link: urdfdom's parseURDF leaks the model it built.
-  [urdf]="fuzz/findings/urdf/leak_joint_child_is_parent.urdf"
-  # ConfigNode::to_yaml emits a scalar holding a NUL byte so that it does not parse back.
-  [config_roundtrip]="fuzz/findings/config_roundtrip/nul_in_flow_sequence.yaml"
-)
+declare -A PENDING=()
 declare -A DICT=([config]=yaml [config_roundtrip]=yaml [scene]=yaml [mbm]=yaml [urdf]=xml [srdf]=xml [octree]=octree
                  [pointcloud]=ply [trajectory]=csv)
 declare -A CORPUS=([config_roundtrip]=config)  # seed folders shared between targets

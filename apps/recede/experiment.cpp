@@ -160,13 +160,7 @@ int experiment(const ExperimentArgs& args) {
   config.require_keys_in(
       {"schema", "name", "seed", "robot", "experiment", "controller", "simulator", "plugin_paths"},
       "experiment config");
-  const ConfigNode& r = config.at("robot");
-  r.require_keys_in({"urdf", "limits", "srdf"}, "'robot'");
-  RobotLoadOptions ro;
-  ro.urdf = r.at("urdf").as_path();
-  if (const ConfigNode* v = r.find("limits")) ro.limits = v->as_path();
-  if (const ConfigNode* v = r.find("srdf")) ro.srdf = v->as_path();
-  const RobotModel robot = RobotModel::load(ro);
+  const RobotModel robot = RobotModel::load(read_robot_section(config.at("robot")));
   const JointLimits& L = robot.limits();
   const int n = robot.dof();
 
@@ -420,12 +414,7 @@ int dynamic_experiment(const ExperimentArgs& args) {
     const fs::path scene_file = run.at("scene").at("params").at("file").as_path();
     ConfigNode obstacles = load_yaml_file(scene_file).at("obstacles");
     // Robot + start/goal of this map, for the box filter.
-    const ConfigNode& r = run.at("robot");
-    RobotLoadOptions ro;
-    ro.urdf = r.at("urdf").as_path();
-    if (const ConfigNode* v = r.find("limits")) ro.limits = v->as_path();
-    if (const ConfigNode* v = r.find("srdf")) ro.srdf = v->as_path();
-    const RobotModel robot = RobotModel::load(ro);
+    const RobotModel robot = RobotModel::load(read_robot_section(run.at("robot")));
     JointVector q_start(robot.dof()), q_goal(robot.dof());
     const auto st = run.at("task").at("start").as_double_vector();
     const auto gl = run.at("task").at("goal").as_double_vector();

@@ -163,14 +163,7 @@ Generated generate(const ConfigNode& cfg, const RegionOptions& opt, std::uint64_
   if (const ConfigNode* pp = cfg.find("plugin_paths"))
     for (const auto& e : pp->elements()) plugin_paths.push_back(e.as_path());
   Registry::instance().scan(plugin_paths);
-  const ConfigNode& r = cfg.at("robot");
-  RobotLoadOptions ro;
-  ro.urdf = r.at("urdf").as_path();
-  if (const ConfigNode* l = r.find("limits")) ro.limits = l->as_path();
-  if (const ConfigNode* l = r.find("srdf")) ro.srdf = l->as_path();
-  if (const ConfigNode* pp = r.find("package_paths"))
-    for (const auto& e : pp->elements()) ro.package_paths.push_back(e.as_path());
-  const RobotModel robot = RobotModel::load(ro);
+  const RobotModel robot = RobotModel::load(read_robot_section(cfg.at("robot")));
   Scene scene;
   ToolContext ctx(robot, scene, seed);
   if (const ConfigNode* sc = cfg.find("scene"); sc != nullptr && !sc->is_null()) {

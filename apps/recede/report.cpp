@@ -83,19 +83,6 @@ collision::FclOptions fcl_options(const ConfigNode& config) {
   return o;
 }
 
-RobotModel robot_of(const ConfigNode& config) {
-  const ConfigNode& r = config.at("robot");
-  RobotLoadOptions o;
-  o.urdf = r.at("urdf").as_path();
-  if (const ConfigNode* l = r.find("limits"); l && !l->is_null() && !l->scalar().empty())
-    o.limits = l->as_path();
-  if (const ConfigNode* x = r.find("srdf"); x && !x->is_null() && !x->scalar().empty())
-    o.srdf = x->as_path();
-  if (const ConfigNode* pp = r.find("package_paths"); pp && pp->is_sequence())
-    for (const auto& e : pp->elements()) o.package_paths.push_back(e.as_path());
-  return RobotModel::load(o);
-}
-
 /// Clearance along a run's executed trajectory: recede's own fcl backend (linked in, not the
 /// plugin: a results folder is data, and report runs no plugin code) on the run's robot and
 /// scene (config.resolved.yaml; `plugin_paths` is ignored), distance every `stride_s`. Writes
@@ -106,7 +93,7 @@ bool write_clearance(const fs::path& run_dir, const fs::path& csv, double stride
   if (!fs::is_regular_file(cfg, ec) || !fs::is_regular_file(run_dir / "trajectory.csv", ec))
     return false;
   const ConfigNode config = load_config(cfg);
-  const RobotModel robot = robot_of(config);
+  const RobotModel robot = RobotModel::load(read_robot_section(config.at("robot")));
   const std::optional<Scene> scene = scene_of(config);
   if (!scene) return false;
   collision::FclChecker checker(robot, *scene, fcl_options(config));

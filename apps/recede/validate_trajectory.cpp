@@ -57,22 +57,6 @@ class CheckContext final : public Context {
   Err logger_;
 };
 
-RobotModel load_robot(const ConfigNode& config) {
-  const ConfigNode& r = config.at("robot");
-  r.require_keys_in({"urdf", "limits", "srdf", "package_paths"}, "'robot'");
-  RobotLoadOptions o;
-  auto existing = [](const ConfigNode& n, const char* what) {
-    const fs::path p = n.as_path();
-    if (!fs::exists(p)) n.fail(std::string(what) + " '" + p.string() + "' does not exist");
-    return p;
-  };
-  o.urdf = existing(r.at("urdf"), "URDF file");
-  if (const ConfigNode* l = r.find("limits")) o.limits = existing(*l, "limits file");
-  if (const ConfigNode* s = r.find("srdf")) o.srdf = existing(*s, "SRDF file");
-  if (const ConfigNode* pp = r.find("package_paths"))
-    for (const auto& e : pp->elements()) o.package_paths.push_back(e.as_path());
-  return RobotModel::load(o);
-}
 
 std::string fmt(double v) {
   std::ostringstream os;
@@ -100,7 +84,7 @@ int self_collision(const SelfCollisionArgs& args) {
                 ExitCode::kUsage);
   const ConfigNode config = load_config(args.config, args.overrides);
   scan_config_plugins(config);
-  const RobotModel robot = load_robot(config);
+  const RobotModel robot = RobotModel::load(read_robot_section(config.at("robot")));
   CheckContext context(robot);  // empty scene: the robot alone
   ConfigNode fcl_params = ConfigNode::make_map(config.mark(), "self-collision fcl params");
   fcl_params.set("narrow_phase", ConfigNode::make_scalar("fcl", {}, ""));
@@ -273,7 +257,7 @@ std::string first_problem(const Trajectory& traj, const ValidationReport& r,
 int validate_trajectory(const ValidateTrajectoryArgs& args) {
   const ConfigNode config = load_config(args.config, args.overrides);
   scan_config_plugins(config);
-  const RobotModel robot = load_robot(config);
+  const RobotModel robot = RobotModel::load(read_robot_section(config.at("robot")));
   CheckContext context(robot);
   load_scene(config, context);
   CheckSettings settings = read_settings(config, args);

@@ -5,8 +5,6 @@
 // output folder (default <out>/octomap/<cloud stem>.bt), never out of it; an absolute `output`
 // only when allowed explicitly; without an output folder, a private temporary folder (mkdtemp);
 // in a dry run (`recede validate`) nothing.
-#include <algorithm>
-
 #include <recede/error.hpp>
 #include <recede/octomap/octree_io.hpp>
 #include <recede/octomap/scene_params.hpp>
@@ -17,16 +15,6 @@
 namespace {
 
 namespace fs = std::filesystem;
-
-/// True when `p` (normalized) lies inside `dir` (both made canonical as far as they exist, so a
-/// symlink out of the folder counts as outside).
-bool inside(const fs::path& p, const fs::path& dir) {
-  std::error_code ec;
-  const fs::path a = fs::weakly_canonical(p, ec);
-  const fs::path b = fs::weakly_canonical(dir, ec);
-  const auto mismatch = std::mismatch(b.begin(), b.end(), a.begin(), a.end());
-  return mismatch.first == b.end();
-}
 
 class PointCloudScene final : public recede::SceneSource {
  public:
@@ -62,21 +50,9 @@ class PointCloudScene final : public recede::SceneSource {
   /// The file to write (create() has refused what the policy forbids); empty in a dry run
   /// without an output folder.
   fs::path target(const recede::OutputPolicy& policy) const {
-    if (output_.is_absolute()) return output_;
-    const fs::path file = cloud_.stem().string() + ".bt";
-    if (!policy.out_dir.empty()) {
-      const fs::path rel = output_.empty() ? fs::path("octomap") / file : output_;
-      const fs::path p = (policy.out_dir / rel).lexically_normal();
-      // The folder it goes into must be inside (the file itself is replaced, never followed).
-      if (!inside(p.parent_path(), policy.out_dir))
-        throw recede::ConfigError(
-            "output '" + rel.string() + "' leads out of the run's output folder (a symlink?)",
-            {p.string(), 0, 0});
-      return p;
-    }
-    if (policy.dry_run) return {};
-    return recede::collision::make_private_dir("recede_octomap_") /
-           (output_.empty() ? file : output_);
+    return recede::collision::resolve_output(policy, output_,
+                                             fs::path("octomap") / (cloud_.stem().string() + ".bt"),
+                                             "recede_octomap_");
   }
 
   fs::path cloud_;
@@ -98,28 +74,6 @@ recede::ParamSchema schema() {
   return s;
 }
 
-/// The `output` parameter, refused when it leaves the output folder or is absolute without the
-/// user's permission.
-fs::path checked_output(const recede::Params& p) {
-  const fs::path output = fs::path(p.get_string("output")).lexically_normal();
-  if (output.empty()) return output;
-  if (output.extension() != ".bt" && output.extension() != ".ot")
-    p.fail("output", "output must end in .bt or .ot");
-  if (output.is_absolute()) {
-    if (!recede::Registry::instance().output_policy().allow_absolute)
-      p.fail("output", "'" + output.string() +
-                           "' is an absolute path: plugins write under the run's output folder "
-                           "(give a relative path), or anywhere with --allow-absolute-output or "
-                           "RECEDE_ALLOW_ABSOLUTE_OUTPUT=1");
-    return output;
-  }
-  if (!output.empty() && *output.begin() == "..")
-    p.fail("output", "'" + p.get_string("output") +
-                         "' leads out of the run's output folder (relative paths are resolved "
-                         "under it)");
-  return output;
-}
-
 std::unique_ptr<recede::PluginObject> create(const recede::Params& p, recede::Context&) {
   const fs::path cloud = p.get_path("cloud");
   if (!fs::exists(cloud))
@@ -127,7 +81,7 @@ std::unique_ptr<recede::PluginObject> create(const recede::Params& p, recede::Co
   const recede::collision::PointCloudOctreeOptions o =
       recede::collision::read_cloud_octree_options(p);
   return std::make_unique<PointCloudScene>(
-      cloud, o, checked_output(p), recede::collision::read_frame_pose(p), p.get_string("name"));
+      cloud, o, recede::collision::checked_output_param(p, "output", true), recede::collision::read_frame_pose(p), p.get_string("name"));
 }
 
 }  // namespace

@@ -3,9 +3,9 @@
 // origin (occupied end points, free cells along each ray, so cells can also clear). A SceneStream
 // (capability scene_updates): load() is the octree after the frames at t_s <= 0, update(t) inserts
 // the frames whose time has come and returns the new scene. The octree travels as a .bt file
-// (a snapshot per update, in `output_dir` or <temp>/recede_octomap_stream/).
-#include <functional>
+// (a snapshot per update, under the run's output folder or a private temporary folder).
 #include <sstream>
+#include <stdexcept>
 
 #include <octomap/OcTree.h>
 
@@ -14,6 +14,7 @@
 #include <recede/octomap/octree_io.hpp>
 #include <recede/octomap/scene_params.hpp>
 #include <recede/plugin_export.hpp>
+#include <recede/registry.hpp>
 #include <recede/scene_stream.hpp>
 
 namespace {
@@ -66,36 +67,33 @@ class PointCloudStream final : public recede::SceneStream {
       os << "pointcloud_stream: the frame at t = " << f.t_s << " s is unreadable: " << e.what();
       throw recede::TaskError(os.str());
     }
-    octomap::Pointcloud cloud;
-    cloud.reserve(points.size());
-    for (const auto& p : points)
-      cloud.push_back(static_cast<float>(p.x()), static_cast<float>(p.y()),
-                      static_cast<float>(p.z()));
-    const octomap::point3d origin(static_cast<float>(options_.sensor_origin.x()),
-                                  static_cast<float>(options_.sensor_origin.y()),
-                                  static_cast<float>(options_.sensor_origin.z()));
-    tree_->insertPointCloud(cloud, origin, options_.max_range_m > 0 ? options_.max_range_m : -1.0,
-                            /*lazy_eval=*/false, /*discretize=*/true);
-    tree_->updateInnerOccupancy();
+    try {
+      recede::collision::insert_point_cloud(*tree_, points, options_);
+    } catch (const std::invalid_argument& e) {
+      std::ostringstream os;
+      os << "pointcloud_stream: the frame at t = " << f.t_s << " s (" << f.file.string()
+         << ") cannot be inserted: " << e.what();
+      if (before_run) throw recede::ConfigError(os.str(), {f.file.string(), 0, 0});
+      throw recede::TaskError(os.str());
+    }
   }
 
+  // Snapshots go where the Registry's OutputPolicy says (resolved once per load: the run's output
+  // folder, or a new private temporary folder); a dry run writes none.
   recede::Scene snapshot() {
-    fs::path dir = output_dir_;
-    if (dir.empty()) {
-      std::ostringstream key;
-      key << this << "|" << frames_.size() << "|"
-          << (frames_.empty() ? "" : frames_[0].file.string());
-      std::ostringstream sub;
-      sub << std::hex << std::hash<std::string>{}(key.str());
-      dir = fs::temp_directory_path() / "recede_octomap_stream" / sub.str();
-    }
-    fs::create_directories(dir);
-    const fs::path out = dir / (name_ + "_" + std::to_string(snapshot_++) + ".bt");
-    recede::collision::save_octree(*tree_, out);
+    if (snapshot_ == 0)
+      dir_ = recede::collision::resolve_output(recede::Registry::instance().output_policy(),
+                                               output_dir_, "octomap_stream",
+                                               "recede_octomap_stream_");
+    const int k = snapshot_++;
     recede::Obstacle o;
     o.name = name_;
     o.shape.type = recede::ShapeType::kOctree;
-    o.shape.file = fs::absolute(out).lexically_normal().string();
+    if (!dir_.empty()) {
+      const fs::path out = dir_ / (name_ + "_" + std::to_string(k) + ".bt");
+      recede::collision::save_octree(*tree_, out);
+      o.shape.file = fs::absolute(out).lexically_normal().string();
+    }
     o.X_WO = X_WO_;
     return recede::Scene({o});
   }
@@ -108,6 +106,7 @@ class PointCloudStream final : public recede::SceneStream {
   std::shared_ptr<octomap::OcTree> tree_;
   std::size_t next_ = 0;
   int snapshot_ = 0;
+  fs::path dir_;  // where this load's snapshots go; empty in a dry run
 };
 
 recede::ParamSchema schema() {
@@ -117,8 +116,10 @@ recede::ParamSchema schema() {
          "since the start of execution (the first at t_s = 0); files relative to the list",
          true);
   recede::collision::add_cloud_octree_params(s);
-  s.path("output_dir", "",
-         "where to write the octree snapshots; empty: <temp>/recede_octomap_stream/");
+  s.string("output_dir", "",
+           "folder for the octree snapshots, relative to the run's output folder (empty: "
+           "octomap_stream/; without one, a private temporary folder); absolute only with "
+           "--allow-absolute-output");
   recede::collision::add_frame_pose_params(s, "cloud frame");
   s.string("name", "pointcloud_stream", "obstacle name (appears in distance results)");
   return s;
@@ -146,7 +147,7 @@ std::unique_ptr<recede::PluginObject> create(const recede::Params& p, recede::Co
   const recede::collision::PointCloudOctreeOptions o =
       recede::collision::read_cloud_octree_options(p);
   const recede::Pose X_WO = recede::collision::read_frame_pose(p);
-  return std::make_unique<PointCloudStream>(std::move(frames), o, p.get_path("output_dir"), X_WO,
+  return std::make_unique<PointCloudStream>(std::move(frames), o, recede::collision::checked_output_param(p, "output_dir", false), X_WO,
                                             p.get_string("name"));
 }
 

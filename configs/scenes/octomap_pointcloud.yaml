@@ -1,6 +1,6 @@
 # The default task with the scene from a point cloud instead of primitives: the
 # pointcloud_octomap scene plugin ray-casts octomap_table.xyz (a table top and a box) from a
-# sensor 1.2 m above the table into a 2 cm OctoMap octree (written to <temp>/recede_octomap/),
+# sensor 1.2 m above the table into a 2 cm OctoMap octree (written under the run's output folder),
 # and the fcl backend checks the Panda against that octree. Any planner/controller combines.
 #   recede run configs/scenes/octomap_pointcloud.yaml --out out/octomap
 #   recede validate-trajectory configs/scenes/octomap_pointcloud.yaml out/octomap/trajectory.csv

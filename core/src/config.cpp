@@ -254,14 +254,19 @@ bool needs_quotes(const std::string& s) {
       std::isspace(static_cast<unsigned char>(s.back())))
     return true;
   if (s == "null" || s == "~") return true;
-  return false;
+  return std::any_of(s.begin(), s.end(), [](char c) {
+    const auto u = static_cast<unsigned char>(c);
+    return u < 0x20 || u == 0x7f;
+  });
 }
 std::string quote(const std::string& s) {
   std::string out = "\"";
   for (char c : s) {
     if (c == '"' || c == '\\') out += '\\';
-    if (c == '\n') {
-      out += "\\n";
+    const auto u = static_cast<unsigned char>(c);
+    if (u < 0x20 || u == 0x7f) {  // control characters as YAML escapes, so the text parses back
+      static const char* hex = "0123456789abcdef";
+      out += u == '\n' ? std::string("\\n") : std::string("\\x") + hex[u >> 4] + hex[u & 15];
       continue;
     }
     out += c;

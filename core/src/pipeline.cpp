@@ -105,17 +105,21 @@ Stage read_stage(const ConfigNode& config, const std::string& key,
 }
 
 JointVector read_configuration(const ConfigNode& n, const RobotModel& robot, const char* what) {
-  if (n.is_scalar()) {
-    for (const auto& [name, q] : robot.named_states())
-      if (name == n.scalar()) return q;
-    n.fail(std::string(what) + " '" + n.scalar() + "' is not a named state of the robot's SRDF");
-  }
-  const std::vector<double> v = n.as_double_vector();
-  if (static_cast<int>(v.size()) != robot.dof())
-    n.fail(std::string(what) + " has " + std::to_string(v.size()) + " values but the robot has " +
-           std::to_string(robot.dof()) + " joints");
   JointVector q(robot.dof());
-  for (int i = 0; i < robot.dof(); ++i) q[i] = v[static_cast<std::size_t>(i)];
+  if (n.is_scalar()) {  // a named state, checked against the limits in force like a vector
+    const auto& states = robot.named_states();
+    const auto it = std::find_if(states.begin(), states.end(),
+                                 [&](const auto& state) { return state.first == n.scalar(); });
+    if (it == states.end())
+      n.fail(std::string(what) + " '" + n.scalar() + "' is not a named state of the robot's SRDF");
+    q = it->second;
+  } else {
+    const std::vector<double> v = n.as_double_vector();
+    if (static_cast<int>(v.size()) != robot.dof())
+      n.fail(std::string(what) + " has " + std::to_string(v.size()) +
+             " values but the robot has " + std::to_string(robot.dof()) + " joints");
+    for (int i = 0; i < robot.dof(); ++i) q[i] = v[static_cast<std::size_t>(i)];
+  }
   if (!robot.limits().contains(q, 1e-9)) {
     std::string detail;
     for (int i = 0; i < robot.dof(); ++i)
@@ -185,25 +189,7 @@ std::uint64_t read_seed(const ConfigNode& config) {
 }
 
 RobotModel read_robot(const ConfigNode& config) {
-  const ConfigNode& r = config.at("robot");
-  r.require_keys_in({"urdf", "limits", "srdf", "package_paths", "allow_links_without_collision"},
-                    "'robot'");
-  RobotLoadOptions ro;
-  ro.allow_links_without_collision = read_links_without_collision(r);
-  ro.urdf = r.at("urdf").as_path();
-  if (!fs::exists(ro.urdf))
-    r.at("urdf").fail("URDF file '" + ro.urdf.string() + "' does not exist");
-  if (const ConfigNode* l = r.find("limits")) {
-    ro.limits = l->as_path();
-    if (!fs::exists(ro.limits)) l->fail("limits file '" + ro.limits.string() + "' does not exist");
-  }
-  if (const ConfigNode* l = r.find("srdf")) {
-    ro.srdf = l->as_path();
-    if (!fs::exists(ro.srdf)) l->fail("SRDF file '" + ro.srdf.string() + "' does not exist");
-  }
-  if (const ConfigNode* pp = r.find("package_paths"))
-    for (const auto& e : pp->elements()) ro.package_paths.push_back(e.as_path());
-  return RobotModel::load(ro);
+  return RobotModel::load(read_robot_section(config.at("robot")));
 }
 
 void read_execution(const ConfigNode& e, Setup& s) {

@@ -24,6 +24,27 @@ std::vector<ConfiguredLink> read_links_without_collision(const ConfigNode& robot
   return out;
 }
 
+RobotLoadOptions read_robot_section(const ConfigNode& robot) {
+  robot.require_keys_in(
+      {"urdf", "limits", "srdf", "package_paths", "allow_links_without_collision"}, "'robot'");
+  auto existing = [](const ConfigNode& n, const char* what) {
+    const std::filesystem::path p = n.as_path();
+    if (!std::filesystem::exists(p))
+      n.fail(std::string(what) + " '" + p.string() + "' does not exist");
+    return p;
+  };
+  RobotLoadOptions o;
+  o.allow_links_without_collision = read_links_without_collision(robot);
+  o.urdf = existing(robot.at("urdf"), "URDF file");
+  if (const ConfigNode* l = robot.find("limits")) o.limits = existing(*l, "limits file");
+  if (const ConfigNode* s = robot.find("srdf")) o.srdf = existing(*s, "SRDF file");
+  if (const ConfigNode* pp = robot.find("package_paths")) {
+    if (!pp->is_sequence()) pp->fail("expected a list of folders");
+    for (const auto& e : pp->elements()) o.package_paths.push_back(e.as_path());
+  }
+  return o;
+}
+
 void RobotModel::index_links() {
   link_order_.clear();
   link_order_.reserve(links_.size());

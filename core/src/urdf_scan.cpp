@@ -126,6 +126,52 @@ void check_counts(const XMLElement& robot, const std::string& origin) {
                       mark);
 }
 
+const char* link_attribute(const XMLElement& joint, const char* element) {
+  const XMLElement* e = joint.FirstChildElement(element);
+  return e == nullptr ? nullptr : e->Attribute("link");
+}
+
+// The joints must form a tree over the links: no joint whose child is its own parent, no link
+// with two parent joints, no cycle. urdfdom builds shared_ptr cycles for such input and leaks them
+// when it then rejects the tree, so they are refused here with the joint's line.
+void check_joint_tree(const XMLElement& robot, const UrdfScan& scan, const std::string& origin) {
+  std::unordered_map<std::string, std::string> parent_of;  // child link -> parent link
+  for (const XMLElement* e = robot.FirstChildElement("joint"); e != nullptr;
+       e = e->NextSiblingElement("joint")) {
+    const char* parent = link_attribute(*e, "parent");
+    const char* child = link_attribute(*e, "child");
+    if (parent == nullptr || child == nullptr) continue;  // urdfdom reports these without leaking
+    const char* name = e->Attribute("name");
+    const std::string joint = name == nullptr ? "joint" : "joint '" + std::string(name) + "'";
+    const SourceMark mark{origin, e->GetLineNum(), 0};
+    if (std::string_view(parent) == child)
+      throw ConfigError(joint + ": its child link '" + child + "' is also its parent", mark);
+    if (!parent_of.emplace(child, parent).second)
+      throw ConfigError(joint + ": link '" + std::string(child) +
+                            "' already has a parent joint; the joints must form a tree",
+                        mark);
+  }
+  // Each link's chain of parents must end at a root; a chain longer than the link count loops.
+  std::unordered_map<std::string, int> state;  // 1: on the current chain, 2: reaches a root
+  for (const auto& [start, unused] : parent_of) {
+    std::vector<std::string> chain;
+    std::string link = start;
+    while (true) {
+      const int s = state[link];
+      if (s == 2) break;
+      if (s == 1)
+        throw ConfigError("the joints form a cycle through link '" + link + "'",
+                          {origin, scan.link_line(link), 0});
+      state[link] = 1;
+      chain.push_back(link);
+      const auto it = parent_of.find(link);
+      if (it == parent_of.end()) break;
+      link = it->second;
+    }
+    for (const std::string& l : chain) state[l] = 2;
+  }
+}
+
 }  // namespace
 
 std::vector<double> parse_finite_numbers(std::string_view text) {
@@ -184,6 +230,7 @@ UrdfScan scan_urdf(const std::string& text, const std::string& origin) {
   for (const XMLElement* e = robot->FirstChildElement("joint"); e != nullptr;
        e = e->NextSiblingElement("joint"))
     if (const char* name = e->Attribute("name")) scan.joint_line.emplace(name, e->GetLineNum());
+  check_joint_tree(*robot, scan, origin);
   return scan;
 }
 

@@ -107,6 +107,17 @@ TEST(Config, YamlRoundTrip) {
   EXPECT_EQ(back.at("l").elements()[0].at("k").as_int(), 1);
 }
 
+TEST(Config, ControlCharactersRoundTripQuoted) {
+  const std::string text = std::string("a: [1, \"x\\0y\\t\"]\nb: \"\\x01z\"\n");
+  const ConfigNode n = parse_yaml(text, "r.yaml");
+  ASSERT_EQ(n.at("a").elements()[1].scalar(), std::string("x\0y\t", 4));
+  const std::string emitted = n.to_yaml();
+  const ConfigNode back = parse_yaml(emitted, "again.yaml");
+  EXPECT_EQ(back.at("a").elements()[1].scalar(), std::string("x\0y\t", 4)) << emitted;
+  EXPECT_EQ(back.at("b").scalar(), "\x01z") << emitted;
+  EXPECT_EQ(back.to_yaml(), emitted);
+}
+
 ParamSchema test_schema() {
   ParamSchema s;
   s.real("max_time_s", 1.0, "s", 0.001, 60.0, "time budget");

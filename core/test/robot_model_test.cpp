@@ -4,6 +4,7 @@
 #include <random>
 #include <sstream>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <gtest/gtest.h>
 
@@ -13,6 +14,17 @@
 
 namespace recede {
 namespace {
+
+/// A folder of this test process's own (ctest runs tests in parallel, one process each).
+std::string private_temp_dir() {
+  static const std::string dir = [] {
+    const std::string d = ::testing::TempDir() + "/recede_robot_model_test_" +
+                          std::to_string(::getpid());
+    std::filesystem::create_directories(d);
+    return d;
+  }();
+  return dir;
+}
 
 const std::string kData = RECEDE_DATA_DIR;
 const std::string kSource = RECEDE_SOURCE_DIR;
@@ -149,7 +161,7 @@ TEST(RobotModel, BadInputsAreErrorsWithPositions) {
     EXPECT_NE(std::string(e.what()).find("no movable joints"), std::string::npos) << e.what();
   }
   // A limits file with the wrong joint count.
-  const std::string dir = ::testing::TempDir();
+  const std::string dir = private_temp_dir();
   std::ofstream(dir + "/lim.yaml")
       << "joints:\n  panda_joint1: {lower: -1, upper: 1, velocity: 1, acceleration: 1, jerk: 1}\n";
   RobotLoadOptions o;
@@ -201,7 +213,7 @@ std::vector<ConfiguredLink> listed(std::initializer_list<const char*> names) {
 }
 
 std::string write_temp(const std::string& name, const std::string& text) {
-  const std::string path = ::testing::TempDir() + "/" + name;
+  const std::string path = private_temp_dir() + "/" + name;
   std::ofstream(path) << text;
   return path;
 }
@@ -388,6 +400,34 @@ TEST(RobotModelSize, BranchesKeepDepthFirstOrder) {
   EXPECT_FALSE(m.collision_allowed(m.link_index("a1"), m.link_index("b")));
 }
 
+// The joints must form a tree: refused before urdfdom, which leaks the cycles it builds.
+TEST(RobotModelSize, JointsThatDoNotFormATreeAreRefusedAtTheirLine) {
+  auto robot = [](const std::string& joints) {
+    std::string s = "<robot name='t'>\n<link name='a'/>\n<link name='b'/>\n<link name='c'/>\n";
+    return s + joints + "</robot>\n";
+  };
+  auto joint = [](const std::string& name, const std::string& parent, const std::string& child) {
+    return "<joint name='" + name + "' type='revolute'><parent link='" + parent +
+           "'/><child link='" + child +
+           "'/><limit lower='-1' upper='1' velocity='1' effort='1'/></joint>\n";
+  };
+  const struct {
+    std::string joints, expected;
+  } cases[] = {
+      {joint("j", "a", "a") + joint("k", "a", "b"),
+       "loop.urdf:5: joint 'j': its child link 'a' is also its parent"},
+      {joint("j", "a", "b") + joint("k", "c", "b"),
+       "loop.urdf:6: joint 'k': link 'b' already has a parent joint"},
+      {joint("j", "a", "b") + joint("k", "b", "c") + joint("l", "c", "a"),
+       "the joints form a cycle through link"},
+  };
+  for (const auto& c : cases) {
+    const std::string msg =
+        config_error([&] { (void)RobotModel::from_urdf_string(robot(c.joints), "loop.urdf"); });
+    EXPECT_NE(msg.find(c.expected), std::string::npos) << msg;
+  }
+}
+
 // ------------------------------------------------------------------------- SRDF named states
 
 RobotLoadOptions two_link_srdf(const std::string& state_value) {
@@ -421,7 +461,7 @@ TEST(RobotModelSrdf, NamedStatesMustBeFiniteAndWithinTheLimits) {
 // ------------------------------------------------------------------------- input files
 
 TEST(RobotModelFiles, OnlyRegularFilesOfBoundedSizeAreRead) {
-  const std::string dir = ::testing::TempDir() + "/model_files";
+  const std::string dir = private_temp_dir() + "/model_files";
   std::filesystem::create_directories(dir + "/folder.urdf");
   const std::string fifo = dir + "/fifo.urdf";
   std::filesystem::remove(fifo);

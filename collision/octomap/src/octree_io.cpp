@@ -1,5 +1,6 @@
 // The only OctoMap reading/writing code in recede. Loading validates the whole node stream
 // before OctoMap sees it, then hands OctoMap a canonical header plus the validated bytes.
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -25,6 +26,7 @@ namespace {
 constexpr const char* kBinaryHeader = "# Octomap OcTree binary file";
 constexpr const char* kFullHeader = "# Octomap OcTree file";
 constexpr unsigned kTreeDepth = 16;  // octomap::OcTree's fixed depth
+constexpr double kMaxRayCells = 1e9;  // octree_from_point_cloud's work ceiling
 
 [[noreturn]] void fail(const fs::path& file, const std::string& what) {
   throw ConfigError(what, {file.string(), 0, 0});
@@ -470,32 +472,49 @@ std::vector<Eigen::Vector3d> read_point_cloud(const fs::path& file) {
   return points;
 }
 
-std::shared_ptr<octomap::OcTree> octree_from_point_cloud(const std::vector<Eigen::Vector3d>& points,
-                                                         const PointCloudOctreeOptions& options) {
-  if (!(options.resolution_m > 0) || !std::isfinite(options.resolution_m))
-    throw std::invalid_argument("resolution_m must be > 0");
+void insert_point_cloud(octomap::OcTree& tree, const std::vector<Eigen::Vector3d>& points,
+                        const PointCloudOctreeOptions& options) {
+  const double resolution_m = tree.getResolution();  // the tree's, which options made
   if (points.empty()) throw std::invalid_argument("the point cloud is empty");
   if (!options.sensor_origin.allFinite())
     throw std::invalid_argument("sensor origin is not finite");
   // OctoMap addresses 2^16 cells per axis centred on the origin.
-  const double reach = options.resolution_m * 32767.0;
+  const double reach = resolution_m * 32767.0;
   octomap::Pointcloud cloud;
   cloud.reserve(points.size());
+  double ray_cells = 0.0;  // the ray casting's work: cells traversed, summed over the rays
   for (const auto& p : points) {
     if (!p.allFinite()) throw std::invalid_argument("a point is not finite");
     if (p.cwiseAbs().maxCoeff() >= reach || options.sensor_origin.cwiseAbs().maxCoeff() >= reach)
       throw std::invalid_argument("a point lies outside the octree's range (+-" +
                                   std::to_string(reach) + " m at this resolution)");
+    double length = (p - options.sensor_origin).norm();
+    if (options.max_range_m > 0) length = std::min(length, options.max_range_m);
+    ray_cells += length / resolution_m + 1.0;
     cloud.push_back(static_cast<float>(p.x()), static_cast<float>(p.y()),
                     static_cast<float>(p.z()));
   }
-  auto tree = std::make_shared<octomap::OcTree>(options.resolution_m);
+  if (ray_cells > kMaxRayCells) {
+    std::ostringstream os;
+    os << "ray casting this cloud would traverse " << ray_cells << " cells (points x ray length / "
+       << "resolution_m); the ceiling is " << kMaxRayCells
+       << ": use a coarser resolution_m, a max_range_m, or fewer points";
+    throw std::invalid_argument(os.str());
+  }
   const octomap::point3d origin(static_cast<float>(options.sensor_origin.x()),
                                 static_cast<float>(options.sensor_origin.y()),
                                 static_cast<float>(options.sensor_origin.z()));
-  tree->insertPointCloud(cloud, origin, options.max_range_m > 0 ? options.max_range_m : -1.0,
-                         /*lazy_eval=*/false, /*discretize=*/true);
-  tree->updateInnerOccupancy();
+  tree.insertPointCloud(cloud, origin, options.max_range_m > 0 ? options.max_range_m : -1.0,
+                        /*lazy_eval=*/false, /*discretize=*/true);
+  tree.updateInnerOccupancy();
+}
+
+std::shared_ptr<octomap::OcTree> octree_from_point_cloud(const std::vector<Eigen::Vector3d>& points,
+                                                         const PointCloudOctreeOptions& options) {
+  if (!(options.resolution_m > 0) || !std::isfinite(options.resolution_m))
+    throw std::invalid_argument("resolution_m must be > 0");
+  auto tree = std::make_shared<octomap::OcTree>(options.resolution_m);
+  insert_point_cloud(*tree, points, options);
   return tree;
 }
 

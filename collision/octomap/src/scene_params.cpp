@@ -1,6 +1,9 @@
 #include "recede/octomap/scene_params.hpp"
 
+#include <algorithm>
 #include <exception>
+
+#include <recede/error.hpp>
 
 namespace recede::collision {
 
@@ -37,6 +40,60 @@ PointCloudOctreeOptions read_cloud_octree_options(const Params& params) {
   o.sensor_origin = {so[0], so[1], so[2]};
   o.max_range_m = params.get_real("max_range_m");
   return o;
+}
+
+namespace {
+
+namespace fs = std::filesystem;
+
+/// True when `p` lies inside `dir`, both made canonical as far as they exist (a symlink out of
+/// the folder counts as outside).
+bool inside(const fs::path& p, const fs::path& dir) {
+  std::error_code ec;
+  const fs::path a = fs::weakly_canonical(p, ec);
+  const fs::path b = fs::weakly_canonical(dir, ec);
+  const auto mismatch = std::mismatch(b.begin(), b.end(), a.begin(), a.end());
+  return mismatch.first == b.end();
+}
+
+}  // namespace
+
+fs::path checked_output_param(const Params& params, const std::string& key, bool file) {
+  const std::string text = params.get_string(key);
+  const fs::path output = fs::path(text).lexically_normal();
+  if (output.empty()) return output;
+  if (file && output.extension() != ".bt" && output.extension() != ".ot")
+    params.fail(key, key + " must end in .bt or .ot");
+  if (output.is_absolute()) {
+    if (!Registry::instance().output_policy().allow_absolute)
+      params.fail(key, "'" + output.string() +
+                           "' is an absolute path: plugins write under the run's output folder "
+                           "(give a relative path), or anywhere with --allow-absolute-output or "
+                           "RECEDE_ALLOW_ABSOLUTE_OUTPUT=1");
+    return output;
+  }
+  if (*output.begin() == "..")
+    params.fail(key, "'" + text +
+                         "' leads out of the run's output folder (relative paths are resolved "
+                         "under it)");
+  return output;
+}
+
+fs::path resolve_output(const OutputPolicy& policy, const fs::path& requested,
+                        const fs::path& fallback, const std::string& temp_prefix) {
+  if (requested.is_absolute()) return requested;
+  const fs::path rel = requested.empty() ? fallback : requested;
+  if (!policy.out_dir.empty()) {
+    const fs::path p = (policy.out_dir / rel).lexically_normal();
+    // The folder it goes into must be inside (a file there is replaced, never followed).
+    if (!inside(p.parent_path(), policy.out_dir))
+      throw ConfigError(
+          "output '" + rel.string() + "' leads out of the run's output folder (a symlink?)",
+          {p.string(), 0, 0});
+    return p;
+  }
+  if (policy.dry_run) return {};
+  return make_private_dir(temp_prefix) / rel;
 }
 
 }  // namespace recede::collision

@@ -225,6 +225,23 @@ TEST(PointCloud, RayCastingMarksFreeAndOccupied) {
   EXPECT_THROW((void)octree_from_point_cloud({}, o), std::invalid_argument);
 }
 
+// Far points at a fine resolution imply billions of ray cells: refused with the estimate, before
+// OctoMap casts a single ray; a max_range_m brings the same cloud under the ceiling.
+TEST(PointCloud, RayCastingWorkAboveTheCeilingIsRefused) {
+  std::vector<Eigen::Vector3d> far;
+  for (int i = 0; i < 100000; ++i) far.emplace_back(600.0, 1e-3 * i, 0.0);
+  PointCloudOctreeOptions o;
+  o.resolution_m = 0.02;
+  try {
+    (void)octree_from_point_cloud(far, o);
+    FAIL() << "3e9 ray cells accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("the ceiling is 1e+09"), std::string::npos) << e.what();
+  }
+  o.max_range_m = 0.5;
+  EXPECT_NO_THROW((void)octree_from_point_cloud(far, o));
+}
+
 void write_ply_binary(const fs::path& f, const std::vector<Eigen::Vector3d>& pts) {
   std::ofstream out(f, std::ios::binary);
   out << "ply\nformat binary_little_endian 1.0\ncomment test\nelement vertex " << pts.size()

@@ -42,10 +42,10 @@ PluginPtr<SceneSource> make(Ctx& ctx, const std::string& frames_yaml) {
   Registry::instance().scan({RECEDE_PLUGIN_DIR});
   EXPECT_TRUE(
       Registry::instance().find(Kind::kScene, "pointcloud_stream").has_capability("scene_updates"));
+  Registry::instance().set_output_policy({dir() / "out", false, false});
   return Registry::instance().create<SceneSource>(
       Kind::kScene, "pointcloud_stream",
-      parse_yaml("{frames: " + (dir() / "frames.yaml").string() +
-                     ", resolution_m: 0.05, output_dir: " + (dir() / "out").string() + "}",
+      parse_yaml("{frames: " + (dir() / "frames.yaml").string() + ", resolution_m: 0.05}",
                  "<test>"),
       ctx);
 }
@@ -123,6 +123,42 @@ TEST(PointCloudStream, BadInputBeforeTheRunAndABrokenFrameDuringIt) {
     EXPECT_NE(std::string(e.what()).find("t = 1 s is unreadable"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("broken.xyz"), std::string::npos) << e.what();
   }
+}
+
+// Snapshots are written under the run's output folder, or a private temporary folder without
+// one, never to an absolute or "../" path unless allowed, and not at all in a dry run.
+TEST(PointCloudStream, SnapshotsStayUnderTheAllowedFolders) {
+  write("a.xyz", "0.6 0.0 0.3\n");
+  write("list.yaml", "[{t_s: 0, file: a.xyz}]");
+  Ctx ctx;
+  Registry& registry = Registry::instance();
+  registry.scan({RECEDE_PLUGIN_DIR});
+  auto create = [&](const std::string& extra) {
+    return registry.create<SceneSource>(
+        Kind::kScene, "pointcloud_stream",
+        parse_yaml("{frames: " + (dir() / "list.yaml").string() + extra + "}", "<test>"), ctx);
+  };
+  auto snapshot_file = [&](const std::string& extra) {
+    return fs::path(static_cast<SceneStream*>(create(extra).get())->load().obstacles()[0].shape.file);
+  };
+  const fs::path out = dir() / "run_out";
+  registry.set_output_policy({out, false, false});
+  EXPECT_EQ(snapshot_file("").parent_path(), out / "octomap_stream");
+  EXPECT_EQ(snapshot_file(", output_dir: sub").parent_path(), out / "sub");
+  for (const std::string bad : {", output_dir: /tmp/anywhere", ", output_dir: ../up"})
+    EXPECT_THROW((void)create(bad), ConfigError) << bad;
+
+  registry.set_output_policy({{}, false, false});  // no output folder: a private one per load
+  const fs::path a = snapshot_file(""), b = snapshot_file("");
+  EXPECT_TRUE(fs::exists(a));
+  EXPECT_NE(a.parent_path(), b.parent_path());
+  EXPECT_EQ(fs::status(a.parent_path().parent_path()).permissions() & fs::perms::all,
+            fs::perms::owner_all);
+  fs::remove_all(a.parent_path().parent_path());
+  fs::remove_all(b.parent_path().parent_path());
+
+  registry.set_output_policy({{}, true, false});  // dry run
+  EXPECT_TRUE(snapshot_file("").empty());
 }
 
 }  // namespace

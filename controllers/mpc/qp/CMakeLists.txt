@@ -13,26 +13,30 @@ if(TARGET recede_warnings)
   target_link_libraries(recede_qp PRIVATE recede_warnings)
 endif()
 
-include(GoogleTest)
-add_executable(recede_qp_test
-  test/test_support.cpp
-  test/foh_test.cpp
-  test/jerk_qp_test.cpp
-  test/admm_qp_test.cpp
-  test/ipm_qp_test.cpp
-  test/solver_agreement_test.cpp
-  test/qp_io_test.cpp
-  test/alloc_test.cpp
-  test/x_ref_test.cpp
-)
-target_link_libraries(recede_qp_test PRIVATE recede_qp GTest::gtest GTest::gtest_main)
-target_include_directories(recede_qp_test PRIVATE "${PROJECT_SOURCE_DIR}/tests/support")  # count_new.hpp
-if(TARGET recede_warnings)
-  target_link_libraries(recede_qp_test PRIVATE recede_warnings)
+if(RECEDE_BUILD_TESTS)
+  include(GoogleTest)
+  add_executable(recede_qp_test
+    test/test_support.cpp
+    test/foh_test.cpp
+    test/jerk_qp_test.cpp
+    test/admm_qp_test.cpp
+    test/ipm_qp_test.cpp
+    test/solver_agreement_test.cpp
+    test/qp_io_test.cpp
+    test/alloc_test.cpp
+    test/x_ref_test.cpp
+  )
+  target_link_libraries(recede_qp_test PRIVATE recede_qp GTest::gtest GTest::gtest_main)
+  target_include_directories(recede_qp_test PRIVATE "${PROJECT_SOURCE_DIR}/tests/support")  # count_new.hpp
+  if(TARGET recede_warnings)
+    target_link_libraries(recede_qp_test PRIVATE recede_warnings)
+  endif()
+  gtest_discover_tests(recede_qp_test DISCOVERY_TIMEOUT 60)
 endif()
-gtest_discover_tests(recede_qp_test DISCOVERY_TIMEOUT 60)
 
-add_executable(recede_qp_bench ${PROJECT_SOURCE_DIR}/bench/qp_bench.cpp
-  test/test_support.cpp)
-target_include_directories(recede_qp_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/test)
-target_link_libraries(recede_qp_bench PRIVATE recede_qp benchmark::benchmark)
+if(RECEDE_BUILD_BENCH)
+  add_executable(recede_qp_bench ${PROJECT_SOURCE_DIR}/bench/qp_bench.cpp
+    test/test_support.cpp)
+  target_include_directories(recede_qp_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/test)
+  target_link_libraries(recede_qp_bench PRIVATE recede_qp benchmark::benchmark)
+endif()

@@ -83,6 +83,11 @@ struct RobotLoadOptions {
   std::vector<ConfiguredLink> allow_links_without_collision;
 };
 
+/// The `robot` section of a config (`urdf`, `limits`, `srdf`, `package_paths`,
+/// `allow_links_without_collision`) as load options, the one reader every command uses. Unknown
+/// keys, wrong types and files that do not exist are ConfigErrors naming the key.
+RobotLoadOptions read_robot_section(const ConfigNode& robot);
+
 class RobotModel final {
  public:
   /// Parses the URDF (and the limits file, and the SRDF when given). Errors name the file, the

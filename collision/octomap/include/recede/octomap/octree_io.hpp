@@ -42,8 +42,15 @@ struct PointCloudOctreeOptions {
 };
 
 /// An octree with every point's cell occupied and the cells on the rays from the sensor origin
-/// to each point marked free (octomap::OcTree::insertPointCloud, discretized). Throws
-/// std::invalid_argument on an empty cloud, a non-finite point or resolution_m <= 0.
+/// to each point marked free (insert_point_cloud into a new tree of options.resolution_m).
+/// Inserts a cloud into `tree` (at the tree's own resolution): each point's cell occupied, the cells on
+/// the ray from the sensor origin free (octomap::OcTree::insertPointCloud, discretized), then the
+/// inner nodes updated. Throws std::invalid_argument on an empty cloud, a non-finite point or
+/// origin, a point outside the octree's range (+-32767 cells), or ray casting work above 1e9
+/// cells (points x ray length / resolution), before the tree changes.
+void insert_point_cloud(octomap::OcTree& tree, const std::vector<Eigen::Vector3d>& points,
+                        const PointCloudOctreeOptions& options);
+
 std::shared_ptr<octomap::OcTree> octree_from_point_cloud(const std::vector<Eigen::Vector3d>& points,
                                                          const PointCloudOctreeOptions& options);
 
