@@ -23,6 +23,7 @@
 #include <recede/collision/mesh.hpp>
 #include <recede/error.hpp>
 #include <recede/robot_model.hpp>
+#include <recede/scene.hpp>
 
 namespace recede::collision {
 
@@ -363,9 +364,10 @@ TriangleMesh load_assimp_isolated(const std::filesystem::path& file, const Eigen
 
 }  // namespace
 
-TriangleMesh load_mesh(const std::filesystem::path& file, const Eigen::Vector3d& scale,
-                       double reader_timeout_s) {
-  check_model_file(file, "mesh");
+namespace {
+
+TriangleMesh read_any_format(const std::filesystem::path& file, const Eigen::Vector3d& scale,
+                             double reader_timeout_s) {
   std::string ext = file.extension().string();
   for (auto& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   if (ext == ".ply") {
@@ -377,6 +379,22 @@ TriangleMesh load_mesh(const std::filesystem::path& file, const Eigen::Vector3d&
   // costly with a large parent process); every other format is isolated.
   if (ext == ".stl" || ext == ".obj") return load_assimp(file, scale);
   return load_assimp_isolated(file, scale, reader_timeout_s);
+}
+
+}  // namespace
+
+TriangleMesh load_mesh(const std::filesystem::path& file, const Eigen::Vector3d& scale,
+                       double reader_timeout_s) {
+  check_model_file(file, "mesh");
+  TriangleMesh mesh = read_any_format(file, scale, reader_timeout_s);
+  // The bound every obstacle coordinate has, so no mesh brings larger numbers to FCL.
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i)
+    if (mesh.vertices[i].cwiseAbs().maxCoeff() > kMaxObstaclePositionM)
+      throw ConfigError("mesh vertex " + std::to_string(i) + " (after scaling) lies beyond +-" +
+                            std::to_string(static_cast<int>(kMaxObstaclePositionM)) +
+                            " m of the mesh origin",
+                        {file.string(), 0, 0});
+  return mesh;
 }
 
 }  // namespace recede::collision

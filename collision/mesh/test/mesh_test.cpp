@@ -314,6 +314,12 @@ TEST(Mesh, CorruptFilesAreConfigErrors) {
   write_stl_binary(tmp("trunc.stl"));
   fs::resize_file(tmp("trunc.stl"), 84 + 50 * 3);
   expect_error(tmp("trunc.stl"), "cannot read mesh|no triangles");
+  std::ofstream(tmp("far.obj")) << "v 0 0 0\nv 1 0 0\nv 0 2e4 0\nf 1 2 3\n";
+  expect_error(tmp("far.obj"), "mesh vertex 2 \\(after scaling\\) lies beyond \\+-10000 m");
+  write_obj(tmp("box_scaled.obj"));  // within the bound unscaled, beyond it at scale 1e5
+  EXPECT_NO_THROW((void)load_mesh(tmp("box_scaled.obj"), Eigen::Vector3d::Ones()));
+  EXPECT_THROW((void)load_mesh(tmp("box_scaled.obj"), Eigen::Vector3d::Constant(1e5)),
+               ConfigError);
 }
 
 TEST(Mesh, OnlyRegularFilesOfBoundedSizeAreRead) {
