@@ -2,11 +2,11 @@
 # The sanitizer stage: builds recede with ASan + UBSan (RECEDE_SANITIZE=address,undefined, the
 # system compiler) in SANITIZE_BUILD_DIR (default ./build-sanitize) and runs tests there; any
 # sanitizer report fails its test. SANITIZE_SCOPE picks the tests, and only what they need is built:
-#   readers (default)  the unit-test executables of the input readers: core (config, URDF/SRDF,
-#                      scene, limits, registry), MotionBenchMaker, OctoMap and point clouds,
-#                      point-cloud streams, meshes
-#   all                every unit test (GoogleTest names start with a capital) and the bad-input
+#   all (default, CI)  every unit test (GoogleTest names start with a capital) and the bad-input
 #                      tests: the test executables, the CLI and every plugin
+#   readers            the unit-test executables of the input readers only: core (config,
+#                      URDF/SRDF, scene, limits, registry), MotionBenchMaker, OctoMap and point
+#                      clouds, point-cloud streams, meshes (a quicker local check)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${SANITIZE_BUILD_DIR:-$root/build-sanitize}"
@@ -19,7 +19,7 @@ export ASAN_OPTIONS="detect_leaks=1:halt_on_error=1:abort_on_error=0:strict_stri
 export LSAN_OPTIONS="suppressions=$root/fuzz/lsan.supp:print_suppressions=0"
 export UBSAN_OPTIONS="halt_on_error=1:print_stacktrace=1"
 
-scope="${SANITIZE_SCOPE:-readers}"
+scope="${SANITIZE_SCOPE:-all}"
 case "$scope" in
   readers)
     TESTS='^[A-Z]'

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Fresh Debian 12 -> packages, build, the default pipeline, and every test (ctest, 2 jobs); then the
-# input readers' unit tests under ASan + UBSan (scripts/sanitize.sh, build-sanitize/) and each
+# unit and bad-input tests under ASan + UBSan (scripts/sanitize.sh, build-sanitize/) and each
 # reader's fuzz target for a bounded time (scripts/fuzz.sh, build-fuzz/). Stages: docs/testing.md.
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
