@@ -93,7 +93,8 @@ fs::path resolve_output(const OutputPolicy& policy, const fs::path& requested,
     return p;
   }
   if (policy.dry_run) return {};
-  return make_private_dir(temp_prefix) / rel;
+  // Directly in the private folder (mode 0700), not in a subfolder of the default's.
+  return make_private_dir(temp_prefix) / (requested.empty() ? fallback.filename() : requested);
 }
 
 }  // namespace recede::collision

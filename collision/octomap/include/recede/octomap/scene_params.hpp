@@ -30,7 +30,8 @@ std::filesystem::path checked_output_param(const Params& params, const std::stri
 /// Where a plugin writes, after the Registry's OutputPolicy: an absolute `requested` as is; else
 /// `requested` (`fallback` when empty) under the run's output folder, refused (ConfigError) when a
 /// symlink leads it out; without an output folder, under a new private temporary folder
-/// (`<temp>/<temp_prefix>XXXXXX`); empty in a dry run without an output folder.
+/// (`<temp>/<temp_prefix>XXXXXX`, `fallback`'s file name only); empty in a dry run without an
+/// output folder.
 std::filesystem::path resolve_output(const OutputPolicy& policy,
                                      const std::filesystem::path& requested,
                                      const std::filesystem::path& fallback,
