@@ -10,6 +10,15 @@ add_library(recede_core SHARED
   src/params.cpp
   src/pipeline.cpp
   src/online.cpp
+  src/online/brake.cpp
+  src/online/checkers.cpp
+  src/online/common.cpp
+  src/online/escape.cpp
+  src/online/loop.cpp
+  src/online/moving_replan.cpp
+  src/online/prediction.cpp
+  src/online/safety.cpp
+  src/online/straight_move.cpp
   src/preflight.cpp
   src/registry.cpp
   src/robot_model.cpp
