@@ -38,7 +38,7 @@ std::string num(double v) {  // shortest text that reads back to the same double
 }  // namespace
 
 ParamSchema& ParamSchema::add(ParamSpec spec) {
-  if (find(spec.name) != nullptr)
+  if (find(spec.name) != nullptr || removed_message(spec.name) != nullptr)
     throw std::logic_error("parameter '" + spec.name + "' declared twice");
   specs_.push_back(std::move(spec));
   return *this;
@@ -109,6 +109,19 @@ ParamSchema& ParamSchema::node(std::string name, std::string doc) {
 const ParamSpec* ParamSchema::find(std::string_view name) const {
   for (const auto& s : specs_)
     if (s.name == name) return &s;
+  return nullptr;
+}
+
+ParamSchema& ParamSchema::removed(std::string name, std::string message) {
+  if (find(name) != nullptr || removed_message(name) != nullptr)
+    throw std::logic_error("parameter '" + name + "' declared twice");
+  removed_.emplace_back(std::move(name), std::move(message));
+  return *this;
+}
+
+const std::string* ParamSchema::removed_message(std::string_view name) const {
+  for (const auto& [n, message] : removed_)
+    if (n == name) return &message;
   return nullptr;
 }
 
@@ -256,6 +269,10 @@ Params validate_params(const ParamSchema& schema, const ConfigNode& params,
   for (const auto& s : schema.specs()) names.push_back(s.name);
   for (const auto& [k, v] : params.items()) {
     if (schema.find(k) != nullptr) continue;
+    if (const std::string* why = schema.removed_message(k))
+      throw ConfigError("plugin '" + out.plugin_ + "' no longer has parameter '" + k +
+                            "': it was removed; " + *why,
+                        v.mark(), v.path());
     std::string msg = "plugin '" + out.plugin_ + "' has no parameter '" + k + "'";
     const std::string guess = closest_match(k, names);
     if (!guess.empty()) msg += "; did you mean '" + guess + "'?";

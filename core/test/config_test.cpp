@@ -165,5 +165,21 @@ TEST(Params, EveryErrorNamesPluginParameterAndPosition) {
   EXPECT_NE(nan.find("finite"), std::string::npos) << nan;
 }
 
+// A removed parameter is refused by name with its message, at its position; it is not listed.
+TEST(Params, RemovedParameterIsRefusedWithItsMessage) {
+  ParamSchema s = test_schema();
+  s.removed("stride", "it had no effect (use iterations)");
+  EXPECT_EQ(s.find("stride"), nullptr);
+  const std::string e = error_of(
+      [&] { (void)validate_params(s, parse_yaml("file: f\nstride: 5\n", "p.yaml"), "demo"); });
+  EXPECT_NE(e.find("p.yaml:2:1"), std::string::npos) << e;
+  EXPECT_NE(e.find("plugin 'demo' no longer has parameter 'stride': it was removed; it had no "
+                   "effect (use iterations)"),
+            std::string::npos)
+      << e;
+  EXPECT_THROW(s.removed("iterations", "x"), std::logic_error);
+  EXPECT_THROW(s.integer("stride", 1, 0, 10, "again"), std::logic_error);
+}
+
 }  // namespace
 }  // namespace recede

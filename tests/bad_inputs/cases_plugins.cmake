@@ -10,3 +10,5 @@ recede_bad_input(octomap_output_absolute 2 "key 'scene\\.params\\.output'.*is an
 recede_bad_input(octomap_output_parent 2 "key 'scene\\.params\\.output'.*leads out of the run's output folder" validate ${OCTOCLOUD} --set scene.params.output=../../escape.bt)
 recede_bad_input(octomap_output_run_parent 2 "key 'scene\\.params\\.output'.*leads out of the run's output folder" run ${OCTOCLOUD} --set scene.params.output=sub/../../escape.bt --out ${CMAKE_CURRENT_BINARY_DIR}/bad_octo_out --quiet)
 recede_bad_input(octomap_output_relative 0 "success: goal reached" run ${OCTOCLOUD} --set scene.params.output=trees/table.bt --out ${CMAKE_CURRENT_BINARY_DIR}/octo_out --quiet)
+# A removed parameter is refused by name, with what became of it.
+recede_bad_input(param_removed 2 "key 'controller\\.params\\.collision_stride'.*plugin 'mpc\\.convex_regions' no longer has parameter 'collision_stride': it was removed; it had no effect.*check_resolution_rad" validate ${PROJECT_SOURCE_DIR}/configs/experiments/convex_map1.yaml --set controller.params.collision_stride=5)

@@ -84,7 +84,6 @@ struct ConvexRegionMpc::Impl {
   std::string info, first_why;
   double max_exit = 0.0;  // largest distance outside the chain's regions [rad]
   PluginPtr<CollisionChecker> checker;
-  int collision_stride = 5;
   bool collided = false;
   // refinement (start()): the last collision found by a check and what the cut may use
   std::unique_ptr<RegionGraph> graph;
@@ -1115,9 +1114,8 @@ std::optional<double> ConvexRegionMpc::planned_duration_s() const {
 
 const std::vector<int>& ConvexRegionMpc::chain() const noexcept { return impl_->chain.regions; }
 const RegionSet& ConvexRegionMpc::regions() const noexcept { return impl_->set; }
-void ConvexRegionMpc::set_collision_check(PluginPtr<CollisionChecker> checker, int stride) {
+void ConvexRegionMpc::set_collision_check(PluginPtr<CollisionChecker> checker) {
   impl_->checker = std::move(checker);
-  impl_->collision_stride = std::max(1, stride);
 }
 const std::vector<double>& ConvexRegionMpc::solve_times_s() const noexcept {
   return impl_->solve_times;

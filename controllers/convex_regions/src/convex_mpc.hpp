@@ -86,9 +86,8 @@ class ConvexRegionMpc final : public Controller {
 
   const std::vector<int>& chain() const noexcept;
   /// Optional: the checks in start() collision-check the chain, the first plan and the closed
-  /// loop every check_resolution_rad with this checker (refining the regions, see `refine`);
-  /// `stride` is unused.
-  void set_collision_check(PluginPtr<CollisionChecker> checker, int stride);
+  /// loop every check_resolution_rad with this checker (refining the regions, see `refine`).
+  void set_collision_check(PluginPtr<CollisionChecker> checker);
   /// The regions after refinement (start() cuts its own copy).
   const RegionSet& regions() const noexcept;
   /// Wall times of the live run's re-solves [s].

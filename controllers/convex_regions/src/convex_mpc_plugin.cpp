@@ -51,10 +51,11 @@ ParamSchema schema() {
   s.integer("admm_max_iter", 4000, 10, 10000000, "ADMM: iteration cap");
   s.boolean("admm_polish", true, "ADMM: solution polishing");
   s.string("check_collision_plugin", "fcl",
-           "collision plugin (default parameters) that checks every collision_stride-th sample of "
-           "the closed loop in start(); empty = off (the regions are only probabilistically free)");
-  s.integer("collision_stride", 5, 1, 1000,
-            "unused (kept for old configs): the checks step by check_resolution_rad");
+           "collision plugin (default parameters) that checks the chain, the first plan and the "
+           "closed loop in start() every check_resolution_rad; empty = off (the regions are only "
+           "probabilistically free)");
+  s.removed("collision_stride",
+            "it had no effect: the collision checks step by check_resolution_rad (delete the key)");
   s.real("check_resolution_rad", 0.005, "rad", 1e-5, 0.5,
          "collision checks of the chain segments, the first plan and the closed loop in start() "
          "are at most this far apart (max-norm)");
@@ -121,8 +122,7 @@ std::unique_ptr<recede::PluginObject> create(const Params& p, recede::Context& c
   const std::string& cp = p.get_string("check_collision_plugin");
   if (!cp.empty())
     c->set_collision_check(
-        context.make_collision(cp, recede::ConfigNode::make_map({}, "check_collision_params")),
-        static_cast<int>(p.get_int("collision_stride")));
+        context.make_collision(cp, recede::ConfigNode::make_map({}, "check_collision_params")));
   return c;
 }
 

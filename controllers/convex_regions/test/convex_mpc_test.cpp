@@ -115,7 +115,7 @@ TEST(ConvexMpc, RefinementCutsTheObstacleOutOfTheMotion) {
   set.margin_rad = 0.01;
   set.regions[0].seed = v2(0.25, -0.95);
   ConvexRegionMpc c(o, set, "mpc.convex_regions");
-  c.set_collision_check(discs(d), 1);
+  c.set_collision_check(discs(d));
   const ControlTask t = task(l, v2(-0.8, -0.8), v2(0.8, 0.8));
   ASSERT_NO_THROW(c.start(t)) << c.message();
   const std::string msg = c.message();
@@ -158,7 +158,7 @@ TEST(ConvexMpc, RefinementCutsWhereTheMotionRuns) {
   RegionSet set = l_shape();
   set.margin_rad = 0.01;
   ConvexRegionMpc c(o, set, "mpc.convex_regions");
-  c.set_collision_check(discs(d), 1);
+  c.set_collision_check(discs(d));
   const ControlTask t = task(l, v2(-0.8, -0.8), v2(0.8, 0.8));
   ASSERT_NO_THROW(c.start(t)) << c.message();
   const std::string msg = c.message();
@@ -191,7 +191,7 @@ TEST(ConvexMpc, RefinementThatCannotSucceedIsAClearError) {
   {
     ConvexRegionMpc c(o, l_shape(), "mpc.convex_regions");
     // covers the whole overlap of the two regions
-    c.set_collision_check(discs({Eigen::Vector3d(0.75, -0.75, 0.4)}), 1);
+    c.set_collision_check(discs({Eigen::Vector3d(0.75, -0.75, 0.4)}));
     try {
       c.start(task(l, v2(-0.8, -0.8), v2(0.8, 0.8)));
       FAIL() << c.message();
@@ -202,7 +202,7 @@ TEST(ConvexMpc, RefinementThatCannotSucceedIsAClearError) {
   {
     o.refine_max_cuts = 0;
     ConvexRegionMpc c(o, l_shape(), "mpc.convex_regions");
-    c.set_collision_check(discs({Eigen::Vector3d(0.3, -0.6, 0.08)}), 1);
+    c.set_collision_check(discs({Eigen::Vector3d(0.3, -0.6, 0.08)}));
     try {
       c.start(task(l, v2(-0.8, -0.8), v2(0.8, 0.8)));
       FAIL() << c.message();

@@ -7,6 +7,7 @@
 #include <map>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -50,11 +51,18 @@ class ParamSchema final {
   /// A free-form sub-tree (e.g. an inner plugin's parameters), checked by the plugin itself.
   ParamSchema& node(std::string name, std::string doc);
 
+  /// A parameter that no longer exists: a config that still sets it gets a ConfigError naming it
+  /// with `message` (e.g. that it had no effect, or what replaces it). Not one of specs().
+  ParamSchema& removed(std::string name, std::string message);
+
   const std::vector<ParamSpec>& specs() const noexcept { return specs_; }
   const ParamSpec* find(std::string_view name) const;
+  /// The message of a removed() parameter; nullptr when `name` was not removed.
+  const std::string* removed_message(std::string_view name) const;
 
  private:
   std::vector<ParamSpec> specs_;
+  std::vector<std::pair<std::string, std::string>> removed_;  ///< name, message
 };
 
 using ParamValue =
@@ -93,9 +101,9 @@ class Params final {
   friend Params validate_params(const ParamSchema&, const ConfigNode&, std::string_view);
 };
 
-/// Checks `params` (a map or null) against `schema`: unknown keys (with "did you mean"), wrong
-/// types, out-of-range or non-finite numbers, missing required values. Errors are ConfigError
-/// naming file:line:column, the key path and the plugin.
+/// Checks `params` (a map or null) against `schema`: unknown keys (with "did you mean"), removed
+/// keys (with their message), wrong types, out-of-range or non-finite numbers, missing required
+/// values. Errors are ConfigError naming file:line:column, the key path and the plugin.
 Params validate_params(const ParamSchema& schema, const ConfigNode& params,
                        std::string_view plugin_name);
 
