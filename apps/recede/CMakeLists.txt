@@ -1,5 +1,5 @@
 add_executable(recede main.cpp commands.cpp conformance.cpp experiment.cpp validate_trajectory.cpp
-  child_process.cpp isolation.cpp)
+  child_process.cpp isolation.cpp stats.cpp)
 target_link_libraries(recede PRIVATE recede_core CLI11::CLI11 recede_warnings)
 # `recede conformance`: the suite headers; the source tree's Panda and scene fixtures are the
 # defaults when recede runs from the build tree (installed: <prefix>/share/recede/...).
@@ -11,6 +11,7 @@ set_target_properties(recede PROPERTIES RUNTIME_OUTPUT_DIRECTORY "${PROJECT_BINA
 install(TARGETS recede RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # `recede bench` (MotionBenchMaker problem folders).
 target_sources(recede PRIVATE bench.cpp)
+target_link_libraries(recede PRIVATE recede_mbm)
 # `recede spherize` (collision/spheres): covering sphere models.
 target_sources(recede PRIVATE spherize.cpp)
 target_link_libraries(recede PRIVATE recede_spheres_model)

@@ -1,7 +1,5 @@
 // `recede bench`: a planner over a folder of MotionBenchMaker problems, with an independent
-// validator. The MBM problem reader is a minimal one of its own (not collision/mbm's): `family`,
-// `index`, `start`, `goal`, `obstacles` (recede's scene obstacle format: box size = full side
-// lengths, cylinders along local z, mesh paths relative to the MBM root folder).
+// validator. The problems are read by collision/mbm (recede_mbm).
 #include "bench.hpp"
 
 #include <algorithm>
@@ -13,7 +11,6 @@
 #include <iomanip>
 #include <iostream>
 #include <map>
-#include <optional>
 #include <sstream>
 #include <unistd.h>
 
@@ -21,6 +18,7 @@
 #include <recede/config.hpp>
 #include <recede/context.hpp>
 #include <recede/controller.hpp>
+#include <recede/mbm/problem.hpp>
 #include <recede/pipeline.hpp>
 #include <recede/planner.hpp>
 #include <recede/registry.hpp>
@@ -28,6 +26,7 @@
 #include <recede/scene.hpp>
 
 #include "bench_common.hpp"
+#include "stats.hpp"
 
 #ifndef RECEDE_SOURCE_ROBOT_DIR
 #define RECEDE_SOURCE_ROBOT_DIR ""
@@ -54,54 +53,6 @@ ConfigNode params_arg(const std::string& text, const std::string& option) {
   if (node.is_null()) return ConfigNode::make_map({option, 0, 0}, "params");
   if (!node.is_map()) node.fail(option + " must be a YAML map (a file or inline {key: value})");
   return node;
-}
-
-JointVector joint_vector(const ConfigNode& n, int dof, const char* what) {
-  const std::vector<double> v = n.as_double_vector();
-  if (static_cast<int>(v.size()) != dof)
-    n.fail(std::string(what) + " has " + std::to_string(v.size()) + " values, the robot has " +
-           std::to_string(dof) + " joints");
-  JointVector q(dof);
-  for (int i = 0; i < dof; ++i) q[i] = v[static_cast<std::size_t>(i)];
-  return q;
-}
-
-/// A mesh path relative to the MBM root: tried against the problem's folder and each parent.
-std::string resolve_mesh(const std::string& raw, const fs::path& problem_file) {
-  if (fs::path(raw).is_absolute()) return raw;
-  for (fs::path dir = problem_file.parent_path(); !dir.empty(); dir = dir.parent_path()) {
-    const fs::path candidate = dir / raw;
-    std::error_code ec;
-    if (fs::is_regular_file(candidate, ec))
-      return fs::absolute(candidate).lexically_normal().string();
-    if (dir == dir.parent_path()) break;
-  }
-  return raw;  // parse_obstacles / the backend report it as missing
-}
-
-/// nullopt when the YAML file is not an MBM problem (no family/start/goal).
-std::optional<BenchProblem> read_problem(const fs::path& file, int dof) {
-  const ConfigNode doc = load_yaml_file(file);
-  if (!doc.is_map() || !doc.has("start") || !doc.has("goal") || !doc.has("family"))
-    return std::nullopt;
-  BenchProblem p;
-  p.file = file;
-  p.family = doc.at("family").scalar();
-  p.name = file.stem().string();
-  p.start = joint_vector(doc.at("start"), dof, "start");
-  p.goal = joint_vector(doc.at("goal"), dof, "goal");
-  if (const ConfigNode* obs = doc.find("obstacles"); obs != nullptr && !obs->is_null()) {
-    if (!obs->is_sequence()) obs->fail("'obstacles' must be a sequence");
-    ConfigNode fixed = ConfigNode::make_sequence(obs->mark(), obs->path());
-    for (ConfigNode o : obs->elements()) {
-      if (const ConfigNode* mesh = o.find("mesh"); mesh != nullptr && mesh->is_scalar())
-        o.set("mesh", ConfigNode::make_scalar(resolve_mesh(mesh->scalar(), file), mesh->mark(),
-                                              mesh->path()));
-      fixed.push_back(std::move(o));
-    }
-    p.scene = Scene(parse_obstacles(fixed));
-  }
-  return p;
 }
 
 fs::path default_reference_urdf(const fs::path& problems_dir) {
@@ -173,17 +124,22 @@ Verdict validate_path(const Path& path, const JointVector& start, const JointVec
   return {true, ""};
 }
 
-std::vector<BenchProblem> find_problems(const fs::path& dir, int dof) {
-  std::vector<fs::path> files;
-  for (const auto& entry : fs::recursive_directory_iterator(dir)) {
-    if (!entry.is_regular_file()) continue;
-    const std::string ext = entry.path().extension().string();
-    if (ext == ".yaml" || ext == ".yml") files.push_back(entry.path());
-  }
-  std::sort(files.begin(), files.end());
+std::vector<BenchProblem> find_problems(const fs::path& dir, const RobotModel& robot) {
   std::vector<BenchProblem> problems;
-  for (const auto& f : files)
-    if (auto p = read_problem(f, dof)) problems.push_back(std::move(*p));
+  for (const mbm::Problem& m : mbm::load_problems(dir)) {
+    // The scene-file bounds on sizes and positions (the MBM reader checks the shapes only).
+    for (const Obstacle& o : m.obstacles)
+      if (const std::string e = obstacle_bounds_error(o); !e.empty())
+        throw ConfigError(e, {m.file.string(), 0, 0});
+    BenchProblem p;
+    p.file = m.file;
+    p.family = m.family;
+    p.name = m.file.stem().string();
+    p.start = mbm::to_robot_order(m, m.start, robot);
+    p.goal = mbm::to_robot_order(m, m.goal, robot);
+    p.scene = mbm::problem_scene(m);
+    problems.push_back(std::move(p));
+  }
   return problems;
 }
 
@@ -248,26 +204,6 @@ std::string json_string(const std::string& s) {
   return out + "\"";
 }
 
-std::string num(double v) {
-  if (!std::isfinite(v)) return "";
-  std::ostringstream os;
-  os << std::setprecision(6) << v;
-  return os.str();
-}
-
-std::string json_num(double v) { return std::isfinite(v) ? num(v) : "null"; }
-
-double quantile(std::vector<double> v, double q) {  // nearest rank; NaN when empty
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  if (q == 0.5) {
-    const std::size_t n = v.size();
-    return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-  }
-  const auto rank = static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size())));
-  return v[std::clamp<std::size_t>(rank, 1, v.size()) - 1];
-}
-
 struct FamilySummary {
   std::string family;
   int problems = 0, runs = 0, solved = 0, planner_solved = 0, validator_rejected = 0;
@@ -291,7 +227,7 @@ int bench(const BenchArgs& args) {
                 ")");
   if (!(args.time_limit_s > 0.0) || !(args.time_limit_s <= kMaxDurationS))
     usage_error("--time-limit must be a positive number of seconds, at most 3600 (got " +
-                num(args.time_limit_s) + ")");
+                format_number(args.time_limit_s) + ")");
   if (args.seed > kMaxSeed)
     usage_error("--seed must be in [0, 2^53] (got " + std::to_string(args.seed) + ")");
   if (!(args.validate_resolution_rad > 0.0) || args.validate_resolution_rad > 0.005)
@@ -314,7 +250,7 @@ int bench(const BenchArgs& args) {
                                    limits.acceleration(), limits.jerk(), limits.effort());
 
   // ---- problems ----
-  std::vector<BenchProblem> problems = find_problems(args.problems_dir, robot.dof());
+  std::vector<BenchProblem> problems = find_problems(args.problems_dir, robot);
   if (problems.empty())
     usage_error("no MotionBenchMaker problem files (*.yaml with family/start/goal) under '" +
                 args.problems_dir + "'");
@@ -418,7 +354,8 @@ int bench(const BenchArgs& args) {
                                                           : checker->checks() - checks_before;
       row.waypoints = result.path.size();
       for (const auto& [key, value] : result.stats)
-        row.planner_stats += (row.planner_stats.empty() ? "" : ";") + key + "=" + num(value);
+        row.planner_stats +=
+            (row.planner_stats.empty() ? "" : ";") + key + "=" + format_number(value);
       for (std::size_t i = 1; i < result.path.size(); ++i)
         row.path_length_rad += (result.path[i] - result.path[i - 1]).norm();
 
@@ -451,9 +388,9 @@ int bench(const BenchArgs& args) {
       }
       runs_csv << csv_field(row.family) << "," << csv_field(row.problem) << "," << row.run << ","
                << row.seed << "," << (row.solved ? 1 : 0) << "," << row.planner_status << ","
-               << num(row.planning_time_s) << ","
-               << (planner_solved ? num(row.path_length_rad) : "") << "," << row.waypoints << ","
-               << row.collision_checks << "," << row.validator_ok << ","
+               << format_number(row.planning_time_s) << ","
+               << (planner_solved ? format_number(row.path_length_rad) : "") << "," << row.waypoints
+               << "," << row.collision_checks << "," << row.validator_ok << ","
                << csv_field(row.validator_note) << "," << row.endpoint_limits << ","
                << csv_field(row.planner_stats) << "\n";
       runs_file.check();
@@ -501,15 +438,16 @@ int bench(const BenchArgs& args) {
   for (const FamilySummary* f : all) {
     const double rate = f->runs > 0 ? static_cast<double>(f->solved) / f->runs : 0.0;
     sum_csv << csv_field(f->family) << "," << f->problems << "," << f->runs << "," << f->solved
-            << "," << num(rate) << "," << f->planner_solved << "," << f->validator_rejected << ","
-            << num(quantile(f->solved_times, 0.5)) << "," << num(quantile(f->solved_times, 0.95))
-            << "," << num(quantile(f->all_times, 0.5)) << "," << f->on_limit_problems << ","
+            << "," << format_number(rate) << "," << f->planner_solved << ","
+            << f->validator_rejected << "," << format_number(median(f->solved_times)) << ","
+            << format_number(nearest_rank(f->solved_times, 0.95)) << ","
+            << format_number(median(f->all_times)) << "," << f->on_limit_problems << ","
             << f->outside_limit_problems << "," << f->invalid_endpoint_problems << ","
             << f->over_time_limit << "," << f->well_posed_runs << "," << f->well_posed_solved << ","
-            << num(f->well_posed_runs > 0
-                       ? static_cast<double>(f->well_posed_solved) / f->well_posed_runs
-                       : 0.0)
-            << "," << num(quantile(f->search_times, 0.5)) << "\n";
+            << format_number(f->well_posed_runs > 0
+                                 ? static_cast<double>(f->well_posed_solved) / f->well_posed_runs
+                                 : 0.0)
+            << "," << format_number(median(f->search_times)) << "\n";
   }
 
   std::ostringstream js;
@@ -521,12 +459,12 @@ int bench(const BenchArgs& args) {
      << json_string((args.robot_urdf.empty() ? default_reference_urdf(args.problems_dir)
                                              : fs::path(args.robot_urdf))
                         .string())
-     << ", \"resolution_rad\": " << json_num(args.validate_resolution_rad)
-     << ", \"limit_tolerance_rad\": " << json_num(tol)
+     << ", \"resolution_rad\": " << json_number(args.validate_resolution_rad)
+     << ", \"limit_tolerance_rad\": " << json_number(tol)
      << "},\n  \"runs_per_problem\": " << args.runs
-     << ",\n  \"time_limit_s\": " << json_num(args.time_limit_s) << ",\n  \"seed\": " << args.seed
-     << ",\n  \"wall_time_s\": "
-     << json_num(
+     << ",\n  \"time_limit_s\": " << json_number(args.time_limit_s)
+     << ",\n  \"seed\": " << args.seed << ",\n  \"wall_time_s\": "
+     << json_number(
             std::chrono::duration<double>(std::chrono::steady_clock::now() - bench_start).count())
      << ",\n  \"timing_note\": \"median/p95 over validator-accepted runs; *_all over every run; "
         "search = the planner's search_time_s (planning before post-processing), when reported\""
@@ -536,12 +474,13 @@ int bench(const BenchArgs& args) {
     const double rate = f.runs > 0 ? static_cast<double>(f.solved) / f.runs : 0.0;
     js << "    {\"family\": " << json_string(f.family) << ", \"problems\": " << f.problems
        << ", \"runs\": " << f.runs << ", \"solved\": " << f.solved
-       << ", \"success_rate\": " << json_num(rate) << ", \"planner_solved\": " << f.planner_solved
+       << ", \"success_rate\": " << json_number(rate)
+       << ", \"planner_solved\": " << f.planner_solved
        << ", \"validator_rejected\": " << f.validator_rejected
-       << ", \"median_planning_time_s\": " << json_num(quantile(f.solved_times, 0.5))
-       << ", \"p95_planning_time_s\": " << json_num(quantile(f.solved_times, 0.95))
-       << ", \"median_planning_time_all_s\": " << json_num(quantile(f.all_times, 0.5))
-       << ", \"median_search_time_s\": " << json_num(quantile(f.search_times, 0.5))
+       << ", \"median_planning_time_s\": " << json_number(median(f.solved_times))
+       << ", \"p95_planning_time_s\": " << json_number(nearest_rank(f.solved_times, 0.95))
+       << ", \"median_planning_time_all_s\": " << json_number(median(f.all_times))
+       << ", \"median_search_time_s\": " << json_number(median(f.search_times))
        << ", \"over_time_limit\": " << f.over_time_limit
        << ", \"well_posed_runs\": " << f.well_posed_runs
        << ", \"well_posed_solved\": " << f.well_posed_solved

@@ -1,11 +1,10 @@
 #pragma once
 // Pieces shared by `recede bench` (one planner over a folder) and the sweep runner
-// (bench_sweep.cpp): the MotionBenchMaker problem reader, the reference robot, the independent
-// path validator. Units: radians, seconds.
+// (bench_sweep.cpp): the MotionBenchMaker problems (read by collision/mbm), the reference robot,
+// the independent path validator. Units: radians, seconds.
 #include <cstdint>
 #include <filesystem>
 #include <iostream>
-#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -66,10 +65,10 @@ struct Verdict {
 [[noreturn]] void usage_error(const std::string& message);
 /// "" -> empty map; an existing file -> its YAML; else the text as inline YAML. Must be a map.
 ConfigNode params_arg(const std::string& text, const std::string& option);
-/// nullopt when the YAML file is not an MBM problem (no family/start/goal).
-std::optional<BenchProblem> read_problem(const std::filesystem::path& file, int dof);
-/// Every MBM problem under `dir` (recursive, sorted by path); empty when there is none.
-std::vector<BenchProblem> find_problems(const std::filesystem::path& dir, int dof);
+/// Every MBM problem under `dir` (mbm::load_problems: recursive, sorted by path, YAML files
+/// without family/start/goal skipped), start and goal in `robot`'s joint order, obstacles within
+/// the scene-file bounds (ConfigError otherwise); empty when there is none.
+std::vector<BenchProblem> find_problems(const std::filesystem::path& dir, const RobotModel& robot);
 /// A `panda_reference/panda.urdf` next to the folder or one of its parents; "" when none.
 std::filesystem::path default_reference_urdf(const std::filesystem::path& problems_dir);
 /// The reference robot: urdf ("" = default_reference_urdf(problems_dir)), srdf ("" = panda.srdf

@@ -6,7 +6,6 @@
 #include <cmath>
 #include <ctime>
 #include <fstream>
-#include <iomanip>
 #include <map>
 #include <sqlite3.h>
 #include <sstream>
@@ -14,6 +13,8 @@
 
 #include <recede/error.hpp>
 #include <recede/version.hpp>
+
+#include "stats.hpp"
 
 namespace recede::cli {
 
@@ -251,12 +252,8 @@ std::vector<RunRecord> BenchDb::runs() const {
 
 namespace {
 
-std::string log_num(double v) {
-  if (!std::isfinite(v)) return "nan";
-  std::ostringstream os;
-  os << std::setprecision(9) << v;
-  return os.str();
-}
+/// OMPL log numbers: 9 significant digits, "nan" when not finite.
+std::string log_num(double v) { return format_number(v, 9, "nan"); }
 
 std::string one_token(std::string s) {
   for (char& c : s)

@@ -30,6 +30,7 @@
 
 #include "bench_common.hpp"
 #include "bench_db.hpp"
+#include "stats.hpp"
 
 namespace recede::cli {
 
@@ -290,17 +291,9 @@ void write_summary(const std::vector<RunRecord>& runs, const fs::path& file) {
   }
   std::ofstream os(file);
   os << "pipeline,family,runs,solved,success_rate,median_planning_time_s\n";
-  for (auto& [k, a] : agg) {
-    std::sort(a.times.begin(), a.times.end());
-    double med = std::nan("");
-    if (!a.times.empty()) {
-      const std::size_t n = a.times.size();
-      med = n % 2 ? a.times[n / 2] : 0.5 * (a.times[n / 2 - 1] + a.times[n / 2]);
-    }
+  for (const auto& [k, a] : agg) {
     os << k.first << "," << k.second << "," << a.runs << "," << a.solved << ","
-       << static_cast<double>(a.solved) / a.runs << ",";
-    if (std::isfinite(med)) os << med;
-    os << "\n";
+       << static_cast<double>(a.solved) / a.runs << "," << format_number(median(a.times)) << "\n";
   }
 }
 
@@ -352,7 +345,7 @@ int bench_sweep(const SweepArgs& args) {
     if (!fs::is_directory(e.problem_sets[s], ec))
       e.problem_set_nodes[s]->fail("problem folder '" + e.problem_sets[s].string() +
                                    "' is not a directory");
-    std::vector<BenchProblem> found = find_problems(e.problem_sets[s], robot.dof());
+    std::vector<BenchProblem> found = find_problems(e.problem_sets[s], robot);
     if (found.empty())
       e.problem_set_nodes[s]->fail(
           "no MotionBenchMaker problem files (*.yaml with "

@@ -26,6 +26,8 @@
 #include <recede/scene.hpp>
 #include <recede/simulator.hpp>
 
+#include "stats.hpp"
+
 namespace recede::cli {
 namespace {
 
@@ -55,20 +57,8 @@ class ExperimentContext final : public Context {
   QuietLogger logger_;
 };
 
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  if (p <= 0.0) return v.front();
-  const auto i = static_cast<std::size_t>(std::ceil(p * static_cast<double>(v.size())) - 1);
-  return v[std::min(v.size() - 1, i)];
-}
-
-std::string json_num(double v) {
-  if (!std::isfinite(v)) return "null";
-  char b[64];
-  std::snprintf(b, sizeof b, "%.9g", v);
-  return b;
-}
+/// JSON and CSV numbers here carry 9 significant digits.
+std::string json_num(double v) { return json_number(v, 9); }
 
 std::string json_str(const std::string& s) {
   std::string o = "\"";
@@ -289,8 +279,8 @@ int experiment(const ExperimentArgs& args) {
     csv << trial << "," << (started ? to_string(status) : "refused") << "," << (ok ? 1 : 0) << ","
         << json_num(tf) << "," << json_num(lb) << "," << json_num(err_q) << "," << json_num(err_qd)
         << "," << json_num(err_qdd) << "," << json_num(violation) << "," << events << ","
-        << trial_solves.size() << "," << json_num(percentile(trial_solves, 0.5)) << ","
-        << json_num(percentile(trial_solves, 1.0)) << "," << json_num(start_time) << ","
+        << trial_solves.size() << "," << json_num(nearest_rank(trial_solves, 0.5, 0.0)) << ","
+        << json_num(nearest_rank(trial_solves, 1.0, 0.0)) << "," << json_num(start_time) << ","
         << json_num((b - a).cwiseAbs().maxCoeff()) << ",\"" << msg << "\"\n";
     trials.check();
   }
@@ -308,16 +298,16 @@ int experiment(const ExperimentArgs& args) {
      << "},\n  \"max_limit_violation\": " << json_num(worst_violation)
      << ",\n  \"simulator_events\": " << sim_events
      << ",\n  \"solve_step_time_s\": {\"count\": " << solve_times.size()
-     << ", \"median\": " << json_num(percentile(solve_times, 0.5))
-     << ", \"p99\": " << json_num(percentile(solve_times, 0.99))
-     << ", \"max\": " << json_num(percentile(solve_times, 1.0))
+     << ", \"median\": " << json_num(nearest_rank(solve_times, 0.5, 0.0))
+     << ", \"p99\": " << json_num(nearest_rank(solve_times, 0.99, 0.0))
+     << ", \"max\": " << json_num(nearest_rank(solve_times, 1.0, 0.0))
      << "},\n  \"step_time_s\": {\"count\": " << step_times.size()
-     << ", \"median\": " << json_num(percentile(step_times, 0.5))
-     << ", \"p99\": " << json_num(percentile(step_times, 0.99))
-     << ", \"max\": " << json_num(percentile(step_times, 1.0))
-     << "},\n  \"final_time_s\": {\"min\": " << json_num(percentile(final_times, 0.0))
-     << ", \"median\": " << json_num(percentile(final_times, 0.5))
-     << ", \"max\": " << json_num(percentile(final_times, 1.0))
+     << ", \"median\": " << json_num(nearest_rank(step_times, 0.5, 0.0))
+     << ", \"p99\": " << json_num(nearest_rank(step_times, 0.99, 0.0))
+     << ", \"max\": " << json_num(nearest_rank(step_times, 1.0, 0.0))
+     << "},\n  \"final_time_s\": {\"min\": " << json_num(nearest_rank(final_times, 0.0, 0.0))
+     << ", \"median\": " << json_num(nearest_rank(final_times, 0.5, 0.0))
+     << ", \"max\": " << json_num(nearest_rank(final_times, 1.0, 0.0))
      << "},\n  \"wall_time_s\": " << json_num(wall)
      << ",\n  \"hardware_threads\": " << std::thread::hardware_concurrency() << "\n}\n";
   write_file_atomic(fs::path(args.out_dir) / "summary.json", js.str());
@@ -514,15 +504,16 @@ int dynamic_experiment(const ExperimentArgs& args) {
      << ",\n  \"seed\": " << seed << ",\n  \"runs\": " << runs << ",\n  \"success\": " << ok
      << ",\n  \"collisions\": " << collisions << ",\n  \"safe_stops\": " << safe_stops
      << ",\n  \"replans\": " << total_replans
-     << ",\n  \"replan_time_median_s\": " << json_num(percentile(replan_times, 0.5))
-     << ",\n  \"replan_time_p99_s\": " << json_num(percentile(replan_times, 0.99))
+     << ",\n  \"replan_time_median_s\": " << json_num(nearest_rank(replan_times, 0.5, 0.0))
+     << ",\n  \"replan_time_p99_s\": " << json_num(nearest_rank(replan_times, 0.99, 0.0))
      << ",\n  \"min_clearance_m\": "
      << json_num(clearances.empty() ? 0.0 : *std::min_element(clearances.begin(), clearances.end()))
-     << ",\n  \"time_to_goal_median_s\": " << json_num(percentile(times_to_goal, 0.5)) << "\n}\n";
+     << ",\n  \"time_to_goal_median_s\": " << json_num(nearest_rank(times_to_goal, 0.5, 0.0))
+     << "\n}\n";
   write_file_atomic(out / "summary.json", js.str());
   std::cout << "dynamic: " << ok << "/" << runs << " reached the goal, " << collisions
             << " with a collision, " << safe_stops << " safe stops, " << total_replans
-            << " replans (median " << percentile(replan_times, 0.5) << " s)\n";
+            << " replans (median " << nearest_rank(replan_times, 0.5, 0.0) << " s)\n";
   return collisions == 0 ? 0 : 4;
 }
 

@@ -23,6 +23,8 @@
 #include <recede/scene_source.hpp>
 #include <recede/trajectory.hpp>
 
+#include "stats.hpp"
+
 namespace recede::cli {
 
 namespace fs = std::filesystem;
@@ -237,12 +239,8 @@ Generated generate(const ConfigNode& cfg, const RegionOptions& opt, std::uint64_
   return g;
 }
 
-std::string num(double v, int prec = 4) {
-  if (!std::isfinite(v)) return "-";
-  std::ostringstream os;
-  os << std::setprecision(prec) << v;
-  return os.str();
-}
+/// Table and CSV numbers here: 4 significant digits unless given, "-" when not finite.
+std::string num(double v, int digits = 4) { return format_number(v, digits, "-"); }
 
 double json_num(const nlohmann::json& j, const char* key) {
   if (!j.contains(key) || !j[key].is_number()) return std::nan("");

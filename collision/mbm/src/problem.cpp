@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 
 #include <recede/config.hpp>
@@ -85,10 +86,7 @@ Obstacle read_obstacle(const ConfigNode& o, const fs::path& mbm_dir, std::size_t
   return ob;
 }
 
-}  // namespace
-
-Problem load_problem(const fs::path& file) {
-  const ConfigNode doc = load_yaml_file(file);  // ConfigError on a missing or malformed file
+Problem read_problem(const ConfigNode& doc, const fs::path& file) {
   if (!doc.is_map()) doc.fail("an MBM problem file must be a map");
   doc.require_keys_in({"family", "index", "robot", "source", "frame", "joint_names", "start",
                        "goal", "gripper_finger_joints", "notes", "obstacles"},
@@ -112,6 +110,29 @@ Problem load_problem(const fs::path& file) {
   for (std::size_t k = 0; k < obs.elements().size(); ++k)
     p.obstacles.push_back(read_obstacle(obs.elements()[k], mbm_dir, k));
   return p;
+}
+
+}  // namespace
+
+Problem load_problem(const fs::path& file) {
+  return read_problem(load_yaml_file(file), file);  // ConfigError on a missing or malformed file
+}
+
+std::vector<Problem> load_problems(const fs::path& dir) {
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::recursive_directory_iterator(dir)) {
+    if (!entry.is_regular_file()) continue;
+    const std::string ext = entry.path().extension().string();
+    if (ext == ".yaml" || ext == ".yml") files.push_back(entry.path());
+  }
+  std::sort(files.begin(), files.end());
+  std::vector<Problem> problems;
+  for (const fs::path& f : files) {
+    const ConfigNode doc = load_yaml_file(f);
+    if (doc.is_map() && doc.has("family") && doc.has("start") && doc.has("goal"))
+      problems.push_back(read_problem(doc, f));
+  }
+  return problems;
 }
 
 Scene problem_scene(const Problem& problem) { return Scene(problem.obstacles); }

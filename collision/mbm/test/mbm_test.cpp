@@ -124,6 +124,31 @@ INSTANTIATE_TEST_SUITE_P(Shared, MbmFamily,
                                            "box", "cage", "table_pick", "table_under_pick",
                                            "kitchen", "table_bars"));
 
+// load_problems: every problem under a folder, recursively and sorted by path; YAML files that are
+// not problems are skipped; a malformed problem is an error.
+TEST(Mbm, LoadProblemsListsAFolder) {
+  const std::vector<Problem> all = load_problems(kMbm);
+  ASSERT_EQ(all.size(), 90u);
+  const std::vector<fs::path> files = all_problems();
+  for (std::size_t i = 0; i < all.size(); ++i) EXPECT_EQ(all[i].file, files[i]);
+  const fs::path dir = fs::temp_directory_path() / "recede_mbm_test/list";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "fam/sub");
+  const std::string problem =
+      "family: fam\njoint_names: [x]\nstart: [0]\ngoal: [1]\nobstacles: []\n";
+  std::ofstream(dir / "fam/sub/b.yml") << problem;
+  std::ofstream(dir / "fam/a.yaml") << problem;
+  std::ofstream(dir / "fam/notes.yaml") << "title: not a problem\n";
+  std::ofstream(dir / "fam/readme.txt") << "family: fam\n";
+  const std::vector<Problem> two = load_problems(dir);
+  ASSERT_EQ(two.size(), 2u);
+  EXPECT_EQ(two[0].file.filename(), "a.yaml");
+  EXPECT_EQ(two[1].file.filename(), "b.yml");
+  EXPECT_EQ(two[1].family, "fam");
+  std::ofstream(dir / "fam/c.yaml") << "family: fam\nstart: [0]\ngoal: [1]\nobstacles: []\n";
+  EXPECT_THROW((void)load_problems(dir), ConfigError);  // no joint_names
+}
+
 TEST(Mbm, NinetyProblemsAndTheListedLimitException) {
   EXPECT_EQ(all_problems().size(), 90u);
   const RobotModel panda = reference_panda(true);

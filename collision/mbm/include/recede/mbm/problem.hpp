@@ -32,6 +32,11 @@ struct Problem {
 /// the paths tried). Does not load mesh contents (backends do).
 Problem load_problem(const std::filesystem::path& file);
 
+/// Every problem file under `dir` (recursive, sorted by path): the *.yaml and *.yml files that are
+/// maps with `family`, `start` and `goal`; other YAML files are skipped, a malformed one is a
+/// ConfigError. Each is read as load_problem reads it. Empty when there is none.
+std::vector<Problem> load_problems(const std::filesystem::path& dir);
+
 /// The obstacles as a Scene.
 Scene problem_scene(const Problem& problem);
 
