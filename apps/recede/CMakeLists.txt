@@ -26,3 +26,9 @@ install(FILES "${PROJECT_SOURCE_DIR}/scripts/report/recede_report.py" DESTINATIO
 # `recede regions` (controllers/convex_regions): region generation and the convex-region experiment.
 target_sources(recede PRIVATE regions.cpp)
 target_link_libraries(recede PRIVATE recede_regions)
+
+if(RECEDE_BUILD_TESTS)
+  add_executable(recede_stats_test stats.cpp test/stats_test.cpp)
+  target_link_libraries(recede_stats_test PRIVATE GTest::gtest_main recede_warnings)
+  gtest_discover_tests(recede_stats_test DISCOVERY_TIMEOUT 60)
+endif()

@@ -172,7 +172,7 @@ TEST(Params, RemovedParameterIsRefusedWithItsMessage) {
   EXPECT_EQ(s.find("stride"), nullptr);
   const std::string e = error_of(
       [&] { (void)validate_params(s, parse_yaml("file: f\nstride: 5\n", "p.yaml"), "demo"); });
-  EXPECT_NE(e.find("p.yaml:2:1"), std::string::npos) << e;
+  EXPECT_NE(e.find("p.yaml:2:9: key 'stride'"), std::string::npos) << e;
   EXPECT_NE(e.find("plugin 'demo' no longer has parameter 'stride': it was removed; it had no "
                    "effect (use iterations)"),
             std::string::npos)
