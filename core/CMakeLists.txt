@@ -8,7 +8,14 @@ add_library(recede_core SHARED
   src/interfaces.cpp
   src/joint_limits.cpp
   src/params.cpp
-  src/pipeline.cpp
+  src/pipeline/conclude.cpp
+  src/pipeline/metrics.cpp
+  src/pipeline/online_run.cpp
+  src/pipeline/outputs.cpp
+  src/pipeline/pipeline.cpp
+  src/pipeline/resolved_config.cpp
+  src/pipeline/setup.cpp
+  src/pipeline/static_run.cpp
   src/online.cpp
   src/preflight.cpp
   src/registry.cpp

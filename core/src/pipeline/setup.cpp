@@ -1,0 +1,451 @@
+// Reading and checking a pipeline config once: the values, the robot, the scene (a scene plugin
+// created and loaded here), every plugin's parameters, the bounds and the work estimate.
+#include "setup.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+#include <sstream>
+
+#include <recede/pipeline.hpp>
+
+namespace recede {
+
+namespace fs = std::filesystem;
+
+namespace pipeline {
+
+namespace {
+
+const std::vector<std::string> kTopKeys = {"schema",       "name",       "description", "seed",
+                                           "plugin_paths", "robot",      "scene",       "task",
+                                           "planner",      "controller", "collision",   "simulator",
+                                           "execution",    "validation", "online"};
+
+Stage read_stage(const ConfigNode& config, const std::string& key,
+                 const std::string& default_plugin,
+                 const std::vector<std::string>& extra_keys = {}) {
+  Stage s;
+  s.node = config.find(key);
+  s.plugin = default_plugin;
+  s.params = ConfigNode::make_map(config.mark(), key + ".params");
+  if (s.node == nullptr || s.node->is_null()) {
+    if (default_plugin.empty()) config.fail("missing required section '" + key + "'");
+    return s;
+  }
+  std::vector<std::string> allowed = {"plugin", "params"};
+  allowed.insert(allowed.end(), extra_keys.begin(), extra_keys.end());
+  s.node->require_keys_in(allowed, "'" + key + "'");
+  if (const ConfigNode* p = s.node->find("plugin")) {
+    s.plugin = p->scalar();
+  } else if (default_plugin.empty()) {
+    s.node->fail("'" + key + "' needs 'plugin: NAME'");
+  }
+  if (const ConfigNode* p = s.node->find("params")) s.params = *p;
+  return s;
+}
+
+JointVector read_configuration(const ConfigNode& n, const RobotModel& robot, const char* what) {
+  JointVector q(robot.dof());
+  if (n.is_scalar()) {  // a named state, checked against the limits in force like a vector
+    const auto& states = robot.named_states();
+    const auto it = std::find_if(states.begin(), states.end(),
+                                 [&](const auto& state) { return state.first == n.scalar(); });
+    if (it == states.end())
+      n.fail(std::string(what) + " '" + n.scalar() + "' is not a named state of the robot's SRDF");
+    q = it->second;
+  } else {
+    const std::vector<double> v = n.as_double_vector();
+    if (static_cast<int>(v.size()) != robot.dof())
+      n.fail(std::string(what) + " has " + std::to_string(v.size()) + " values but the robot has " +
+             std::to_string(robot.dof()) + " joints");
+    for (int i = 0; i < robot.dof(); ++i) q[i] = v[static_cast<std::size_t>(i)];
+  }
+  if (!robot.limits().contains(q, 1e-9)) {
+    std::string detail;
+    for (int i = 0; i < robot.dof(); ++i)
+      if (q[i] < robot.limits().lower()[i] - 1e-9 || q[i] > robot.limits().upper()[i] + 1e-9)
+        detail += " joint " + std::to_string(i + 1) + " = " + std::to_string(q[i]) + " not in [" +
+                  std::to_string(robot.limits().lower()[i]) + ", " +
+                  std::to_string(robot.limits().upper()[i]) + "];";
+    n.fail(std::string(what) + " is outside the joint limits:" + detail);
+  }
+  return q;
+}
+
+std::string num_text(double v) {
+  std::ostringstream os;
+  os.precision(6);
+  os << v;
+  return os.str();
+}
+
+/// A real in [lo, hi]; the message names the key, the range and the value.
+double real_in(const ConfigNode& v, double lo, double hi, const std::string& key,
+               const char* unit) {
+  const double x = v.as_double();
+  if (!(x >= lo && x <= hi))
+    v.fail(key + " must be in [" + num_text(lo) + ", " + num_text(hi) + "] " + unit + " (got " +
+           v.scalar() + ")");
+  return x;
+}
+
+/// A real in (0, hi].
+double positive_up_to(const ConfigNode& v, double hi, const std::string& key, const char* unit) {
+  const double x = v.as_double();
+  if (!(x > 0 && x <= hi))
+    v.fail(key + " must be in (0, " + num_text(hi) + "] " + unit + " (got " + v.scalar() + ")");
+  return x;
+}
+
+std::uint64_t read_seed(const ConfigNode& config) {
+  const ConfigNode* v = config.find("seed");
+  if (v == nullptr) return 1;
+  const std::int64_t seed = v->as_int();
+  if (seed < 0 || static_cast<std::uint64_t>(seed) > kMaxSeed)
+    v->fail("seed must be in [0, 2^53 = 9007199254740992] (got " + v->scalar() + ")");
+  return static_cast<std::uint64_t>(seed);
+}
+
+RobotModel read_robot(const ConfigNode& config) {
+  return RobotModel::load(read_robot_section(config.at("robot")));
+}
+
+void read_execution(const ConfigNode& e, Setup& s) {
+  e.require_keys_in(
+      {"control_period_s", "max_duration_s", "goal_tolerance_rad", "goal_velocity_tolerance_rad_s",
+       "settle_time_s", "preflight_check", "preflight_replans"},
+      "'execution'");
+  if (const ConfigNode* v = e.find("control_period_s"))
+    s.control_period_s =
+        real_in(*v, kMinControlPeriodS, kMaxControlPeriodS, "control_period_s", "s");
+  if (const ConfigNode* v = e.find("max_duration_s"))
+    s.max_duration_s = positive_up_to(*v, kMaxDurationS, "max_duration_s", "s");
+  if (const ConfigNode* v = e.find("goal_tolerance_rad"))
+    s.goal_tolerance_rad = positive_up_to(*v, 1.0, "goal_tolerance_rad", "rad");
+  if (const ConfigNode* v = e.find("goal_velocity_tolerance_rad_s"))
+    s.goal_velocity_tolerance = positive_up_to(*v, 10.0, "goal_velocity_tolerance_rad_s", "rad/s");
+  if (const ConfigNode* v = e.find("settle_time_s"))
+    s.settle_time_s = real_in(*v, 0.0, 600.0, "settle_time_s", "s");
+  if (const ConfigNode* v = e.find("preflight_check")) s.preflight_check = v->as_bool();
+  if (const ConfigNode* v = e.find("preflight_replans")) {
+    const std::int64_t r = v->as_int();
+    if (r < 0 || r > 100) v->fail("preflight_replans must be in [0, 100]");
+    s.preflight_replans = static_cast<int>(r);
+  }
+}
+
+/// Parameters that must keep their exact value for a backend to stay exact (e.g. fcl without
+/// self-collision or without the robot's meshes is not the reference geometry).
+std::vector<std::pair<std::string, bool>> exactness_flags(const std::string& plugin) {
+  if (plugin == "fcl") return {{"self_collision", true}, {"use_meshes", true}};
+  return {};
+}
+
+/// The validator must be exact: `validation.collision.plugin` one of is_exact_collision_backend
+/// and none of its exactness flags turned off.
+void require_exact_validator(const ConfigNode* collision_node, const Stage& st) {
+  if (!is_exact_collision_backend(st.plugin)) {
+    const std::string msg = "validation.collision.plugin '" + st.plugin +
+                            "' is not an exact collision backend; the validator must be exact "
+                            "(fcl); an approximate checker may run in addition under "
+                            "validation.additional";
+    if (collision_node != nullptr && collision_node->has("plugin"))
+      collision_node->at("plugin").fail(msg);
+    throw ConfigError(msg, {}, "validation.collision.plugin");
+  }
+  require_exact_params(st.plugin, st.params);
+}
+
+std::vector<Stage> read_additional(const ConfigNode& list) {
+  std::vector<Stage> out;
+  if (list.is_null()) return out;
+  if (!list.is_sequence()) list.fail("validation.additional must be a list of {plugin, params}");
+  for (const ConfigNode& e : list.elements()) {
+    if (!e.is_map()) e.fail("each validation.additional entry must be a map {plugin, params}");
+    e.require_keys_in({"plugin", "params"}, "'" + e.path() + "'");
+    Stage st;
+    st.node = &e;
+    st.plugin = e.at("plugin").scalar();
+    st.params = e.has("params") ? e.at("params") : ConfigNode::make_map(e.mark(), e.path());
+    out.push_back(std::move(st));
+  }
+  return out;
+}
+
+void read_validation(const ConfigNode& config, Setup& s) {
+  s.validation_collision.plugin = "fcl";
+  s.validation_collision.params =
+      ConfigNode::make_map(config.mark(), "validation.collision.params");
+  const ConfigNode* v = config.find("validation");
+  const ConfigNode* c = v != nullptr ? v->find("collision") : nullptr;
+  if (v != nullptr) {
+    v->require_keys_in({"collision", "additional", "resolution_rad", "clearance_stride"},
+                       "'validation'");
+    if (c != nullptr) {
+      c->require_keys_in({"plugin", "params"}, "'validation.collision'");
+      if (const ConfigNode* p = c->find("plugin")) s.validation_collision.plugin = p->scalar();
+      if (const ConfigNode* p = c->find("params")) s.validation_collision.params = *p;
+    }
+    if (const ConfigNode* a = v->find("additional")) s.validation_additional = read_additional(*a);
+    if (const ConfigNode* x = v->find("resolution_rad"))
+      s.validation_resolution_rad =
+          real_in(*x, kMinResolutionRad, kMaxResolutionRad, "resolution_rad", "rad");
+    if (const ConfigNode* x = v->find("clearance_stride")) {
+      const std::int64_t n = x->as_int();
+      if (n < 1 || n > 1000000) x->fail("clearance_stride must be in [1, 1000000]");
+      s.clearance_stride = static_cast<int>(n);
+    }
+  }
+  require_exact_validator(c, s.validation_collision);
+  // The independent check must not share the planner's shortcuts: the default validator is `fcl`
+  // with FCL's own primitive narrow phase (libccd), not the GJK/EPA the planning `fcl` uses.
+  if (s.validation_collision.plugin == "fcl" &&
+      !s.validation_collision.params.has("narrow_phase")) {
+    const std::string path = s.validation_collision.params.path();
+    s.validation_collision.params.set(
+        "narrow_phase", ConfigNode::make_scalar("fcl", config.mark(), path + ".narrow_phase"));
+  }
+}
+
+void read_online(const ConfigNode& o, Setup& s) {
+  o.require_keys_in({"lookahead_s", "check_period_s", "check_resolution_rad", "replan_budget_s",
+                     "retry_period_s", "safety_margin_m", "stop_policy", "timing_margin",
+                     "escape_budget_s", "moving_replan", "moving_replan_budget_s"},
+                    "'online'");
+  auto positive = [&](const char* key, double& out, double max) {
+    if (const ConfigNode* v = o.find(key)) {
+      out = v->as_double();
+      if (!(out > 0) || out > max)
+        v->fail(std::string(key) + " must be in (0, " + std::to_string(max) + "]");
+    }
+  };
+  positive("lookahead_s", s.online.lookahead_s, 10.0);
+  positive("replan_budget_s", s.online.replan_budget_s, 60.0);
+  positive("escape_budget_s", s.online.escape_budget_s, 10.0);
+  positive("moving_replan_budget_s", s.online.moving_replan_budget_s, 60.0);
+  if (const ConfigNode* v = o.find("check_period_s"))
+    s.online.check_period_s = real_in(*v, 1e-4, 1.0, "check_period_s", "s");
+  if (const ConfigNode* v = o.find("check_resolution_rad"))
+    s.online.check_resolution_rad =
+        real_in(*v, kMinResolutionRad, kMaxResolutionRad, "check_resolution_rad", "rad");
+  if (const ConfigNode* v = o.find("retry_period_s"))
+    s.online.retry_period_s = real_in(*v, 1e-4, 10.0, "retry_period_s", "s");
+  if (const ConfigNode* v = o.find("timing_margin")) {
+    s.online.timing_margin = v->as_double();
+    if (!(s.online.timing_margin >= 0) || s.online.timing_margin > 1)
+      v->fail("timing_margin must be in [0, 1] (seconds of timing error per second ahead)");
+  }
+  if (const ConfigNode* v = o.find("safety_margin_m")) {
+    s.online.safety_margin_m = v->as_double();
+    if (!(s.online.safety_margin_m >= 0) || s.online.safety_margin_m > 0.5)
+      v->fail("safety_margin_m must be in [0, 0.5]");
+  }
+  if (const ConfigNode* v = o.find("moving_replan")) {
+    const std::string b = v->scalar();
+    if (b != "true" && b != "false")
+      v->fail(
+          "moving_replan must be true or false (replan from the moving state, or only at "
+          "rest)");
+    s.online.moving_replan = b == "true";
+  }
+  if (const ConfigNode* v = o.find("stop_policy")) {
+    s.online.stop_policy = v->scalar();
+    if (s.online.stop_policy != "brake")
+      v->fail("stop_policy '" + s.online.stop_policy +
+              "' is not known (brake: decelerate to rest at the jerk/acceleration limits, then "
+              "replan)");
+  }
+}
+
+/// Refuses a config whose worst-case work (docs/config_reference.md, "Work ceilings") is above
+/// kMaxControlWork or kMaxValidationWork, naming the parameter to change.
+void check_work(const ConfigNode& config, const Setup& s) {
+  const double bodies = std::max(1, s.robot->num_collision_bodies());
+  const double duration_s = s.max_duration_s + s.settle_time_s;
+  const double steps = std::ceil(duration_s / s.control_period_s);
+  const double control = steps * bodies;
+  if (control > kMaxControlWork)
+    fail_at(config, "execution", "control_period_s",
+            "the run may take " + num_text(steps) + " control steps ((max_duration_s + " +
+                "settle_time_s) / control_period_s) x " + num_text(bodies) +
+                " robot collision bodies = " + num_text(control) + ", above the ceiling of " +
+                num_text(kMaxControlWork) +
+                ": raise execution.control_period_s or lower execution.max_duration_s");
+  const double vmax = s.robot->limits().velocity().maxCoeff();
+  const double plans = 1.0 + (s.preflight_check ? 1.0 + s.preflight_replans : 0.0);
+  const double configurations = 2 * steps + duration_s * vmax / s.validation_resolution_rad;
+  const double validation = configurations * bodies * plans;
+  if (validation > kMaxValidationWork)
+    fail_at(config, "validation", "resolution_rad",
+            "validating the run may take up to " + num_text(configurations) +
+                " configurations (velocity limit " + num_text(vmax) + " rad/s over " +
+                num_text(duration_s) + " s at " + num_text(s.validation_resolution_rad) +
+                " rad) x " + num_text(bodies) + " bodies x " + num_text(plans) + " checks = " +
+                num_text(validation) + ", above the ceiling of " + num_text(kMaxValidationWork) +
+                ": raise validation.resolution_rad or lower execution.max_duration_s");
+}
+
+/// The online loop keeps one checker per obstacle sample of a look-ahead window: bounded.
+void check_online_samples(const ConfigNode& config, const Setup& s, const Scene& scene) {
+  double vmax = 0;
+  for (const auto& o : scene.obstacles()) vmax = std::max(vmax, o.max_speed_m_s());
+  // The longest window: a replan's budget plus the look-ahead (core/src/online.cpp).
+  const double window_s =
+      std::max(s.online.replan_budget_s, s.online.moving_budget_s()) + s.online.lookahead_s;
+  const double samples = std::ceil(window_s / obstacle_sample_dt(s.online, vmax));
+  if (samples > kMaxObstacleSamples)
+    fail_at(config, "online", "safety_margin_m",
+            "obstacles moving at " + num_text(vmax) + " m/s with safety_margin_m " +
+                num_text(s.online.safety_margin_m) + " need " + num_text(samples) +
+                " obstacle samples per window (replan_budget_s + lookahead_s), above the "
+                "ceiling of " +
+                num_text(kMaxObstacleSamples) +
+                ": raise online.safety_margin_m or lower online.lookahead_s");
+}
+
+/// A scene from a scene plugin gets the bounds of a scene file (ConfigError at scene.params).
+void check_plugin_scene(const ConfigNode& config, const Scene& scene) {
+  for (const Obstacle& o : scene.obstacles()) {
+    const std::string e = obstacle_bounds_error(o);
+    if (!e.empty()) fail_at(config, "scene", "params", "the scene plugin's " + e);
+  }
+}
+
+Setup read_setup(const ConfigNode& config, std::optional<std::uint64_t> seed_override) {
+  if (!config.is_map()) config.fail("a pipeline config must be a map");
+  config.require_keys_in(kTopKeys, "the pipeline config");
+  Setup s;
+  if (const ConfigNode* v = config.find("schema"))
+    if (v->as_int() != 1)
+      v->fail("unsupported config schema " + v->scalar() + " (this recede reads schema 1)");
+  s.seed = read_seed(config);
+  if (seed_override) {
+    if (*seed_override > kMaxSeed)
+      throw Error("--seed must be in [0, 2^53 = 9007199254740992] (got " +
+                  std::to_string(*seed_override) + ")");
+    s.seed = *seed_override;
+  }
+  std::vector<fs::path> plugin_paths;
+  if (const ConfigNode* pp = config.find("plugin_paths"))
+    for (const auto& e : pp->elements()) plugin_paths.push_back(e.as_path());
+  Registry::instance().scan(plugin_paths);
+  s.robot = read_robot(config);
+
+  // Scene: inline obstacles, or a scene plugin.
+  if (const ConfigNode* sc = config.find("scene"); sc != nullptr && !sc->is_null()) {
+    if (sc->has("obstacles")) {
+      sc->require_keys_in({"obstacles"}, "'scene'");
+      s.scene = Scene(parse_obstacles(sc->at("obstacles")));
+    } else {
+      s.scene_stage = read_stage(config, "scene", "");
+      s.scene_from_plugin = true;
+    }
+  }
+
+  const ConfigNode& t = config.at("task");
+  t.require_keys_in({"start", "goal"}, "'task'");
+  s.start = read_configuration(t.at("start"), *s.robot, "task.start");
+  s.goal = read_configuration(t.at("goal"), *s.robot, "task.goal");
+
+  s.collision = read_stage(config, "collision", "fcl");
+  s.planner = read_stage(config, "planner", "direct", {"time_limit_s"});
+  if (s.planner.node != nullptr)
+    if (const ConfigNode* tl = s.planner.node->find("time_limit_s"))
+      s.planning_time_s = positive_up_to(*tl, kMaxDurationS, "time_limit_s", "s");
+  s.controller = read_stage(config, "controller", "");
+  s.simulator = read_stage(config, "simulator", "kinematic");
+  if (const ConfigNode* e = config.find("execution")) read_execution(*e, s);
+  read_validation(config, s);
+  if (const ConfigNode* o = config.find("online")) read_online(*o, s);
+  check_work(config, s);
+  return s;
+}
+
+void check_stage(const Stage& st, Kind kind) {
+  const ParamSchema schema = Registry::instance().schema(kind, st.plugin);
+  (void)validate_params(schema, st.params, st.plugin);
+}
+
+/// The scene plugin's instance, created over `context`, and its scene loaded into `s.scene` with
+/// the bounds of a scene file. Null for a scene given in the config.
+PluginPtr<SceneSource> load_scene(const ConfigNode& config, Setup& s, RunContext& context) {
+  if (!s.scene_from_plugin) return {};
+  auto source = Registry::instance().create<SceneSource>(Kind::kScene, s.scene_stage.plugin,
+                                                         s.scene_stage.params, context);
+  s.scene = source->load();
+  check_plugin_scene(config, s.scene);
+  context.set_scene(s.scene);
+  return source;
+}
+
+}  // namespace
+
+void StderrLogger::log(LogLevel level, std::string_view message) {
+  if (quiet_ && level < LogLevel::kWarning) return;
+  static const char* names[] = {"debug", "info", "warning", "error"};
+  std::cerr << "[recede " << names[static_cast<int>(level)] << "] " << message << "\n";
+}
+
+PreparedRun::PreparedRun(const ConfigNode& config, std::optional<std::uint64_t> seed_override,
+                         bool quiet)
+    : setup_(read_setup(config, seed_override)),
+      logger_(quiet),
+      context_(*setup_.robot, setup_.scene, setup_.seed, logger_),
+      source_(load_scene(config, setup_, context_)) {
+  if (setup_.scene.dynamic()) check_online_samples(config, setup_, setup_.scene);
+  // Every plugin's parameters, before anything but the scene plugin is constructed.
+  check_stage(setup_.collision, Kind::kCollision);
+  check_stage(setup_.planner, Kind::kPlanner);
+  check_stage(setup_.controller, Kind::kController);
+  check_stage(setup_.simulator, Kind::kSimulator);
+  check_stage(setup_.validation_collision, Kind::kCollision);
+  for (const Stage& st : setup_.validation_additional) check_stage(st, Kind::kCollision);
+}
+
+/// ConfigError at `section.key` (its position when the config has it, else the config's).
+[[noreturn]] void fail_at(const ConfigNode& config, const char* section, const char* key,
+                          const std::string& message) {
+  const ConfigNode* sec = config.find(section);
+  const ConfigNode* v = sec != nullptr && sec->is_map() ? sec->find(key) : nullptr;
+  throw ConfigError(message, v != nullptr ? v->mark() : config.mark(),
+                    std::string(section) + "." + key);
+}
+
+/// Spacing of the obstacle poses the online loop checks: close enough that the safety margin
+/// covers the motion between them.
+double obstacle_sample_dt(const online::Settings& settings, double vmax_m_s) {
+  return std::min(0.05, settings.safety_margin_m > 0 && vmax_m_s > 0
+                            ? 2 * settings.safety_margin_m / vmax_m_s
+                            : (vmax_m_s > 0 ? 0.01 : 10.0));
+}
+
+/// The planning collision plugin's parameters for checking a controller's predicted motion:
+/// without padding (padding is the planner's margin for that motion's deviation, the validator
+/// has none) and, when the validator uses the same plugin, with its narrow phase (with fcl:
+/// GJK/EPA and libccd disagree on grazes).
+ConfigNode exact_collision_params(const Setup& s, const ParamSchema& schema) {
+  ConfigNode exact = s.collision.params;
+  for (const auto& spec : schema.specs()) {
+    if (spec.name == "padding_m") exact.set("padding_m", ConfigNode::make_scalar("0", {}, ""));
+    if (spec.name == "narrow_phase" && s.collision.plugin == s.validation_collision.plugin &&
+        s.validation_collision.params.has("narrow_phase"))
+      exact.set("narrow_phase", s.validation_collision.params.at("narrow_phase"));
+  }
+  return exact;
+}
+
+}  // namespace pipeline
+
+bool is_exact_collision_backend(std::string_view plugin) { return plugin == "fcl"; }
+
+void require_exact_params(const std::string& plugin, const ConfigNode& params) {
+  for (const auto& [key, value] : pipeline::exactness_flags(plugin))
+    if (const ConfigNode* p = params.is_map() ? params.find(key) : nullptr)
+      if (p->as_bool() != value)
+        p->fail("the validator must check the reference geometry exactly: " + key + " must be " +
+                (value ? "true" : "false") + " here");
+}
+
+}  // namespace recede
