@@ -20,8 +20,15 @@ namespace {
 /// A temporary name beside `file` (hidden, unique to this process and moment).
 fs::path temporary_name(const fs::path& file) {
   const auto ticks = std::chrono::steady_clock::now().time_since_epoch().count();
-  return file.parent_path() / ("." + file.filename().string() + "." + std::to_string(::getpid()) +
-                               "." + std::to_string(ticks) + ".tmp");
+  // Appended piece by piece: GCC 12 reports a false -Wrestrict on `"." + std::string`.
+  std::string name = ".";
+  name.append(file.filename().string())
+      .append(".")
+      .append(std::to_string(::getpid()))
+      .append(".")
+      .append(std::to_string(ticks))
+      .append(".tmp");
+  return file.parent_path() / name;
 }
 
 [[noreturn]] void write_failed(const fs::path& file, const std::string& why) {

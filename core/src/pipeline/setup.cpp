@@ -18,11 +18,6 @@ namespace pipeline {
 
 namespace {
 
-const std::vector<std::string> kTopKeys = {"schema",       "name",       "description", "seed",
-                                           "plugin_paths", "robot",      "scene",       "task",
-                                           "planner",      "controller", "collision",   "simulator",
-                                           "execution",    "validation", "online"};
-
 Stage read_stage(const ConfigNode& config, const std::string& key,
                  const std::string& default_plugin,
                  const std::vector<std::string>& extra_keys = {}) {
@@ -315,7 +310,10 @@ void check_plugin_scene(const ConfigNode& config, const Scene& scene) {
 
 Setup read_setup(const ConfigNode& config, std::optional<std::uint64_t> seed_override) {
   if (!config.is_map()) config.fail("a pipeline config must be a map");
-  config.require_keys_in(kTopKeys, "the pipeline config");
+  config.require_keys_in(
+      {"schema", "name", "description", "seed", "plugin_paths", "robot", "scene", "task", "planner",
+       "controller", "collision", "simulator", "execution", "validation", "online"},
+      "the pipeline config");
   Setup s;
   if (const ConfigNode* v = config.find("schema"))
     if (v->as_int() != 1)
