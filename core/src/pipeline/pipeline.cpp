@@ -24,18 +24,27 @@ using pipeline::Run;
 using pipeline::Setup;
 using pipeline::Stage;
 
-/// The scene plugin when it updates the scene during the run (`scene_updates`), else null.
+/// The scene plugin when it updates the scene during the run, else null: asked by type (the
+/// plugin implements SceneStream); a declared `scene_updates` capability that the type does not
+/// back, or the reverse, is a plugin defect.
 SceneStream* scene_stream(const ConfigNode& config, const pipeline::PreparedRun& prepared) {
   const Setup& s = prepared.setup();
-  if (!s.scene_from_plugin || !Registry::instance()
-                                   .find(Kind::kScene, s.scene_stage.plugin)
-                                   .has_capability("scene_updates"))
-    return nullptr;
+  if (!s.scene_from_plugin) return nullptr;
+  const PluginRecord& record = Registry::instance().find(Kind::kScene, s.scene_stage.plugin);
+  auto* stream = dynamic_cast<SceneStream*>(prepared.scene_source());
+  const bool declared = record.has_capability("scene_updates");
+  if (declared != (stream != nullptr))
+    throw PluginError("scene plugin '" + s.scene_stage.plugin + "' " +
+                          (declared ? "declares 'scene_updates' but does not implement SceneStream"
+                                    : "implements SceneStream but does not declare "
+                                      "'scene_updates'"),
+                      s.scene_stage.plugin, record.library.string());
+  if (stream == nullptr) return nullptr;
   if (!s.validation_additional.empty())
     pipeline::fail_at(config, "validation", "additional",
                       "validation.additional is not supported with a streamed scene "
                       "(scene_updates)");
-  return static_cast<SceneStream*>(prepared.scene_source());
+  return stream;
 }
 
 Instances create_instances(const Setup& s, Context& context) {

@@ -138,6 +138,8 @@ struct JerkQpSolver::Impl {
   Eigen::VectorXd rj;  // n
   const Eigen::MatrixXd* q_full = nullptr;
   const Eigen::MatrixXd* r_full = nullptr;
+  // Full-shape copies for coupled problems given block-shaped Q or vector R (sized at setup).
+  Eigen::MatrixXd q_expanded, r_expanded;
   bool is_coupled = false;
 
   // Current GI problem.
@@ -189,6 +191,8 @@ struct JerkQpSolver::Impl {
     for (auto& f : factors) size_factor(f, nvmax, 1);
     coupled = Factor{};
     if (allow_coupled) size_factor(coupled, nzmax, n);
+    q_expanded.setZero(allow_coupled ? 3 * n : 0, allow_coupled ? 3 * n : 0);
+    r_expanded.setZero(allow_coupled ? n : 0, allow_coupled ? n : 0);
     joint_slot.assign(n, 0);
     blk.assign(n, BlockData{});
     qj.setZero(9, n);
@@ -813,19 +817,30 @@ JerkQpStatus JerkQpSolver::Impl::validate(const JerkQpProblem& p, JerkQpSolution
       if (!(rj(j) > 0.0)) return fail(out, S::invalid_input, "R not positive definite", j);
     }
   } else {
-    q_full = &p.q_weight;
-    r_full = &p.r_weight;
-    if ((p.q_weight - p.q_weight.transpose()).cwiseAbs().maxCoeff() >
-            1e-12 * (1.0 + p.q_weight.cwiseAbs().maxCoeff()) ||
-        (p.r_weight - p.r_weight.transpose()).cwiseAbs().maxCoeff() >
-            1e-12 * (1.0 + p.r_weight.cwiseAbs().maxCoeff()))
+    // The coupled path indexes Q as 3n x 3n and R as n x n: other shapes are expanded first.
+    if (!q_full_shape) {
+      q_expanded.setZero();
+      for (int j = 0; j < n; ++j)
+        for (int c = 0; c < 3; ++c)
+          for (int c2 = 0; c2 < 3; ++c2) q_expanded(c * n + j, c2 * n + j) = qj(3 * c + c2, j);
+    }
+    if (!r_full_shape) {
+      r_expanded.setZero();
+      for (int j = 0; j < n; ++j) r_expanded(j, j) = rj(j);
+    }
+    q_full = q_full_shape ? &p.q_weight : &q_expanded;
+    r_full = r_full_shape ? &p.r_weight : &r_expanded;
+    const Eigen::MatrixXd& qf = *q_full;
+    const Eigen::MatrixXd& rf = *r_full;
+    if ((qf - qf.transpose()).cwiseAbs().maxCoeff() > 1e-12 * (1.0 + qf.cwiseAbs().maxCoeff()) ||
+        (rf - rf.transpose()).cwiseAbs().maxCoeff() > 1e-12 * (1.0 + rf.cwiseAbs().maxCoeff()))
       return fail(out, S::invalid_input, "weights not symmetric");
     // R PD (Cholesky in scratch), Q PSD is implied-checked through the Hessian factorisation.
     Eigen::Ref<Eigen::MatrixXd> sc = rm.topLeftCorner(n, n);
-    sc = p.r_weight;
+    sc = rf;
     if (!cholesky_in_place(sc)) return fail(out, S::invalid_input, "R not positive definite");
     for (int a = 0; a < n3; ++a)
-      if (p.q_weight(a, a) < 0.0) return fail(out, S::invalid_input, "Q not PSD");
+      if (qf(a, a) < 0.0) return fail(out, S::invalid_input, "Q not PSD");
   }
   return S::solved;
 }

@@ -285,3 +285,42 @@ TEST(JerkQpStatusTest, Names) {
 
 }  // namespace
 }  // namespace recede::mpc
+
+namespace recede::mpc {
+namespace {
+
+// A coupled problem may give Q as 3x3 blocks or R as a vector: the coupled path must read them
+// as the equivalent full matrices (the same solution as the full shapes give).
+TEST(JerkQpCoupledShapes, BlockQAndVectorRMatchTheirFullForms) {
+  const int n = testing::kPandaDof;
+  std::mt19937_64 rng(5);
+  JerkQpProblem full = testing::random_panda_problem_unrestricted(rng, 3.5, 20);
+  full.q_weight = Eigen::MatrixXd::Identity(3 * n, 3 * n);
+  full.r_weight = Eigen::MatrixXd::Identity(n, n) * 1e-3;
+  full.r_weight(0, 1) = full.r_weight(1, 0) = 2e-4;  // coupled through R only
+  JerkQpProblem block_q = full;                    // Q as 3 x 3n blocks, same values
+  block_q.q_weight = Eigen::MatrixXd::Zero(3, 3 * n);
+  for (int j = 0; j < n; ++j) block_q.q_weight.block(0, 3 * j, 3, 3).setIdentity();
+  JerkQpProblem coupled_q = full;  // coupled through Q only, R as a vector
+  coupled_q.q_weight(0, 1) = coupled_q.q_weight(1, 0) = 0.2;
+  coupled_q.r_weight = Eigen::VectorXd::Constant(n, 1e-3);
+  JerkQpProblem coupled_q_full_r = coupled_q;
+  coupled_q_full_r.r_weight = Eigen::MatrixXd::Identity(n, n) * 1e-3;
+
+  JerkQpSolver dut;
+  dut.setup(n, 40, true);
+  auto solve = [&](const JerkQpProblem& p) {
+    JerkQpSolution sol;
+    sol.resize(n, p.horizon);
+    EXPECT_EQ(dut.solve(p, sol), JerkQpStatus::solved) << sol.detail;
+    return sol;
+  };
+  const JerkQpSolution a = solve(full), b = solve(block_q);
+  EXPECT_LT((a.u - b.u).cwiseAbs().maxCoeff(), 1e-9);
+  const JerkQpSolution c = solve(coupled_q), d = solve(coupled_q_full_r);
+  EXPECT_LT((c.u - d.u).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_NEAR(c.cost, d.cost, 1e-9 * (1.0 + std::abs(d.cost)));
+}
+
+}  // namespace
+}  // namespace recede::mpc
