@@ -218,10 +218,8 @@ struct FamilySummary {
   std::vector<std::string> outside_limit_names, invalid_endpoint_names;
 };
 
-}  // namespace
-
-int bench(const BenchArgs& args) {
-  // ---- arguments (all checked before anything runs) ----
+/// Every numeric option and the folders, checked before anything runs.
+void check_args(const BenchArgs& args) {
   if (args.runs < 1 || args.runs > 100000)
     usage_error("--runs must be at least 1 and at most 100000 (got " + std::to_string(args.runs) +
                 ")");
@@ -238,174 +236,181 @@ int bench(const BenchArgs& args) {
   std::error_code ec;
   if (!fs::is_directory(args.problems_dir, ec))
     usage_error("problem folder '" + args.problems_dir + "' is not a directory");
+}
 
-  // ---- reference robot ----
-  const RobotModel robot = load_reference_robot(args.robot_urdf, args.robot_srdf, args.robot_limits,
-                                                args.package_paths, args.problems_dir);
-  const JointLimits& limits = robot.limits();
-  const double tol = args.limit_tolerance_rad;
-  // The planner's limits: position bounds widened by the tolerance (MBM goals lie ON limits).
-  const JointLimits planner_limits((limits.lower().array() - tol).matrix(),
-                                   (limits.upper().array() + tol).matrix(), limits.velocity(),
-                                   limits.acceleration(), limits.jerk(), limits.effort());
+/// The plugins' parameters, and the planner and checker built once on `probe_scene` so that
+/// unknown names (PluginError, exit 3) and bad parameters stop the bench before any run.
+struct PluginSetup {
+  ConfigNode planner_params, collision_params, validator_params;
+};
 
-  // ---- problems ----
-  std::vector<BenchProblem> problems = find_problems(args.problems_dir, robot);
-  if (problems.empty())
-    usage_error("no MotionBenchMaker problem files (*.yaml with family/start/goal) under '" +
-                args.problems_dir + "'");
-
-  // ---- plugins: names and parameters checked on the first problem before any run ----
+PluginSetup check_plugins(const BenchArgs& args, const RobotModel& robot, const Scene& probe_scene,
+                          Logger& logger) {
   Registry& registry = Registry::instance();
   std::vector<fs::path> extra(args.plugin_paths.begin(), args.plugin_paths.end());
   registry.scan(extra);
   registry.find(Kind::kPlanner, args.planner);      // PluginError (exit 3) when unknown
   registry.find(Kind::kCollision, args.collision);  // idem
   registry.find(Kind::kCollision, "fcl");           // the validator
-  const ConfigNode planner_params = params_arg(args.planner_params, "--planner-params");
-  const ConfigNode collision_params = params_arg(args.collision_params, "--collision-params");
-  ConfigNode validator_params = ConfigNode::make_map({"<validator>", 0, 0}, "validation");
-  validator_params.set("use_meshes", ConfigNode::make_scalar("true", {}, "use_meshes"));
-  QuietLogger logger;
-  {
-    BenchContext probe(robot, problems.front().scene, args.seed, logger);
-    auto pl = probe.make_planner(args.planner, planner_params);
-    auto cc = probe.make_collision(args.collision, collision_params);
+  PluginSetup setup{params_arg(args.planner_params, "--planner-params"),
+                    params_arg(args.collision_params, "--collision-params"),
+                    ConfigNode::make_map({"<validator>", 0, 0}, "validation")};
+  setup.validator_params.set("use_meshes", ConfigNode::make_scalar("true", {}, "use_meshes"));
+  BenchContext probe(robot, probe_scene, args.seed, logger);
+  auto pl = probe.make_planner(args.planner, setup.planner_params);
+  auto cc = probe.make_collision(args.collision, setup.collision_params);
+  return setup;
+}
+
+/// What the runs of every problem share.
+struct BenchRunner {
+  const BenchArgs& args;
+  const RobotModel& robot;
+  const JointLimits& limits;
+  const JointLimits& planner_limits;
+  const PluginSetup& plugins;
+  Logger& logger;
+  PartialFile& runs_file;
+  bool tty = false;
+};
+
+/// The problem's endpoint limit class ("inside", "on_limit", "outside"), counted in `fam`.
+std::string classify_endpoints(const BenchProblem& prob, const JointLimits& limits, double tol,
+                               FamilySummary& fam) {
+  std::string limit_detail;
+  const std::string cls_s = limit_class(prob.start, limits, tol, limit_detail);
+  const std::string cls_g = limit_class(prob.goal, limits, tol, limit_detail);
+  const std::string endpoint = (cls_s == "outside" || cls_g == "outside")     ? "outside"
+                               : (cls_s == "on_limit" || cls_g == "on_limit") ? "on_limit"
+                                                                              : "inside";
+  if (endpoint == "outside") {
+    ++fam.outside_limit_problems;
+    fam.outside_limit_names.push_back(prob.name + " (" + limit_detail + ")");
+  } else if (endpoint == "on_limit") {
+    ++fam.on_limit_problems;
+  }
+  return endpoint;
+}
+
+/// One seeded plan() call, timed, with its statistics; a throwing planner is infeasible.
+PlanResult plan_once(Planner& planner, const BenchProblem& prob, CollisionChecker& checker,
+                     const JointLimits& planner_limits, std::uint64_t seed, double time_limit_s,
+                     RunRow& row) {
+  PlanningProblem pp;
+  pp.start = prob.start;
+  pp.goal = prob.goal;
+  pp.checker = &checker;
+  pp.limits = &planner_limits;
+  pp.seed = seed;
+  const std::uint64_t checks_before = checker.checks();
+  const auto t0 = std::chrono::steady_clock::now();
+  PlanResult result;
+  try {
+    const Termination termination(time_limit_s);
+    result = planner.plan(pp, termination);
+  } catch (const std::exception& e) {
+    result.status = PlanStatus::kInfeasible;
+    result.message = std::string("planner threw: ") + e.what();
+  }
+  row.planning_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  row.planner_status = to_string(result.status);
+  row.collision_checks =
+      result.collision_checks != 0 ? result.collision_checks : checker.checks() - checks_before;
+  row.waypoints = result.path.size();
+  for (const auto& [key, value] : result.stats)
+    row.planner_stats += (row.planner_stats.empty() ? "" : ";") + key + "=" + format_number(value);
+  for (std::size_t i = 1; i < result.path.size(); ++i)
+    row.path_length_rad += (result.path[i] - result.path[i - 1]).norm();
+  return result;
+}
+
+void write_run_row(std::ostream& csv, const RunRow& row, bool planner_solved) {
+  csv << csv_field(row.family) << "," << csv_field(row.problem) << "," << row.run << "," << row.seed
+      << "," << (row.solved ? 1 : 0) << "," << row.planner_status << ","
+      << format_number(row.planning_time_s) << ","
+      << (planner_solved ? format_number(row.path_length_rad) : "") << "," << row.waypoints << ","
+      << row.collision_checks << "," << row.validator_ok << "," << csv_field(row.validator_note)
+      << "," << row.endpoint_limits << "," << csv_field(row.planner_stats) << "\n";
+}
+
+/// Every run of problem `pi`: planned, validated, counted in `fam`, one runs.csv row each.
+void run_problem(const BenchRunner& b, const std::vector<BenchProblem>& problems, std::size_t pi,
+                 FamilySummary& fam) {
+  const BenchArgs& args = b.args;
+  const BenchProblem& prob = problems[pi];
+  const double tol = args.limit_tolerance_rad;
+  fam.family = prob.family;
+  ++fam.problems;
+  const std::string endpoint = classify_endpoints(prob, b.limits, tol, fam);
+
+  BenchContext context(b.robot, prob.scene, args.seed, b.logger);
+  auto validator = context.make_collision("fcl", b.plugins.validator_params);
+  auto checker = context.make_collision(args.collision, b.plugins.collision_params);
+  const bool start_free = !validator->in_collision(prob.start);
+  const bool goal_free = !validator->in_collision(prob.goal);
+  if (!start_free || !goal_free) {
+    ++fam.invalid_endpoint_problems;
+    fam.invalid_endpoint_names.push_back(prob.name + (start_free ? "" : " start") +
+                                         (goal_free ? "" : " goal"));
   }
 
-  // The previous results stay until this set is complete: rows go to runs.csv.partial.
-  create_output_folder(args.out_dir);
-  const fs::path out(args.out_dir);
-  PartialFile runs_file(out / "runs.csv");
-  std::ostream& runs_csv = runs_file.stream();
-  runs_csv
-      << "family,problem,run,seed,solved,planner_status,planning_time_s,path_length_rad,"
-         "waypoints,collision_checks,validator_ok,validator_note,endpoint_limits,planner_stats\n";
+  const bool well_posed = endpoint != "outside" && start_free && goal_free;
+  int solved_here = 0;
+  for (int r = 0; r < args.runs; ++r) {
+    RunRow row;
+    row.family = prob.family;
+    row.problem = prob.name;
+    row.run = r;
+    row.seed = args.seed + static_cast<std::uint64_t>(r);
+    row.endpoint_limits = endpoint;
+    if (b.tty)
+      std::cout << "\r[" << pi + 1 << "/" << problems.size() << "] " << prob.family << "/"
+                << prob.name << " run " << r + 1 << "/" << args.runs << "        " << std::flush;
 
-  const bool tty = isatty(STDOUT_FILENO) != 0;
-  std::map<std::string, FamilySummary> families;
-  std::vector<RunRow> rows;
-  const auto bench_start = std::chrono::steady_clock::now();
-
-  for (std::size_t pi = 0; pi < problems.size(); ++pi) {
-    const BenchProblem& prob = problems[pi];
-    FamilySummary& fam = families[prob.family];
-    fam.family = prob.family;
-    ++fam.problems;
-
-    std::string limit_detail;
-    std::string cls_s = limit_class(prob.start, limits, tol, limit_detail);
-    std::string cls_g = limit_class(prob.goal, limits, tol, limit_detail);
-    std::string endpoint = (cls_s == "outside" || cls_g == "outside")     ? "outside"
-                           : (cls_s == "on_limit" || cls_g == "on_limit") ? "on_limit"
-                                                                          : "inside";
-    if (endpoint == "outside") {
-      ++fam.outside_limit_problems;
-      fam.outside_limit_names.push_back(prob.name + " (" + limit_detail + ")");
-    } else if (endpoint == "on_limit") {
-      ++fam.on_limit_problems;
+    auto planner = context.make_planner(args.planner, b.plugins.planner_params);
+    const PlanResult result =
+        plan_once(*planner, prob, *checker, b.planner_limits, row.seed, args.time_limit_s, row);
+    const bool planner_solved = result.status == PlanStatus::kSolved;
+    if (planner_solved) {
+      ++fam.planner_solved;
+      const Verdict v = validate_path(result.path, prob.start, prob.goal, b.limits, tol, *validator,
+                                      args.validate_resolution_rad);
+      row.validator_ok = v.ok ? "1" : "0";
+      row.validator_note = v.note;
+      row.solved = v.ok;
+      if (!v.ok) ++fam.validator_rejected;
+    } else {
+      row.validator_ok = "na";
+      row.validator_note = result.message;
     }
-
-    BenchContext context(robot, prob.scene, args.seed, logger);
-    auto validator = context.make_collision("fcl", validator_params);
-    auto checker = context.make_collision(args.collision, collision_params);
-    const bool start_free = !validator->in_collision(prob.start);
-    const bool goal_free = !validator->in_collision(prob.goal);
-    if (!start_free || !goal_free) {
-      ++fam.invalid_endpoint_problems;
-      fam.invalid_endpoint_names.push_back(prob.name + (start_free ? "" : " start") +
-                                           (goal_free ? "" : " goal"));
+    ++fam.runs;
+    if (well_posed) {
+      ++fam.well_posed_runs;
+      if (row.solved) ++fam.well_posed_solved;
     }
-
-    const bool well_posed = endpoint != "outside" && start_free && goal_free;
-    int solved_here = 0;
-    for (int r = 0; r < args.runs; ++r) {
-      RunRow row;
-      row.family = prob.family;
-      row.problem = prob.name;
-      row.run = r;
-      row.seed = args.seed + static_cast<std::uint64_t>(r);
-      row.endpoint_limits = endpoint;
-      if (tty)
-        std::cout << "\r[" << pi + 1 << "/" << problems.size() << "] " << prob.family << "/"
-                  << prob.name << " run " << r + 1 << "/" << args.runs << "        " << std::flush;
-
-      auto planner = context.make_planner(args.planner, planner_params);
-      PlanningProblem pp;
-      pp.start = prob.start;
-      pp.goal = prob.goal;
-      pp.checker = checker.get();
-      pp.limits = &planner_limits;
-      pp.seed = row.seed;
-      const std::uint64_t checks_before = checker->checks();
-      const auto t0 = std::chrono::steady_clock::now();
-      PlanResult result;
-      try {
-        const Termination termination(args.time_limit_s);
-        result = planner->plan(pp, termination);
-      } catch (const std::exception& e) {
-        result.status = PlanStatus::kInfeasible;
-        result.message = std::string("planner threw: ") + e.what();
-      }
-      row.planning_time_s =
-          std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-      row.planner_status = to_string(result.status);
-      row.collision_checks = result.collision_checks != 0 ? result.collision_checks
-                                                          : checker->checks() - checks_before;
-      row.waypoints = result.path.size();
-      for (const auto& [key, value] : result.stats)
-        row.planner_stats +=
-            (row.planner_stats.empty() ? "" : ";") + key + "=" + format_number(value);
-      for (std::size_t i = 1; i < result.path.size(); ++i)
-        row.path_length_rad += (result.path[i] - result.path[i - 1]).norm();
-
-      const bool planner_solved = result.status == PlanStatus::kSolved;
-      if (planner_solved) {
-        ++fam.planner_solved;
-        const Verdict v = validate_path(result.path, prob.start, prob.goal, limits, tol, *validator,
-                                        args.validate_resolution_rad);
-        row.validator_ok = v.ok ? "1" : "0";
-        row.validator_note = v.note;
-        row.solved = v.ok;
-        if (!v.ok) ++fam.validator_rejected;
-      } else {
-        row.validator_ok = "na";
-        row.validator_note = result.message;
-      }
-      ++fam.runs;
-      if (well_posed) {
-        ++fam.well_posed_runs;
-        if (row.solved) ++fam.well_posed_solved;
-      }
-      fam.all_times.push_back(row.planning_time_s);
-      if (row.solved && row.planning_time_s > args.time_limit_s) ++fam.over_time_limit;
-      if (row.solved) {
-        ++fam.solved;
-        ++solved_here;
-        fam.solved_times.push_back(row.planning_time_s);
-        if (const auto it = result.stats.find(kSearchTimeStat); it != result.stats.end())
-          fam.search_times.push_back(it->second);
-      }
-      runs_csv << csv_field(row.family) << "," << csv_field(row.problem) << "," << row.run << ","
-               << row.seed << "," << (row.solved ? 1 : 0) << "," << row.planner_status << ","
-               << format_number(row.planning_time_s) << ","
-               << (planner_solved ? format_number(row.path_length_rad) : "") << "," << row.waypoints
-               << "," << row.collision_checks << "," << row.validator_ok << ","
-               << csv_field(row.validator_note) << "," << row.endpoint_limits << ","
-               << csv_field(row.planner_stats) << "\n";
-      runs_file.check();
-      rows.push_back(std::move(row));
+    fam.all_times.push_back(row.planning_time_s);
+    if (row.solved && row.planning_time_s > args.time_limit_s) ++fam.over_time_limit;
+    if (row.solved) {
+      ++fam.solved;
+      ++solved_here;
+      fam.solved_times.push_back(row.planning_time_s);
+      if (const auto it = result.stats.find(kSearchTimeStat); it != result.stats.end())
+        fam.search_times.push_back(it->second);
     }
-    if (!tty)
-      std::cout << "[" << pi + 1 << "/" << problems.size() << "] " << prob.family << "/"
-                << prob.name << ": " << solved_here << "/" << args.runs << " solved"
-                << (endpoint != "inside" ? " (endpoint " + endpoint + ")" : "")
-                << (!start_free || !goal_free ? " (endpoint in collision for the validator)" : "")
-                << std::endl;
+    write_run_row(b.runs_file.stream(), row, planner_solved);
+    b.runs_file.check();
   }
-  if (tty) std::cout << "\n";
+  if (!b.tty)
+    std::cout << "[" << pi + 1 << "/" << problems.size() << "] " << prob.family << "/" << prob.name
+              << ": " << solved_here << "/" << args.runs << " solved"
+              << (endpoint != "inside" ? " (endpoint " + endpoint + ")" : "")
+              << (!start_free || !goal_free ? " (endpoint in collision for the validator)" : "")
+              << std::endl;
+}
 
-  // ---- summaries ----
+/// The "ALL" row: every family's counts and times together.
+FamilySummary total_of(const std::map<std::string, FamilySummary>& families) {
   FamilySummary total;
   total.family = "ALL";
   for (const auto& [name, f] : families) {
@@ -426,10 +431,10 @@ int bench(const BenchArgs& args) {
     total.search_times.insert(total.search_times.end(), f.search_times.begin(),
                               f.search_times.end());
   }
-  std::vector<const FamilySummary*> all;
-  for (const auto& [name, f] : families) all.push_back(&f);
-  all.push_back(&total);
+  return total;
+}
 
+std::string summary_csv(const std::vector<const FamilySummary*>& all) {
   std::ostringstream sum_csv;
   sum_csv << "family,problems,runs,solved,success_rate,planner_solved,validator_rejected,"
              "median_planning_time_s,p95_planning_time_s,median_planning_time_all_s,"
@@ -449,58 +454,109 @@ int bench(const BenchArgs& args) {
                                  : 0.0)
             << "," << format_number(median(f->search_times)) << "\n";
   }
+  return sum_csv.str();
+}
 
+void write_family_json(std::ostream& js, const FamilySummary& f) {
+  const double rate = f.runs > 0 ? static_cast<double>(f.solved) / f.runs : 0.0;
+  js << "    {\"family\": " << json_string(f.family) << ", \"problems\": " << f.problems
+     << ", \"runs\": " << f.runs << ", \"solved\": " << f.solved
+     << ", \"success_rate\": " << json_number(rate) << ", \"planner_solved\": " << f.planner_solved
+     << ", \"validator_rejected\": " << f.validator_rejected
+     << ", \"median_planning_time_s\": " << json_number(median(f.solved_times))
+     << ", \"p95_planning_time_s\": " << json_number(nearest_rank(f.solved_times, 0.95))
+     << ", \"median_planning_time_all_s\": " << json_number(median(f.all_times))
+     << ", \"median_search_time_s\": " << json_number(median(f.search_times))
+     << ", \"over_time_limit\": " << f.over_time_limit
+     << ", \"well_posed_runs\": " << f.well_posed_runs
+     << ", \"well_posed_solved\": " << f.well_posed_solved
+     << ", \"on_limit_problems\": " << f.on_limit_problems << ", \"outside_limit_problems\": [";
+  for (std::size_t k = 0; k < f.outside_limit_names.size(); ++k)
+    js << (k ? ", " : "") << json_string(f.outside_limit_names[k]);
+  js << "], \"invalid_endpoint_problems\": [";
+  for (std::size_t k = 0; k < f.invalid_endpoint_names.size(); ++k)
+    js << (k ? ", " : "") << json_string(f.invalid_endpoint_names[k]);
+  js << "]}";
+}
+
+/// summary.json: the settings, the wall time and one entry per family (then "ALL").
+std::string summary_json(const BenchArgs& args, const PluginSetup& plugins, double wall_time_s,
+                         const std::vector<const FamilySummary*>& all) {
   std::ostringstream js;
   js << "{\n  \"planner\": " << json_string(args.planner)
-     << ",\n  \"planner_params\": " << json_string(planner_params.to_yaml())
+     << ",\n  \"planner_params\": " << json_string(plugins.planner_params.to_yaml())
      << ",\n  \"collision\": " << json_string(args.collision)
-     << ",\n  \"collision_params\": " << json_string(collision_params.to_yaml())
+     << ",\n  \"collision_params\": " << json_string(plugins.collision_params.to_yaml())
      << ",\n  \"validator\": {\"plugin\": \"fcl\", \"use_meshes\": true, \"robot_urdf\": "
      << json_string((args.robot_urdf.empty() ? default_reference_urdf(args.problems_dir)
                                              : fs::path(args.robot_urdf))
                         .string())
      << ", \"resolution_rad\": " << json_number(args.validate_resolution_rad)
-     << ", \"limit_tolerance_rad\": " << json_number(tol)
+     << ", \"limit_tolerance_rad\": " << json_number(args.limit_tolerance_rad)
      << "},\n  \"runs_per_problem\": " << args.runs
      << ",\n  \"time_limit_s\": " << json_number(args.time_limit_s)
-     << ",\n  \"seed\": " << args.seed << ",\n  \"wall_time_s\": "
-     << json_number(
-            std::chrono::duration<double>(std::chrono::steady_clock::now() - bench_start).count())
+     << ",\n  \"seed\": " << args.seed << ",\n  \"wall_time_s\": " << json_number(wall_time_s)
      << ",\n  \"timing_note\": \"median/p95 over validator-accepted runs; *_all over every run; "
         "search = the planner's search_time_s (planning before post-processing), when reported\""
      << ",\n  \"families\": [\n";
   for (std::size_t i = 0; i < all.size(); ++i) {
-    const FamilySummary& f = *all[i];
-    const double rate = f.runs > 0 ? static_cast<double>(f.solved) / f.runs : 0.0;
-    js << "    {\"family\": " << json_string(f.family) << ", \"problems\": " << f.problems
-       << ", \"runs\": " << f.runs << ", \"solved\": " << f.solved
-       << ", \"success_rate\": " << json_number(rate)
-       << ", \"planner_solved\": " << f.planner_solved
-       << ", \"validator_rejected\": " << f.validator_rejected
-       << ", \"median_planning_time_s\": " << json_number(median(f.solved_times))
-       << ", \"p95_planning_time_s\": " << json_number(nearest_rank(f.solved_times, 0.95))
-       << ", \"median_planning_time_all_s\": " << json_number(median(f.all_times))
-       << ", \"median_search_time_s\": " << json_number(median(f.search_times))
-       << ", \"over_time_limit\": " << f.over_time_limit
-       << ", \"well_posed_runs\": " << f.well_posed_runs
-       << ", \"well_posed_solved\": " << f.well_posed_solved
-       << ", \"on_limit_problems\": " << f.on_limit_problems << ", \"outside_limit_problems\": [";
-    for (std::size_t k = 0; k < f.outside_limit_names.size(); ++k)
-      js << (k ? ", " : "") << json_string(f.outside_limit_names[k]);
-    js << "], \"invalid_endpoint_problems\": [";
-    for (std::size_t k = 0; k < f.invalid_endpoint_names.size(); ++k)
-      js << (k ? ", " : "") << json_string(f.invalid_endpoint_names[k]);
-    js << "]}" << (i + 1 < all.size() ? "," : "") << "\n";
+    write_family_json(js, *all[i]);
+    js << (i + 1 < all.size() ? "," : "") << "\n";
   }
   js << "  ]\n}\n";
+  return js.str();
+}
+
+}  // namespace
+
+int bench(const BenchArgs& args) {
+  check_args(args);
+  const RobotModel robot = load_reference_robot(args.robot_urdf, args.robot_srdf, args.robot_limits,
+                                                args.package_paths, args.problems_dir);
+  const JointLimits& limits = robot.limits();
+  const double tol = args.limit_tolerance_rad;
+  // The planner's limits: position bounds widened by the tolerance (MBM goals lie ON limits).
+  const JointLimits planner_limits((limits.lower().array() - tol).matrix(),
+                                   (limits.upper().array() + tol).matrix(), limits.velocity(),
+                                   limits.acceleration(), limits.jerk(), limits.effort());
+  const std::vector<BenchProblem> problems = find_problems(args.problems_dir, robot);
+  if (problems.empty())
+    usage_error("no MotionBenchMaker problem files (*.yaml with family/start/goal) under '" +
+                args.problems_dir + "'");
+  QuietLogger logger;
+  const PluginSetup plugins = check_plugins(args, robot, problems.front().scene, logger);
+
+  // The previous results stay until this set is complete: rows go to runs.csv.partial.
+  create_output_folder(args.out_dir);
+  const fs::path out(args.out_dir);
+  PartialFile runs_file(out / "runs.csv");
+  runs_file.stream()
+      << "family,problem,run,seed,solved,planner_status,planning_time_s,path_length_rad,"
+         "waypoints,collision_checks,validator_ok,validator_note,endpoint_limits,planner_stats\n";
+  const BenchRunner runner{args,    robot,  limits,    planner_limits,
+                           plugins, logger, runs_file, isatty(STDOUT_FILENO) != 0};
+  std::map<std::string, FamilySummary> families;
+  const auto bench_start = std::chrono::steady_clock::now();
+  for (std::size_t pi = 0; pi < problems.size(); ++pi)
+    run_problem(runner, problems, pi, families[problems[pi].family]);
+  if (runner.tty) std::cout << "\n";
+
+  const FamilySummary total = total_of(families);
+  std::vector<const FamilySummary*> all;
+  for (const auto& [name, f] : families) all.push_back(&f);
+  all.push_back(&total);
+  const std::string sum_csv = summary_csv(all);
+  const std::string js = summary_json(
+      args, plugins,
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - bench_start).count(), all);
   // Old summaries go first, so no summary ever describes runs.csv rows that are not there.
   for (const char* name : {"summary.json", "summary.csv"}) {
     std::error_code removed;
     fs::remove(out / name, removed);
   }
   runs_file.commit();
-  write_file_atomic(out / "summary.csv", sum_csv.str());
-  write_file_atomic(out / "summary.json", js.str());
+  write_file_atomic(out / "summary.csv", sum_csv);
+  write_file_atomic(out / "summary.json", js);
 
   std::cout << "bench: " << total.solved << "/" << total.runs << " runs solved and validated ("
             << total.validator_rejected << " rejected by the validator) over " << total.problems
