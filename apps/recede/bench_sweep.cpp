@@ -326,19 +326,16 @@ std::pair<int, int> parse_shard(const std::string& spec) {
   return {i, n};
 }
 
-int bench_sweep(const SweepArgs& args) {
-  if (args.out_dir.empty()) usage_error("--out DIR is required");
-  std::optional<std::pair<int, int>> shard;
-  if (!args.shard.empty()) shard = parse_shard(args.shard);
-  if (args.max_runs < 0) usage_error("--max-runs must be >= 0");
+namespace {
 
-  // ---- the experiment file, every problem set and every plugin: checked before any run ----
-  const ConfigNode doc = load_yaml_file(args.experiment);
-  const Experiment e = parse_experiment(doc);
-  const RobotModel robot =
-      load_reference_robot(e.urdf, e.srdf, e.limits, {}, e.problem_sets.front());
+/// Every problem of every problem set, in order, with its unique "family/name" id.
+struct SweepProblems {
   std::vector<BenchProblem> problems;
-  std::vector<std::string> problem_ids;  // family/name
+  std::vector<std::string> ids;
+};
+
+SweepProblems load_sweep_problems(const Experiment& e, const RobotModel& robot) {
+  SweepProblems out;
   std::set<std::string> ids;
   for (std::size_t s = 0; s < e.problem_sets.size(); ++s) {
     std::error_code ec;
@@ -356,36 +353,43 @@ int bench_sweep(const SweepArgs& args) {
       if (!ids.insert(id).second)
         e.problem_set_nodes[s]->fail("problem '" + id + "' appears twice (" + p.file.string() +
                                      "); run keys must be unique");
-      problem_ids.push_back(id);
-      problems.push_back(std::move(p));
+      out.ids.push_back(id);
+      out.problems.push_back(std::move(p));
     }
   }
+  return out;
+}
+
+/// Every pipeline's plugins found and built once on `probe_scene` (names and parameters checked
+/// before any run); returns the validator's parameters.
+ConfigNode check_sweep_plugins(const Experiment& e, const std::vector<std::string>& plugin_paths,
+                               const RobotModel& robot, const Scene& probe_scene, Logger& logger) {
   Registry& registry = Registry::instance();
-  std::vector<fs::path> extra(args.plugin_paths.begin(), args.plugin_paths.end());
+  std::vector<fs::path> extra(plugin_paths.begin(), plugin_paths.end());
   registry.scan(extra);
   registry.find(Kind::kCollision, "fcl");
   registry.find(Kind::kSimulator, "kinematic");
-  QuietLogger logger;
   ConfigNode validator_params = ConfigNode::make_map({"<validator>", 0, 0}, "validation");
   validator_params.set("use_meshes", ConfigNode::make_scalar("true", {}, "use_meshes"));
-  {
-    BenchContext probe(robot, problems.front().scene, e.seed, logger);
-    for (const PipelineSpec& p : e.pipelines) {
-      try {
-        registry.find(Kind::kPlanner, p.planner);  // PluginError (exit 3) when unknown
-        registry.find(Kind::kCollision, p.collision);
-        if (!p.controller.empty()) registry.find(Kind::kController, p.controller);
-      } catch (const PluginError& ex) {  // name the experiment file and the pipeline entry
-        throw PluginError(p.node->mark().str() + ": key '" + p.node->path() + "' (pipeline '" +
-                          p.name + "'): " + ex.what());
-      }
-      auto pl = probe.make_planner(p.planner, p.planner_params);  // parameters checked
-      auto cc = probe.make_collision(p.collision, p.collision_params);
-      if (!p.controller.empty()) auto ct = probe.make_controller(p.controller, p.controller_params);
+  BenchContext probe(robot, probe_scene, e.seed, logger);
+  for (const PipelineSpec& p : e.pipelines) {
+    try {
+      registry.find(Kind::kPlanner, p.planner);  // PluginError (exit 3) when unknown
+      registry.find(Kind::kCollision, p.collision);
+      if (!p.controller.empty()) registry.find(Kind::kController, p.controller);
+    } catch (const PluginError& ex) {  // name the experiment file and the pipeline entry
+      throw PluginError(p.node->mark().str() + ": key '" + p.node->path() + "' (pipeline '" +
+                        p.name + "'): " + ex.what());
     }
+    auto pl = probe.make_planner(p.planner, p.planner_params);  // parameters checked
+    auto cc = probe.make_collision(p.collision, p.collision_params);
+    if (!p.controller.empty()) auto ct = probe.make_controller(p.controller, p.controller_params);
   }
+  return validator_params;
+}
 
-  // ---- fingerprint (everything that changes a run's result except `runs`) and run keys ----
+/// A hash of everything that changes a run's result except `runs`.
+std::string sweep_fingerprint(const Experiment& e, const std::vector<std::string>& problem_ids) {
   std::ostringstream fp;
   fp << "seed=" << e.seed << ";time_limit_s=" << e.time_limit_s << ";max_exec=" << e.max_execution_s
      << ";res=" << e.validate_resolution_rad << ";tol=" << e.limit_tolerance_rad << ";";
@@ -394,24 +398,222 @@ int bench_sweep(const SweepArgs& args) {
        << p.collision << "|" << p.collision_params.to_yaml() << "|" << p.controller << "|"
        << p.controller_params.to_yaml() << ";";
   for (const std::string& id : problem_ids) fp << "problem=" << id << ";";
-  const std::string fingerprint = hex(fnv1a(fp.str()));
+  return hex(fnv1a(fp.str()));
+}
 
+/// Every (problem, pipeline, run) with its key "pipeline/family/name/run", problem-major.
+std::vector<RunItem> all_run_items(const Experiment& e, const std::vector<std::string>& ids) {
   std::vector<RunItem> items;
-  for (std::size_t pi = 0; pi < problems.size(); ++pi)
+  for (std::size_t pi = 0; pi < ids.size(); ++pi)
     for (std::size_t li = 0; li < e.pipelines.size(); ++li)
       for (int r = 0; r < e.runs; ++r) {
-        RunItem it{pi, li, r,
-                   e.pipelines[li].name + "/" + problem_ids[pi] + "/" + std::to_string(r)};
+        RunItem it{pi, li, r, e.pipelines[li].name + "/" + ids[pi] + "/" + std::to_string(r)};
         items.push_back(std::move(it));
       }
-  const std::size_t total_items = items.size();
-  if (shard) {
-    std::vector<RunItem> mine;
-    for (std::size_t i = 0; i < items.size(); ++i)
-      if (static_cast<int>(i % static_cast<std::size_t>(shard->second)) == shard->first - 1)
-        mine.push_back(items[i]);
-    items = std::move(mine);
+  return items;
+}
+
+/// Items i with i mod N == I - 1 for shard I/N.
+std::vector<RunItem> shard_items(const std::vector<RunItem>& items, std::pair<int, int> shard) {
+  std::vector<RunItem> mine;
+  for (std::size_t i = 0; i < items.size(); ++i)
+    if (static_cast<int>(i % static_cast<std::size_t>(shard.second)) == shard.first - 1)
+      mine.push_back(items[i]);
+  return mine;
+}
+
+/// Runs one item after another; the context, validator and checkers live while the problem
+/// stays the same.
+class SweepRunner {
+ public:
+  SweepRunner(const Experiment& e, const RobotModel& robot, const SweepProblems& problems,
+              const ConfigNode& validator_params, Logger& logger, std::string shard)
+      : e_(e),
+        robot_(robot),
+        problems_(problems),
+        validator_params_(validator_params),
+        logger_(logger),
+        shard_(std::move(shard)),
+        planner_limits_((robot.limits().lower().array() - e.limit_tolerance_rad).matrix(),
+                        (robot.limits().upper().array() + e.limit_tolerance_rad).matrix(),
+                        robot.limits().velocity(), robot.limits().acceleration(),
+                        robot.limits().jerk(), robot.limits().effort()) {}
+
+  /// The run's record; nullopt when an interruption cut it short (not a result).
+  std::optional<RunRecord> run(const RunItem& it);
+
+ private:
+  RunRecord start_record(const RunItem& it) const;
+
+  const Experiment& e_;
+  const RobotModel& robot_;
+  const SweepProblems& problems_;
+  const ConfigNode& validator_params_;
+  Logger& logger_;
+  const std::string shard_;
+  const JointLimits planner_limits_;  ///< position bounds widened by the tolerance
+  std::size_t current_problem_ = static_cast<std::size_t>(-1);
+  std::optional<BenchContext> context_;
+  PluginPtr<CollisionChecker> validator_;
+  std::map<std::size_t, PluginPtr<CollisionChecker>> checkers_;
+};
+
+/// The item's identity, settings and endpoint limit class; results still to be filled in.
+RunRecord SweepRunner::start_record(const RunItem& it) const {
+  const BenchProblem& prob = problems_.problems[it.problem];
+  const PipelineSpec& spec = e_.pipelines[it.pipeline];
+  RunRecord row;
+  row.run_key = it.key;
+  row.pipeline = spec.name;
+  row.planner = spec.planner;
+  row.collision = spec.collision;
+  row.controller = spec.controller;
+  row.family = prob.family;
+  row.problem = prob.name;
+  row.run = it.run;
+  row.seed = static_cast<std::int64_t>(e_.seed) + it.run;
+  row.time_limit_s = e_.time_limit_s;
+  row.shard = shard_;
+  row.execution_time_s = std::nan("");
+  row.final_error_rad = std::nan("");
+  std::string detail;
+  const double tol = e_.limit_tolerance_rad;
+  const std::string cs = limit_class(prob.start, robot_.limits(), tol, detail);
+  const std::string cg = limit_class(prob.goal, robot_.limits(), tol, detail);
+  row.endpoint_limits = (cs == "outside" || cg == "outside")     ? "outside"
+                        : (cs == "on_limit" || cg == "on_limit") ? "on_limit"
+                                                                 : "inside";
+  return row;
+}
+
+std::optional<RunRecord> SweepRunner::run(const RunItem& it) {
+  const BenchProblem& prob = problems_.problems[it.problem];
+  const PipelineSpec& spec = e_.pipelines[it.pipeline];
+  const JointLimits& limits = robot_.limits();
+  if (it.problem != current_problem_) {
+    checkers_.clear();
+    validator_ = PluginPtr<CollisionChecker>();
+    context_.emplace(robot_, prob.scene, e_.seed, logger_);
+    validator_ = context_->make_collision("fcl", validator_params_);
+    current_problem_ = it.problem;
   }
+  auto& checker = checkers_[it.pipeline];
+  if (!checker) checker = context_->make_collision(spec.collision, spec.collision_params);
+
+  RunRecord row = start_record(it);
+  auto planner = context_->make_planner(spec.planner, spec.planner_params);
+  PlanningProblem pp;
+  pp.start = prob.start;
+  pp.goal = prob.goal;
+  pp.checker = checker.get();
+  pp.limits = &planner_limits_;
+  pp.seed = static_cast<std::uint64_t>(row.seed);
+  const std::uint64_t checks_before = checker->checks();
+  const auto t0 = std::chrono::steady_clock::now();
+  PlanResult result;
+  try {
+    const Termination termination(e_.time_limit_s, &interrupt_flag());
+    result = planner->plan(pp, termination);
+  } catch (const std::exception& ex) {
+    result.status = PlanStatus::kInfeasible;
+    result.message = std::string("planner threw: ") + ex.what();
+  }
+  if (interrupt_flag().load()) return std::nullopt;
+  row.planning_time_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  row.planner_status = to_string(result.status);
+  row.collision_checks = static_cast<std::int64_t>(
+      result.collision_checks != 0 ? result.collision_checks : checker->checks() - checks_before);
+  row.waypoints = static_cast<std::int64_t>(result.path.size());
+  row.planner_solved = result.status == PlanStatus::kSolved;
+  row.path_length_rad = std::nan("");
+  if (row.planner_solved) {
+    row.path_length_rad = 0.0;
+    for (std::size_t i = 1; i < result.path.size(); ++i)
+      row.path_length_rad += (result.path[i] - result.path[i - 1]).norm();
+    const Verdict v =
+        validate_path(result.path, prob.start, prob.goal, limits, e_.limit_tolerance_rad,
+                      *validator_, e_.validate_resolution_rad);
+    row.solved = v.ok;
+    row.validator_note = v.note;
+    if (v.ok && !spec.controller.empty())
+      execute(*context_, spec, result.path, limits, e_.max_execution_s, *validator_,
+              e_.validate_resolution_rad, row);
+  } else {
+    row.validator_note = result.message;
+  }
+  if (interrupt_flag().load()) return std::nullopt;  // the controller run was cut short
+  return row;
+}
+
+/// A progress bar on a terminal, else one line per run; both with the estimated time left.
+void print_progress(bool tty, std::size_t n_done, std::size_t n_items, double eta,
+                    const RunItem& it, const RunRecord& row, const std::string& problem_id) {
+  if (tty) {
+    const int width = 30;
+    const int filled = static_cast<int>(width * n_done / std::max<std::size_t>(1, n_items));
+    std::cout << "\r[" << std::string(filled, '#') << std::string(width - filled, '-') << "] "
+              << n_done << "/" << n_items << " "
+              << (100 * n_done / std::max<std::size_t>(1, n_items)) << "% ETA "
+              << format_duration(eta) << "  " << row.pipeline << " " << problem_id << "        "
+              << std::flush;
+  } else {
+    std::cout << "[" << n_done << "/" << n_items << "] " << it.key << ": "
+              << (row.solved ? "solved" : row.planner_status) << " " << std::setprecision(3)
+              << row.planning_time_s << " s"
+              << (row.controller.empty() ? "" : ", controller " + row.controller_status) << " (ETA "
+              << format_duration(eta) << ")" << std::endl;
+  }
+}
+
+/// summary.csv and the OMPL logs from the whole database, the closing lines, and the exit code:
+/// 130 when interrupted (rerun to resume), else 0.
+int finish_sweep(const BenchDb& db, const fs::path& out, const std::string& name,
+                 std::size_t finished, std::size_t todo, double wall, bool interrupted) {
+  const std::vector<RunRecord> all = db.runs();
+  write_summary(all, out / "summary.csv");
+  const auto logs = write_ompl_logs(all, out / "ompl_logs", name);
+  int solved = 0;
+  for (const RunRecord& r : all) solved += r.solved ? 1 : 0;
+  std::cout << "sweep: " << finished << " runs in " << std::setprecision(4) << wall << " s";
+  if (finished && wall > 0)
+    std::cout << " (" << std::setprecision(4) << 60.0 * finished / wall << " runs/min)";
+  std::cout << "; database " << all.size() << " runs, " << solved << " solved; " << logs.size()
+            << " OMPL logs in " << (out / "ompl_logs").string() << "\n";
+  if (interrupted) {
+    std::cout << "sweep: interrupted; " << finished << " runs finished in this session are kept ("
+              << all.size() << " in the database); rerun the same command to resume ("
+              << todo - finished << " left)\n";
+    return 130;
+  }
+  if (finished < todo)
+    std::cout << "sweep: stopped after " << finished
+              << " runs (--max-runs); rerun the same command "
+              << "to resume (" << todo - finished << " left)\n";
+  return 0;
+}
+
+}  // namespace
+
+int bench_sweep(const SweepArgs& args) {
+  if (args.out_dir.empty()) usage_error("--out DIR is required");
+  std::optional<std::pair<int, int>> shard;
+  if (!args.shard.empty()) shard = parse_shard(args.shard);
+  if (args.max_runs < 0) usage_error("--max-runs must be >= 0");
+
+  // The experiment file, every problem set and every plugin: checked before any run.
+  const ConfigNode doc = load_yaml_file(args.experiment);
+  const Experiment e = parse_experiment(doc);
+  const RobotModel robot =
+      load_reference_robot(e.urdf, e.srdf, e.limits, {}, e.problem_sets.front());
+  const SweepProblems problems = load_sweep_problems(e, robot);
+  QuietLogger logger;
+  const ConfigNode validator_params =
+      check_sweep_plugins(e, args.plugin_paths, robot, problems.problems.front().scene, logger);
+
+  const std::string fingerprint = sweep_fingerprint(e, problems.ids);
+  const std::vector<RunItem> all_items = all_run_items(e, problems.ids);
+  const std::vector<RunItem> items = shard ? shard_items(all_items, *shard) : all_items;
 
   fs::create_directories(args.out_dir);
   const fs::path out(args.out_dir);
@@ -423,8 +625,8 @@ int bench_sweep(const SweepArgs& args) {
   for (const RunItem& it : items)
     if (!done.count(it.key)) todo.push_back(it);
   const std::size_t already = items.size() - todo.size();
-  std::cout << "sweep '" << e.name << "': " << problems.size() << " problems x "
-            << e.pipelines.size() << " pipelines x " << e.runs << " runs = " << total_items
+  std::cout << "sweep '" << e.name << "': " << problems.problems.size() << " problems x "
+            << e.pipelines.size() << " pipelines x " << e.runs << " runs = " << all_items.size()
             << " runs";
   if (shard)
     std::cout << "; shard " << shard->first << "/" << shard->second << ": " << items.size();
@@ -432,20 +634,13 @@ int bench_sweep(const SweepArgs& args) {
   std::cout << "; " << todo.size() << " to run -> " << (out / "results.db").string() << std::endl;
 
   // ---- runs ----
-  const double tol = e.limit_tolerance_rad;
-  const JointLimits& limits = robot.limits();
-  const JointLimits planner_limits((limits.lower().array() - tol).matrix(),
-                                   (limits.upper().array() + tol).matrix(), limits.velocity(),
-                                   limits.acceleration(), limits.jerk(), limits.effort());
+  SweepRunner runner(
+      e, robot, problems, validator_params, logger,
+      shard ? std::to_string(shard->first) + "/" + std::to_string(shard->second) : "");
   const bool tty = isatty(STDOUT_FILENO) != 0;
   const InterruptGuard interrupt_guard;
   bool interrupted = false;
   const auto t_start = std::chrono::steady_clock::now();
-  std::size_t current_problem = static_cast<std::size_t>(-1);
-  std::optional<BenchContext> context;
-  PluginPtr<CollisionChecker> validator;
-  std::map<std::size_t, PluginPtr<CollisionChecker>> checkers;
-  std::map<std::size_t, std::string> endpoint_class;
   std::size_t finished = 0;
   const std::size_t limit = args.max_runs > 0
                                 ? std::min(todo.size(), static_cast<std::size_t>(args.max_runs))
@@ -456,135 +651,24 @@ int bench_sweep(const SweepArgs& args) {
       break;
     }
     const RunItem& it = todo[k];
-    const BenchProblem& prob = problems[it.problem];
-    const PipelineSpec& spec = e.pipelines[it.pipeline];
-    if (it.problem != current_problem) {
-      checkers.clear();
-      validator = PluginPtr<CollisionChecker>();
-      context.emplace(robot, prob.scene, e.seed, logger);
-      validator = context->make_collision("fcl", validator_params);
-      current_problem = it.problem;
-    }
-    auto& checker = checkers[it.pipeline];
-    if (!checker) checker = context->make_collision(spec.collision, spec.collision_params);
-
-    RunRecord row;
-    row.run_key = it.key;
-    row.pipeline = spec.name;
-    row.planner = spec.planner;
-    row.collision = spec.collision;
-    row.controller = spec.controller;
-    row.family = prob.family;
-    row.problem = prob.name;
-    row.run = it.run;
-    row.seed = static_cast<std::int64_t>(e.seed) + it.run;
-    row.time_limit_s = e.time_limit_s;
-    row.shard = shard ? std::to_string(shard->first) + "/" + std::to_string(shard->second) : "";
-    row.execution_time_s = std::nan("");
-    row.final_error_rad = std::nan("");
-    std::string detail;
-    const std::string cs = limit_class(prob.start, limits, tol, detail);
-    const std::string cg = limit_class(prob.goal, limits, tol, detail);
-    row.endpoint_limits = (cs == "outside" || cg == "outside")     ? "outside"
-                          : (cs == "on_limit" || cg == "on_limit") ? "on_limit"
-                                                                   : "inside";
-
-    auto planner = context->make_planner(spec.planner, spec.planner_params);
-    PlanningProblem pp;
-    pp.start = prob.start;
-    pp.goal = prob.goal;
-    pp.checker = checker.get();
-    pp.limits = &planner_limits;
-    pp.seed = static_cast<std::uint64_t>(row.seed);
-    const std::uint64_t checks_before = checker->checks();
-    const auto t0 = std::chrono::steady_clock::now();
-    PlanResult result;
-    try {
-      const Termination termination(e.time_limit_s, &interrupt_flag());
-      result = planner->plan(pp, termination);
-    } catch (const std::exception& ex) {
-      result.status = PlanStatus::kInfeasible;
-      result.message = std::string("planner threw: ") + ex.what();
-    }
-    if (interrupt_flag().load()) {  // cut short by the interruption: not a result, not recorded
+    const std::optional<RunRecord> row = runner.run(it);
+    if (!row) {  // cut short by the interruption: not a result, not recorded
       interrupted = true;
       break;
     }
-    row.planning_time_s =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    row.planner_status = to_string(result.status);
-    row.collision_checks = static_cast<std::int64_t>(
-        result.collision_checks != 0 ? result.collision_checks : checker->checks() - checks_before);
-    row.waypoints = static_cast<std::int64_t>(result.path.size());
-    row.planner_solved = result.status == PlanStatus::kSolved;
-    row.path_length_rad = std::nan("");
-    if (row.planner_solved) {
-      row.path_length_rad = 0.0;
-      for (std::size_t i = 1; i < result.path.size(); ++i)
-        row.path_length_rad += (result.path[i] - result.path[i - 1]).norm();
-      const Verdict v = validate_path(result.path, prob.start, prob.goal, limits, tol, *validator,
-                                      e.validate_resolution_rad);
-      row.solved = v.ok;
-      row.validator_note = v.note;
-      if (v.ok && !spec.controller.empty())
-        execute(*context, spec, result.path, limits, e.max_execution_s, *validator,
-                e.validate_resolution_rad, row);
-    } else {
-      row.validator_note = result.message;
-    }
-    if (interrupt_flag().load()) {  // the controller run was cut short: not recorded
-      interrupted = true;
-      break;
-    }
-    db.insert(row);  // committed: an interruption after this line keeps the run
+    db.insert(*row);  // committed: an interruption after this line keeps the run
     ++finished;
-
     const double elapsed =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
     const double eta =
         elapsed / static_cast<double>(finished) * static_cast<double>(limit - finished);
-    const std::size_t n_done = already + finished;
-    if (tty) {
-      const int width = 30;
-      const int filled = static_cast<int>(width * n_done / std::max<std::size_t>(1, items.size()));
-      std::cout << "\r[" << std::string(filled, '#') << std::string(width - filled, '-') << "] "
-                << n_done << "/" << items.size() << " "
-                << (100 * n_done / std::max<std::size_t>(1, items.size())) << "% ETA "
-                << format_duration(eta) << "  " << spec.name << " " << problem_ids[it.problem]
-                << "        " << std::flush;
-    } else {
-      std::cout << "[" << n_done << "/" << items.size() << "] " << it.key << ": "
-                << (row.solved ? "solved" : row.planner_status) << " " << std::setprecision(3)
-                << row.planning_time_s << " s"
-                << (row.controller.empty() ? "" : ", controller " + row.controller_status)
-                << " (ETA " << format_duration(eta) << ")" << std::endl;
-    }
+    print_progress(tty, already + finished, items.size(), eta, it, *row, problems.ids[it.problem]);
   }
   if (tty && finished) std::cout << "\n";
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
 
-  const std::vector<RunRecord> all = db.runs();
-  write_summary(all, out / "summary.csv");
-  const auto logs = write_ompl_logs(all, out / "ompl_logs", e.name);
-  int solved = 0;
-  for (const RunRecord& r : all) solved += r.solved ? 1 : 0;
-  std::cout << "sweep: " << finished << " runs in " << std::setprecision(4) << wall << " s";
-  if (finished && wall > 0)
-    std::cout << " (" << std::setprecision(4) << 60.0 * finished / wall << " runs/min)";
-  std::cout << "; database " << all.size() << " runs, " << solved << " solved; " << logs.size()
-            << " OMPL logs in " << (out / "ompl_logs").string() << "\n";
-  if (interrupted) {
-    std::cout << "sweep: interrupted; " << finished << " runs finished in this session are kept ("
-              << all.size() << " in the database); rerun the same command to resume ("
-              << todo.size() - finished << " left)\n";
-    return 130;
-  }
-  if (finished < todo.size())
-    std::cout << "sweep: stopped after " << finished
-              << " runs (--max-runs); rerun the same command "
-              << "to resume (" << todo.size() - finished << " left)\n";
-  return 0;
+  return finish_sweep(db, out, e.name, finished, todo.size(), wall, interrupted);
 }
 
 int bench_merge(const MergeArgs& args) {
