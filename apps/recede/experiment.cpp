@@ -138,6 +138,152 @@ double real_key(const ConfigNode& e, const char* key, double def, double lo, dou
   return x;
 }
 
+/// The p2p experiment's settings, read and checked from the config and the command line.
+struct P2pSettings {
+  int pairs = 0;
+  double dt = 1e-3, max_s = 60.0;
+  double tol_q = 1e-3, tol_qd = 1e-3, tol_qdd = 1e-2;
+  std::uint64_t seed = 1;
+};
+
+P2pSettings read_p2p_settings(const ExperimentArgs& args, const ConfigNode& config) {
+  P2pSettings s;
+  const ConfigNode& e = config.at("experiment");
+  e.require_keys_in({"pairs", "control_period_s", "max_duration_s", "tolerance"}, "'experiment'");
+  s.pairs = pair_count(args, e, "pairs");
+  s.dt = real_key(e, "control_period_s", 1e-3, kMinControlPeriodS, kMaxControlPeriodS);
+  s.max_s = real_key(e, "max_duration_s", 60.0, kMinControlPeriodS, kMaxDurationS);
+  const double total_steps = s.pairs * std::ceil(s.max_s / s.dt);
+  if (total_steps > kMaxExperimentSteps)
+    throw ConfigError("pairs x max_duration_s / control_period_s = " + std::to_string(total_steps) +
+                          " control steps, above the ceiling of 1e9: fewer pairs, a shorter "
+                          "max_duration_s or a longer control_period_s",
+                      e.mark(), "experiment.pairs");
+  if (const ConfigNode* t = e.find("tolerance")) {
+    t->require_keys_in({"position_rad", "velocity_rad_s", "acceleration_rad_s2"},
+                       "'experiment.tolerance'");
+    if (const ConfigNode* v = t->find("position_rad")) s.tol_q = v->as_double();
+    if (const ConfigNode* v = t->find("velocity_rad_s")) s.tol_qd = v->as_double();
+    if (const ConfigNode* v = t->find("acceleration_rad_s2")) s.tol_qdd = v->as_double();
+  }
+  s.seed = experiment_seed(args, config);
+  return s;
+}
+
+/// The re-solve schedule (to separate solve steps from play-out steps in the timing); mirrors
+/// the MPC controllers' parameters recalc_period_s, final_solve_below_s and horizon.
+struct SolveSchedule {
+  long stride = 1, horizon = 20;
+  double below = 0.05;
+};
+
+/// One start/goal pair's outcome: one trials.csv row.
+struct TrialResult {
+  bool started = true, ok = false;
+  ControlStatus status = ControlStatus::kFailed;
+  std::string message;
+  double start_time = 0.0;
+  double tf = std::nan(""), err_q = std::nan(""), err_qd = std::nan(""), err_qdd = std::nan("");
+  double violation = 0.0, lb = std::nan("");
+  std::vector<double> solves;  ///< step times of the re-solve steps [s]
+  long events = 0;
+};
+
+/// The whole experiment's tallies over the trials.
+struct P2pTotals {
+  std::vector<double> solve_times, step_times, final_times;
+  int converged = 0, refused = 0;
+  double worst_violation = 0.0;
+  long sim_events = 0;
+};
+
+/// Drives a started controller on the simulator from the task's start until it stops or max_s;
+/// fills the trial's errors, violation, events and solve times.
+void play_trial(Controller& controller, Simulator& simulator, const ControlTask& task,
+                const JointVector& b, const P2pSettings& s, const SolveSchedule& sched,
+                const JointLimits& L, TrialResult& t, std::vector<double>& step_times) {
+  const int n = static_cast<int>(b.size());
+  const double dt = s.dt;
+  t.tf = controller.planned_duration_s().value_or(std::nan(""));
+  const long k_final = std::lround(t.tf / dt);
+  long m = std::max<long>(
+      1,
+      std::min<long>(static_cast<long>(std::floor(
+                         std::max(sched.below, sched.horizon * dt) / (sched.horizon * dt) + 1e-9)),
+                     k_final / std::max<long>(1, sched.horizon)));
+  const long k_last = k_final - sched.horizon * m;
+  simulator.reset(task.start, 0.0);
+  Command cmd{JointVector::Zero(n), JointVector::Zero(n), task.start.q, JointVector::Zero(n),
+              JointVector::Zero(n)};
+  const long k_max = std::lround(s.max_s / dt);
+  t.status = ControlStatus::kRunning;
+  for (long k = 0; k < k_max; ++k) {
+    const JointState& x = simulator.state();
+    const auto s0 = Clock::now();
+    t.status = controller.step(static_cast<double>(k) * dt, x, cmd);
+    const double st = std::chrono::duration<double>(Clock::now() - s0).count();
+    step_times.push_back(st);
+    if ((k % sched.stride == 0 && k < k_last) || k == k_last) t.solves.push_back(st);
+    if (t.status != ControlStatus::kRunning) break;
+    for (int i = 0; i < n; ++i)
+      t.violation = std::max({t.violation, std::abs(cmd.jerk_begin[i]) / L.jerk()[i] - 1.0,
+                              std::abs(cmd.jerk_end[i]) / L.jerk()[i] - 1.0});
+    simulator.step(cmd, dt);
+    t.violation = std::max(t.violation, L.worst_violation(simulator.state()));
+  }
+  const JointState& xf = simulator.state();
+  t.err_q = (xf.q - b).cwiseAbs().maxCoeff();
+  t.err_qd = xf.qd.cwiseAbs().maxCoeff();
+  t.err_qdd = xf.qdd.cwiseAbs().maxCoeff();
+  t.events = static_cast<long>(simulator.events().size());
+  t.message = controller.message();
+  const std::string key = "lower bound ";
+  if (auto pos = t.message.find(key); pos != std::string::npos)
+    t.lb = std::atof(t.message.c_str() + pos + key.size());
+}
+
+void write_trial_row(std::ostream& csv, int trial, const TrialResult& t, double initial_error) {
+  std::string msg = t.message;
+  std::replace(msg.begin(), msg.end(), ',', ';');
+  std::replace(msg.begin(), msg.end(), '\n', ' ');
+  csv << trial << "," << (t.started ? to_string(t.status) : "refused") << "," << (t.ok ? 1 : 0)
+      << "," << json_num(t.tf) << "," << json_num(t.lb) << "," << json_num(t.err_q) << ","
+      << json_num(t.err_qd) << "," << json_num(t.err_qdd) << "," << json_num(t.violation) << ","
+      << t.events << "," << t.solves.size() << "," << json_num(nearest_rank(t.solves, 0.5, 0.0))
+      << "," << json_num(nearest_rank(t.solves, 1.0, 0.0)) << "," << json_num(t.start_time) << ","
+      << json_num(initial_error) << ",\"" << msg << "\"\n";
+}
+
+std::string p2p_summary_json(const ExperimentArgs& args, const P2pSettings& s,
+                             const std::string& controller, const std::string& simulator,
+                             const P2pTotals& tot, double wall) {
+  std::ostringstream js;
+  js << "{\n  \"experiment\": \"p2p\",\n  \"config\": " << json_str(args.config)
+     << ",\n  \"seed\": " << s.seed << ",\n  \"pairs\": " << s.pairs
+     << ",\n  \"converged\": " << tot.converged << ",\n  \"refused\": " << tot.refused
+     << ",\n  \"controller\": " << json_str(controller)
+     << ",\n  \"simulator\": " << json_str(simulator)
+     << ",\n  \"tolerance\": {\"position_rad\": " << json_num(s.tol_q)
+     << ", \"velocity_rad_s\": " << json_num(s.tol_qd)
+     << ", \"acceleration_rad_s2\": " << json_num(s.tol_qdd)
+     << "},\n  \"max_limit_violation\": " << json_num(tot.worst_violation)
+     << ",\n  \"simulator_events\": " << tot.sim_events
+     << ",\n  \"solve_step_time_s\": {\"count\": " << tot.solve_times.size()
+     << ", \"median\": " << json_num(nearest_rank(tot.solve_times, 0.5, 0.0))
+     << ", \"p99\": " << json_num(nearest_rank(tot.solve_times, 0.99, 0.0))
+     << ", \"max\": " << json_num(nearest_rank(tot.solve_times, 1.0, 0.0))
+     << "},\n  \"step_time_s\": {\"count\": " << tot.step_times.size()
+     << ", \"median\": " << json_num(nearest_rank(tot.step_times, 0.5, 0.0))
+     << ", \"p99\": " << json_num(nearest_rank(tot.step_times, 0.99, 0.0))
+     << ", \"max\": " << json_num(nearest_rank(tot.step_times, 1.0, 0.0))
+     << "},\n  \"final_time_s\": {\"min\": " << json_num(nearest_rank(tot.final_times, 0.0, 0.0))
+     << ", \"median\": " << json_num(nearest_rank(tot.final_times, 0.5, 0.0))
+     << ", \"max\": " << json_num(nearest_rank(tot.final_times, 1.0, 0.0))
+     << "},\n  \"wall_time_s\": " << json_num(wall)
+     << ",\n  \"hardware_threads\": " << std::thread::hardware_concurrency() << "\n}\n";
+  return js.str();
+}
+
 }  // namespace
 
 int dynamic_experiment(const ExperimentArgs& args);
@@ -153,27 +299,7 @@ int experiment(const ExperimentArgs& args) {
   const RobotModel robot = RobotModel::load(read_robot_section(config.at("robot")));
   const JointLimits& L = robot.limits();
   const int n = robot.dof();
-
-  const ConfigNode& e = config.at("experiment");
-  e.require_keys_in({"pairs", "control_period_s", "max_duration_s", "tolerance"}, "'experiment'");
-  const int pairs = pair_count(args, e, "pairs");
-  const double dt = real_key(e, "control_period_s", 1e-3, kMinControlPeriodS, kMaxControlPeriodS);
-  const double max_s = real_key(e, "max_duration_s", 60.0, kMinControlPeriodS, kMaxDurationS);
-  const double total_steps = pairs * std::ceil(max_s / dt);
-  if (total_steps > kMaxExperimentSteps)
-    throw ConfigError("pairs x max_duration_s / control_period_s = " + std::to_string(total_steps) +
-                          " control steps, above the ceiling of 1e9: fewer pairs, a shorter "
-                          "max_duration_s or a longer control_period_s",
-                      e.mark(), "experiment.pairs");
-  double tol_q = 1e-3, tol_qd = 1e-3, tol_qdd = 1e-2;
-  if (const ConfigNode* t = e.find("tolerance")) {
-    t->require_keys_in({"position_rad", "velocity_rad_s", "acceleration_rad_s2"},
-                       "'experiment.tolerance'");
-    if (const ConfigNode* v = t->find("position_rad")) tol_q = v->as_double();
-    if (const ConfigNode* v = t->find("velocity_rad_s")) tol_qd = v->as_double();
-    if (const ConfigNode* v = t->find("acceleration_rad_s2")) tol_qdd = v->as_double();
-  }
-  const std::uint64_t seed = experiment_seed(args, config);
+  const P2pSettings s = read_p2p_settings(args, config);
   const Stage cs = read_stage(config, "controller", "mpc.point_to_point");
   const Stage ss = read_stage(config, "simulator", "kinematic");
 
@@ -182,139 +308,61 @@ int experiment(const ExperimentArgs& args) {
   if (const ConfigNode* p = config.find("plugin_paths"))
     for (const auto& el : p->elements()) extra.push_back(el.as_path());
   registry.scan(extra);
-  ExperimentContext context(robot, seed);
+  ExperimentContext context(robot, s.seed);
   auto controller = registry.create<Controller>(Kind::kController, cs.plugin, cs.params, context);
   auto simulator = registry.create<Simulator>(Kind::kSimulator, ss.plugin, ss.params, context);
-
-  // The re-solve schedule (to separate solve steps from play-out steps in the timing); mirrors
-  // the MPC controllers' parameters recalc_period_s, final_solve_below_s and horizon.
-  const long stride = std::max<long>(1, std::lround(param_or(cs, "recalc_period_s", 0.01) / dt));
-  const long horizon = std::lround(param_or(cs, "horizon", 20));
-  const double below = param_or(cs, "final_solve_below_s", 0.05);
+  const SolveSchedule sched{
+      std::max<long>(1, std::lround(param_or(cs, "recalc_period_s", 0.01) / s.dt)),
+      std::lround(param_or(cs, "horizon", 20)), param_or(cs, "final_solve_below_s", 0.05)};
 
   create_output_folder(args.out_dir);
   PartialFile trials(fs::path(args.out_dir) / "trials.csv");
-  std::ostream& csv = trials.stream();
-  csv << "trial,status,converged,final_time_s,lower_bound_s,error_q_rad,error_qd_rad_s,error_qdd_"
+  trials.stream()
+      << "trial,status,converged,final_time_s,lower_bound_s,error_q_rad,error_qd_rad_s,error_qdd_"
          "rad_s2,"
          "max_violation,sim_events,solve_steps,solve_median_s,solve_max_s,start_time_s,"
          "initial_error_rad,message\n";
-  std::mt19937_64 rng(seed);
-  std::vector<double> solve_times, step_times, final_times;
-  int converged = 0, refused = 0;
-  double worst_violation = 0.0;
-  long sim_events = 0;
+  std::mt19937_64 rng(s.seed);
+  P2pTotals tot;
   const auto t_all = Clock::now();
-  for (int trial = 0; trial < pairs; ++trial) {
+  for (int trial = 0; trial < s.pairs; ++trial) {
     JointVector a(n), b(n);
     for (int i = 0; i < n; ++i)
       a[i] = std::uniform_real_distribution<double>(L.lower()[i], L.upper()[i])(rng);
     for (int i = 0; i < n; ++i)
       b[i] = std::uniform_real_distribution<double>(L.lower()[i], L.upper()[i])(rng);
-    ControlTask task{JointState::at_rest(a), Path{a, b}, &L, dt};
-    std::string message;
+    const ControlTask task{JointState::at_rest(a), Path{a, b}, &L, s.dt};
+    TrialResult t;
     const auto t0 = Clock::now();
-    bool started = true;
     try {
       controller->start(task);
     } catch (const TaskError& ex) {
-      started = false;
-      message = ex.what();
+      t.started = false;
+      t.message = ex.what();
     }
-    const double start_time = std::chrono::duration<double>(Clock::now() - t0).count();
-    double tf = std::nan(""), err_q = std::nan(""), err_qd = std::nan(""), err_qdd = std::nan("");
-    double violation = 0.0, lb = std::nan("");
-    std::vector<double> trial_solves;
-    ControlStatus status = ControlStatus::kFailed;
-    long events = 0;
-    if (started) {
-      tf = controller->planned_duration_s().value_or(std::nan(""));
-      const long k_final = std::lround(tf / dt);
-      long m = std::max<long>(
-          1, std::min<long>(static_cast<long>(
-                                std::floor(std::max(below, horizon * dt) / (horizon * dt) + 1e-9)),
-                            k_final / std::max<long>(1, horizon)));
-      const long k_last = k_final - horizon * m;
-      simulator->reset(task.start, 0.0);
-      Command cmd{JointVector::Zero(n), JointVector::Zero(n), a, JointVector::Zero(n),
-                  JointVector::Zero(n)};
-      const long k_max = std::lround(max_s / dt);
-      status = ControlStatus::kRunning;
-      for (long k = 0; k < k_max; ++k) {
-        const JointState& x = simulator->state();
-        const auto s0 = Clock::now();
-        status = controller->step(static_cast<double>(k) * dt, x, cmd);
-        const double st = std::chrono::duration<double>(Clock::now() - s0).count();
-        step_times.push_back(st);
-        if ((k % stride == 0 && k < k_last) || k == k_last) trial_solves.push_back(st);
-        if (status != ControlStatus::kRunning) break;
-        for (int i = 0; i < n; ++i)
-          violation = std::max({violation, std::abs(cmd.jerk_begin[i]) / L.jerk()[i] - 1.0,
-                                std::abs(cmd.jerk_end[i]) / L.jerk()[i] - 1.0});
-        simulator->step(cmd, dt);
-        violation = std::max(violation, L.worst_violation(simulator->state()));
-      }
-      const JointState& xf = simulator->state();
-      err_q = (xf.q - b).cwiseAbs().maxCoeff();
-      err_qd = xf.qd.cwiseAbs().maxCoeff();
-      err_qdd = xf.qdd.cwiseAbs().maxCoeff();
-      events = static_cast<long>(simulator->events().size());
-      message = controller->message();
-      const std::string key = "lower bound ";
-      if (auto pos = message.find(key); pos != std::string::npos)
-        lb = std::atof(message.c_str() + pos + key.size());
-    } else {
-      ++refused;
-    }
-    const bool ok = started && status == ControlStatus::kFinished && err_q <= tol_q &&
-                    err_qd <= tol_qd && err_qdd <= tol_qdd && violation <= 1e-9 && events == 0;
-    converged += ok ? 1 : 0;
-    worst_violation = std::max(worst_violation, violation);
-    sim_events += events;
-    if (started) final_times.push_back(tf);
-    solve_times.insert(solve_times.end(), trial_solves.begin(), trial_solves.end());
-    std::string msg = message;
-    std::replace(msg.begin(), msg.end(), ',', ';');
-    std::replace(msg.begin(), msg.end(), '\n', ' ');
-    csv << trial << "," << (started ? to_string(status) : "refused") << "," << (ok ? 1 : 0) << ","
-        << json_num(tf) << "," << json_num(lb) << "," << json_num(err_q) << "," << json_num(err_qd)
-        << "," << json_num(err_qdd) << "," << json_num(violation) << "," << events << ","
-        << trial_solves.size() << "," << json_num(nearest_rank(trial_solves, 0.5, 0.0)) << ","
-        << json_num(nearest_rank(trial_solves, 1.0, 0.0)) << "," << json_num(start_time) << ","
-        << json_num((b - a).cwiseAbs().maxCoeff()) << ",\"" << msg << "\"\n";
+    t.start_time = std::chrono::duration<double>(Clock::now() - t0).count();
+    if (t.started)
+      play_trial(*controller, *simulator, task, b, s, sched, L, t, tot.step_times);
+    else
+      ++tot.refused;
+    t.ok = t.started && t.status == ControlStatus::kFinished && t.err_q <= s.tol_q &&
+           t.err_qd <= s.tol_qd && t.err_qdd <= s.tol_qdd && t.violation <= 1e-9 && t.events == 0;
+    tot.converged += t.ok ? 1 : 0;
+    tot.worst_violation = std::max(tot.worst_violation, t.violation);
+    tot.sim_events += t.events;
+    if (t.started) tot.final_times.push_back(t.tf);
+    tot.solve_times.insert(tot.solve_times.end(), t.solves.begin(), t.solves.end());
+    write_trial_row(trials.stream(), trial, t, (b - a).cwiseAbs().maxCoeff());
     trials.check();
   }
   trials.commit();
   const double wall = std::chrono::duration<double>(Clock::now() - t_all).count();
-  std::ostringstream js;
-  js << "{\n  \"experiment\": \"p2p\",\n  \"config\": " << json_str(args.config)
-     << ",\n  \"seed\": " << seed << ",\n  \"pairs\": " << pairs
-     << ",\n  \"converged\": " << converged << ",\n  \"refused\": " << refused
-     << ",\n  \"controller\": " << json_str(cs.plugin)
-     << ",\n  \"simulator\": " << json_str(ss.plugin)
-     << ",\n  \"tolerance\": {\"position_rad\": " << json_num(tol_q)
-     << ", \"velocity_rad_s\": " << json_num(tol_qd)
-     << ", \"acceleration_rad_s2\": " << json_num(tol_qdd)
-     << "},\n  \"max_limit_violation\": " << json_num(worst_violation)
-     << ",\n  \"simulator_events\": " << sim_events
-     << ",\n  \"solve_step_time_s\": {\"count\": " << solve_times.size()
-     << ", \"median\": " << json_num(nearest_rank(solve_times, 0.5, 0.0))
-     << ", \"p99\": " << json_num(nearest_rank(solve_times, 0.99, 0.0))
-     << ", \"max\": " << json_num(nearest_rank(solve_times, 1.0, 0.0))
-     << "},\n  \"step_time_s\": {\"count\": " << step_times.size()
-     << ", \"median\": " << json_num(nearest_rank(step_times, 0.5, 0.0))
-     << ", \"p99\": " << json_num(nearest_rank(step_times, 0.99, 0.0))
-     << ", \"max\": " << json_num(nearest_rank(step_times, 1.0, 0.0))
-     << "},\n  \"final_time_s\": {\"min\": " << json_num(nearest_rank(final_times, 0.0, 0.0))
-     << ", \"median\": " << json_num(nearest_rank(final_times, 0.5, 0.0))
-     << ", \"max\": " << json_num(nearest_rank(final_times, 1.0, 0.0))
-     << "},\n  \"wall_time_s\": " << json_num(wall)
-     << ",\n  \"hardware_threads\": " << std::thread::hardware_concurrency() << "\n}\n";
-  write_file_atomic(fs::path(args.out_dir) / "summary.json", js.str());
-  std::cout << js.str();
+  const std::string js = p2p_summary_json(args, s, cs.plugin, ss.plugin, tot, wall);
+  write_file_atomic(fs::path(args.out_dir) / "summary.json", js);
+  std::cout << js;
   std::cout << "results in " << args.out_dir << "/ (trials.csv, summary.json)\n";
-  const bool all = converged == pairs && worst_violation <= 1e-9 && sim_events == 0;
-  if (!all) std::cout << "FAILED: " << converged << " of " << pairs << " converged\n";
+  const bool all = tot.converged == s.pairs && tot.worst_violation <= 1e-9 && tot.sim_events == 0;
+  if (!all) std::cout << "FAILED: " << tot.converged << " of " << s.pairs << " converged\n";
   return all ? 0 : static_cast<int>(ExitCode::kTaskFailed);
 }
 
@@ -340,37 +388,37 @@ std::string vec_yaml(const Eigen::Vector3d& v) {
   return os.str();
 }
 
-}  // namespace
+/// The dynamic experiment's settings, read and checked from the config and the command line.
+struct DynamicSettings {
+  int runs = 0;
+  std::vector<fs::path> maps;
+  std::pair<double, double> boxes{1, 3}, size, speed;
+  Eigen::Vector3d lo, hi;  ///< the region the boxes move in [m]
+  double clearance = 0.05;
+  std::uint64_t seed = 1;
+};
 
-// `recede experiment dynamic configs/experiments/dynamic_random.yaml --out DIR` (moving-obstacle
-// scenario (d)): seeded random scenarios with 1-3 boxes moving back and forth around the paper's
-// maps. Boxes whose motion would touch the arm parked at the start or the goal are redrawn
-// (nothing can avoid a box that rams a robot at rest). Writes runs.csv, summary.json and every
-// run's folder.
-int dynamic_experiment(const ExperimentArgs& args) {
-  const ConfigNode config = load_config(args.config);
-  config.require_keys_in({"schema", "name", "seed", "experiment", "pipeline"}, "experiment config");
+DynamicSettings read_dynamic_settings(const ExperimentArgs& args, const ConfigNode& config) {
+  DynamicSettings s;
   const ConfigNode& e = config.at("experiment");
   e.require_keys_in({"runs", "maps", "boxes", "box_size_m", "speed_m_s", "region_min_m",
                      "region_max_m", "start_goal_clearance_m"},
                     "'experiment'");
-  const int runs = pair_count(args, e, "runs");
-  std::vector<fs::path> maps;
+  s.runs = pair_count(args, e, "runs");
   for (const auto& m : e.at("maps").elements()) {
-    maps.push_back(m.as_path());
-    if (!fs::exists(maps.back()))
-      m.fail("map config '" + maps.back().string() + "' does not exist");
+    s.maps.push_back(m.as_path());
+    if (!fs::exists(s.maps.back()))
+      m.fail("map config '" + s.maps.back().string() + "' does not exist");
   }
-  if (maps.empty()) e.at("maps").fail("needs at least one map config");
-  std::pair<double, double> boxes{1, 3};
+  if (s.maps.empty()) e.at("maps").fail("needs at least one map config");
   if (const ConfigNode* b = e.find("boxes")) {
     const auto v = b->as_double_vector();
     if (v.size() != 2 || v[0] < 1 || v[1] < v[0] || v[1] > 100)
       b->fail("expected [min, max] boxes, 1 <= min <= max <= 100");
-    boxes = {v[0], v[1]};
+    s.boxes = {v[0], v[1]};
   }
-  const auto size = range_of(e, "box_size_m", 0.08, 0.15, kMaxObstacleExtentM);
-  const auto speed = range_of(e, "speed_m_s", 0.1, 0.3, kMaxObstacleSpeedMS);
+  s.size = range_of(e, "box_size_m", 0.08, 0.15, kMaxObstacleExtentM);
+  s.speed = range_of(e, "speed_m_s", 0.1, 0.3, kMaxObstacleSpeedMS);
   const auto vec = [&](const char* key, Eigen::Vector3d def) {
     if (const ConfigNode* v = e.find(key)) {
       const auto x = v->as_double_vector();
@@ -381,11 +429,159 @@ int dynamic_experiment(const ExperimentArgs& args) {
     }
     return def;
   };
-  const Eigen::Vector3d lo = vec("region_min_m", {0.1, -0.7, 0.05});
-  const Eigen::Vector3d hi = vec("region_max_m", {0.8, 0.7, 0.9});
-  const double clearance =
+  s.lo = vec("region_min_m", {0.1, -0.7, 0.05});
+  s.hi = vec("region_max_m", {0.8, 0.7, 0.9});
+  s.clearance =
       e.find("start_goal_clearance_m") ? e.at("start_goal_clearance_m").as_double() : 0.05;
-  const std::uint64_t seed = experiment_seed(args, config);
+  s.seed = experiment_seed(args, config);
+  return s;
+}
+
+/// Appends a random number (the configured range) of moving boxes to `obstacles`; a box whose
+/// motion comes within the clearance of the arm at `q_start` or `q_goal` is redrawn (200 attempts).
+/// Returns the number of boxes drawn.
+int add_moving_boxes(const DynamicSettings& s, const RobotModel& robot, const JointVector& q_start,
+                     const JointVector& q_goal, int run_index, std::mt19937_64& rng,
+                     ConfigNode& obstacles) {
+  std::uniform_int_distribution<int> nb(static_cast<int>(s.boxes.first),
+                                        static_cast<int>(s.boxes.second));
+  const int count = nb(rng);
+  std::uniform_real_distribution<double> u01(0, 1);
+  auto in_region = [&] {
+    return Eigen::Vector3d(s.lo.x() + u01(rng) * (s.hi.x() - s.lo.x()),
+                           s.lo.y() + u01(rng) * (s.hi.y() - s.lo.y()),
+                           s.lo.z() + u01(rng) * (s.hi.z() - s.lo.z()));
+  };
+  for (int b = 0; b < count; ++b) {
+    for (int attempt = 0; attempt < 200; ++attempt) {
+      const double side = s.size.first + u01(rng) * (s.size.second - s.size.first);
+      const double v = s.speed.first + u01(rng) * (s.speed.second - s.speed.first);
+      const Eigen::Vector3d p0 = in_region(), p1 = in_region();
+      const double period = 2 * (p1 - p0).norm() / v;
+      if (!(period > 0.5)) continue;
+      std::ostringstream y;
+      y << "- {name: mover" << b << ", type: box, size: [" << side << ", " << side << ", " << side
+        << "], cyclic: true, waypoints: [{t_s: 0, position: " << vec_yaml(p0)
+        << "}, {t_s: " << period / 2 << ", position: " << vec_yaml(p1) << "}, {t_s: " << period
+        << ", position: " << vec_yaml(p0) << "}]}\n";
+      const ConfigNode node =
+          parse_yaml(y.str(), "dynamic_random run " + std::to_string(run_index));
+      const std::vector<Obstacle> box = parse_obstacles(node);
+      ConfigNode fcl_params = ConfigNode::make_map({}, "");
+      fcl_params.set("padding_m", ConfigNode::make_scalar(std::to_string(s.clearance), {}, ""));
+      ExperimentContext ctx(robot, 1, Scene(box));
+      auto checker =
+          Registry::instance().create<CollisionChecker>(Kind::kCollision, "fcl", fcl_params, ctx);
+      bool hits = false;
+      for (double t = 0; t <= period && !hits; t += 0.02) {
+        checker->set_obstacle_poses(Scene(box).poses_at(t));
+        hits = checker->in_collision(q_start) || checker->in_collision(q_goal);
+      }
+      if (hits) continue;
+      obstacles.push_back(node.elements().front());
+      break;
+    }
+  }
+  return count;
+}
+
+/// Run i's pipeline config: map i (round robin) with the experiment's pipeline keys and random
+/// moving boxes added to the map's scene; `box_count` is the number of boxes drawn.
+ConfigNode dynamic_run_config(const DynamicSettings& s, const ConfigNode& config, int i,
+                              std::mt19937_64& rng, int& box_count) {
+  const fs::path map = s.maps[static_cast<std::size_t>(i) % s.maps.size()];
+  ConfigNode run = load_config(map);
+  for (const auto& [key, value] : config.at("pipeline").items()) run.set(key, value);
+  const fs::path scene_file = run.at("scene").at("params").at("file").as_path();
+  ConfigNode obstacles = load_yaml_file(scene_file).at("obstacles");
+  // Robot + start/goal of this map, for the box filter.
+  const RobotModel robot = RobotModel::load(read_robot_section(run.at("robot")));
+  JointVector q_start(robot.dof()), q_goal(robot.dof());
+  const auto st = run.at("task").at("start").as_double_vector();
+  const auto gl = run.at("task").at("goal").as_double_vector();
+  for (int j = 0; j < robot.dof(); ++j)
+    q_start[j] = st[static_cast<std::size_t>(j)], q_goal[j] = gl[static_cast<std::size_t>(j)];
+  box_count = add_moving_boxes(s, robot, q_start, q_goal, i, rng, obstacles);
+  ConfigNode scene = ConfigNode::make_map({}, "scene");
+  scene.set("obstacles", obstacles);
+  run.set("scene", scene);
+  return run;
+}
+
+/// The tallies over the dynamic runs.
+struct DynamicTotals {
+  std::vector<double> replan_times, clearances, times_to_goal;
+  int ok = 0, collisions = 0, safe_stops = 0, total_replans = 0;
+};
+
+/// One finished run's metrics: counted in `tot`, one runs.csv row, one progress line.
+void record_dynamic_run(const RunOutcome& o, int i, const std::string& name,
+                        const std::string& map_name, int count, PartialFile& runs_csv,
+                        DynamicTotals& tot) {
+  std::ostream& csv = runs_csv.stream();
+  const nlohmann::json m = nlohmann::json::parse(o.metrics_json);
+  const nlohmann::json on = m.value("online", nlohmann::json::object());
+  // A run that never executed (start/goal in collision) has no validation: not a collision.
+  const bool validated = m.contains("validation");
+  const bool coll_free = !validated || m.value("collision_free", false);
+  const bool safe = on.value("safe_stop", false);
+  tot.ok += o.success ? 1 : 0;
+  tot.collisions += coll_free ? 0 : 1;
+  tot.safe_stops += safe ? 1 : 0;
+  tot.total_replans += on.value("replans", 0);
+  for (const auto& ev : on.value("events", nlohmann::json::array()))
+    if (ev.value("kind", "") == "replan") tot.replan_times.push_back(ev.value("duration_s", 0.0));
+  if (m["min_clearance_m"].is_number())
+    tot.clearances.push_back(m["min_clearance_m"].get<double>());
+  if (o.success) tot.times_to_goal.push_back(m.value("execution_time_s", 0.0));
+  auto num = [](const nlohmann::json& j) {
+    return j.is_number() ? json_num(j.get<double>()) : std::string();
+  };
+  std::string msg = o.message;
+  std::replace(msg.begin(), msg.end(), '"', '\'');
+  csv << i << "," << map_name << "," << count << "," << (o.success ? 1 : 0) << ","
+      << (coll_free ? 1 : 0) << "," << num(m["min_clearance_m"]) << "," << on.value("replans", 0)
+      << "," << on.value("blocked", 0) << ","
+      << num(on.value("replan_time_median_s", nlohmann::json())) << ","
+      << num(on.value("replan_time_p99_s", nlohmann::json())) << "," << (safe ? 1 : 0) << ","
+      << (o.success ? json_num(m.value("execution_time_s", 0.0)) : "") << ","
+      << num(m["planning_time_s"]) << ",\"" << msg << "\"\n";
+  runs_csv.check();
+  std::cout << name << " " << map_name << " boxes=" << count << " "
+            << (o.success ? "success" : "FAILED") << (coll_free ? "" : " COLLISION")
+            << (safe ? " safe-stop" : "") << " replans=" << on.value("replans", 0) << "\n"
+            << std::flush;
+}
+
+std::string dynamic_summary_json(const ExperimentArgs& args, const DynamicSettings& s,
+                                 const DynamicTotals& tot) {
+  std::ostringstream js;
+  js << "{\n  \"experiment\": \"dynamic\",\n  \"config\": " << json_str(args.config)
+     << ",\n  \"seed\": " << s.seed << ",\n  \"runs\": " << s.runs << ",\n  \"success\": " << tot.ok
+     << ",\n  \"collisions\": " << tot.collisions << ",\n  \"safe_stops\": " << tot.safe_stops
+     << ",\n  \"replans\": " << tot.total_replans
+     << ",\n  \"replan_time_median_s\": " << json_num(nearest_rank(tot.replan_times, 0.5, 0.0))
+     << ",\n  \"replan_time_p99_s\": " << json_num(nearest_rank(tot.replan_times, 0.99, 0.0))
+     << ",\n  \"min_clearance_m\": "
+     << json_num(tot.clearances.empty()
+                     ? 0.0
+                     : *std::min_element(tot.clearances.begin(), tot.clearances.end()))
+     << ",\n  \"time_to_goal_median_s\": " << json_num(nearest_rank(tot.times_to_goal, 0.5, 0.0))
+     << "\n}\n";
+  return js.str();
+}
+
+}  // namespace
+
+// `recede experiment dynamic configs/experiments/dynamic_random.yaml --out DIR` (moving-obstacle
+// scenario (d)): seeded random scenarios with 1-3 boxes moving back and forth around the paper's
+// maps. Boxes whose motion would touch the arm parked at the start or the goal are redrawn
+// (nothing can avoid a box that rams a robot at rest). Writes runs.csv, summary.json and every
+// run's folder.
+int dynamic_experiment(const ExperimentArgs& args) {
+  const ConfigNode config = load_config(args.config);
+  config.require_keys_in({"schema", "name", "seed", "experiment", "pipeline"}, "experiment config");
+  const DynamicSettings s = read_dynamic_settings(args, config);
   Registry::instance().scan({});
   const fs::path out = args.out_dir;
   create_output_folder(out);
@@ -394,127 +590,36 @@ int dynamic_experiment(const ExperimentArgs& args) {
   csv << "run,map,boxes,success,collision_free,min_clearance_m,replans,blocked,"
          "replan_time_median_s,replan_time_p99_s,safe_stop,time_to_goal_s,planning_time_s,"
          "message\n";
-  std::mt19937_64 rng(seed);
-  std::vector<double> replan_times, clearances, times_to_goal;
-  int ok = 0, collisions = 0, safe_stops = 0, total_replans = 0;
-  for (int i = 0; i < runs; ++i) {
-    const fs::path map = maps[static_cast<std::size_t>(i) % maps.size()];
-    ConfigNode run = load_config(map);
-    for (const auto& [key, value] : config.at("pipeline").items()) run.set(key, value);
-    const fs::path scene_file = run.at("scene").at("params").at("file").as_path();
-    ConfigNode obstacles = load_yaml_file(scene_file).at("obstacles");
-    // Robot + start/goal of this map, for the box filter.
-    const RobotModel robot = RobotModel::load(read_robot_section(run.at("robot")));
-    JointVector q_start(robot.dof()), q_goal(robot.dof());
-    const auto st = run.at("task").at("start").as_double_vector();
-    const auto gl = run.at("task").at("goal").as_double_vector();
-    for (int j = 0; j < robot.dof(); ++j)
-      q_start[j] = st[static_cast<std::size_t>(j)], q_goal[j] = gl[static_cast<std::size_t>(j)];
-    std::uniform_int_distribution<int> nb(static_cast<int>(boxes.first),
-                                          static_cast<int>(boxes.second));
-    const int count = nb(rng);
-    std::uniform_real_distribution<double> u01(0, 1);
-    auto in_region = [&] {
-      return Eigen::Vector3d(lo.x() + u01(rng) * (hi.x() - lo.x()),
-                             lo.y() + u01(rng) * (hi.y() - lo.y()),
-                             lo.z() + u01(rng) * (hi.z() - lo.z()));
-    };
-    for (int b = 0; b < count; ++b) {
-      for (int attempt = 0; attempt < 200; ++attempt) {
-        const double side = size.first + u01(rng) * (size.second - size.first);
-        const double v = speed.first + u01(rng) * (speed.second - speed.first);
-        const Eigen::Vector3d p0 = in_region(), p1 = in_region();
-        const double period = 2 * (p1 - p0).norm() / v;
-        if (!(period > 0.5)) continue;
-        std::ostringstream y;
-        y << "- {name: mover" << b << ", type: box, size: [" << side << ", " << side << ", " << side
-          << "], cyclic: true, waypoints: [{t_s: 0, position: " << vec_yaml(p0)
-          << "}, {t_s: " << period / 2 << ", position: " << vec_yaml(p1) << "}, {t_s: " << period
-          << ", position: " << vec_yaml(p0) << "}]}\n";
-        const ConfigNode node = parse_yaml(y.str(), "dynamic_random run " + std::to_string(i));
-        const std::vector<Obstacle> box = parse_obstacles(node);
-        ConfigNode fcl_params = ConfigNode::make_map({}, "");
-        fcl_params.set("padding_m", ConfigNode::make_scalar(std::to_string(clearance), {}, ""));
-        ExperimentContext ctx(robot, 1, Scene(box));
-        auto checker =
-            Registry::instance().create<CollisionChecker>(Kind::kCollision, "fcl", fcl_params, ctx);
-        bool hits = false;
-        for (double t = 0; t <= period && !hits; t += 0.02) {
-          checker->set_obstacle_poses(Scene(box).poses_at(t));
-          hits = checker->in_collision(q_start) || checker->in_collision(q_goal);
-        }
-        if (hits) continue;
-        obstacles.push_back(node.elements().front());
-        break;
-      }
-    }
-    ConfigNode scene = ConfigNode::make_map({}, "scene");
-    scene.set("obstacles", obstacles);
-    run.set("scene", scene);
+  std::mt19937_64 rng(s.seed);
+  DynamicTotals tot;
+  for (int i = 0; i < s.runs; ++i) {
+    const std::string map_name =
+        s.maps[static_cast<std::size_t>(i) % s.maps.size()].stem().string();
+    int count = 0;
+    const ConfigNode run = dynamic_run_config(s, config, i, rng, count);
     RunOptions ro2;
     char name[32];
     std::snprintf(name, sizeof name, "run_%03d", i);
     ro2.out_dir = out / name;
-    ro2.seed = seed + static_cast<std::uint64_t>(i);
+    ro2.seed = s.seed + static_cast<std::uint64_t>(i);
     ro2.quiet = true;
     write_file_atomic(out / (std::string(name) + ".yaml"), run.to_yaml());
     RunOutcome o;
     try {
       o = run_pipeline(run, ro2);
     } catch (const Error& err) {
-      csv << i << "," << map.stem().string() << "," << count
-          << ",0,0,,,,,,,,,\"error: " << err.what() << "\"\n";
+      csv << i << "," << map_name << "," << count << ",0,0,,,,,,,,,\"error: " << err.what()
+          << "\"\n";
       continue;
     }
-    const nlohmann::json m = nlohmann::json::parse(o.metrics_json);
-    const nlohmann::json on = m.value("online", nlohmann::json::object());
-    // A run that never executed (start/goal in collision) has no validation: not a collision.
-    const bool validated = m.contains("validation");
-    const bool coll_free = !validated || m.value("collision_free", false);
-    const bool safe = on.value("safe_stop", false);
-    ok += o.success ? 1 : 0;
-    collisions += coll_free ? 0 : 1;
-    safe_stops += safe ? 1 : 0;
-    total_replans += on.value("replans", 0);
-    for (const auto& ev : on.value("events", nlohmann::json::array()))
-      if (ev.value("kind", "") == "replan") replan_times.push_back(ev.value("duration_s", 0.0));
-    if (m["min_clearance_m"].is_number()) clearances.push_back(m["min_clearance_m"].get<double>());
-    if (o.success) times_to_goal.push_back(m.value("execution_time_s", 0.0));
-    auto num = [](const nlohmann::json& j) {
-      return j.is_number() ? json_num(j.get<double>()) : std::string();
-    };
-    std::string msg = o.message;
-    std::replace(msg.begin(), msg.end(), '"', '\'');
-    csv << i << "," << map.stem().string() << "," << count << "," << (o.success ? 1 : 0) << ","
-        << (coll_free ? 1 : 0) << "," << num(m["min_clearance_m"]) << "," << on.value("replans", 0)
-        << "," << on.value("blocked", 0) << ","
-        << num(on.value("replan_time_median_s", nlohmann::json())) << ","
-        << num(on.value("replan_time_p99_s", nlohmann::json())) << "," << (safe ? 1 : 0) << ","
-        << (o.success ? json_num(m.value("execution_time_s", 0.0)) : "") << ","
-        << num(m["planning_time_s"]) << ",\"" << msg << "\"\n";
-    runs_csv.check();
-    std::cout << name << " " << map.stem().string() << " boxes=" << count << " "
-              << (o.success ? "success" : "FAILED") << (coll_free ? "" : " COLLISION")
-              << (safe ? " safe-stop" : "") << " replans=" << on.value("replans", 0) << "\n"
-              << std::flush;
+    record_dynamic_run(o, i, name, map_name, count, runs_csv, tot);
   }
   runs_csv.commit();
-  std::ostringstream js;
-  js << "{\n  \"experiment\": \"dynamic\",\n  \"config\": " << json_str(args.config)
-     << ",\n  \"seed\": " << seed << ",\n  \"runs\": " << runs << ",\n  \"success\": " << ok
-     << ",\n  \"collisions\": " << collisions << ",\n  \"safe_stops\": " << safe_stops
-     << ",\n  \"replans\": " << total_replans
-     << ",\n  \"replan_time_median_s\": " << json_num(nearest_rank(replan_times, 0.5, 0.0))
-     << ",\n  \"replan_time_p99_s\": " << json_num(nearest_rank(replan_times, 0.99, 0.0))
-     << ",\n  \"min_clearance_m\": "
-     << json_num(clearances.empty() ? 0.0 : *std::min_element(clearances.begin(), clearances.end()))
-     << ",\n  \"time_to_goal_median_s\": " << json_num(nearest_rank(times_to_goal, 0.5, 0.0))
-     << "\n}\n";
-  write_file_atomic(out / "summary.json", js.str());
-  std::cout << "dynamic: " << ok << "/" << runs << " reached the goal, " << collisions
-            << " with a collision, " << safe_stops << " safe stops, " << total_replans
-            << " replans (median " << nearest_rank(replan_times, 0.5, 0.0) << " s)\n";
-  return collisions == 0 ? 0 : 4;
+  write_file_atomic(out / "summary.json", dynamic_summary_json(args, s, tot));
+  std::cout << "dynamic: " << tot.ok << "/" << s.runs << " reached the goal, " << tot.collisions
+            << " with a collision, " << tot.safe_stops << " safe stops, " << tot.total_replans
+            << " replans (median " << nearest_rank(tot.replan_times, 0.5, 0.0) << " s)\n";
+  return tot.collisions == 0 ? 0 : 4;
 }
 
 }  // namespace recede::cli
