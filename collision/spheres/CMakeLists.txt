@@ -25,7 +25,11 @@ endif()
 target_link_libraries(recede_spheres_kernel PRIVATE recede_warnings)
 set_target_properties(recede_spheres_kernel PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
-add_library(recede_spheres_backend STATIC spheres_backend.cpp src/octree_boxes.cpp)
+# The checker: construction (spheres_checker: frames, link spheres, self pairs), obstacle
+# preparation (obstacle_geometry: mesh boxes; near_obstacles: near lists, BVHs), self-pair tables
+# (pair_tables), bounding balls (sphere_bounds) and the queries (spheres_queries).
+add_library(recede_spheres_backend STATIC spheres_checker.cpp spheres_queries.cpp
+  obstacle_geometry.cpp near_obstacles.cpp pair_tables.cpp sphere_bounds.cpp src/octree_boxes.cpp)
 target_include_directories(recede_spheres_backend PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(recede_spheres_backend SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 target_link_libraries(recede_spheres_backend
