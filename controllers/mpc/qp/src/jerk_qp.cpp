@@ -2,7 +2,8 @@
 //
 // Non-dimensionalisation (exact change of variables): with S = diag(1, h, h²) the hat state
 // x̂ = S x = (q, h q̇, h² q̈) and the hat input û = h³ u follow h-independent dynamics
-//   x̂_{k+1} = Φ̂ x̂_k + b̂0 û_k + b̂1 û_{k+1},  Φ̂ = [[1,1,½],[0,1,1],[0,0,1]], b̂0 = [⅛,⅓,½], b̂1 = [1/24,⅙,½].
+//   x̂_{k+1} = Φ̂ x̂_k + b̂0 û_k + b̂1 û_{k+1},  Φ̂ = [[1,1,½],[0,1,1],[0,0,1]], b̂0 = [⅛,⅓,½], b̂1 =
+//   [1/24,⅙,½].
 // Hence the condensing matrix T̂ (x̂_k = free response + T̂_k û) and the nine Gram matrices
 // M̂_cc' = Σ_k T̂_kcᵀ T̂_kc' depend only on N, and the Hessian for any h and weights is the cheap sum
 // Ĥ = 2 Σ_cc' Q_cc' h^-(c+c') M̂_cc' + 2 R h^-6 I. A Jacobi scaling s = diag(√Ĥ_ii) û then gives a
@@ -10,13 +11,12 @@
 
 #include "recede/mpc/jerk_qp.hpp"
 
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
-
-#include <Eigen/Cholesky>
-#include <Eigen/Eigenvalues>
 
 #include "recede/mpc/foh.hpp"
 
@@ -80,8 +80,8 @@ struct Factor {
   Eigen::MatrixXd j0;        // L^-T of the scaled Hessian (nz x nz, upper triangular)
   Eigen::MatrixXd row_norm;  // |row| in s-space of state row 3(k-1)+c, per block (3Nmax x nb)
   // GI state after adding the terminal equalities (depends only on the Hessian and T̂_N):
-  Eigen::MatrixXd j_eq;      // J after the equality rotations (nz x nz)
-  Eigen::MatrixXd r_eq;      // R of the equalities (3nb x 3nb)
+  Eigen::MatrixXd j_eq;                 // J after the equality rotations (nz x nz)
+  Eigen::MatrixXd r_eq;                 // R of the equalities (3nb x 3nb)
   std::vector<int> eq_block, eq_local;  // equality rows in insertion order
   int n_eq = 0;
 };
@@ -540,12 +540,18 @@ struct JerkQpSolver::Impl {
     return true;
   }
 
-  GiOutcome run(std::vector<WarmEntry>* warm_list, int* warm_n) {
-    nz = nb * nv;
-    q = 0;
-    std::fill(is_active.begin(), is_active.end(), 0);
-    // 1. equalities (terminal state): J, R after their insertion are cached in the factor; only
-    // the right-hand sides depend on x0 / goal / u0: b_z = ĝ − x̂_N(z = 0).
+  // A violated inequality chosen to enter the working set.
+  struct Candidate {
+    int block = -1;
+    int local = -1;
+    double sign = 1.0;
+    double rhs = 0.0;
+  };
+
+  // Step 1, the equalities (terminal state): J, R after their insertion are cached in the
+  // factor; only the right-hand sides depend on x0 / goal / u0: b_z = ĝ − x̂_N(z = 0). Returns
+  // false if the terminal state is not met afterwards.
+  bool add_equalities() {
     z.head(nz).setZero();
     propagate_all();
     const Factor& f = *gi_f;
@@ -566,125 +572,145 @@ struct JerkQpSolver::Impl {
         double v, lo, hi;
         constraint(b, c, v, lo, hi);
         const double scale = 1.0 + std::abs(lo) + std::abs(blk[gi_joint[b]].hi[c]);
-        if (std::abs(v - lo) > 1e3 * opt.feasibility_tol * scale)
-          return GiOutcome::terminal_unreachable;
+        if (std::abs(v - lo) > 1e3 * opt.feasibility_tol * scale) return false;
       }
     }
-    // 2. warm start: previous active inequalities, then drop those with negative multipliers
-    if (warm_list != nullptr) {
-      for (int i = 0; i < *warm_n; ++i) {
-        const WarmEntry& we = (*warm_list)[i];
-        if (we.block >= nb || is_active[static_cast<size_t>(we.block) * m_loc + we.local]) continue;
-        double v, lo, hi;
-        constraint(we.block, we.local, v, lo, hi);
-        Active a{we.block, we.local, we.sign, we.sign > 0 ? lo : -hi, false};
-        add_forced(a);
-      }
-      while (true) {
-        int worst = -1;
-        double wv = -kNegMultTol;
-        for (int i = 0; i < q; ++i) {
-          if (!act[i].eq && mult(i) < wv) {
-            wv = mult(i);
-            worst = i;
-          }
+    return true;
+  }
+
+  // Step 2, the warm start: the previous active inequalities, then those with negative
+  // multipliers dropped.
+  void add_warm_start(const std::vector<WarmEntry>& warm_list, int warm_n) {
+    for (int i = 0; i < warm_n; ++i) {
+      const WarmEntry& we = warm_list[i];
+      if (we.block >= nb || is_active[static_cast<size_t>(we.block) * m_loc + we.local]) continue;
+      double v, lo, hi;
+      constraint(we.block, we.local, v, lo, hi);
+      Active a{we.block, we.local, we.sign, we.sign > 0 ? lo : -hi, false};
+      add_forced(a);
+    }
+    while (true) {
+      int worst = -1;
+      double wv = -kNegMultTol;
+      for (int i = 0; i < q; ++i) {
+        if (!act[i].eq && mult(i) < wv) {
+          wv = mult(i);
+          worst = i;
         }
-        if (worst < 0) break;
-        drop_from_active(worst);
-        compute_direct();
-        ++iterations;
       }
+      if (worst < 0) break;
+      drop_from_active(worst);
+      compute_direct();
+      ++iterations;
+    }
+    propagate_all();
+  }
+
+  // The most violated inactive inequality (distance in s-space); block < 0 if none is.
+  Candidate most_violated() const {
+    Candidate best_c;
+    double best = 0.0;
+    for (int b = 0; b < nb; ++b) {
+      for (int l = 3; l < m_loc; ++l) {
+        if (is_active[static_cast<size_t>(b) * m_loc + l]) continue;
+        double v, lo, hi;
+        constraint(b, l, v, lo, hi);
+        const double tol = opt.feasibility_tol * 0.5 * (hi - lo);
+        double viol = 0.0, sign = 1.0;
+        if (v < lo - tol) {
+          viol = lo - v;
+        } else if (v > hi + tol) {
+          viol = v - hi;
+          sign = -1.0;
+        } else {
+          continue;
+        }
+        viol /= row_norm(b, l);
+        if (viol > best) {
+          best = viol;
+          best_c = Candidate{b, l, sign, sign > 0 ? lo : -hi};
+        }
+      }
+    }
+    return best_c;
+  }
+
+  // Step 3's inner loop: partial steps that drop blocking constraints until the candidate can
+  // be added (optimal), or the dual is unbounded (infeasible), or the budget is spent.
+  GiOutcome add_violated(const Candidate& cand) {
+    while (true) {
+      if (++iterations > iter_budget) return GiOutcome::max_iterations;
+      double v, lo, hi;
+      constraint(cand.block, cand.local, v, lo, hi);
+      const double sp = cand.sign * v - cand.rhs;  // < 0 while violated
+      compute_d(cand.block, cand.local, cand.sign);
+      double d2, dall;
+      d_norms(d2, dall);
+      // r = R^-1 d1
+      for (int i = q - 1; i >= 0; --i) {
+        double s = d(i);
+        for (int m = i + 1; m < q; ++m) s -= rm(i, m) * r(m);
+        r(i) = s / rm(i, i);
+      }
+      double t1 = kInf;
+      int kblock = -1;
+      for (int i = 0; i < q; ++i) {
+        if (act[i].eq || r(i) <= 0.0) continue;
+        const double t = mult(i) / r(i);
+        if (t < t1) {
+          t1 = t;
+          kblock = i;
+        }
+      }
+      const bool dependent = d2 <= kDependentTol * kDependentTol * dall;
+      const double t2 = dependent ? kInf : std::max(0.0, -sp) / d2;
+      const double t = std::min(t1, t2);
+      if (t == kInf) return GiOutcome::infeasible;
+      if (!dependent) {
+        auto jj = jm.topLeftCorner(nz, nz);
+        zstep.head(nz).noalias() = jj.rightCols(nz - q) * d.segment(q, nz - q);
+        z.head(nz) += t * zstep.head(nz);
+      }
+      for (int i = 0; i < q; ++i) mult(i) -= t * r(i);
+      if (t2 <= t1) {
+        Active a{cand.block, cand.local, cand.sign, rhs_in_z(cand.rhs, cand.sign, v), false};
+        add_to_active(a);
+        compute_direct();
+        propagate_all();
+        return GiOutcome::optimal;
+      }
+      drop_from_active(kblock);
       propagate_all();
     }
-    // 3. dual active-set iterations
+  }
+
+  // The active inequalities, kept for the next solve's warm start.
+  void save_warm_start(std::vector<WarmEntry>& warm_list, int& warm_n) const {
+    int cnt = 0;
+    for (int i = 0; i < q; ++i) {
+      if (act[i].eq) continue;
+      warm_list[cnt++] = WarmEntry{act[i].block, act[i].local, act[i].sign};
+    }
+    warm_n = cnt;
+  }
+
+  // Goldfarb-Idnani dual active-set solve of the current problem (blocks nb, factor gi_f).
+  GiOutcome run(std::vector<WarmEntry>* warm_list, int* warm_n) {
+    nz = nb * nv;
+    q = 0;
+    std::fill(is_active.begin(), is_active.end(), 0);
+    if (!add_equalities()) return GiOutcome::terminal_unreachable;
+    if (warm_list != nullptr) add_warm_start(*warm_list, *warm_n);
+    // Step 3, the dual active-set iterations.
     while (true) {
-      // most violated constraint (distance in s-space)
-      int pb = -1, pl = -1;
-      double psign = 1.0, pb_rhs = 0.0, best = 0.0;
-      for (int b = 0; b < nb; ++b) {
-        for (int l = 3; l < m_loc; ++l) {
-          if (is_active[static_cast<size_t>(b) * m_loc + l]) continue;
-          double v, lo, hi;
-          constraint(b, l, v, lo, hi);
-          const double tol = opt.feasibility_tol * 0.5 * (hi - lo);
-          double viol = 0.0, sign = 1.0;
-          if (v < lo - tol) {
-            viol = lo - v;
-          } else if (v > hi + tol) {
-            viol = v - hi;
-            sign = -1.0;
-          } else {
-            continue;
-          }
-          viol /= row_norm(b, l);
-          if (viol > best) {
-            best = viol;
-            pb = b;
-            pl = l;
-            psign = sign;
-            pb_rhs = sign > 0 ? lo : -hi;
-          }
-        }
-      }
-      if (pb < 0) break;
-      double up = 0.0;
-      while (true) {
-        if (++iterations > iter_budget) return GiOutcome::max_iterations;
-        double v, lo, hi;
-        constraint(pb, pl, v, lo, hi);
-        const double sp = psign * v - pb_rhs;  // < 0 while violated
-        compute_d(pb, pl, psign);
-        double d2, dall;
-        d_norms(d2, dall);
-        // r = R^-1 d1
-        for (int i = q - 1; i >= 0; --i) {
-          double s = d(i);
-          for (int m = i + 1; m < q; ++m) s -= rm(i, m) * r(m);
-          r(i) = s / rm(i, i);
-        }
-        double t1 = kInf;
-        int kblock = -1;
-        for (int i = 0; i < q; ++i) {
-          if (act[i].eq || r(i) <= 0.0) continue;
-          const double t = mult(i) / r(i);
-          if (t < t1) {
-            t1 = t;
-            kblock = i;
-          }
-        }
-        const bool dependent = d2 <= kDependentTol * kDependentTol * dall;
-        const double t2 = dependent ? kInf : std::max(0.0, -sp) / d2;
-        const double t = std::min(t1, t2);
-        if (t == kInf) return GiOutcome::infeasible;
-        if (!dependent) {
-          auto jj = jm.topLeftCorner(nz, nz);
-          zstep.head(nz).noalias() = jj.rightCols(nz - q) * d.segment(q, nz - q);
-          z.head(nz) += t * zstep.head(nz);
-        }
-        for (int i = 0; i < q; ++i) mult(i) -= t * r(i);
-        up += t;
-        if (t2 <= t1) {
-          Active a{pb, pl, psign, rhs_in_z(pb_rhs, psign, v), false};
-          add_to_active(a);
-          compute_direct();
-          propagate_all();
-          break;
-        }
-        drop_from_active(kblock);
-        propagate_all();
-      }
-      (void)up;
+      const Candidate cand = most_violated();
+      if (cand.block < 0) break;
+      const GiOutcome oc = add_violated(cand);
+      if (oc != GiOutcome::optimal) return oc;
     }
     compute_direct();
     propagate_all();
-    if (warm_list != nullptr) {
-      int cnt = 0;
-      for (int i = 0; i < q; ++i) {
-        if (act[i].eq) continue;
-        (*warm_list)[cnt++] = WarmEntry{act[i].block, act[i].local, act[i].sign};
-      }
-      *warm_n = cnt;
-    }
+    if (warm_list != nullptr) save_warm_start(*warm_list, *warm_n);
     return GiOutcome::optimal;
   }
 
@@ -738,6 +764,15 @@ struct JerkQpSolver::Impl {
   }
 
   JerkQpStatus solve(const JerkQpProblem& p, JerkQpSolution& out);
+  JerkQpStatus load_hat_data(const JerkQpProblem& p, JerkQpSolution& out);
+  void reset_dual_state(const JerkQpProblem& p);
+  void free_response(const JerkQpProblem& p, int j);
+  void weighted_residuals(double h);
+  void gradient_block(int b, int j);
+  Factor* decoupled_factor(const JerkQpProblem& p, int j);
+  JerkQpStatus solve_decoupled(const JerkQpProblem& p, JerkQpSolution& out, GiOutcome& oc);
+  JerkQpStatus solve_coupled(const JerkQpProblem& p, JerkQpSolution& out, GiOutcome& oc);
+  JerkQpStatus report_failure(GiOutcome oc, JerkQpSolution& out);
   JerkQpStatus validate(const JerkQpProblem& p, JerkQpSolution& out);
   void finish(const JerkQpProblem& p, JerkQpSolution& out);
 };
@@ -756,11 +791,11 @@ JerkQpStatus JerkQpSolver::Impl::validate(const JerkQpProblem& p, JerkQpSolution
     return fail(out, S::invalid_input, "vector size mismatch");
   if (p.x_ref.size() != 0 && (p.x_ref.rows() != n3 || p.x_ref.cols() != p.horizon))
     return fail(out, S::invalid_input, "x_ref must be 3n x N (or empty)");
-  if (p.x_ref.size() != 0 && !all_finite(p.x_ref)) return fail(out, S::invalid_input, "non-finite input");
-  if (!p.x0.allFinite() || !p.x_goal.allFinite() || !p.q_min.allFinite() ||
-      !p.q_max.allFinite() || !p.qd_max.allFinite() || !p.qdd_max.allFinite() ||
-      !p.jerk_max.allFinite() || (p.u0_fixed && !p.u0.allFinite()) ||
-      !all_finite(p.q_weight) || !all_finite(p.r_weight))
+  if (p.x_ref.size() != 0 && !all_finite(p.x_ref))
+    return fail(out, S::invalid_input, "non-finite input");
+  if (!p.x0.allFinite() || !p.x_goal.allFinite() || !p.q_min.allFinite() || !p.q_max.allFinite() ||
+      !p.qd_max.allFinite() || !p.qdd_max.allFinite() || !p.jerk_max.allFinite() ||
+      (p.u0_fixed && !p.u0.allFinite()) || !all_finite(p.q_weight) || !all_finite(p.r_weight))
     return fail(out, S::invalid_input, "non-finite input");
   for (int j = 0; j < n; ++j) {
     if (!(p.q_max(j) > p.q_min(j)) || !(p.qd_max(j) > 0) || !(p.qdd_max(j) > 0) ||
@@ -798,7 +833,8 @@ JerkQpStatus JerkQpSolver::Impl::validate(const JerkQpProblem& p, JerkQpSolution
   for (int j = 0; j < n; ++j) {
     for (int c = 0; c < 3; ++c)
       for (int c2 = 0; c2 < 3; ++c2)
-        qj(3 * c + c2, j) = q_blocks ? p.q_weight(c, 3 * j + c2) : p.q_weight(c * n + j, c2 * n + j);
+        qj(3 * c + c2, j) =
+            q_blocks ? p.q_weight(c, 3 * j + c2) : p.q_weight(c * n + j, c2 * n + j);
     rj(j) = r_vec ? p.r_weight(j) : p.r_weight(j, j);
   }
   if (!is_coupled) {
@@ -830,22 +866,10 @@ JerkQpStatus JerkQpSolver::Impl::validate(const JerkQpProblem& p, JerkQpSolution
   return S::solved;
 }
 
-JerkQpStatus JerkQpSolver::Impl::solve(const JerkQpProblem& p, JerkQpSolution& out) {
+// The problem's data in hat units into blk (x0, goal, limits, jerk bound, fixed u0).
+JerkQpStatus JerkQpSolver::Impl::load_hat_data(const JerkQpProblem& p, JerkQpSolution& out) {
   using S = JerkQpStatus;
-  out.detail = "";
-  out.failed_joint = -1;
-  out.iterations = 0;
-  out.active_constraints = 0;
-  if (validate(p, out) != S::solved) return out.status;
-  ++stamp;
   const double h = p.h_s;
-  horizon = p.horizon;
-  off = p.u0_fixed ? 1 : 0;
-  nv = horizon + 1 - off;
-  m_loc = 3 + 3 * (horizon - 1) + nv;
-  if (s_horizon != horizon) build_structure(horizon);
-  if (out.u.rows() != n || out.u.cols() != horizon + 1) out.resize(n, horizon);
-  // hat data
   const double sc[3] = {1.0, h, h * h};
   const double h3 = h * h * h;
   for (int j = 0; j < n; ++j) {
@@ -866,43 +890,46 @@ JerkQpStatus JerkQpSolver::Impl::solve(const JerkQpProblem& p, JerkQpSolution& o
     if (p.u0_fixed && std::abs(p.u0(j)) > p.jerk_max(j))
       return fail(out, S::infeasible, "fixed u0 outside the jerk limit", j);
   }
+  return S::solved;
+}
+
+// Multipliers and iteration count cleared; the warm start kept only for the same structure.
+void JerkQpSolver::Impl::reset_dual_state(const JerkQpProblem& p) {
   mu_x.setZero();
   mu_u.setZero();
   iterations = 0;
   iter_budget = opt.max_iterations;
-  const bool warm_ok =
-      opt.warm_start && warm_horizon == horizon && warm_fixed == p.u0_fixed && warm_coupled == is_coupled;
+  const bool warm_ok = opt.warm_start && warm_horizon == horizon && warm_fixed == p.u0_fixed &&
+                       warm_coupled == is_coupled;
   if (!warm_ok) std::fill(warm_count.begin(), warm_count.end(), 0);
   warm_horizon = horizon;
   warm_fixed = p.u0_fixed;
   warm_coupled = is_coupled;
+}
 
-  // g_s(block) = E ∘ 2 T̂ᵀ e with e = Q̂ (F̂ − ĝ) stacked over knots (free response F̂ at z = 0)
-  auto gradient_block = [&](int b, int j) {
-    auto gb = g.segment(b * nv, nv);
-    gb.noalias() = that.block(0, off, 3 * horizon, nv).transpose() * evec.col(j).head(3 * horizon);
-    gb.array() *= 2.0 * gi_f->e.segment(b * nv, nv).array();
-  };
+// Joint j's free response in hat units into xh (z = 0), minus the knot's reference.
+void JerkQpSolver::Impl::free_response(const JerkQpProblem& p, int j) {
+  const double h = p.h_s;
+  const double sc[3] = {1.0, h, h * h};
   const bool has_ref = p.x_ref.size() != 0;
-  // free response in hat units into xh (z = 0), minus the knot's reference
-  auto free_response = [&](int j) {
-    const BlockData& bd = blk[j];
-    double x[3] = {bd.x0[0], bd.x0[1], bd.x0[2]};
-    double u = bd.u0;
-    for (int k = 0; k < horizon; ++k) {
-      double y[3];
-      for (int c = 0; c < 3; ++c)
-        y[c] = kPhiHat[c][0] * x[0] + kPhiHat[c][1] * x[1] + kPhiHat[c][2] * x[2] + kB0Hat[c] * u;
-      u = 0.0;
-      for (int c = 0; c < 3; ++c) {
-        x[c] = y[c];
-        xh(3 * j + c, k + 1) = y[c] - (has_ref ? sc[c] * p.x_ref(c * n + j, k) : bd.goal[c]);
-      }
+  const BlockData& bd = blk[j];
+  double x[3] = {bd.x0[0], bd.x0[1], bd.x0[2]};
+  double u = bd.u0;
+  for (int k = 0; k < horizon; ++k) {
+    double y[3];
+    for (int c = 0; c < 3; ++c)
+      y[c] = kPhiHat[c][0] * x[0] + kPhiHat[c][1] * x[1] + kPhiHat[c][2] * x[2] + kB0Hat[c] * u;
+    u = 0.0;
+    for (int c = 0; c < 3; ++c) {
+      x[c] = y[c];
+      xh(3 * j + c, k + 1) = y[c] - (has_ref ? sc[c] * p.x_ref(c * n + j, k) : bd.goal[c]);
     }
-  };
+  }
+}
+
+// evec(3(k-1)+c, j) = (Q̂ (F̂_k − ĝ))_c (hat units), from the free responses in xh.
+void JerkQpSolver::Impl::weighted_residuals(double h) {
   double hp[5] = {1.0, 1.0 / h, 1.0 / (h * h), 1.0 / (h * h * h), 1.0 / (h * h * h * h)};
-  for (int j = 0; j < n; ++j) free_response(j);
-  // evec(3(k-1)+c, j) = (Q̂ (F̂_k − ĝ))_c  (hat units)
   for (int k = 1; k <= horizon; ++k) {
     for (int j = 0; j < n; ++j) {
       for (int c = 0; c < 3; ++c) {
@@ -918,88 +945,139 @@ JerkQpStatus JerkQpSolver::Impl::solve(const JerkQpProblem& p, JerkQpSolution& o
       }
     }
   }
+}
 
-  GiOutcome oc = GiOutcome::optimal;
-  if (!is_coupled) {
-    nb = 1;
-    for (int j = 0; j < n; ++j) {
-      // factor lookup by (h, N, fixed, weights)
-      int slot = -1;
-      for (int s = 0; s < n; ++s) {
-        const Factor& f = factors[s];
-        if (!f.valid || f.h != h || f.horizon != horizon || f.fixed != p.u0_fixed ||
-            f.rw != rj(j))
-          continue;
-        bool same = true;
-        for (int i = 0; i < 9; ++i) same = same && f.qw[i] == qj(i, j);
-        if (same) {
-          slot = s;
-          break;
-        }
-      }
-      if (slot < 0) {
-        for (int s = 0; s < n; ++s)
-          if (factors[s].stamp != stamp) {
-            slot = s;
-            break;
-          }
-        Factor& f = factors[slot];
-        f.h = h;
-        f.horizon = horizon;
-        f.fixed = p.u0_fixed;
-        for (int i = 0; i < 9; ++i) f.qw[i] = qj(i, j);
-        f.rw = rj(j);
-        f.valid = false;
-        if (!factorise(f, h, 1)) return fail(out, S::invalid_input, "Hessian not positive definite", j);
-      }
-      factors[slot].stamp = stamp;
-      gi_f = &factors[slot];
-      gi_joint[0] = j;
-      gradient_block(0, j);
-      oc = run(&warm[j], &warm_count[j]);
-      if (oc != GiOutcome::optimal) {
-        out.failed_joint = j;
+// g_s(block) = E ∘ 2 T̂ᵀ e with e = Q̂ (F̂ − ĝ) stacked over knots (free response F̂ at z = 0).
+void JerkQpSolver::Impl::gradient_block(int b, int j) {
+  auto gb = g.segment(b * nv, nv);
+  gb.noalias() = that.block(0, off, 3 * horizon, nv).transpose() * evec.col(j).head(3 * horizon);
+  gb.array() *= 2.0 * gi_f->e.segment(b * nv, nv).array();
+}
+
+// Joint j's factor, looked up by (h, N, fixed, weights), else factorised into a slot not used
+// in this solve; nullptr if the Hessian is not positive definite.
+Factor* JerkQpSolver::Impl::decoupled_factor(const JerkQpProblem& p, int j) {
+  const double h = p.h_s;
+  int slot = -1;
+  for (int s = 0; s < n; ++s) {
+    const Factor& f = factors[s];
+    if (!f.valid || f.h != h || f.horizon != horizon || f.fixed != p.u0_fixed || f.rw != rj(j))
+      continue;
+    bool same = true;
+    for (int i = 0; i < 9; ++i) same = same && f.qw[i] == qj(i, j);
+    if (same) {
+      slot = s;
+      break;
+    }
+  }
+  if (slot < 0) {
+    for (int s = 0; s < n; ++s)
+      if (factors[s].stamp != stamp) {
+        slot = s;
         break;
       }
-      export_multipliers(h);
-      out.active_constraints += q - 3;
-    }
-  } else {
-    nb = n;
-    for (int b = 0; b < n; ++b) gi_joint[b] = b;
-    Factor& f = coupled;
-    if (!(f.valid && f.h == h && f.horizon == horizon && f.fixed == p.u0_fixed)) {
-      f.valid = false;
-      f.h = h;
-      f.horizon = horizon;
-      f.fixed = p.u0_fixed;
-      if (!factorise(f, h, n)) return fail(out, S::invalid_input, "Hessian not positive definite");
-    }
-    gi_f = &f;
-    for (int b = 0; b < n; ++b) gradient_block(b, b);
-    oc = run(&warm[0], &warm_count[0]);
-    if (oc == GiOutcome::optimal) {
-      export_multipliers(h);
-      out.active_constraints = q - 3 * n;
-    }
-    // coupled factor depends on the full weights: keep only within identical (h) and same
-    // matrices is not checked cheaply, so invalidate.
+    Factor& f = factors[slot];
+    f.h = h;
+    f.horizon = horizon;
+    f.fixed = p.u0_fixed;
+    for (int i = 0; i < 9; ++i) f.qw[i] = qj(i, j);
+    f.rw = rj(j);
     f.valid = false;
+    if (!factorise(f, h, 1)) return nullptr;
   }
-  out.iterations = iterations;
-  switch (oc) {
-    case GiOutcome::optimal:
+  factors[slot].stamp = stamp;
+  return &factors[slot];
+}
+
+// One GI problem per joint; stops at the first joint that is not solved to optimality.
+JerkQpStatus JerkQpSolver::Impl::solve_decoupled(const JerkQpProblem& p, JerkQpSolution& out,
+                                                 GiOutcome& oc) {
+  nb = 1;
+  for (int j = 0; j < n; ++j) {
+    gi_f = decoupled_factor(p, j);
+    if (gi_f == nullptr)
+      return fail(out, JerkQpStatus::invalid_input, "Hessian not positive definite", j);
+    gi_joint[0] = j;
+    gradient_block(0, j);
+    oc = run(&warm[j], &warm_count[j]);
+    if (oc != GiOutcome::optimal) {
+      out.failed_joint = j;
       break;
+    }
+    export_multipliers(p.h_s);
+    out.active_constraints += q - 3;
+  }
+  return JerkQpStatus::solved;
+}
+
+// One GI problem with a block per joint on the coupled factor.
+JerkQpStatus JerkQpSolver::Impl::solve_coupled(const JerkQpProblem& p, JerkQpSolution& out,
+                                               GiOutcome& oc) {
+  const double h = p.h_s;
+  nb = n;
+  for (int b = 0; b < n; ++b) gi_joint[b] = b;
+  Factor& f = coupled;
+  if (!(f.valid && f.h == h && f.horizon == horizon && f.fixed == p.u0_fixed)) {
+    f.valid = false;
+    f.h = h;
+    f.horizon = horizon;
+    f.fixed = p.u0_fixed;
+    if (!factorise(f, h, n))
+      return fail(out, JerkQpStatus::invalid_input, "Hessian not positive definite");
+  }
+  gi_f = &f;
+  for (int b = 0; b < n; ++b) gradient_block(b, b);
+  oc = run(&warm[0], &warm_count[0]);
+  if (oc == GiOutcome::optimal) {
+    export_multipliers(h);
+    out.active_constraints = q - 3 * n;
+  }
+  // coupled factor depends on the full weights: keep only within identical (h) and same
+  // matrices is not checked cheaply, so invalidate.
+  f.valid = false;
+  return JerkQpStatus::solved;
+}
+
+// A GI problem not solved to optimality: the warm start is dropped and the reason reported.
+JerkQpStatus JerkQpSolver::Impl::report_failure(GiOutcome oc, JerkQpSolution& out) {
+  using S = JerkQpStatus;
+  std::fill(warm_count.begin(), warm_count.end(), 0);
+  switch (oc) {
     case GiOutcome::infeasible:
-      std::fill(warm_count.begin(), warm_count.end(), 0);
-      return fail(out, S::infeasible, "constraints inconsistent (dual unbounded)", out.failed_joint);
+      return fail(out, S::infeasible, "constraints inconsistent (dual unbounded)",
+                  out.failed_joint);
     case GiOutcome::terminal_unreachable:
-      std::fill(warm_count.begin(), warm_count.end(), 0);
       return fail(out, S::infeasible, "terminal state unreachable", out.failed_joint);
     case GiOutcome::max_iterations:
-      std::fill(warm_count.begin(), warm_count.end(), 0);
+    default:
       return fail(out, S::max_iterations, "iteration cap", out.failed_joint);
   }
+}
+
+JerkQpStatus JerkQpSolver::Impl::solve(const JerkQpProblem& p, JerkQpSolution& out) {
+  using S = JerkQpStatus;
+  out.detail = "";
+  out.failed_joint = -1;
+  out.iterations = 0;
+  out.active_constraints = 0;
+  if (validate(p, out) != S::solved) return out.status;
+  ++stamp;
+  horizon = p.horizon;
+  off = p.u0_fixed ? 1 : 0;
+  nv = horizon + 1 - off;
+  m_loc = 3 + 3 * (horizon - 1) + nv;
+  if (s_horizon != horizon) build_structure(horizon);
+  if (out.u.rows() != n || out.u.cols() != horizon + 1) out.resize(n, horizon);
+  const S hat = load_hat_data(p, out);
+  if (hat != S::solved) return hat;
+  reset_dual_state(p);
+  for (int j = 0; j < n; ++j) free_response(p, j);
+  weighted_residuals(p.h_s);
+  GiOutcome oc = GiOutcome::optimal;
+  const S fs = is_coupled ? solve_coupled(p, out, oc) : solve_decoupled(p, out, oc);
+  if (fs != S::solved) return fs;
+  out.iterations = iterations;
+  if (oc != GiOutcome::optimal) return report_failure(oc, out);
   finish(p, out);
   out.status = S::solved;
   return S::solved;
