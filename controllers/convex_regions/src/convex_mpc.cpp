@@ -85,6 +85,10 @@ struct ConvexRegionMpc::Impl {
   double max_exit = 0.0;  // largest distance outside the chain's regions [rad]
   PluginPtr<CollisionChecker> checker;
   bool collided = false;
+  // Whether the last check() failed because the QP at t = 0 found no plan (start() then adds
+  // knots before lengthening T_F).
+  enum class CheckFailure { kOther, kFirstQp };
+  CheckFailure check_failure = CheckFailure::kOther;
   // refinement (start()): the last collision found by a check and what the cut may use
   std::unique_ptr<RegionGraph> graph;
   RefineStats rstats;
@@ -348,10 +352,9 @@ struct ConvexRegionMpc::Impl {
     return ok;
   }
 
-  bool solve_impl(long k, const JointState& x) {
-    const long span = k_final - k;
-    const double h = static_cast<double>(span) * dt / horizon;
-    prob.h_s = h;
+  // The measured state, the last jerk and the position bounds (widened to contain the state and
+  // the goal) into the QP.
+  void load_state(const JointState& x) {
     const double mg = opt.position_margin_rad;
     for (int j = 0; j < n; ++j) {
       prob.x0(j) = x.q[j];
@@ -361,25 +364,20 @@ struct ConvexRegionMpc::Impl {
       prob.q_min(j) = std::min({limits.lower()[j] + mg, x.q[j], goal_qp[j]});
       prob.q_max(j) = std::max({limits.upper()[j] - mg, x.q[j], goal_qp[j]});
     }
-    const Eigen::VectorXd q0 = x.q.head(n);
-    if (!assign_knots(q0, k)) return false;
-    if (!mpc::build_jerk_qp_standard_form(prob, form)) {
-      last_detail = "standard form: inconsistent sizes";
-      return false;
-    }
+  }
+
+  // Deviation of the motion from the polyline through the constrained points; the regions' own
+  // c-space margin (set.margin_rad) is credited when use_region_margin is on.
+  double region_delta(double h) const {
     const double ss = std::max(1, opt.substeps);
-    // deviation of the motion from the polyline through the constrained points; the regions'
-    // own c-space margin (set.margin_rad) is credited when use_region_margin is on
     const double credit = opt.use_region_margin ? set.margin_rad : 0.0;
-    const double delta =
-        std::max(0.0, (h / ss) * (h / ss) / 8.0 * qdd_norm - credit) + opt.region_margin_rad;
-    const int nv = static_cast<int>(form.qp.q.size());
-    const int m0 = static_cast<int>(form.qp.a.rows());
-    // Constraint generation: start with the faces that are close at a reference position (the
-    // current plan, else the straight chain), add every violated face after a solve, re-solve.
-    std::vector<std::vector<char>> use(points.size());
-    Eigen::VectorXd v_ref;
-    const bool have_ref = has_plan && ares.x.size() == nv;
+    return std::max(0.0, (h / ss) * (h / ss) / 8.0 * qdd_norm - credit) + opt.region_margin_rad;
+  }
+
+  // Constraint generation starts with the faces that are close at a reference position (the
+  // current plan, else the current position).
+  void initial_faces(std::vector<std::vector<char>>& use, bool have_ref,
+                     const Eigen::VectorXd& q0) const {
     for (std::size_t p = 0; p < points.size(); ++p) {
       const Polytope& poly = region_of_segment(points[p].segment);
       use[p].assign(static_cast<std::size_t>(poly.faces()), 0);
@@ -389,133 +387,187 @@ struct ConvexRegionMpc::Impl {
                chain.regions[static_cast<std::size_t>(points[p].segment)])])
         if (poly.b(f) - poly.a.row(f).dot(ref) < 0.3) use[p][static_cast<std::size_t>(f)] = 1;
     }
+  }
+
+  // The standard form plus the selected region faces (upper bounds only) and the limit rows
+  // into qp; m0 is the standard form's row count.
+  void build_round_qp(const std::vector<std::vector<char>>& use, double delta,
+                      const Eigen::VectorXd& q0, int m0, mpc::SparseQp& qp) {
+    const int nv = static_cast<int>(form.qp.q.size());
+    trip.clear();
+    for (int c = 0; c < form.qp.a.outerSize(); ++c)
+      for (Eigen::SparseMatrix<double>::InnerIterator it(form.qp.a, c); it; ++it)
+        trip.emplace_back(static_cast<int>(it.row()), static_cast<int>(it.col()), it.value());
+    std::vector<double> upper;
+    int row = m0;
+    Term t[5];
+    int cnt = 0;
+    for (std::size_t p = 0; p < points.size(); ++p) {
+      const Polytope& poly = region_of_segment(points[p].segment);
+      for (int f = 0; f < poly.faces(); ++f) {
+        if (!use[p][static_cast<std::size_t>(f)]) continue;
+        double constant = 0.0;
+        for (int j = 0; j < n; ++j) {
+          const double a = poly.a(f, j);
+          if (a == 0.0) continue;
+          constant += a * point_terms(points[p].iota, points[p].tau, j, t, cnt);
+          for (int i = 0; i < cnt; ++i) trip.emplace_back(row, t[i].var, a * t[i].coef);
+        }
+        upper.push_back(rhs(poly, f, points[p].segment, delta, q0) - constant);
+        ++row;
+      }
+    }
+    const int region_rows = row - m0;
+    std::vector<double> lower_lim;
+    for (const LimRow& lr : lim_rows) {
+      const double constant = deriv_terms(lr.iota, lr.tau, lr.j, lr.kind, t, cnt);
+      for (int i = 0; i < cnt; ++i) trip.emplace_back(row, t[i].var, t[i].coef);
+      double bound = lim_bound(lr.j, lr.kind);
+      if (lr.iota == 0)  // never tighter than what the measured state already forces
+        bound =
+            std::max(bound, std::abs(eval_deriv(Eigen::VectorXd::Zero(nv), 0, 0.0, lr.j, lr.kind)) *
+                                (1 + 1e-9));
+      lower_lim.push_back(-bound - constant);
+      upper.push_back(bound - constant);
+      ++row;
+    }
+    qp.p = form.qp.p;
+    qp.q = form.qp.q;
+    qp.a.resize(row, nv);
+    qp.a.setFromTriplets(trip.begin(), trip.end());
+    qp.l.resize(row);
+    qp.u.resize(row);
+    qp.l.head(m0) = form.qp.l;
+    qp.u.head(m0) = form.qp.u;
+    for (int r = m0; r < row; ++r) {
+      qp.l(r) = r - m0 < region_rows ? -mpc::kAdmmInfinity
+                                     : lower_lim[static_cast<std::size_t>(r - m0 - region_rows)];
+      qp.u(r) = upper[static_cast<std::size_t>(r - m0)];
+    }
+  }
+
+  // Interior point: converges in tens of iterations whatever the conditioning; no warm start
+  // (it does not help an interior-point method), deterministic. The solution into ares.
+  bool solve_round_ipm(const mpc::SparseQp& qp, int added_rows) {
+    mpc::IpmSettings ist;
+    ist.eps = 1e-9;
+    // live re-solves give up early (the previous plan plays on; a QP that needs more is
+    // nearly always infeasible); the start-up checks' solves may take longer (a first QP
+    // with many region rows can need more)
+    ist.max_iter = live ? 80 : 300;
+    const mpc::IpmResult r = mpc::solve_ipm(qp, ist);
+    if (live) ++qp_solves;
+    ipm_iterations.push_back(r.iterations);
+    if (r.status != mpc::IpmStatus::solved) {
+      last_detail = std::string("interior point: ") + mpc::to_string(r.status) + " after " +
+                    std::to_string(r.iterations) + " iterations (" + std::to_string(added_rows) +
+                    " region rows)";
+      return false;
+    }
+    ares.x = r.x;
+    ares.status = mpc::AdmmStatus::solved;
+    return true;
+  }
+
+  // ADMM, warm started from the previous plan; the end game's solve is tight. The solution
+  // into ares.
+  bool solve_round_admm(const mpc::SparseQp& qp, long k, bool have_ref, int added_rows) {
+    const int nv = static_cast<int>(qp.q.size());
+    const int row = static_cast<int>(qp.a.rows());
+    const Eigen::VectorXd x_prev = have_ref ? ares.x : Eigen::VectorXd();
+    mpc::AdmmSettings st_now = settings;
+    if (k >= k_last) {  // the end game's solve is played out to T_F: solve it tightly
+      st_now.eps_abs = st_now.eps_rel = std::min(settings.eps_abs, 1e-7);
+      st_now.max_iter = std::max(settings.max_iter, 100000);
+      st_now.polish = true;
+    }
+    // a fresh solver per solve: its adaptive state never carries over (determinism)
+    mpc::AdmmStatus st = mpc::AdmmStatus::invalid_input;
+    for (int attempt = 0; attempt < 2; ++attempt) {
+      admm = mpc::AdmmQpSolver();
+      if (admm.setup(qp, st_now) != mpc::AdmmStatus::solved) {
+        last_detail = "ADMM setup refused the problem";
+        return false;
+      }
+      if (x_prev.size() == nv) admm.warm_start(x_prev, Eigen::VectorXd::Zero(row));
+      st = admm.solve(ares);
+      if (st == mpc::AdmmStatus::solved || k < k_last) break;
+      st_now = settings;  // the tight end-game solve did not converge: the normal tolerance
+    }
+    if (st != mpc::AdmmStatus::solved) {
+      last_detail = std::string("ADMM: ") + mpc::to_string(st) + " (" + std::to_string(added_rows) +
+                    " region rows)";
+      return false;
+    }
+    return true;
+  }
+
+  // Every face of every constrained point against the solution: the violated ones are selected
+  // for the next round. Returns whether any was.
+  bool select_violated_faces(std::vector<std::vector<char>>& use, double delta,
+                             const Eigen::VectorXd& q0) const {
+    bool added = false;
+    for (std::size_t p = 0; p < points.size(); ++p) {
+      const Polytope& poly = region_of_segment(points[p].segment);
+      const Eigen::VectorXd q = eval_point(ares.x, points[p].iota, points[p].tau);
+      for (int f : active_faces[static_cast<std::size_t>(
+               chain.regions[static_cast<std::size_t>(points[p].segment)])])
+        if (!use[p][static_cast<std::size_t>(f)] &&
+            poly.a.row(f).dot(q) > rhs(poly, f, points[p].segment, delta, q0) + 1e-6) {
+          use[p][static_cast<std::size_t>(f)] = 1;
+          added = true;
+        }
+    }
+    return added;
+  }
+
+  // The accepted solution's jerks (clamped, the first one the fixed u0) become the plan.
+  void store_plan(long k, long span) {
+    mpc::jerk_solution_from_standard_form(form, ares.x, prob.x0, au, ax);
+    for (int j = 0; j < n; ++j) {
+      const double jm = prob.jerk_max(j);
+      for (int i = 0; i <= horizon; ++i) au(j, i) = std::clamp(au(j, i), -jm, jm);
+      au(j, 0) = prob.u0(j);
+    }
+    plan_u = au;
+    plan_k0 = k;
+    plan_span = span;
+    has_plan = true;
+  }
+
+  bool solve_impl(long k, const JointState& x) {
+    const long span = k_final - k;
+    const double h = static_cast<double>(span) * dt / horizon;
+    prob.h_s = h;
+    load_state(x);
+    const Eigen::VectorXd q0 = x.q.head(n);
+    if (!assign_knots(q0, k)) return false;
+    if (!mpc::build_jerk_qp_standard_form(prob, form)) {
+      last_detail = "standard form: inconsistent sizes";
+      return false;
+    }
+    const double delta = region_delta(h);
+    const int nv = static_cast<int>(form.qp.q.size());
+    const int m0 = static_cast<int>(form.qp.a.rows());
+    // Constraint generation: start with the faces that are close at a reference position, add
+    // every violated face after a solve, re-solve.
+    std::vector<std::vector<char>> use(points.size());
+    const bool have_ref = has_plan && ares.x.size() == nv;
+    initial_faces(use, have_ref, q0);
     // limit rows persist across re-solves (they were needed at these interval fractions; the
     // limits must hold everywhere, so they stay valid): fewer constraint-generation rounds
     if (lim_rows.size() > static_cast<std::size_t>(4 * horizon * n)) lim_rows.clear();
     for (int round = 0; round < 12; ++round) {
-      trip.clear();
-      for (int c = 0; c < form.qp.a.outerSize(); ++c)
-        for (Eigen::SparseMatrix<double>::InnerIterator it(form.qp.a, c); it; ++it)
-          trip.emplace_back(static_cast<int>(it.row()), static_cast<int>(it.col()), it.value());
-      std::vector<double> upper;
-      int row = m0;
-      Term t[5];
-      int cnt = 0;
-      for (std::size_t p = 0; p < points.size(); ++p) {
-        const Polytope& poly = region_of_segment(points[p].segment);
-        for (int f = 0; f < poly.faces(); ++f) {
-          if (!use[p][static_cast<std::size_t>(f)]) continue;
-          double constant = 0.0;
-          for (int j = 0; j < n; ++j) {
-            const double a = poly.a(f, j);
-            if (a == 0.0) continue;
-            constant += a * point_terms(points[p].iota, points[p].tau, j, t, cnt);
-            for (int i = 0; i < cnt; ++i) trip.emplace_back(row, t[i].var, a * t[i].coef);
-          }
-          upper.push_back(rhs(poly, f, points[p].segment, delta, q0) - constant);
-          ++row;
-        }
-      }
-      const int region_rows = row - m0;
-      std::vector<double> lower_lim;
-      for (const LimRow& lr : lim_rows) {
-        const double constant = deriv_terms(lr.iota, lr.tau, lr.j, lr.kind, t, cnt);
-        for (int i = 0; i < cnt; ++i) trip.emplace_back(row, t[i].var, t[i].coef);
-        double bound = lim_bound(lr.j, lr.kind);
-        if (lr.iota == 0)  // never tighter than what the measured state already forces
-          bound = std::max(
-              bound,
-              std::abs(eval_deriv(Eigen::VectorXd::Zero(nv), 0, 0.0, lr.j, lr.kind)) * (1 + 1e-9));
-        lower_lim.push_back(-bound - constant);
-        upper.push_back(bound - constant);
-        ++row;
-      }
       mpc::SparseQp qp;
-      qp.p = form.qp.p;
-      qp.q = form.qp.q;
-      qp.a.resize(row, nv);
-      qp.a.setFromTriplets(trip.begin(), trip.end());
-      qp.l.resize(row);
-      qp.u.resize(row);
-      qp.l.head(m0) = form.qp.l;
-      qp.u.head(m0) = form.qp.u;
-      for (int r = m0; r < row; ++r) {
-        qp.l(r) = r - m0 < region_rows ? -mpc::kAdmmInfinity
-                                       : lower_lim[static_cast<std::size_t>(r - m0 - region_rows)];
-        qp.u(r) = upper[static_cast<std::size_t>(r - m0)];
-      }
-      if (opt.qp_solver == "ipm") {
-        // Interior point: converges in tens of iterations whatever the conditioning; no warm
-        // start (it does not help an interior-point method), deterministic.
-        mpc::IpmSettings ist;
-        ist.eps = 1e-9;
-        // live re-solves give up early (the previous plan plays on; a QP that needs more is
-        // nearly always infeasible); the start-up checks' solves may take longer (a first QP
-        // with many region rows can need more)
-        ist.max_iter = live ? 80 : 300;
-        const mpc::IpmResult r = mpc::solve_ipm(qp, ist);
-        if (live) ++qp_solves;
-        ipm_iterations.push_back(r.iterations);
-        if (r.status != mpc::IpmStatus::solved) {
-          last_detail = std::string("interior point: ") + mpc::to_string(r.status) + " after " +
-                        std::to_string(r.iterations) + " iterations (" + std::to_string(row - m0) +
-                        " region rows)";
-          return false;
-        }
-        ares.x = r.x;
-        ares.status = mpc::AdmmStatus::solved;
-      } else {
-        const Eigen::VectorXd x_prev = have_ref ? ares.x : Eigen::VectorXd();
-        mpc::AdmmSettings st_now = settings;
-        if (k >= k_last) {  // the end game's solve is played out to T_F: solve it tightly
-          st_now.eps_abs = st_now.eps_rel = std::min(settings.eps_abs, 1e-7);
-          st_now.max_iter = std::max(settings.max_iter, 100000);
-          st_now.polish = true;
-        }
-        // a fresh solver per solve: its adaptive state never carries over (determinism)
-        mpc::AdmmStatus st = mpc::AdmmStatus::invalid_input;
-        for (int attempt = 0; attempt < 2; ++attempt) {
-          admm = mpc::AdmmQpSolver();
-          if (admm.setup(qp, st_now) != mpc::AdmmStatus::solved) {
-            last_detail = "ADMM setup refused the problem";
-            return false;
-          }
-          if (x_prev.size() == nv) admm.warm_start(x_prev, Eigen::VectorXd::Zero(row));
-          st = admm.solve(ares);
-          if (st == mpc::AdmmStatus::solved || k < k_last) break;
-          st_now = settings;  // the tight end-game solve did not converge: the normal tolerance
-        }
-        if (st != mpc::AdmmStatus::solved) {
-          last_detail = std::string("ADMM: ") + mpc::to_string(st) + " (" +
-                        std::to_string(row - m0) + " region rows)";
-          return false;
-        }
-      }
-      // every face of every constrained point, against the solution
-      bool added = false;
-      for (std::size_t p = 0; p < points.size(); ++p) {
-        const Polytope& poly = region_of_segment(points[p].segment);
-        const Eigen::VectorXd q = eval_point(ares.x, points[p].iota, points[p].tau);
-        for (int f : active_faces[static_cast<std::size_t>(
-                 chain.regions[static_cast<std::size_t>(points[p].segment)])])
-          if (!use[p][static_cast<std::size_t>(f)] &&
-              poly.a.row(f).dot(q) > rhs(poly, f, points[p].segment, delta, q0) + 1e-6) {
-            use[p][static_cast<std::size_t>(f)] = 1;
-            added = true;
-          }
-      }
+      build_round_qp(use, delta, q0, m0, qp);
+      const int added_rows = static_cast<int>(qp.a.rows()) - m0;
+      const bool solved = opt.qp_solver == "ipm" ? solve_round_ipm(qp, added_rows)
+                                                 : solve_round_admm(qp, k, have_ref, added_rows);
+      if (!solved) return false;
+      bool added = select_violated_faces(use, delta, q0);
       if (opt.limits_between_knots && add_limit_rows(ares.x)) added = true;
       if (!added) {
-        mpc::jerk_solution_from_standard_form(form, ares.x, prob.x0, au, ax);
-        for (int j = 0; j < n; ++j) {
-          const double jm = prob.jerk_max(j);
-          for (int i = 0; i <= horizon; ++i) au(j, i) = std::clamp(au(j, i), -jm, jm);
-          au(j, 0) = prob.u0(j);
-        }
-        plan_u = au;
-        plan_k0 = k;
-        plan_span = span;
-        has_plan = true;
+        store_plan(k, span);
         return true;
       }
     }
@@ -696,6 +748,7 @@ struct ConvexRegionMpc::Impl {
     in_hit = false;
     hit_in_plan = false;
     collided = false;
+    check_failure = CheckFailure::kOther;
     const bool dense = checker.get() != nullptr;
     auto collision_first = [&](std::string why) {  // cuts before T_F retries
       return hits.empty()
@@ -719,9 +772,12 @@ struct ConvexRegionMpc::Impl {
       const ControlStatus st = step_impl(k, x, cmd);
       // a failed re-solve plays on the previous plan, which satisfies every constraint to T_F
       // (counted and reported); only "no plan at all" fails here, the rest is checked below
-      if (st == ControlStatus::kFailed)
+      if (st == ControlStatus::kFailed) {
+        // the message then starts "the QP at t = 0 s failed"
+        if (hits.empty() && last_fail_k == 0) check_failure = CheckFailure::kFirstQp;
         return collision_first("the QP at t = " + fmt(static_cast<double>(last_fail_k) * dt) +
                                " s failed (" + last_detail + ")");
+      }
       if (k == 0 && dense) {  // the planned motion first: one QP instead of the whole loop
         const std::string w = check_plan();
         if (!w.empty()) return w;
@@ -899,8 +955,8 @@ struct ConvexRegionMpc::Impl {
     return cut;
   }
 
-  void start(const ControlTask& task) {
-    started = false;
+  // The task's limits, period, start and goal into the controller; throws on an invalid task.
+  void take_task(const ControlTask& task) {
     if (task.limits == nullptr) throw TaskError(name + ": the task has no joint limits");
     if (!(task.control_period_s > 0)) throw TaskError(name + ": the control period must be > 0");
     limits = *task.limits;
@@ -919,7 +975,10 @@ struct ConvexRegionMpc::Impl {
         throw TaskError(name + ": region '" + r.name + "' has dimension " +
                         std::to_string(r.dim()) + " but the robot has " + std::to_string(n) +
                         " joints");
-    // graph and chain (refined at the chain's segments when a checker is set)
+  }
+
+  // Graph and chain (refined at the chain's segments when a checker is set).
+  void set_up_chain() {
     qdd_norm = limits.acceleration().head(n).norm();
     rstats = RefineStats{};
     plan_checks = 0;
@@ -939,7 +998,10 @@ struct ConvexRegionMpc::Impl {
     ropt.upper = limits.upper().head(n);
     graph = std::make_unique<RegionGraph>(set, opt.interior_margin_rad);
     derive_chain();
-    // QP
+  }
+
+  // The jerk QP's fixed data (limits, weights, goal) and the ADMM settings.
+  void set_up_qp() {
     prob.n_joints = n;
     prob.horizon = horizon;
     prob.x0 = Eigen::VectorXd::Zero(3 * n);
@@ -972,52 +1034,67 @@ struct ConvexRegionMpc::Impl {
     settings.polish = opt.admm_polish;
     last_jerk = JointVector::Zero(n);
     plan_u = Eigen::MatrixXd::Zero(n, horizon + 1);
-    // final time
-    double t_f = opt.final_time_s > 0 ? opt.final_time_s : opt.time_factor * t_stop_go;
-    long k_f = std::max<long>(horizon, std::lround(t_f / dt));
+  }
+
+  // The configured final time (or the stop-and-go time's multiple) in control steps.
+  long initial_final_steps() const {
+    const double t_f = opt.final_time_s > 0 ? opt.final_time_s : opt.time_factor * t_stop_go;
+    return std::max<long>(horizon, std::lround(t_f / dt));
+  }
+
+  struct FinalTime {
+    long k_f;     // the final time in control steps
+    int attempt;  // the number of 1.25x lengthenings
+  };
+
+  // The first final time whose closed-loop check passes: after a collision the chain is refined,
+  // a failing first QP gets more knots, anything else a 1.25x longer T_F. Throws if none passes.
+  FinalTime search_final_time() {
+    long k_f = initial_final_steps();
     std::string why;
     first_why.clear();
     collided = false;
     long k_tried = k_f;
     int attempt = 0;
-    if (opt.check_closed_loop) {
-      while (attempt < opt.max_time_attempts) {
-        k_tried = k_f;
-        why = check(k_f);
-        if (why.empty()) break;
-        if (first_why.empty()) first_why = why;
-        if (collided) {
-          // a longer T_F does not take an obstacle out of a region: cut it out, re-derive the
-          // chain (refined at its segments) and check again from its own T_F
-          if (!opt.refine) break;
-          if (!refine_at_hit()) refine_fail(rstats.message);
-          derive_chain();
-          t_f = opt.final_time_s > 0 ? opt.final_time_s : opt.time_factor * t_stop_go;
-          k_f = std::max<long>(horizon, std::lround(t_f / dt));
-          attempt = 0;
-          continue;
-        }
-        if (why.rfind("the QP at t = 0 s failed", 0) == 0 && horizon < 2 * opt.horizon) {
-          // the first QP itself fails (long chains: map 4's 5 regions in 20 knots): more knots
-          // before a longer T_F (at most 2x the configured horizon)
-          horizon = std::min(2 * opt.horizon, (3 * horizon + 1) / 2);
-          prob.horizon = horizon;
-          plan_u = Eigen::MatrixXd::Zero(n, horizon + 1);
-          continue;
-        }
-        ++attempt;
-        if (attempt < opt.max_time_attempts)
-          k_f = static_cast<long>(std::ceil(static_cast<double>(k_f) * 1.25));
+    if (!opt.check_closed_loop) return FinalTime{k_f, attempt};
+    while (attempt < opt.max_time_attempts) {
+      k_tried = k_f;
+      why = check(k_f);
+      if (why.empty()) break;
+      if (first_why.empty()) first_why = why;
+      if (collided) {
+        // a longer T_F does not take an obstacle out of a region: cut it out, re-derive the
+        // chain (refined at its segments) and check again from its own T_F
+        if (!opt.refine) break;
+        if (!refine_at_hit()) refine_fail(rstats.message);
+        derive_chain();
+        k_f = initial_final_steps();
+        attempt = 0;
+        continue;
       }
-      if (!why.empty())
-        throw TaskError(
-            name + ": " + chain_text + "; no final time passed the closed-loop check (last T_F = " +
-            fmt(static_cast<double>(k_tried) * dt) + " s: " + why + ")" +
-            (rstats.cuts > 0 ? "; refinement: " + std::to_string(rstats.cuts) + " cuts" : ""));
+      if (check_failure == CheckFailure::kFirstQp && horizon < 2 * opt.horizon) {
+        // the first QP itself fails (long chains: map 4's 5 regions in 20 knots): more knots
+        // before a longer T_F (at most 2x the configured horizon)
+        horizon = std::min(2 * opt.horizon, (3 * horizon + 1) / 2);
+        prob.horizon = horizon;
+        plan_u = Eigen::MatrixXd::Zero(n, horizon + 1);
+        continue;
+      }
+      ++attempt;
+      if (attempt < opt.max_time_attempts)
+        k_f = static_cast<long>(std::ceil(static_cast<double>(k_f) * 1.25));
     }
-    rstats.status = RefineStatus::kCollisionFree;
-    rstats.time_s = rstats.elapsed_s();
-    // the estimated collision fraction of the regions used (fresh hit-and-run samples)
+    if (!why.empty())
+      throw TaskError(
+          name + ": " + chain_text + "; no final time passed the closed-loop check (last T_F = " +
+          fmt(static_cast<double>(k_tried) * dt) + " s: " + why + ")" +
+          (rstats.cuts > 0 ? "; refinement: " + std::to_string(rstats.cuts) + " cuts" : ""));
+    return FinalTime{k_f, attempt};
+  }
+
+  // The estimated collision fraction of the chain's regions (fresh hit-and-run samples) and the
+  // refinement summary into refine_text.
+  void summarise_refinement() {
     chain_fraction_max = std::nan("");
     std::string fractions;
     if (checker.get() != nullptr && opt.collision_fraction_samples > 0) {
@@ -1033,25 +1110,36 @@ struct ConvexRegionMpc::Impl {
     }
     if (checker.get() == nullptr) {
       refine_text = "refinement: off (no collision checker)";
-    } else {
-      std::ostringstream rs;
-      rs.precision(6);
-      rs << "refinement: refine_cuts=" << rstats.cuts << " refine_iterations=" << rstats.iterations
-         << " refine_regrown=" << rstats.regrown << " refine_time_s=" << rstats.time_s
-         << " refine_checks=" << rstats.checks + plan_checks
-         << " chain_collision_fraction_max=" << chain_fraction_max << " (estimated, "
-         << opt.collision_fraction_samples << " samples per region:" << fractions << ")";
-      if (rstats.cuts > 0) rs << ", last cut for: " << rstats.message;
-      refine_text = rs.str();
+      return;
     }
+    std::ostringstream rs;
+    rs.precision(6);
+    rs << "refinement: refine_cuts=" << rstats.cuts << " refine_iterations=" << rstats.iterations
+       << " refine_regrown=" << rstats.regrown << " refine_time_s=" << rstats.time_s
+       << " refine_checks=" << rstats.checks + plan_checks
+       << " chain_collision_fraction_max=" << chain_fraction_max << " (estimated, "
+       << opt.collision_fraction_samples << " samples per region:" << fractions << ")";
+    if (rstats.cuts > 0) rs << ", last cut for: " << rstats.message;
+    refine_text = rs.str();
+  }
+
+  void start(const ControlTask& task) {
+    started = false;
+    take_task(task);
+    set_up_chain();
+    set_up_qp();
+    const FinalTime ft = search_final_time();
+    rstats.status = RefineStatus::kCollisionFree;
+    rstats.time_s = rstats.elapsed_s();
+    summarise_refinement();
     std::ostringstream os;
     os.precision(6);
-    os << chain_text << ", stop-and-go " << t_stop_go << " s, T_F = " << k_f * dt << " s ("
-       << attempt << " x 1.25" << (first_why.empty() ? "" : ", first check: " + first_why)
+    os << chain_text << ", stop-and-go " << t_stop_go << " s, T_F = " << ft.k_f * dt << " s ("
+       << ft.attempt << " x 1.25" << (first_why.empty() ? "" : ", first check: " + first_why)
        << "), N = " << horizon << "; " << refine_text;
     info = os.str();
     live = true;
-    begin_run(k_f);
+    begin_run(ft.k_f);
     started = true;
   }
 };
