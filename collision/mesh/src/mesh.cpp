@@ -32,12 +32,27 @@ namespace {
 // PLY meshes are read here, not by assimp: assimp 5.2's PLY reader loops forever on some
 // corrupt headers and aborts (ai_assert in TriangulateProcess) on some corrupt face lists, both
 // found by the fuzz test. This reader checks every count and index against the data.
-TriangleMesh load_ply(const std::filesystem::path& file, const Eigen::Vector3d& scale) {
-  std::ifstream in(file, std::ios::binary);
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  auto bad = [&](const std::string& what) -> void {
-    throw ConfigError("PLY mesh: " + what, {file.string(), 0, 0});
-  };
+class PlyReader {
+ public:
+  PlyReader(const std::filesystem::path& file, const Eigen::Vector3d& scale)
+      : file_(file), scale_(scale) {
+    std::ifstream in(file, std::ios::binary);
+    text_.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+
+  TriangleMesh read_mesh() {
+    read_header();
+    TriangleMesh mesh;
+    bool have_vertices = false;
+    for (const Elem& e : elems_) {
+      have_vertices = have_vertices || e.name == "vertex";
+      read_element(e, mesh);
+    }
+    if (!have_vertices) bad("no vertex element");
+    return mesh;
+  }
+
+ private:
   struct Prop {
     std::string name, type, count_type;
     bool list = false;
@@ -47,7 +62,12 @@ TriangleMesh load_ply(const std::filesystem::path& file, const Eigen::Vector3d& 
     unsigned long long count = 0;
     std::vector<Prop> props;
   };
-  auto size_of = [&](const std::string& t) -> std::size_t {
+
+  [[noreturn]] void bad(const std::string& what) const {
+    throw ConfigError("PLY mesh: " + what, {file_.string(), 0, 0});
+  }
+
+  std::size_t size_of(const std::string& t) const {
     if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
     if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
     if (t == "int" || t == "uint" || t == "float" || t == "int32" || t == "uint32" ||
@@ -55,78 +75,85 @@ TriangleMesh load_ply(const std::filesystem::path& file, const Eigen::Vector3d& 
       return 4;
     if (t == "double" || t == "float64") return 8;
     bad("unknown property type '" + t + "'");
-    return 0;
-  };
-  std::size_t pos = 0;
-  auto next_line = [&]() {
-    if (pos >= text.size()) bad("no 'end_header' line (truncated or corrupt header)");
-    std::size_t end = text.find('\n', pos);
-    if (end == std::string::npos) end = text.size();
-    std::string l = text.substr(pos, end - pos);
-    if (!l.empty() && l.back() == '\r') l.pop_back();
-    pos = end + 1;
-    return l;
-  };
-  if (next_line() != "ply") bad("first line must be 'ply'");
-  int format = -1;  // 0 ascii, 1 little endian, 2 big endian
-  std::vector<Elem> elems;
-  while (true) {
-    std::istringstream l(next_line());
-    std::string key;
-    if (!(l >> key)) continue;
-    if (key == "end_header") break;
-    if (key == "comment" || key == "obj_info") continue;
-    if (key == "format") {
-      std::string f;
-      l >> f;
-      format = f == "ascii"                  ? 0
-               : f == "binary_little_endian" ? 1
-               : f == "binary_big_endian"    ? 2
-                                             : -2;
-      if (format == -2) bad("unknown format '" + f + "'");
-    } else if (key == "element") {
-      Elem e;
-      long long n = -1;
-      if (!(l >> e.name >> n) || n < 0) bad("malformed element line");
-      e.count = static_cast<unsigned long long>(n);
-      elems.push_back(e);
-    } else if (key == "property") {
-      if (elems.empty()) bad("property before any element");
-      Prop pr;
-      if (!(l >> pr.type)) bad("malformed property line");
-      if (pr.type == "list") {
-        pr.list = true;
-        if (!(l >> pr.count_type >> pr.type)) bad("malformed list property");
-        (void)size_of(pr.count_type);
-      }
-      (void)size_of(pr.type);
-      if (!(l >> pr.name)) bad("property without a name");
-      elems.back().props.push_back(pr);
-    } else {
-      bad("unknown header keyword '" + key + "'");
-    }
   }
-  if (format < 0) bad("no 'format' line");
-  if (pos > text.size()) pos = text.size();
-  const bool swap = (format == 2) != (std::endian::native == std::endian::big);
-  auto read = [&](const std::string& t) -> double {
-    if (format == 0) {
-      while (pos < text.size() && std::isspace(static_cast<unsigned char>(text[pos]))) ++pos;
-      const std::size_t start = pos;
-      while (pos < text.size() && !std::isspace(static_cast<unsigned char>(text[pos]))) ++pos;
-      if (start == pos) bad("data ends early");
-      const std::string tok = text.substr(start, pos - start);
-      char* end = nullptr;
-      const double v = std::strtod(tok.c_str(), &end);
-      if (end != tok.c_str() + tok.size()) bad("not a number: '" + tok + "'");
-      return v;
+
+  std::string next_line() {
+    if (pos_ >= text_.size()) bad("no 'end_header' line (truncated or corrupt header)");
+    std::size_t end = text_.find('\n', pos_);
+    if (end == std::string::npos) end = text_.size();
+    std::string l = text_.substr(pos_, end - pos_);
+    if (!l.empty() && l.back() == '\r') l.pop_back();
+    pos_ = end + 1;
+    return l;
+  }
+
+  void read_header() {
+    if (next_line() != "ply") bad("first line must be 'ply'");
+    while (true) {
+      std::istringstream l(next_line());
+      std::string key;
+      if (!(l >> key)) continue;
+      if (key == "end_header") break;
+      if (key == "comment" || key == "obj_info") continue;
+      if (key == "format") {
+        std::string f;
+        l >> f;
+        format_ = f == "ascii"                  ? 0
+                  : f == "binary_little_endian" ? 1
+                  : f == "binary_big_endian"    ? 2
+                                                : -2;
+        if (format_ == -2) bad("unknown format '" + f + "'");
+      } else if (key == "element") {
+        Elem e;
+        long long n = -1;
+        if (!(l >> e.name >> n) || n < 0) bad("malformed element line");
+        e.count = static_cast<unsigned long long>(n);
+        elems_.push_back(e);
+      } else if (key == "property") {
+        read_property(l);
+      } else {
+        bad("unknown header keyword '" + key + "'");
+      }
     }
+    if (format_ < 0) bad("no 'format' line");
+    if (pos_ > text_.size()) pos_ = text_.size();
+    swap_ = (format_ == 2) != (std::endian::native == std::endian::big);
+  }
+
+  void read_property(std::istringstream& l) {
+    if (elems_.empty()) bad("property before any element");
+    Prop pr;
+    if (!(l >> pr.type)) bad("malformed property line");
+    if (pr.type == "list") {
+      pr.list = true;
+      if (!(l >> pr.count_type >> pr.type)) bad("malformed list property");
+      (void)size_of(pr.count_type);
+    }
+    (void)size_of(pr.type);
+    if (!(l >> pr.name)) bad("property without a name");
+    elems_.back().props.push_back(pr);
+  }
+
+  double read_ascii() {
+    while (pos_ < text_.size() && std::isspace(static_cast<unsigned char>(text_[pos_]))) ++pos_;
+    const std::size_t start = pos_;
+    while (pos_ < text_.size() && !std::isspace(static_cast<unsigned char>(text_[pos_]))) ++pos_;
+    if (start == pos_) bad("data ends early");
+    const std::string tok = text_.substr(start, pos_ - start);
+    char* end = nullptr;
+    const double v = std::strtod(tok.c_str(), &end);
+    if (end != tok.c_str() + tok.size()) bad("not a number: '" + tok + "'");
+    return v;
+  }
+
+  double read(const std::string& t) {
+    if (format_ == 0) return read_ascii();
     const std::size_t n = size_of(t);
-    if (pos + n > text.size()) bad("binary data ends early");
+    if (pos_ + n > text_.size()) bad("binary data ends early");
     unsigned char b[8];
-    std::memcpy(b, text.data() + pos, n);
-    pos += n;
-    if (swap)
+    std::memcpy(b, text_.data() + pos_, n);
+    pos_ += n;
+    if (swap_)
       for (std::size_t i = 0; i < n / 2; ++i) std::swap(b[i], b[n - 1 - i]);
     auto as = [&](auto v) {
       std::memcpy(&v, b, sizeof v);
@@ -140,10 +167,11 @@ TriangleMesh load_ply(const std::filesystem::path& file, const Eigen::Vector3d& 
     if (t == "uint" || t == "uint32") return as(std::uint32_t{});
     if (t == "float" || t == "float32") return as(float{});
     return as(double{});
-  };
-  TriangleMesh mesh;
-  bool have_vertices = false;
-  for (const Elem& e : elems) {
+  }
+
+  // One element's rows: vertices (x, y, z scaled) and faces (fan-triangulated polygons); any
+  // other element is read and dropped.
+  void read_element(const Elem& e, TriangleMesh& mesh) {
     const bool vertex = e.name == "vertex", face = e.name == "face";
     int ix = -1, iy = -1, iz = -1;
     for (std::size_t k = 0; k < e.props.size(); ++k) {
@@ -155,7 +183,6 @@ TriangleMesh load_ply(const std::filesystem::path& file, const Eigen::Vector3d& 
       }
     }
     if (vertex && (ix < 0 || iy < 0 || iz < 0)) bad("vertex element lacks x, y or z");
-    have_vertices = have_vertices || vertex;
     std::vector<double> row(e.props.size());
     std::vector<long long> poly;
     for (unsigned long long r = 0; r < e.count; ++r) {
@@ -179,9 +206,9 @@ TriangleMesh load_ply(const std::filesystem::path& file, const Eigen::Vector3d& 
         }
       }
       if (vertex) {
-        const Eigen::Vector3d v(row[static_cast<std::size_t>(ix)] * scale.x(),
-                                row[static_cast<std::size_t>(iy)] * scale.y(),
-                                row[static_cast<std::size_t>(iz)] * scale.z());
+        const Eigen::Vector3d v(row[static_cast<std::size_t>(ix)] * scale_.x(),
+                                row[static_cast<std::size_t>(iy)] * scale_.y(),
+                                row[static_cast<std::size_t>(iz)] * scale_.z());
         if (!v.allFinite()) bad("vertex " + std::to_string(r) + " is not finite");
         mesh.vertices.push_back(v);
       }
@@ -190,8 +217,18 @@ TriangleMesh load_ply(const std::filesystem::path& file, const Eigen::Vector3d& 
             {static_cast<int>(poly[0]), static_cast<int>(poly[k - 1]), static_cast<int>(poly[k])});
     }
   }
-  if (!have_vertices) bad("no vertex element");
-  return mesh;
+
+  std::filesystem::path file_;
+  Eigen::Vector3d scale_;
+  std::string text_;
+  std::size_t pos_ = 0;
+  int format_ = -1;  // 0 ascii, 1 little endian, 2 big endian
+  bool swap_ = false;
+  std::vector<Elem> elems_;
+};
+
+TriangleMesh load_ply(const std::filesystem::path& file, const Eigen::Vector3d& scale) {
+  return PlyReader(file, scale).read_mesh();
 }
 
 // Every mesh of the node tree with its node transforms, walked with an explicit stack (a deep

@@ -117,13 +117,18 @@ class Kkt {
 namespace {
 
 // The interior-point iteration on a checked (and scaled) problem.
-IpmResult solve_checked(const SparseQp& qp, const IpmSettings& st) {
-  IpmResult out;
+/// The rows of l <= A x <= u as equalities E x = b and inequalities G x <= h (an upper bound
+/// a x <= u as +a, a lower bound a x >= l as -a x <= -l; a row with both bounds gives two), with
+/// the map back from each row of A to its equality / upper / lower row (-1: none).
+struct SplitRows {
+  Sp e, g;
+  Vec b, h;
+  std::vector<int> eq_of_row, up_of_row, lo_of_row;
+};
+
+SplitRows split_rows(const SparseQp& qp) {
   const int n = static_cast<int>(qp.q.size());
   const int m = static_cast<int>(qp.l.size());
-
-  // Classify the rows: equalities E x = b, inequalities G x <= h (an upper bound a x <= u as +a,
-  // a lower bound a x >= l as -a x <= -l; a row with both bounds gives two inequalities).
   const SpRow a_rows = qp.a;
   std::vector<Trip> te, tg;
   std::vector<double> b, h;
@@ -153,13 +158,29 @@ IpmResult solve_checked(const SparseQp& qp, const IpmSettings& st) {
     }
   }
   const int me = static_cast<int>(b.size()), mi = static_cast<int>(h.size());
-  Sp e(me, n), g(mi, n);
-  e.setFromTriplets(te.begin(), te.end());
-  g.setFromTriplets(tg.begin(), tg.end());
-  const Vec bv = Eigen::Map<const Vec>(b.data(), me);
-  const Vec hv = Eigen::Map<const Vec>(h.data(), mi);
+  SplitRows out;
+  out.e.resize(me, n);
+  out.g.resize(mi, n);
+  out.e.setFromTriplets(te.begin(), te.end());
+  out.g.setFromTriplets(tg.begin(), tg.end());
+  out.b = Eigen::Map<const Vec>(b.data(), me);
+  out.h = Eigen::Map<const Vec>(h.data(), mi);
+  out.eq_of_row = std::move(eq_of_row);
+  out.up_of_row = std::move(up_of_row);
+  out.lo_of_row = std::move(lo_of_row);
+  return out;
+}
+
+IpmResult solve_checked(const SparseQp& qp, const IpmSettings& st) {
+  IpmResult out;
+  const int n = static_cast<int>(qp.q.size());
+  const int m = static_cast<int>(qp.l.size());
+  const SplitRows rows = split_rows(qp);
+  const int me = static_cast<int>(rows.b.size()), mi = static_cast<int>(rows.h.size());
+  const Vec& bv = rows.b;
+  const Vec& hv = rows.h;
   const Sp p_full = qp.p.selfadjointView<Eigen::Upper>();
-  Kkt kkt(p_full, g, e, st);
+  Kkt kkt(p_full, rows.g, rows.e, st);
 
   // Start: the solution of the system with unit scaling, slacks and duals pushed inside.
   Vec x = Vec::Zero(n), y = Vec::Zero(me), z = Vec::Ones(mi), s = Vec::Ones(mi);
@@ -258,9 +279,9 @@ IpmResult solve_checked(const SparseQp& qp, const IpmSettings& st) {
   out.y = Vec::Zero(m);
   for (int i = 0; i < m; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    if (eq_of_row[k] >= 0) out.y(i) = y(eq_of_row[k]);
-    if (up_of_row[k] >= 0) out.y(i) += z(up_of_row[k]);
-    if (lo_of_row[k] >= 0) out.y(i) -= z(lo_of_row[k]);
+    if (rows.eq_of_row[k] >= 0) out.y(i) = y(rows.eq_of_row[k]);
+    if (rows.up_of_row[k] >= 0) out.y(i) += z(rows.up_of_row[k]);
+    if (rows.lo_of_row[k] >= 0) out.y(i) -= z(rows.lo_of_row[k]);
   }
   out.objective = 0.5 * x.dot(p_full * x) + qp.q.dot(x);
   const Vec viol = (kkt.g() * x - hv).cwiseMax(0.0);
