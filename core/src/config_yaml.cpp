@@ -79,7 +79,50 @@ class YamlBuilder {
   std::size_t visited_ = 0;
 };
 
+namespace {
+
+/// The position (1-based line and column) of the first byte that is not part of well-formed
+/// UTF-8, or line 0 when the text is UTF-8 throughout. A leading UTF-8 byte-order mark is allowed.
+SourceMark first_invalid_utf8(const std::string& text, const std::string& origin) {
+  int line = 1, column = 1;
+  std::size_t i = text.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0;
+  while (i < text.size()) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    std::size_t len = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
+    bool ok = len != 0 && i + len <= text.size();
+    for (std::size_t k = 1; ok && k < len; ++k)
+      ok = (static_cast<unsigned char>(text[i + k]) >> 6) == 0x2;
+    if (ok && len == 2) ok = c >= 0xC2;  // no overlong encodings
+    if (ok && len == 3) {
+      const auto c1 = static_cast<unsigned char>(text[i + 1]);
+      ok = !(c == 0xE0 && c1 < 0xA0) && !(c == 0xED && c1 >= 0xA0);  // overlong, surrogates
+      ok = ok && !(c == 0xEF && c1 == 0xBB && static_cast<unsigned char>(text[i + 2]) == 0xBF);
+    }
+    if (ok && len == 4) {
+      const auto c1 = static_cast<unsigned char>(text[i + 1]);
+      ok = !(c == 0xF0 && c1 < 0x90) && !(c == 0xF4 && c1 >= 0x90) && c <= 0xF4;
+    }
+    if (!ok) return {origin, line, column};
+    if (c == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
+    }
+    i += len;
+  }
+  return {origin, 0, 0};
+}
+
+}  // namespace
+
 ConfigNode parse_yaml(const std::string& text, const std::string& origin) {
+  // YAML is Unicode text: bytes that are not UTF-8 (or a byte-order mark past the start) would
+  // make yaml-cpp guess another encoding, so that an emitted config no longer reads back.
+  if (const SourceMark bad = first_invalid_utf8(text, origin); bad.line != 0)
+    throw ConfigError("the file is not UTF-8 text (a byte that is not UTF-8, or a byte-order "
+                      "mark inside the text)",
+                      bad);
   YAML::Node y;
   try {
     y = YAML::Load(text);

@@ -183,3 +183,24 @@ TEST(Params, RemovedParameterIsRefusedWithItsMessage) {
 
 }  // namespace
 }  // namespace recede
+
+namespace recede {
+namespace {
+
+// Bytes that are not UTF-8 (here a UTF-16 byte-order mark inside a key) are refused with their
+// position, so an emitted config always reads back as the same text.
+TEST(Config, TextThatIsNotUtf8IsRefusedWithItsPosition) {
+  try {
+    (void)parse_yaml("a: 1\n  \xfe\xff\xff\xfbsrdf: x\n", "bytes.yaml");
+    FAIL() << "accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("bytes.yaml:2:3: the file is not UTF-8 text"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(parse_yaml("\xEF\xBB\xBFname: \"caf\xC3\xA9\"\n", "bom.yaml").at("name").scalar(),
+            "caf\xC3\xA9");
+}
+
+}  // namespace
+}  // namespace recede
