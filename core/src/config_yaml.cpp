@@ -81,8 +81,8 @@ class YamlBuilder {
 
 namespace {
 
-/// The position (1-based line and column) of the first byte that is not part of well-formed
-/// UTF-8, or line 0 when the text is UTF-8 throughout. A leading UTF-8 byte-order mark is allowed.
+/// The position (1-based line and column) of the first NUL byte or byte that is not part of
+/// well-formed UTF-8, or line 0 when there is none. A leading UTF-8 byte-order mark is allowed.
 SourceMark first_invalid_utf8(const std::string& text, const std::string& origin) {
   int line = 1, column = 1;
   std::size_t i = text.compare(0, 3, "\xEF\xBB\xBF") == 0 ? 3 : 0;
@@ -102,7 +102,7 @@ SourceMark first_invalid_utf8(const std::string& text, const std::string& origin
       const auto c1 = static_cast<unsigned char>(text[i + 1]);
       ok = !(c == 0xF0 && c1 < 0x90) && !(c == 0xF4 && c1 >= 0x90) && c <= 0xF4;
     }
-    if (!ok) return {origin, line, column};
+    if (!ok || c == 0) return {origin, line, column};
     if (c == '\n') {
       ++line;
       column = 1;
@@ -117,11 +117,12 @@ SourceMark first_invalid_utf8(const std::string& text, const std::string& origin
 }  // namespace
 
 ConfigNode parse_yaml(const std::string& text, const std::string& origin) {
-  // YAML is Unicode text: bytes that are not UTF-8 (or a byte-order mark past the start) would
-  // make yaml-cpp guess another encoding, so that an emitted config no longer reads back.
+  // YAML is Unicode text: NUL bytes, bytes that are not UTF-8 or a byte-order mark past the start
+  // make yaml-cpp guess another encoding (UTF-16/32), so that an emitted config would not read
+  // back as the same text.
   if (const SourceMark bad = first_invalid_utf8(text, origin); bad.line != 0)
-    throw ConfigError("the file is not UTF-8 text (a byte that is not UTF-8, or a byte-order "
-                      "mark inside the text)",
+    throw ConfigError("the file is not UTF-8 text (a NUL byte, a byte that is not UTF-8, or a "
+                      "byte-order mark inside the text)",
                       bad);
   YAML::Node y;
   try {

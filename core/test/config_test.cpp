@@ -200,6 +200,9 @@ TEST(Config, TextThatIsNotUtf8IsRefusedWithItsPosition) {
   }
   EXPECT_EQ(parse_yaml("\xEF\xBB\xBFname: \"caf\xC3\xA9\"\n", "bom.yaml").at("name").scalar(),
             "caf\xC3\xA9");
+  // NUL bytes would make yaml-cpp read the text as UTF-32.
+  EXPECT_THROW((void)parse_yaml(std::string("a\0\0\0\0,\x0c\0000.5]\n", 13), "nul.yaml"),
+               ConfigError);
 }
 
 }  // namespace
