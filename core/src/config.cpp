@@ -254,6 +254,10 @@ bool needs_quotes(const std::string& s) {
       std::isspace(static_cast<unsigned char>(s.back())))
     return true;
   if (s == "null" || s == "~") return true;
+  // A leading "-" or "?" followed by a space (or alone) would read as a sequence entry or key.
+  if ((s[0] == '-' || s[0] == '?') &&
+      (s.size() == 1 || std::isspace(static_cast<unsigned char>(s[1]))))
+    return true;
   return std::any_of(s.begin(), s.end(), [](char c) {
     const auto u = static_cast<unsigned char>(c);
     return u < 0x20 || u == 0x7f;
