@@ -1,9 +1,11 @@
 // ConfigNode methods (no yaml-cpp here; parsing is in config_yaml.cpp).
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
+#include <string_view>
 #include <unordered_map>
 #include <utility>
 
@@ -246,34 +248,62 @@ void ConfigNode::set_path(const std::string& path) {
 }
 
 namespace {
+// A scalar is written plain only when it is made of characters that YAML reads the same in every
+// context (block, flow, key); everything else is double-quoted, so the text always reads back.
 bool needs_quotes(const std::string& s) {
   if (s.empty()) return true;
-  static const std::string special = ":#{}[],&*!|>'\"%@`";
-  if (s.find_first_of(special) != std::string::npos) return true;
-  if (std::isspace(static_cast<unsigned char>(s.front())) ||
-      std::isspace(static_cast<unsigned char>(s.back())))
-    return true;
-  if (s == "null" || s == "~") return true;
-  // A leading "-" or "?" followed by a space (or alone) would read as a sequence entry or key.
-  if ((s[0] == '-' || s[0] == '?') &&
-      (s.size() == 1 || std::isspace(static_cast<unsigned char>(s[1]))))
-    return true;
-  return std::any_of(s.begin(), s.end(), [](char c) {
-    const auto u = static_cast<unsigned char>(c);
-    return u < 0x20 || u == 0x7f;
+  static const std::string plain_punct = "_.+-/";
+  const bool all_plain = std::all_of(s.begin(), s.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) != 0 ||
+           plain_punct.find(c) != std::string::npos;
   });
+  if (!all_plain) return true;
+  if (s == "-") return true;  // a sequence entry
+  if (s.rfind("---", 0) == 0 || s.rfind("...", 0) == 0) return true;  // document markers
+  static const std::array<std::string_view, 4> nulls = {"null", "Null", "NULL", "~"};
+  return std::find(nulls.begin(), nulls.end(), s) != nulls.end();
+}
+// Code points YAML treats as line breaks or byte-order marks, and the C1 controls: escaped.
+bool needs_escape(char32_t c) {
+  return c < 0x20 || c == 0x7f || (c >= 0x80 && c <= 0x9f) || c == 0x2028 || c == 0x2029 ||
+         c == 0xfeff;
+}
+constexpr char32_t kInvalidUtf8 = 0xffffffff;
+// Decodes the UTF-8 sequence at s[i] (config text is checked to be UTF-8); an invalid byte is
+// kInvalidUtf8 with length 1.
+std::pair<char32_t, std::size_t> utf8_at(const std::string& s, std::size_t i) {
+  const auto b = [&](std::size_t k) { return static_cast<unsigned char>(s[k]); };
+  const unsigned char lead = b(i);
+  const std::size_t n = lead < 0x80         ? 1
+                        : (lead >> 5) == 6  ? 2
+                        : (lead >> 4) == 14 ? 3
+                        : (lead >> 3) == 30 ? 4
+                                            : 0;
+  if (n == 0 || i + n > s.size()) return {kInvalidUtf8, 1};
+  char32_t c = n == 1 ? lead : lead & (0x7f >> n);
+  for (std::size_t k = 1; k < n; ++k) {
+    if ((b(i + k) & 0xc0) != 0x80) return {kInvalidUtf8, 1};
+    c = (c << 6) | (b(i + k) & 0x3f);
+  }
+  return {c, n};
 }
 std::string quote(const std::string& s) {
+  static const char* hex = "0123456789abcdef";
   std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    const auto u = static_cast<unsigned char>(c);
-    if (u < 0x20 || u == 0x7f) {  // control characters as YAML escapes, so the text parses back
-      static const char* hex = "0123456789abcdef";
-      out += u == '\n' ? std::string("\\n") : std::string("\\x") + hex[u >> 4] + hex[u & 15];
-      continue;
+  for (std::size_t i = 0; i < s.size();) {
+    const auto [c, n] = utf8_at(s, i);
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += static_cast<char>(c);
+    } else if (c == '\n') {
+      out += "\\n";
+    } else if (c != kInvalidUtf8 && needs_escape(c)) {
+      out += "\\u";
+      for (int shift = 12; shift >= 0; shift -= 4) out += hex[(c >> shift) & 15];
+    } else {
+      out.append(s, i, n);
     }
-    out += c;
+    i += n;
   }
   return out + "\"";
 }
