@@ -30,6 +30,7 @@ add_library(recede_core SHARED
   src/registry.cpp
   src/robot_model.cpp
   src/scene.cpp
+  src/statistics.cpp
   src/trajectory.cpp
   src/urdf_loader.cpp
   src/urdf_scan.cpp src/model_input.cpp

@@ -1,5 +1,5 @@
 add_executable(recede main.cpp commands.cpp conformance.cpp experiment.cpp validate_trajectory.cpp
-  child_process.cpp isolation.cpp stats.cpp)
+  child_process.cpp isolation.cpp)
 target_link_libraries(recede PRIVATE recede_core CLI11::CLI11 recede_warnings)
 # `recede conformance`: the suite headers; the source tree's Panda and scene fixtures are the
 # defaults when recede runs from the build tree (installed: <prefix>/share/recede/...).
@@ -26,9 +26,3 @@ install(FILES "${PROJECT_SOURCE_DIR}/scripts/report/recede_report.py" DESTINATIO
 # `recede regions` (controllers/convex_regions): region generation and the convex-region experiment.
 target_sources(recede PRIVATE regions.cpp)
 target_link_libraries(recede PRIVATE recede_regions)
-
-if(RECEDE_BUILD_TESTS)
-  add_executable(recede_stats_test stats.cpp test/stats_test.cpp)
-  target_link_libraries(recede_stats_test PRIVATE GTest::gtest_main recede_warnings)
-  gtest_discover_tests(recede_stats_test DISCOVERY_TIMEOUT 60)
-endif()

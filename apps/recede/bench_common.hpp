@@ -16,6 +16,8 @@
 #include <recede/scene.hpp>
 #include <recede/types.hpp>
 
+#include "tool_context.hpp"
+
 namespace recede {
 class CollisionChecker;
 }
@@ -28,32 +30,6 @@ struct BenchProblem {
   std::string name;  ///< file stem, e.g. box_0001
   JointVector start, goal;
   Scene scene;
-};
-
-/// Warnings and errors only; plugins' info lines would drown the progress output.
-class QuietLogger final : public Logger {
- public:
-  void log(LogLevel level, std::string_view message) override {
-    if (level < LogLevel::kWarning) return;
-    std::cerr << "[recede " << (level == LogLevel::kWarning ? "warning" : "error") << "] "
-              << message << "\n";
-  }
-};
-
-class BenchContext final : public Context {
- public:
-  BenchContext(const RobotModel& robot, const Scene& scene, std::uint64_t seed, Logger& logger)
-      : robot_(robot), scene_(scene), seed_(seed), logger_(logger) {}
-  const RobotModel& robot() const override { return robot_; }
-  const Scene& scene() const override { return scene_; }
-  std::uint64_t seed() const override { return seed_; }
-  Logger& logger() override { return logger_; }
-
- private:
-  const RobotModel& robot_;
-  const Scene& scene_;
-  std::uint64_t seed_;
-  Logger& logger_;
 };
 
 struct Verdict {

@@ -27,35 +27,13 @@
 #include <recede/simulator.hpp>
 
 #include "stats.hpp"
+#include "tool_context.hpp"
 
 namespace recede::cli {
 namespace {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
-
-class QuietLogger final : public Logger {
- public:
-  void log(LogLevel level, std::string_view message) override {
-    if (level >= LogLevel::kWarning) std::cerr << "[recede] " << message << "\n";
-  }
-};
-
-class ExperimentContext final : public Context {
- public:
-  ExperimentContext(const RobotModel& robot, std::uint64_t seed, Scene scene = {})
-      : robot_(robot), scene_(std::move(scene)), seed_(seed) {}
-  const RobotModel& robot() const override { return robot_; }
-  const Scene& scene() const override { return scene_; }
-  std::uint64_t seed() const override { return seed_; }
-  Logger& logger() override { return logger_; }
-
- private:
-  const RobotModel& robot_;
-  Scene scene_;
-  std::uint64_t seed_;
-  QuietLogger logger_;
-};
 
 /// JSON and CSV numbers here carry 9 significant digits.
 std::string json_num(double v) { return json_number(v, 9); }
@@ -308,7 +286,9 @@ int experiment(const ExperimentArgs& args) {
   if (const ConfigNode* p = config.find("plugin_paths"))
     for (const auto& el : p->elements()) extra.push_back(el.as_path());
   registry.scan(extra);
-  ExperimentContext context(robot, s.seed);
+  const Scene empty_scene;
+  QuietLogger logger;
+  ToolContext context(robot, empty_scene, s.seed, logger);
   auto controller = registry.create<Controller>(Kind::kController, cs.plugin, cs.params, context);
   auto simulator = registry.create<Simulator>(Kind::kSimulator, ss.plugin, ss.params, context);
   const SolveSchedule sched{
@@ -469,12 +449,14 @@ int add_moving_boxes(const DynamicSettings& s, const RobotModel& robot, const Jo
       const std::vector<Obstacle> box = parse_obstacles(node);
       ConfigNode fcl_params = ConfigNode::make_map({}, "");
       fcl_params.set("padding_m", ConfigNode::make_scalar(std::to_string(s.clearance), {}, ""));
-      ExperimentContext ctx(robot, 1, Scene(box));
+      const Scene scene(box);
+      QuietLogger logger;
+      ToolContext ctx(robot, scene, 1, logger);
       auto checker =
           Registry::instance().create<CollisionChecker>(Kind::kCollision, "fcl", fcl_params, ctx);
       bool hits = false;
       for (double t = 0; t <= period && !hits; t += 0.02) {
-        checker->set_obstacle_poses(Scene(box).poses_at(t));
+        checker->set_obstacle_poses(scene.poses_at(t));
         hits = checker->in_collision(q_start) || checker->in_collision(q_goal);
       }
       if (hits) continue;

@@ -24,6 +24,7 @@
 #include <recede/trajectory.hpp>
 
 #include "stats.hpp"
+#include "tool_context.hpp"
 
 namespace recede::cli {
 
@@ -31,30 +32,6 @@ namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
 namespace {
-
-class QuietLogger final : public Logger {
- public:
-  void log(LogLevel level, std::string_view message) override {
-    if (level >= LogLevel::kWarning) std::cerr << "[recede regions] " << message << "\n";
-  }
-};
-
-class ToolContext final : public Context {
- public:
-  ToolContext(const RobotModel& r, const Scene& s, std::uint64_t seed)
-      : robot_(r), scene_(&s), seed_(seed) {}
-  const RobotModel& robot() const override { return robot_; }
-  const Scene& scene() const override { return *scene_; }
-  void set_scene(const Scene& s) { scene_ = &s; }
-  std::uint64_t seed() const override { return seed_; }
-  Logger& logger() override { return logger_; }
-
- private:
-  const RobotModel& robot_;
-  const Scene* scene_;
-  std::uint64_t seed_;
-  QuietLogger logger_;
-};
 
 const std::vector<std::string> kOptionKeys = {"epsilon",
                                               "delta",
@@ -167,7 +144,8 @@ Generated generate(const ConfigNode& cfg, const RegionOptions& opt, std::uint64_
   Registry::instance().scan(plugin_paths);
   const RobotModel robot = RobotModel::load(read_robot_section(cfg.at("robot")));
   Scene scene;
-  ToolContext ctx(robot, scene, seed);
+  QuietLogger logger("recede regions");
+  ToolContext ctx(robot, scene, seed, logger);
   if (const ConfigNode* sc = cfg.find("scene"); sc != nullptr && !sc->is_null()) {
     if (sc->has("obstacles")) {
       scene = Scene(parse_obstacles(sc->at("obstacles")));

@@ -330,7 +330,7 @@ std::string ConfigNode::to_yaml(int indent) const {
     if (v.size() == 0) return v.is_map() ? "{}" : "[]";
     return "";
   };
-  if (type_ == Type::kMap) {
+  if (type_ == Type::kMap && !items_.empty()) {
     for (const auto& [k, v] : items_) {
       const std::string iv = inline_value(v);
       os << pad << (needs_quotes(k) ? quote(k) : k) << ":";
@@ -340,7 +340,7 @@ std::string ConfigNode::to_yaml(int indent) const {
         os << "\n" << v.to_yaml(indent + 2);
       }
     }
-  } else if (type_ == Type::kSequence) {
+  } else if (type_ == Type::kSequence && !elements_.empty()) {
     for (const auto& v : elements_) {
       const std::string iv = inline_value(v);
       if (!iv.empty()) {

@@ -10,6 +10,7 @@
 
 #include <recede/error.hpp>
 #include <recede/joint_limits.hpp>
+#include <recede/statistics.hpp>
 #include <recede/mpc/admm_qp.hpp>
 #include <recede/mpc/ipm_qp.hpp>
 #include <recede/mpc/jerk_qp.hpp>
@@ -24,20 +25,7 @@ namespace recede::regions {
 
 namespace {
 
-std::string fmt(double v, int prec = 6) {
-  std::ostringstream os;
-  os.precision(prec);
-  os << v;
-  return os.str();
-}
-
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const auto idx = static_cast<std::size_t>(std::max(
-      0.0, std::min<double>(static_cast<double>(v.size()) - 1, std::ceil(p * v.size()) - 1)));
-  return v[idx];
-}
+std::string fmt(double v, int digits = 6) { return format_number(v, digits, "non-finite"); }
 
 struct Term {
   int var;
@@ -1175,8 +1163,8 @@ std::string ConvexRegionMpc::message() const {
   std::string s = m.name + ": " + m.info;
   if (!m.started) return s + "; not started";
   s += "; " + std::to_string(m.n_solves) + " re-solves, " + std::to_string(m.n_failed) +
-       " failed; solve_time_median_s=" + fmt(percentile(m.solve_times, 0.5)) +
-       " solve_time_p99_s=" + fmt(percentile(m.solve_times, 0.99)) +
+       " failed; solve_time_median_s=" + fmt(nearest_rank(m.solve_times, 0.5, 0.0)) +
+       " solve_time_p99_s=" + fmt(nearest_rank(m.solve_times, 0.99, 0.0)) +
        "; samples outside the chain's regions (by > region_tolerance_rad): " +
        std::to_string(m.outside_samples) + ", largest excursion " + fmt(m.max_exit) + " rad";
   if (!m.ipm_iterations.empty()) {

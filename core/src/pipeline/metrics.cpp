@@ -1,20 +1,14 @@
 // metrics.json: its sections, assembled from the run's results.
 #include "metrics.hpp"
 
+#include <recede/statistics.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <sstream>
 
 namespace recede::pipeline {
-
-double percentile(std::vector<double> v, double p) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  const auto idx =
-      static_cast<std::size_t>(std::min<double>(v.size() - 1, std::ceil(p * v.size()) - 1));
-  return v[std::max<std::size_t>(idx, 0)];
-}
 
 nlohmann::json json_number(double v) {
   return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
@@ -78,9 +72,9 @@ nlohmann::json controller_metrics(ControlStatus status, const std::string& messa
   return {{"status", to_string(status)},
           {"message", message},
           {"steps", step_times.size()},
-          {"step_time_median_s", percentile(step_times, 0.5)},
-          {"step_time_p99_s", percentile(step_times, 0.99)},
-          {"step_time_max_s", percentile(step_times, 1.0)}};
+          {"step_time_median_s", nearest_rank(step_times, 0.5, 0.0)},
+          {"step_time_p99_s", nearest_rank(step_times, 0.99, 0.0)},
+          {"step_time_max_s", nearest_rank(step_times, 1.0, 0.0)}};
 }
 
 nlohmann::json simulator_events(const Simulator& simulator) {
@@ -144,8 +138,8 @@ nlohmann::json online_metrics(const online::LoopResult& lr, const online::Settin
           {"escapes", lr.escapes},
           {"blocked", std::count_if(lr.events.begin(), lr.events.end(),
                                     [](const auto& e) { return e.kind == "blocked"; })},
-          {"replan_time_median_s", json_number(percentile(replan_times, 0.5))},
-          {"replan_time_p99_s", json_number(percentile(replan_times, 0.99))},
+          {"replan_time_median_s", json_number(nearest_rank(replan_times, 0.5, 0.0))},
+          {"replan_time_p99_s", json_number(nearest_rank(replan_times, 0.99, 0.0))},
           {"safe_stop", lr.safe_stop},
           {"lookahead_s", settings.lookahead_s},
           {"replan_budget_s", settings.replan_budget_s},

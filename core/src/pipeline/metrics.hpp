@@ -17,9 +17,6 @@
 
 namespace recede::pipeline {
 
-/// The value at quantile `p` in [0, 1] (nearest rank); 0 for none.
-double percentile(std::vector<double> v, double p);
-
 /// A number, or null when not finite (JSON has no infinity).
 nlohmann::json json_number(double v);
 

@@ -1,14 +1,15 @@
-#include "../stats.hpp"
+// Nearest-rank percentiles, medians and number text.
+#include <recede/statistics.hpp>
 
 #include <cmath>
 #include <limits>
 
 #include <gtest/gtest.h>
 
-namespace recede::cli {
+namespace recede {
 namespace {
 
-TEST(Stats, NearestRank) {
+TEST(Statistics, NearestRank) {
   const std::vector<double> v = {5, 1, 4, 2, 3};  // unsorted on purpose
   EXPECT_EQ(nearest_rank(v, 0.0), 1);
   EXPECT_EQ(nearest_rank(v, 0.2), 1);
@@ -21,22 +22,21 @@ TEST(Stats, NearestRank) {
   EXPECT_EQ(nearest_rank({}, 0.5, 0.0), 0.0);
 }
 
-TEST(Stats, MedianAveragesTheMiddlePair) {
+TEST(Statistics, MedianAveragesTheMiddlePair) {
   EXPECT_EQ(median({3, 1, 2}), 2);
   EXPECT_EQ(median({4, 1, 3, 2}), 2.5);
   EXPECT_TRUE(std::isnan(median({})));
 }
 
-TEST(Stats, NumberText) {
+TEST(Statistics, NumberText) {
   EXPECT_EQ(format_number(0.123456789), "0.123457");
   EXPECT_EQ(format_number(0.123456789, 9), "0.123456789");
   EXPECT_EQ(format_number(2.5e-05, 6), "2.5e-05");
   EXPECT_EQ(format_number(1.0), "1");
   EXPECT_EQ(format_number(std::nan("")), "");
   EXPECT_EQ(format_number(std::numeric_limits<double>::infinity(), 4, "-"), "-");
-  EXPECT_EQ(json_number(std::nan("")), "null");
-  EXPECT_EQ(json_number(1234567.891, 9), "1234567.89");
+  EXPECT_EQ(format_number(1234567.891, 9), "1234567.89");
 }
 
 }  // namespace
-}  // namespace recede::cli
+}  // namespace recede

@@ -1,9 +1,10 @@
-#include "stats.hpp"
+#include <recede/statistics.hpp>
 
 #include <algorithm>
+#include <cmath>
 #include <sstream>
 
-namespace recede::cli {
+namespace recede {
 
 double nearest_rank(std::vector<double> values, double p, double if_empty) {
   if (values.empty()) return if_empty;
@@ -28,4 +29,4 @@ std::string format_number(double v, int digits, std::string_view non_finite) {
   return os.str();
 }
 
-}  // namespace recede::cli
+}  // namespace recede

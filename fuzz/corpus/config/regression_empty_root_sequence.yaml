@@ -1,0 +1,2 @@
+# RRT + MPC on the paper's map 1 (si}gl7854, 0.0, 0.A, -1.5708, 0.0, 1.5708, 0.7854]   # rrt_mpc.py ...0s
+[]tr  # rrt_mpc.py goals[0] = [pi/4, pi/5, 0, -pi/3, 0, pi/2, pi/4] puts panda_link4 inml); this one keeps >= 1 # The paper's pipeline o# The paper's pipeline on its n its map 2 (nma
