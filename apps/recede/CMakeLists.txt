@@ -1,6 +1,8 @@
 add_executable(recede main.cpp commands.cpp conformance.cpp experiment.cpp validate_trajectory.cpp
   child_process.cpp isolation.cpp)
 target_link_libraries(recede PRIVATE recede_core CLI11::CLI11 recede_warnings)
+# `recede experiment` times the MPC's re-solve steps with its schedule (recede/mpc/receding_horizon.hpp).
+target_link_libraries(recede PRIVATE recede_qp)
 # `recede conformance`: the suite headers; the source tree's Panda and scene fixtures are the
 # defaults when recede runs from the build tree (installed: <prefix>/share/recede/...).
 target_include_directories(recede PRIVATE "${PROJECT_SOURCE_DIR}/tests/conformance/include")

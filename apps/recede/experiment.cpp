@@ -19,6 +19,7 @@
 #include <recede/context.hpp>
 #include <recede/controller.hpp>
 #include <recede/error.hpp>
+#include <recede/mpc/receding_horizon.hpp>
 #include <recede/pipeline.hpp>
 #include <recede/planner.hpp>
 #include <recede/registry.hpp>
@@ -150,9 +151,10 @@ P2pSettings read_p2p_settings(const ExperimentArgs& args, const ConfigNode& conf
 
 /// The re-solve schedule (to separate solve steps from play-out steps in the timing); mirrors
 /// the MPC controllers' parameters recalc_period_s, final_solve_below_s and horizon.
-struct SolveSchedule {
-  long stride = 1, horizon = 20;
-  double below = 0.05;
+/// The controller's re-solve parameters, to time its re-solve steps apart from the others.
+struct ScheduleParams {
+  int horizon = 20;
+  double final_solve_below_s = 0.05, recalc_period_s = 0.01;
 };
 
 /// One start/goal pair's outcome: one trials.csv row.
@@ -178,18 +180,14 @@ struct P2pTotals {
 /// Drives a started controller on the simulator from the task's start until it stops or max_s;
 /// fills the trial's errors, violation, events and solve times.
 void play_trial(Controller& controller, Simulator& simulator, const ControlTask& task,
-                const JointVector& b, const P2pSettings& s, const SolveSchedule& sched,
+                const JointVector& b, const P2pSettings& s, const ScheduleParams& sched,
                 const JointLimits& L, TrialResult& t, std::vector<double>& step_times) {
   const int n = static_cast<int>(b.size());
   const double dt = s.dt;
   t.tf = controller.planned_duration_s().value_or(std::nan(""));
   const long k_final = std::lround(t.tf / dt);
-  long m = std::max<long>(
-      1,
-      std::min<long>(static_cast<long>(std::floor(
-                         std::max(sched.below, sched.horizon * dt) / (sched.horizon * dt) + 1e-9)),
-                     k_final / std::max<long>(1, sched.horizon)));
-  const long k_last = k_final - sched.horizon * m;
+  const mpc::SolveSchedule schedule(k_final, sched.horizon, dt, sched.final_solve_below_s,
+                                    sched.recalc_period_s);
   simulator.reset(task.start, 0.0);
   Command cmd{JointVector::Zero(n), JointVector::Zero(n), task.start.q, JointVector::Zero(n),
               JointVector::Zero(n)};
@@ -201,7 +199,7 @@ void play_trial(Controller& controller, Simulator& simulator, const ControlTask&
     t.status = controller.step(static_cast<double>(k) * dt, x, cmd);
     const double st = std::chrono::duration<double>(Clock::now() - s0).count();
     step_times.push_back(st);
-    if ((k % sched.stride == 0 && k < k_last) || k == k_last) t.solves.push_back(st);
+    if (schedule.is_regular_solve_step(k)) t.solves.push_back(st);
     if (t.status != ControlStatus::kRunning) break;
     for (int i = 0; i < n; ++i)
       t.violation = std::max({t.violation, std::abs(cmd.jerk_begin[i]) / L.jerk()[i] - 1.0,
@@ -291,9 +289,9 @@ int experiment(const ExperimentArgs& args) {
   ToolContext context(robot, empty_scene, s.seed, logger);
   auto controller = registry.create<Controller>(Kind::kController, cs.plugin, cs.params, context);
   auto simulator = registry.create<Simulator>(Kind::kSimulator, ss.plugin, ss.params, context);
-  const SolveSchedule sched{
-      std::max<long>(1, std::lround(param_or(cs, "recalc_period_s", 0.01) / s.dt)),
-      std::lround(param_or(cs, "horizon", 20)), param_or(cs, "final_solve_below_s", 0.05)};
+  const ScheduleParams sched{static_cast<int>(std::lround(param_or(cs, "horizon", 20))),
+                             param_or(cs, "final_solve_below_s", 0.05),
+                             param_or(cs, "recalc_period_s", 0.01)};
 
   create_output_folder(args.out_dir);
   PartialFile trials(fs::path(args.out_dir) / "trials.csv");

@@ -15,6 +15,7 @@
 #include <recede/mpc/ipm_qp.hpp>
 #include <recede/mpc/jerk_qp.hpp>
 #include <recede/mpc/qp_io.hpp>
+#include <recede/mpc/receding_horizon.hpp>
 #include <recede/regions/refine.hpp>
 #include <recede/regions/region_graph.hpp>
 #include <recede/triple_integrator.hpp>
@@ -57,9 +58,11 @@ struct ConvexRegionMpc::Impl {
   mpc::AdmmResult ares;             ///< the last QP solution (either solver)
   std::vector<int> ipm_iterations;  ///< per interior-point solve (message statistics)
   long qp_solves = 0;               ///< QPs solved in the live run (constraint-generation rounds)
-  Eigen::MatrixXd au, ax, plan_u;
+  Eigen::MatrixXd au, ax;
+  mpc::JerkPlan plan;
 
-  long k_final = 0, k_last = 0, stride = 20, next_solve = 0, plan_k0 = 0, plan_span = 1;
+  long k_final = 0;
+  mpc::SolveSchedule schedule;
   bool has_plan = false, live = false;
   JointVector last_jerk;
   int seg = 0;
@@ -464,7 +467,7 @@ struct ConvexRegionMpc::Impl {
     const int row = static_cast<int>(qp.a.rows());
     const Eigen::VectorXd x_prev = have_ref ? ares.x : Eigen::VectorXd();
     mpc::AdmmSettings st_now = settings;
-    if (k >= k_last) {  // the end game's solve is played out to T_F: solve it tightly
+    if (k >= schedule.k_last()) {  // the end game's solve is played out to T_F: solve it tightly
       st_now.eps_abs = st_now.eps_rel = std::min(settings.eps_abs, 1e-7);
       st_now.max_iter = std::max(settings.max_iter, 100000);
       st_now.polish = true;
@@ -479,7 +482,7 @@ struct ConvexRegionMpc::Impl {
       }
       if (x_prev.size() == nv) admm.warm_start(x_prev, Eigen::VectorXd::Zero(row));
       st = admm.solve(ares);
-      if (st == mpc::AdmmStatus::solved || k < k_last) break;
+      if (st == mpc::AdmmStatus::solved || k < schedule.k_last()) break;
       st_now = settings;  // the tight end-game solve did not converge: the normal tolerance
     }
     if (st != mpc::AdmmStatus::solved) {
@@ -517,9 +520,9 @@ struct ConvexRegionMpc::Impl {
       for (int i = 0; i <= horizon; ++i) au(j, i) = std::clamp(au(j, i), -jm, jm);
       au(j, 0) = prob.u0(j);
     }
-    plan_u = au;
-    plan_k0 = k;
-    plan_span = span;
+    plan.u = au;
+    plan.k0 = k;
+    plan.span = span;
     has_plan = true;
   }
 
@@ -563,25 +566,9 @@ struct ConvexRegionMpc::Impl {
     return false;
   }
 
-  void jerk_at(long k, JointVector& out) const {
-    const double xk = static_cast<double>((k - plan_k0) * horizon) / static_cast<double>(plan_span);
-    if (xk >= horizon) {
-      for (int j = 0; j < n; ++j) out[j] = plan_u(j, horizon);
-      return;
-    }
-    const int i = std::clamp(static_cast<int>(std::floor(xk)), 0, horizon - 1);
-    const double f = std::clamp(xk - i, 0.0, 1.0);
-    for (int j = 0; j < n; ++j) out[j] = plan_u(j, i) + f * (plan_u(j, i + 1) - plan_u(j, i));
-  }
-
   void begin_run(long k_f) {
     k_final = k_f;
-    const double below = std::max(opt.final_solve_below_s, horizon * dt);
-    long m = static_cast<long>(std::floor(below / (horizon * dt) + 1e-9));
-    m = std::max<long>(1, std::min(m, k_f / horizon));
-    k_last = k_f - horizon * m;
-    stride = std::max<long>(1, std::lround(opt.recalc_period_s / dt));
-    next_solve = 0;
+    schedule = mpc::SolveSchedule(k_f, horizon, dt, opt.final_solve_below_s, opt.recalc_period_s);
     has_plan = false;
     last_jerk.setZero(n);
     seg = 0;
@@ -633,9 +620,9 @@ struct ConvexRegionMpc::Impl {
       hold(out);
       return ControlStatus::kFinished;
     }
-    if (k >= next_solve && k <= k_last) {
+    if (schedule.due(k)) {
       solve_at(k, x);
-      next_solve = k >= k_last ? LONG_MAX : std::min(k_last, (k / stride + 1) * stride);
+      schedule.solved_at(k);
     }
     if (!has_plan) {
       failed = true;
@@ -643,8 +630,8 @@ struct ConvexRegionMpc::Impl {
       out.q_ref = x.q;
       return ControlStatus::kFailed;
     }
-    jerk_at(k, out.jerk_begin);
-    jerk_at(k + 1, out.jerk_end);
+    plan.jerk_at(k, out.jerk_begin);
+    plan.jerk_at(k + 1, out.jerk_end);
     JointState s = x;
     integrate_linear_jerk(s, out.jerk_begin, out.jerk_end, dt);
     out.q_ref = s.q;
@@ -717,8 +704,8 @@ struct ConvexRegionMpc::Impl {
     JointVector j0(n), j1(n);
     Eigen::VectorXd q_last = s.q.head(n);
     for (long k = 0; k < k_final; ++k) {
-      jerk_at(k, j0);
-      jerk_at(k + 1, j1);
+      plan.jerk_at(k, j0);
+      plan.jerk_at(k + 1, j1);
       integrate_linear_jerk(s, j0, j1, dt);
       dense_hit(q_last, s.q.head(n), (k + 1) * dt, k + 1 == k_final);
     }
@@ -1021,7 +1008,7 @@ struct ConvexRegionMpc::Impl {
     settings.max_iter = opt.admm_max_iter;
     settings.polish = opt.admm_polish;
     last_jerk = JointVector::Zero(n);
-    plan_u = Eigen::MatrixXd::Zero(n, horizon + 1);
+    plan.u = Eigen::MatrixXd::Zero(n, horizon + 1);
   }
 
   // The configured final time (or the stop-and-go time's multiple) in control steps.
@@ -1065,7 +1052,7 @@ struct ConvexRegionMpc::Impl {
         // before a longer T_F (at most 2x the configured horizon)
         horizon = std::min(2 * opt.horizon, (3 * horizon + 1) / 2);
         prob.horizon = horizon;
-        plan_u = Eigen::MatrixXd::Zero(n, horizon + 1);
+        plan.u = Eigen::MatrixXd::Zero(n, horizon + 1);
         continue;
       }
       ++attempt;

@@ -14,6 +14,7 @@
 #include <recede/mpc/admm_qp.hpp>
 #include <recede/mpc/jerk_qp.hpp>
 #include <recede/mpc/qp_io.hpp>
+#include <recede/mpc/receding_horizon.hpp>
 #include <recede/triple_integrator.hpp>
 
 #include "scurve.hpp"
@@ -70,10 +71,9 @@ struct JerkMpcController::Impl {
   bool admm_warm = false;
 
   // run
-  long k_final = 0, stride = 10, k_last = 0, next_solve = 0;
-  Eigen::MatrixXd plan_u;
-  long plan_k0 = 0;
-  long plan_span = 1;  // control steps covered by the plan's N intervals
+  long k_final = 0;
+  SolveSchedule schedule;
+  JerkPlan plan;
   bool has_plan = false;
   long m_track = 20;  // tracking: control steps per knot in the receding phase
   JointVector last_jerk;
@@ -110,13 +110,7 @@ struct JerkMpcController::Impl {
   // -------------------------------------------------------------------------------- run helpers
   void begin_run(long k_f) {
     k_final = k_f;
-    const long nn = horizon;
-    const double below = std::max(opt.final_solve_below_s, nn * dt);
-    long m = static_cast<long>(std::floor(below / (nn * dt) + 1e-9));
-    m = std::max<long>(1, std::min(m, k_f / nn));
-    k_last = k_f - nn * m;
-    stride = std::max<long>(1, std::lround(opt.recalc_period_s / dt));
-    next_solve = 0;
+    schedule = SolveSchedule(k_f, horizon, dt, opt.final_solve_below_s, opt.recalc_period_s);
     has_plan = false;
     last_jerk.setZero(n);
     n_solves = n_failed = 0;
@@ -145,19 +139,6 @@ struct JerkMpcController::Impl {
     const double s = std::clamp(t - static_cast<double>(k) * dt, 0.0, dt);
     const JointVector& j = ref_j[static_cast<std::size_t>(k)];
     integrate_linear_jerk(out, j, j, s);
-  }
-
-  // jerk of the current plan at control step k (exact integer arithmetic for the knot position)
-  void jerk_at(long k, JointVector& out) const {
-    // the plan covers [plan_k0, plan_k0 + plan_span] in N intervals
-    const double x = static_cast<double>((k - plan_k0) * horizon) / static_cast<double>(plan_span);
-    if (x >= horizon) {
-      for (int j = 0; j < n; ++j) out[j] = plan_u(j, horizon);
-      return;
-    }
-    const int i = std::clamp(static_cast<int>(std::floor(x)), 0, horizon - 1);
-    const double f = std::clamp(x - i, 0.0, 1.0);
-    for (int j = 0; j < n; ++j) out[j] = plan_u(j, i) + f * (plan_u(j, i + 1) - plan_u(j, i));
   }
 
   bool solve_at(long k, const JointState& x) {
@@ -210,7 +191,7 @@ struct JerkMpcController::Impl {
       last_status = qp.solve(prob, sol);
       ok = last_status == JerkQpStatus::solved;
       last_detail = sol.detail;
-      if (ok) plan_u = sol.u;
+      if (ok) plan.u = sol.u;
     } else {
       ok = solve_admm();
     }
@@ -223,8 +204,8 @@ struct JerkMpcController::Impl {
       last_fail_k = k;
       return false;
     }
-    plan_k0 = k;
-    plan_span = span;
+    plan.k0 = k;
+    plan.span = span;
     has_plan = true;
     return true;
   }
@@ -258,7 +239,7 @@ struct JerkMpcController::Impl {
       for (int i = 0; i <= horizon; ++i) au(j, i) = std::clamp(au(j, i), -jm, jm);
       au(j, 0) = prob.u0(j);
     }
-    plan_u = au;
+    plan.u = au;
     return true;
   }
 
@@ -277,7 +258,7 @@ struct JerkMpcController::Impl {
             v(f.state_index(k, r)) = std::pow(h, c) * xv;
           }
         for (int k = 0; k <= horizon; ++k)
-          for (int j = 0; j < n; ++j) v(f.input_index(k, j)) = h3 * plan_u(j, k);
+          for (int j = 0; j < n; ++j) v(f.input_index(k, j)) = h3 * plan.u(j, k);
       }
       const char* st = opt.solver == MpcSolver::kStructured ? to_string(last_status)
                                                             : to_string(last_admm_status);
@@ -322,11 +303,11 @@ struct JerkMpcController::Impl {
         nominal = x;
         nom_k = k;
         dev = 0.0;
-        if (k <= k_last) next_solve = k;  // re-plan from the new nominal state now
+        schedule.request(k);  // re-plan from the new nominal state now
         ++n_resyncs;
       }
     }
-    if (k >= next_solve && k <= k_last) {
+    if (schedule.due(k)) {
       bool solved = false;
       if (use_nominal && opt.resync_threshold_rad > 0 && dev > opt.resync_threshold_rad) {
         // re-sync at a re-solve time: keep it only if the QP from the measured state is feasible,
@@ -347,7 +328,7 @@ struct JerkMpcController::Impl {
         }
       }
       if (!solved) solve_at(k, use_nominal ? nominal : x);
-      next_solve = k >= k_last ? LONG_MAX : std::min(k_last, (k / stride + 1) * stride);
+      schedule.solved_at(k);
     }
     const JointState& xf = use_nominal ? nominal : x;
     if (!has_plan) {
@@ -356,8 +337,8 @@ struct JerkMpcController::Impl {
       hold_zero(out, x);
       return ControlStatus::kFailed;
     }
-    jerk_at(k, out.jerk_begin);
-    jerk_at(k + 1, out.jerk_end);
+    plan.jerk_at(k, out.jerk_begin);
+    plan.jerk_at(k + 1, out.jerk_end);
     scratch = xf;
     integrate_linear_jerk(scratch, out.jerk_begin, out.jerk_end, dt);
     out.q_ref = scratch.q;
@@ -558,7 +539,7 @@ struct JerkMpcController::Impl {
     qp.options().max_iterations = opt.max_iterations;
     sol.resize(n, horizon);
     m_track = std::max<long>(1, std::lround(opt.tracking_knot_s / dt));
-    plan_u = Eigen::MatrixXd::Zero(n, horizon + 1);
+    plan.u = Eigen::MatrixXd::Zero(n, horizon + 1);
     admm_settings = AdmmSettings{};
     admm_settings.eps_abs = admm_settings.eps_rel = opt.admm_eps;
     admm_settings.max_iter = opt.admm_max_iter;

@@ -25,6 +25,7 @@ if(RECEDE_BUILD_TESTS)
     test/qp_io_test.cpp
     test/alloc_test.cpp
     test/x_ref_test.cpp
+    test/receding_horizon_test.cpp
   )
   target_link_libraries(recede_qp_test PRIVATE recede_qp GTest::gtest GTest::gtest_main)
   target_include_directories(recede_qp_test PRIVATE "${PROJECT_SOURCE_DIR}/tests/support")  # count_new.hpp
