@@ -5,7 +5,7 @@ find_package(octomap REQUIRED)
 add_library(recede_octomap_io STATIC src/octree_io.cpp src/scene_params.cpp)
 target_include_directories(recede_octomap_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_include_directories(recede_octomap_io SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
-target_link_libraries(recede_octomap_io PUBLIC recede_core PRIVATE octomap octomath recede_warnings)
+target_link_libraries(recede_octomap_io PUBLIC recede_core PRIVATE recede_ply octomap octomath recede_warnings)
 set_target_properties(recede_octomap_io PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 recede_add_plugin(NAME octomap SOURCES octomap_plugin.cpp LIBRARIES recede_octomap_io)

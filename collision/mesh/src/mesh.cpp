@@ -21,6 +21,7 @@
 #include <assimp/scene.h>
 
 #include <recede/collision/mesh.hpp>
+#include <recede/collision/ply.hpp>
 #include <recede/error.hpp>
 #include <recede/robot_model.hpp>
 #include <recede/scene.hpp>
@@ -29,206 +30,18 @@ namespace recede::collision {
 
 namespace {
 
-// PLY meshes are read here, not by assimp: assimp 5.2's PLY reader loops forever on some
-// corrupt headers and aborts (ai_assert in TriangulateProcess) on some corrupt face lists, both
-// found by the fuzz test. This reader checks every count and index against the data.
-class PlyReader {
- public:
-  PlyReader(const std::filesystem::path& file, const Eigen::Vector3d& scale)
-      : file_(file), scale_(scale) {
-    std::ifstream in(file, std::ios::binary);
-    text_.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-  }
-
-  TriangleMesh read_mesh() {
-    read_header();
-    TriangleMesh mesh;
-    bool have_vertices = false;
-    for (const Elem& e : elems_) {
-      have_vertices = have_vertices || e.name == "vertex";
-      read_element(e, mesh);
-    }
-    if (!have_vertices) bad("no vertex element");
-    return mesh;
-  }
-
- private:
-  struct Prop {
-    std::string name, type, count_type;
-    bool list = false;
-  };
-  struct Elem {
-    std::string name;
-    unsigned long long count = 0;
-    std::vector<Prop> props;
-  };
-
-  [[noreturn]] void bad(const std::string& what) const {
-    throw ConfigError("PLY mesh: " + what, {file_.string(), 0, 0});
-  }
-
-  std::size_t size_of(const std::string& t) const {
-    if (t == "char" || t == "uchar" || t == "int8" || t == "uint8") return 1;
-    if (t == "short" || t == "ushort" || t == "int16" || t == "uint16") return 2;
-    if (t == "int" || t == "uint" || t == "float" || t == "int32" || t == "uint32" ||
-        t == "float32")
-      return 4;
-    if (t == "double" || t == "float64") return 8;
-    bad("unknown property type '" + t + "'");
-  }
-
-  std::string next_line() {
-    if (pos_ >= text_.size()) bad("no 'end_header' line (truncated or corrupt header)");
-    std::size_t end = text_.find('\n', pos_);
-    if (end == std::string::npos) end = text_.size();
-    std::string l = text_.substr(pos_, end - pos_);
-    if (!l.empty() && l.back() == '\r') l.pop_back();
-    pos_ = end + 1;
-    return l;
-  }
-
-  void read_header() {
-    if (next_line() != "ply") bad("first line must be 'ply'");
-    while (true) {
-      std::istringstream l(next_line());
-      std::string key;
-      if (!(l >> key)) continue;
-      if (key == "end_header") break;
-      if (key == "comment" || key == "obj_info") continue;
-      if (key == "format") {
-        std::string f;
-        l >> f;
-        format_ = f == "ascii"                  ? 0
-                  : f == "binary_little_endian" ? 1
-                  : f == "binary_big_endian"    ? 2
-                                                : -2;
-        if (format_ == -2) bad("unknown format '" + f + "'");
-      } else if (key == "element") {
-        Elem e;
-        long long n = -1;
-        if (!(l >> e.name >> n) || n < 0) bad("malformed element line");
-        e.count = static_cast<unsigned long long>(n);
-        elems_.push_back(e);
-      } else if (key == "property") {
-        read_property(l);
-      } else {
-        bad("unknown header keyword '" + key + "'");
-      }
-    }
-    if (format_ < 0) bad("no 'format' line");
-    if (pos_ > text_.size()) pos_ = text_.size();
-    swap_ = (format_ == 2) != (std::endian::native == std::endian::big);
-  }
-
-  void read_property(std::istringstream& l) {
-    if (elems_.empty()) bad("property before any element");
-    Prop pr;
-    if (!(l >> pr.type)) bad("malformed property line");
-    if (pr.type == "list") {
-      pr.list = true;
-      if (!(l >> pr.count_type >> pr.type)) bad("malformed list property");
-      (void)size_of(pr.count_type);
-    }
-    (void)size_of(pr.type);
-    if (!(l >> pr.name)) bad("property without a name");
-    elems_.back().props.push_back(pr);
-  }
-
-  double read_ascii() {
-    while (pos_ < text_.size() && std::isspace(static_cast<unsigned char>(text_[pos_]))) ++pos_;
-    const std::size_t start = pos_;
-    while (pos_ < text_.size() && !std::isspace(static_cast<unsigned char>(text_[pos_]))) ++pos_;
-    if (start == pos_) bad("data ends early");
-    const std::string tok = text_.substr(start, pos_ - start);
-    char* end = nullptr;
-    const double v = std::strtod(tok.c_str(), &end);
-    if (end != tok.c_str() + tok.size()) bad("not a number: '" + tok + "'");
-    return v;
-  }
-
-  double read(const std::string& t) {
-    if (format_ == 0) return read_ascii();
-    const std::size_t n = size_of(t);
-    if (pos_ + n > text_.size()) bad("binary data ends early");
-    unsigned char b[8];
-    std::memcpy(b, text_.data() + pos_, n);
-    pos_ += n;
-    if (swap_)
-      for (std::size_t i = 0; i < n / 2; ++i) std::swap(b[i], b[n - 1 - i]);
-    auto as = [&](auto v) {
-      std::memcpy(&v, b, sizeof v);
-      return static_cast<double>(v);
-    };
-    if (t == "char" || t == "int8") return as(std::int8_t{});
-    if (t == "uchar" || t == "uint8") return as(std::uint8_t{});
-    if (t == "short" || t == "int16") return as(std::int16_t{});
-    if (t == "ushort" || t == "uint16") return as(std::uint16_t{});
-    if (t == "int" || t == "int32") return as(std::int32_t{});
-    if (t == "uint" || t == "uint32") return as(std::uint32_t{});
-    if (t == "float" || t == "float32") return as(float{});
-    return as(double{});
-  }
-
-  // One element's rows: vertices (x, y, z scaled) and faces (fan-triangulated polygons); any
-  // other element is read and dropped.
-  void read_element(const Elem& e, TriangleMesh& mesh) {
-    const bool vertex = e.name == "vertex", face = e.name == "face";
-    int ix = -1, iy = -1, iz = -1;
-    for (std::size_t k = 0; k < e.props.size(); ++k) {
-      const std::string& n = e.props[k].name;
-      if (!e.props[k].list) {
-        if (n == "x") ix = static_cast<int>(k);
-        if (n == "y") iy = static_cast<int>(k);
-        if (n == "z") iz = static_cast<int>(k);
-      }
-    }
-    if (vertex && (ix < 0 || iy < 0 || iz < 0)) bad("vertex element lacks x, y or z");
-    std::vector<double> row(e.props.size());
-    std::vector<long long> poly;
-    for (unsigned long long r = 0; r < e.count; ++r) {
-      poly.clear();
-      for (std::size_t k = 0; k < e.props.size(); ++k) {
-        const Prop& pr = e.props[k];
-        if (!pr.list) {
-          row[k] = read(pr.type);
-          continue;
-        }
-        const double n = read(pr.count_type);
-        if (!(n >= 0) || n != std::floor(n) || n > 1e6) bad("bad list length");
-        const bool indices = face && (pr.name == "vertex_indices" || pr.name == "vertex_index");
-        for (long long i = 0; i < static_cast<long long>(n); ++i) {
-          const double v = read(pr.type);
-          if (indices) {
-            if (!(v >= 0) || v != std::floor(v) || v >= static_cast<double>(mesh.vertices.size()))
-              bad("face " + std::to_string(r) + " has an invalid vertex index");
-            poly.push_back(static_cast<long long>(v));
-          }
-        }
-      }
-      if (vertex) {
-        const Eigen::Vector3d v(row[static_cast<std::size_t>(ix)] * scale_.x(),
-                                row[static_cast<std::size_t>(iy)] * scale_.y(),
-                                row[static_cast<std::size_t>(iz)] * scale_.z());
-        if (!v.allFinite()) bad("vertex " + std::to_string(r) + " is not finite");
-        mesh.vertices.push_back(v);
-      }
-      for (std::size_t k = 2; k < poly.size(); ++k)  // fan triangulation of polygons
-        mesh.triangles.push_back(
-            {static_cast<int>(poly[0]), static_cast<int>(poly[k - 1]), static_cast<int>(poly[k])});
-    }
-  }
-
-  std::filesystem::path file_;
-  Eigen::Vector3d scale_;
-  std::string text_;
-  std::size_t pos_ = 0;
-  int format_ = -1;  // 0 ascii, 1 little endian, 2 big endian
-  bool swap_ = false;
-  std::vector<Elem> elems_;
-};
-
+// PLY files are read by recede's own reader (recede/collision/ply.hpp), not by assimp.
 TriangleMesh load_ply(const std::filesystem::path& file, const Eigen::Vector3d& scale) {
-  return PlyReader(file, scale).read_mesh();
+  std::ifstream in(file, std::ios::binary);
+  const std::string text{std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+  TriangleMesh mesh = read_ply(text, file);
+  for (std::size_t i = 0; i < mesh.vertices.size(); ++i) {
+    mesh.vertices[i] = mesh.vertices[i].cwiseProduct(scale);
+    if (!mesh.vertices[i].allFinite())
+      throw ConfigError("PLY: vertex " + std::to_string(i) + " is not finite once scaled",
+                        {file.string(), 0, 0});
+  }
+  return mesh;
 }
 
 // Every mesh of the node tree with its node transforms, walked with an explicit stack (a deep

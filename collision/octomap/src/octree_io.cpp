@@ -14,6 +14,7 @@
 
 #include <octomap/OcTree.h>
 
+#include <recede/collision/ply.hpp>
 #include <recede/error.hpp>
 #include <recede/octomap/octree_io.hpp>
 
@@ -237,205 +238,6 @@ fs::path make_private_dir(const std::string& prefix) {
 
 namespace {
 
-enum class PlyFormat { kAscii, kLittle, kBig };
-
-struct PlyProperty {
-  std::string name;
-  std::string type;  // normalised: i8 u8 i16 u16 i32 u32 f32 f64
-  bool list = false;
-};
-
-struct PlyElement {
-  std::string name;
-  long long count = 0;
-  std::vector<PlyProperty> properties;
-};
-
-std::string ply_type(const std::string& t) {
-  if (t == "char" || t == "int8") return "i8";
-  if (t == "uchar" || t == "uint8") return "u8";
-  if (t == "short" || t == "int16") return "i16";
-  if (t == "ushort" || t == "uint16") return "u16";
-  if (t == "int" || t == "int32") return "i32";
-  if (t == "uint" || t == "uint32") return "u32";
-  if (t == "float" || t == "float32") return "f32";
-  if (t == "double" || t == "float64") return "f64";
-  return "";
-}
-
-std::size_t type_size(const std::string& t) {
-  if (t == "i8" || t == "u8") return 1;
-  if (t == "i16" || t == "u16") return 2;
-  if (t == "i32" || t == "u32" || t == "f32") return 4;
-  return 8;
-}
-
-double decode(const char* p, const std::string& t, bool big_endian) {
-  unsigned char b[8];
-  const std::size_t n = type_size(t);
-  std::memcpy(b, p, n);
-  const bool swap = big_endian != (std::endian::native == std::endian::big);
-  if (swap)
-    for (std::size_t i = 0; i < n / 2; ++i) std::swap(b[i], b[n - 1 - i]);
-  auto as = [&](auto v) {
-    std::memcpy(&v, b, sizeof v);
-    return static_cast<double>(v);
-  };
-  if (t == "i8") return as(std::int8_t{});
-  if (t == "u8") return as(std::uint8_t{});
-  if (t == "i16") return as(std::int16_t{});
-  if (t == "u16") return as(std::uint16_t{});
-  if (t == "i32") return as(std::int32_t{});
-  if (t == "u32") return as(std::uint32_t{});
-  if (t == "f32") return as(float{});
-  return as(double{});
-}
-
-std::vector<Eigen::Vector3d> read_ply(const std::string& text, const fs::path& file) {
-  std::size_t pos = 0;
-  int line_no = 0;
-  auto next_line = [&]() -> std::string {
-    if (pos >= text.size()) fail(file, "PLY header ends without 'end_header'");
-    std::size_t end = text.find('\n', pos);
-    if (end == std::string::npos) end = text.size();
-    std::string l = text.substr(pos, end - pos);
-    if (!l.empty() && l.back() == '\r') l.pop_back();
-    pos = end + 1;
-    ++line_no;
-    return l;
-  };
-  auto bad = [&](const std::string& what) -> void {
-    throw ConfigError("PLY header: " + what, {file.string(), line_no, 0});
-  };
-  if (next_line() != "ply") fail(file, "not a PLY file (first line must be 'ply')");
-  PlyFormat format = PlyFormat::kAscii;
-  bool have_format = false;
-  std::vector<PlyElement> elements;
-  while (true) {
-    std::istringstream l(next_line());
-    std::string key;
-    if (!(l >> key)) continue;
-    if (key == "end_header") break;
-    if (key == "comment" || key == "obj_info") continue;
-    if (key == "format") {
-      std::string f;
-      l >> f;
-      if (f == "ascii")
-        format = PlyFormat::kAscii;
-      else if (f == "binary_little_endian")
-        format = PlyFormat::kLittle;
-      else if (f == "binary_big_endian")
-        format = PlyFormat::kBig;
-      else
-        bad("unknown format '" + f + "'");
-      have_format = true;
-    } else if (key == "element") {
-      PlyElement e;
-      if (!(l >> e.name >> e.count) || e.count < 0) bad("malformed 'element' line");
-      elements.push_back(std::move(e));
-    } else if (key == "property") {
-      if (elements.empty()) bad("'property' before any 'element'");
-      PlyProperty p;
-      std::string t;
-      l >> t;
-      if (t == "list") {
-        std::string count_type, item_type;
-        l >> count_type >> item_type;
-        p.list = true;
-        p.type = ply_type(count_type) + ":" + ply_type(item_type);
-        if (ply_type(count_type).empty() || ply_type(item_type).empty())
-          bad("unknown list property type");
-      } else {
-        p.type = ply_type(t);
-        if (p.type.empty()) bad("unknown property type '" + t + "'");
-      }
-      if (!(l >> p.name)) bad("property without a name");
-      elements.back().properties.push_back(std::move(p));
-    } else {
-      bad("unknown keyword '" + key + "'");
-    }
-  }
-  if (!have_format) fail(file, "PLY header has no 'format' line");
-  // Only elements before "vertex" must be skipped; that is only possible without lists in binary.
-  std::vector<Eigen::Vector3d> points;
-  for (const PlyElement& e : elements) {
-    int ix = -1, iy = -1, iz = -1;
-    for (std::size_t k = 0; k < e.properties.size(); ++k) {
-      const auto& p = e.properties[k];
-      if (p.list) continue;
-      if (p.name == "x") ix = static_cast<int>(k);
-      if (p.name == "y") iy = static_cast<int>(k);
-      if (p.name == "z") iz = static_cast<int>(k);
-    }
-    const bool is_vertex = e.name == "vertex";
-    if (is_vertex && (ix < 0 || iy < 0 || iz < 0))
-      fail(file, "PLY vertex element lacks x, y or z properties");
-    if (format == PlyFormat::kAscii) {
-      for (long long v = 0; v < e.count; ++v) {
-        if (pos >= text.size())
-          throw ConfigError("PLY data ends early (element '" + e.name + "' has " +
-                                std::to_string(e.count) + " entries)",
-                            {file.string(), line_no, 0});
-        const std::string l = next_line();
-        if (!is_vertex) continue;
-        std::istringstream in(l);
-        std::vector<double> vals;
-        for (const auto& p : e.properties) {
-          if (p.list) fail(file, "PLY vertex element with list properties is not supported");
-          double x;
-          if (!(in >> x))
-            throw ConfigError("PLY vertex line has too few numbers", {file.string(), line_no, 0});
-          vals.push_back(x);
-        }
-        points.emplace_back(vals[static_cast<std::size_t>(ix)], vals[static_cast<std::size_t>(iy)],
-                            vals[static_cast<std::size_t>(iz)]);
-        if (!points.back().allFinite())
-          throw ConfigError("PLY vertex is not finite", {file.string(), line_no, 0});
-      }
-    } else {
-      std::size_t stride = 0;
-      for (const auto& p : e.properties) {
-        if (p.list) {
-          if (is_vertex) fail(file, "PLY vertex element with list properties is not supported");
-          stride = 0;
-          break;
-        }
-        stride += type_size(p.type);
-      }
-      if (stride == 0) {
-        if (is_vertex) fail(file, "PLY vertex element has no properties");
-        break;  // a list element (faces) before or after the vertices: stop here
-      }
-      if (static_cast<unsigned long long>(e.count) >
-          (text.size() - std::min(pos, text.size())) / stride)
-        fail(file, "PLY binary data is shorter than its header says (element '" + e.name + "')");
-      if (!is_vertex) {
-        pos += static_cast<std::size_t>(e.count) * stride;
-        continue;
-      }
-      std::vector<std::size_t> offsets;
-      std::size_t off = 0;
-      for (const auto& p : e.properties) {
-        offsets.push_back(off);
-        off += type_size(p.type);
-      }
-      for (long long v = 0; v < e.count; ++v) {
-        const char* row = text.data() + pos + static_cast<std::size_t>(v) * stride;
-        auto get = [&](int k) {
-          const auto uk = static_cast<std::size_t>(k);
-          return decode(row + offsets[uk], e.properties[uk].type, format == PlyFormat::kBig);
-        };
-        points.emplace_back(get(ix), get(iy), get(iz));
-        if (!points.back().allFinite())
-          fail(file, "PLY vertex " + std::to_string(v) + " is not finite");
-      }
-      pos += static_cast<std::size_t>(e.count) * stride;
-    }
-    if (is_vertex) break;
-  }
-  return points;
-}
-
 std::vector<Eigen::Vector3d> read_xyz(const std::string& text, const fs::path& file) {
   std::vector<Eigen::Vector3d> points;
   std::istringstream in(text);
@@ -463,7 +265,7 @@ std::vector<Eigen::Vector3d> read_point_cloud(const fs::path& file) {
   const std::string ext = file.extension().string();
   std::vector<Eigen::Vector3d> points;
   if (ext == ".ply" || ext == ".PLY")
-    points = read_ply(text, file);
+    points = read_ply(text, file).vertices;
   else if (ext == ".xyz" || ext == ".txt" || ext == ".XYZ")
     points = read_xyz(text, file);
   else
