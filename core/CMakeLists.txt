@@ -14,6 +14,7 @@ add_library(recede_core SHARED
   src/pipeline/outputs.cpp
   src/pipeline/pipeline.cpp
   src/pipeline/resolved_config.cpp
+  src/pipeline/sections.cpp
   src/pipeline/setup.cpp
   src/pipeline/static_run.cpp
   src/online.cpp

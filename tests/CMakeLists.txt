@@ -25,6 +25,21 @@ add_test(NAME cli.self_collision
           "-DREGEX=self-collision: [1-9][0-9]* / 2000 uniform configurations within the position limits collide \\([0-9.]+ %\\).*seed 3\ncolliding link pairs[^\n]*\n  panda_link5 / panda_link7: [0-9]+"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs/check_cli.cmake)
 
+# `recede schema`: the core sections listed, and one section's keys in the format of `plugins NAME`.
+add_test(NAME cli.schema.list
+  COMMAND ${CMAKE_COMMAND} "-DRECEDE=$<TARGET_FILE:recede>" -DARGS=schema -DEXIT=0
+          "-DREGEX=^top +the config's top level[^\n]*\nplanner +[^\n]*\nexecution +[^\n]*\nvalidation +[^\n]*\nonline +[^\n]*\n5 core sections"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs/check_cli.cmake)
+add_test(NAME cli.schema.section
+  COMMAND ${CMAKE_COMMAND} "-DRECEDE=$<TARGET_FILE:recede>" "-DARGS=schema execution" -DEXIT=0
+          "-DREGEX=^section 'execution' [^\n]*\n  keys:\n    control_period_s +real +default 0\\.001 +unit s +range \\[1e-05, 1\\] +controller and simulator step.*\n    preflight_replans +int +default 2 +unit - +range \\[0, 100\\] "
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs/check_cli.cmake)
+add_test(NAME cli.schema.markdown
+  COMMAND ${CMAKE_COMMAND} "-DRECEDE=$<TARGET_FILE:recede>" "-DARGS=schema online --markdown"
+          -DEXIT=0
+          "-DREGEX=^\\| parameter \\| type \\| default \\| unit \\|.*\n\\| `stop_policy` \\| choice \\| `brake` \\|"
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs/check_cli.cmake)
+
 # Every shipped config validates (configs/ is the user-facing surface: keep it loadable).
 file(GLOB_RECURSE RECEDE_SHIPPED_CONFIGS CONFIGURE_DEPENDS "${PROJECT_SOURCE_DIR}/configs/*.yaml")
 foreach(cfg IN LISTS RECEDE_SHIPPED_CONFIGS)

@@ -1,5 +1,5 @@
 add_executable(recede main.cpp commands.cpp conformance.cpp experiment.cpp validate_trajectory.cpp
-  child_process.cpp isolation.cpp stats.cpp)
+  child_process.cpp isolation.cpp schema.cpp stats.cpp)
 target_link_libraries(recede PRIVATE recede_core CLI11::CLI11 recede_warnings)
 # `recede conformance`: the suite headers; the source tree's Panda and scene fixtures are the
 # defaults when recede runs from the build tree (installed: <prefix>/share/recede/...).

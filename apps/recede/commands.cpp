@@ -190,14 +190,7 @@ void md_plugin(const PluginRecord& r, const ParamSchema& schema, std::ostream& o
      << "Library " << md_code(r.library.filename().string()) << ", version " << r.version
      << ", capabilities: " << (r.capabilities.empty() ? "(none)" : md_code(r.capabilities))
      << ".\n\n";
-  if (schema.specs().empty()) {
-    os << "No parameters.\n\n";
-    return;
-  }
-  os << "| parameter | type | default | unit | range / choices | required | description |\n"
-     << "|---|---|---|---|---|---|---|\n";
-  for (const auto& s : schema.specs()) md_param_row(s, os);
-  os << "\n";
+  md_params(schema, os);
 }
 
 std::vector<ParamSchema> schemas_of(const std::vector<PluginRecord>& records,
@@ -261,6 +254,12 @@ void print_plugin(const PluginRecord& r, const ParamSchema& schema, std::ostream
      << "  library: " << r.library.string() << "\n"
      << "  capabilities: " << (r.capabilities.empty() ? "(none)" : r.capabilities) << "\n"
      << "  parameters:\n";
+  print_params(schema, os);
+}
+
+}  // namespace
+
+void print_params(const ParamSchema& schema, std::ostream& os) {
   if (schema.specs().empty()) os << "    (none)\n";
   std::size_t name_width = 24;  // the longest name plus a space, so columns never run together
   for (const auto& s : schema.specs()) name_width = std::max(name_width, s.name.size() + 1);
@@ -272,6 +271,19 @@ void print_plugin(const PluginRecord& r, const ParamSchema& schema, std::ostream
        << s.doc << "\n";
   }
 }
+
+void md_params(const ParamSchema& schema, std::ostream& os) {
+  if (schema.specs().empty()) {
+    os << "No parameters.\n\n";
+    return;
+  }
+  os << "| parameter | type | default | unit | range / choices | required | description |\n"
+     << "|---|---|---|---|---|---|---|\n";
+  for (const auto& s : schema.specs()) md_param_row(s, os);
+  os << "\n";
+}
+
+namespace {
 
 /// The records named `name` (one per kind); PluginError with a suggestion when there is none.
 std::vector<PluginRecord> records_named(const std::vector<PluginRecord>& all,

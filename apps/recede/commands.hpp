@@ -2,11 +2,13 @@
 // The `recede` subcommands, apart from CLI parsing (CLI11 stays in main.cpp).
 #include <cstdint>
 #include <optional>
+#include <ostream>
 #include <string>
 #include <vector>
 
 namespace recede {
 class ConfigNode;
+class ParamSchema;
 }
 
 namespace recede::cli {
@@ -41,5 +43,19 @@ struct PluginsArgs {
 };
 
 int plugins(const PluginsArgs& args);
+
+/// A parameter schema as `recede plugins NAME` lists it: one indented line per parameter.
+void print_params(const ParamSchema& schema, std::ostream& os);
+/// The same as a Markdown table (docs/config_reference.md).
+void md_params(const ParamSchema& schema, std::ostream& os);
+
+/// `recede schema [SECTION] [--markdown]`: the core's config sections, or one section's keys
+/// (with --markdown: its table for docs/config_reference.md).
+struct SchemaArgs {
+  std::string section;  ///< empty = every section
+  bool markdown = false;
+};
+
+int schema(const SchemaArgs& args);
 
 }  // namespace recede::cli

@@ -29,6 +29,7 @@ struct CliArgs {
   std::string validate_config;
   std::vector<std::string> validate_overrides;
   cli::PluginsArgs plugins;
+  cli::SchemaArgs schema;
   cli::ConformanceArgs conformance;
   cli::ExperimentArgs experiment;
   cli::BenchArgs bench;
@@ -79,6 +80,15 @@ Subcommand add_plugins(CLI::App& app, cli::PluginsArgs& a) {
   plugins->add_flag("--markdown", a.markdown,
                     "the parameter tables as Markdown (docs/config_reference.md's plugin part)");
   return {plugins, [&a] { return cli::plugins(a); }};
+}
+
+Subcommand add_schema(CLI::App& app, cli::SchemaArgs& a) {
+  auto* schema = app.add_subcommand(
+      "schema", "list the core's config sections, or show one section's keys (like plugins NAME)");
+  schema->add_option("section", a.section, "core section, e.g. execution");
+  schema->add_flag("--markdown", a.markdown,
+                   "as Markdown (docs/config_reference.md's tables of the core sections)");
+  return {schema, [&a] { return cli::schema(a); }};
 }
 
 Subcommand add_conformance(CLI::App& app, cli::ConformanceArgs& a) {
@@ -271,6 +281,7 @@ std::vector<Subcommand> add_subcommands(CLI::App& app, CliArgs& a) {
   const Subcommand run = add_run(app, a.run);
   const Subcommand validate = add_validate(app, a);
   const Subcommand plugins = add_plugins(app, a.plugins);
+  const Subcommand schema = add_schema(app, a.schema);
   const Subcommand conformance = add_conformance(app, a.conformance);
   const Subcommand experiment = add_experiment(app, a.experiment);
   const Subcommand bench = add_bench(app, a);
@@ -285,8 +296,8 @@ std::vector<Subcommand> add_subcommands(CLI::App& app, CliArgs& a) {
     sub->add_flag("--allow-config-plugin-paths", a.allow_config_plugin_paths,
                   "load plugin libraries from the config's plugin_paths (also "
                   "RECEDE_ALLOW_CONFIG_PLUGIN_PATHS=1)");
-  return {run,    validate, plugins,       conformance,    experiment, bench,
-          report, spherize, validate_traj, self_collision, regions};
+  return {run,   validate, plugins,  schema,        conformance,    experiment,
+          bench, report,   spherize, validate_traj, self_collision, regions};
 }
 
 /// The plugin trust and output policy every command starts from.

@@ -31,12 +31,17 @@ recede_bad_input(scene_negative_size 2 "bad_scene_size\\.yaml:[0-9]+:[0-9]+.*pos
 recede_bad_input(unknown_subcommand 2 "" frobnicate)
 recede_bad_input(plugin_info_unknown 3 "no plugin named 'fclx'.*did you mean 'fcl'" plugins fclx)
 recede_bad_input(bad_schema_version 2 "unsupported config schema 7" validate ${DEFAULT} --set schema=7)
+# The core's own sections (`recede schema`): checked like plugin parameters, at the key.
+recede_bad_input(core_section_unknown_key 2 "core_section_typo\\.yaml:5:[0-9]+: key 'execution\\.max_duraton_s'.*section 'execution' has no parameter 'max_duraton_s'; did you mean 'max_duration_s'" validate ${BAD}/core_section_typo.yaml)
+recede_bad_input(core_section_out_of_range 2 "core_section_range\\.yaml:4:[0-9]+: key 'online\\.timing_margin'.*section 'online', parameter 'timing_margin': value 1\\.5 is out of range \\[0, 1\\] s/s" validate ${BAD}/core_section_range.yaml)
+recede_bad_input(core_section_wrong_type 2 "core_section_type\\.yaml:4:[0-9]+: key 'validation\\.clearance_stride'.*section 'validation', parameter 'clearance_stride'.*integer" validate ${BAD}/core_section_type.yaml)
+recede_bad_input(schema_unknown_section 2 "schema: no core section named 'exection'; did you mean 'execution'\\?.*sections: top, planner, execution, validation, online" schema exection)
 # Moving obstacles.
 set(DYNAMIC ${PROJECT_SOURCE_DIR}/configs/experiments/dynamic_slide.yaml)
 recede_bad_input(dynamic_times_not_increasing 2 "dynamic_bad_times\\.yaml:10:[0-9]+: key 'obstacles\\[0\\]\\.waypoints\\[2\\]\\.t_s'.*strictly increasing" validate ${DYNAMIC} --set scene.params.file=${BAD}/dynamic_bad_times.yaml)
-recede_bad_input(dynamic_lookahead_zero 2 "key 'online.lookahead_s'.*lookahead_s must be in \\(0" validate ${DYNAMIC} --set online.lookahead_s=0)
-recede_bad_input(dynamic_stop_policy 2 "key 'online.stop_policy'.*not known" validate ${DYNAMIC} --set online.stop_policy=pray)
-recede_bad_input(dynamic_moving_replan_not_bool 2 "key 'online\\.moving_replan'.*must be true or false" validate ${DYNAMIC} --set online.moving_replan=maybe)
+recede_bad_input(dynamic_lookahead_zero 2 "key 'online\\.lookahead_s'.*section 'online', parameter 'lookahead_s': value 0 is out of range \\[5e-324, 10\\] s" validate ${DYNAMIC} --set online.lookahead_s=0)
+recede_bad_input(dynamic_stop_policy 2 "key 'online\\.stop_policy'.*parameter 'stop_policy': 'pray' is not one of: brake" validate ${DYNAMIC} --set online.stop_policy=pray)
+recede_bad_input(dynamic_moving_replan_not_bool 2 "key 'online\\.moving_replan'.*parameter 'moving_replan': expected true or false" validate ${DYNAMIC} --set online.moving_replan=maybe)
 recede_bad_input(dynamic_moving_budget_zero 2 "key 'online\\.moving_replan_budget_s'.*must be in \\(0" validate ${DYNAMIC} --set online.moving_replan_budget_s=0)
 recede_bad_input(dynamic_backend_without_moving_obstacles 3 "moving obstacles but collision plugin 'spheres'.*moving_obstacles" run ${DYNAMIC} --set collision.plugin=spheres --set collision.params={} --set collision.params.model=${PROJECT_SOURCE_DIR}/configs/robots/panda/spheres.yaml --set collision.params.self_collision=false --out ${CMAKE_CURRENT_BINARY_DIR}/bad_dyn_spheres --quiet)
 set(OCTOSTREAM ${PROJECT_SOURCE_DIR}/configs/experiments/dynamic_octomap.yaml)
@@ -46,7 +51,7 @@ recede_bad_input(dynamic_octomap_stream_breaks 4 "stopped safely: the scene stre
 # simbody in torque mode with a controller that sends references only: a plugin error naming the mode
 recede_bad_input(simbody_torque_mode_without_torque 3 "simulator 'simbody': command_mode 'torque' needs a controller that commands joint torque" run ${PROJECT_SOURCE_DIR}/configs/experiments/control_modes.yaml --set simulator.params.command_mode=torque --out ${CMAKE_CURRENT_BINARY_DIR}/bad_torque_mode --quiet)
 # Preflight of static runs (the controller's predicted motion checked before execution).
-recede_bad_input(preflight_replans_negative 2 "key 'execution\\.preflight_replans'.*must be in \\[0, 100\\]" validate ${DEFAULT} --set execution.preflight_replans=-1)
+recede_bad_input(preflight_replans_negative 2 "key 'execution\\.preflight_replans'.*parameter 'preflight_replans': value -1 is out of range \\[0, 100\\]" validate ${DEFAULT} --set execution.preflight_replans=-1)
 recede_bad_input(preflight_check_not_bool 2 "key 'execution\\.preflight_check'" validate ${DEFAULT} --set execution.preflight_check=perhaps)
 # `recede self-collision` (the robot model alone).
 recede_bad_input(self_collision_zero_samples 2 "self-collision: --samples must be in \\[1, 10000000\\] \\(got 0\\)" self-collision ${DEFAULT} --samples 0)

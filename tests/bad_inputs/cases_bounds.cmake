@@ -81,15 +81,15 @@ recede_bad_case(keys_500000 2 "many_keys\\.yaml:1:[0-9]+: key 'k000000'.*unknown
   SETUP many_keys:${GEN}/many_keys.yaml validate ${GEN}/many_keys.yaml)
 
 # Execution and validation numbers, and the work they imply.
-recede_bad_input(control_period_1e-9 2 "key 'execution\\.control_period_s'.*control_period_s must be in \\[1e-05, 1\\] s \\(got 1e-9\\)" validate ${SCURVE} --set execution.control_period_s=1e-9)
-recede_bad_run(control_period_1e-9_run 2 "control_period_s must be in \\[1e-05, 1\\] s" ${RUNS}/period run ${SCURVE} --set execution.control_period_s=1e-9)
-recede_bad_input(resolution_1e-12 2 "key 'validation\\.resolution_rad'.*resolution_rad must be in \\[1e-05, 0\\.1\\] rad \\(got 1e-12\\)" validate ${SCURVE} --set validation.resolution_rad=1e-12)
-recede_bad_input(max_duration_huge 2 "key 'execution\\.max_duration_s'.*must be in \\(0, 3600\\] s" validate ${SCURVE} --set execution.max_duration_s=1e9)
+recede_bad_input(control_period_1e-9 2 "key 'execution\\.control_period_s'.*parameter 'control_period_s': value 1e-09 is out of range \\[1e-05, 1\\] s" validate ${SCURVE} --set execution.control_period_s=1e-9)
+recede_bad_run(control_period_1e-9_run 2 "parameter 'control_period_s': value 1e-09 is out of range \\[1e-05, 1\\] s" ${RUNS}/period run ${SCURVE} --set execution.control_period_s=1e-9)
+recede_bad_input(resolution_1e-12 2 "key 'validation\\.resolution_rad'.*parameter 'resolution_rad': value 1e-12 is out of range \\[1e-05, 0\\.1\\] rad" validate ${SCURVE} --set validation.resolution_rad=1e-12)
+recede_bad_input(max_duration_huge 2 "key 'execution\\.max_duration_s'.*parameter 'max_duration_s': value 1e\\+09 is out of range \\[5e-324, 3600\\] s" validate ${SCURVE} --set execution.max_duration_s=1e9)
 recede_bad_input(control_work_ceiling 2 "key 'execution\\.control_period_s'.*control steps.*above the ceiling of 5e\\+07: raise execution\\.control_period_s" validate ${SCURVE} --set execution.control_period_s=1e-5)
 recede_bad_input(validation_work_ceiling 2 "key 'validation\\.resolution_rad'.*above the ceiling of 1e\\+09: raise validation\\.resolution_rad" validate ${SCURVE} --set execution.max_duration_s=600 --set validation.resolution_rad=1e-5)
-recede_bad_input(seed_negative 2 "key 'seed'.*seed must be in \\[0, 2\\^53" validate ${SCURVE} --set seed=-1)
+recede_bad_input(seed_negative 2 "key 'seed'.*section 'top', parameter 'seed': value -1 is out of range \\[0, 9007199254740992\\]" validate ${SCURVE} --set seed=-1)
 recede_bad_run(seed_too_large 2 "--seed must be in \\[0, 2\\^53" ${RUNS}/seed run ${SCURVE} --seed 9007199254740993)
-recede_bad_input(planner_time_limit_huge 2 "key 'planner\\.time_limit_s'.*must be in \\(0, 3600\\] s" validate ${SCURVE} --set planner.time_limit_s=1e9)
+recede_bad_input(planner_time_limit_huge 2 "key 'planner\\.time_limit_s'.*parameter 'time_limit_s': value 1e\\+09 is out of range \\[5e-324, 3600\\] s" validate ${SCURVE} --set planner.time_limit_s=1e9)
 
 # experiment --pairs: [1, 100000]; 0 is refused, not the config's 200.
 set(P2P ${PROJECT_SOURCE_DIR}/configs/experiments/p2p_200.yaml)

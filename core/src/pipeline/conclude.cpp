@@ -77,19 +77,20 @@ long settle(Run& run, long k) {
   const int n = s.robot->dof();
   const Command hold{JointVector::Zero(n), JointVector::Zero(n), s.goal, JointVector::Zero(n),
                      JointVector::Zero(n)};
-  const auto max_settle = static_cast<long>(std::ceil(s.settle_time_s / s.control_period_s));
+  const auto max_settle =
+      static_cast<long>(std::ceil(s.execution.settle_time_s / s.execution.control_period_s));
   auto settled = [&] {
     const JointState& x = simulator.state();
-    return (x.q - s.goal).cwiseAbs().maxCoeff() <= s.goal_tolerance_rad &&
-           x.qd.cwiseAbs().maxCoeff() <= s.goal_velocity_tolerance;
+    return (x.q - s.goal).cwiseAbs().maxCoeff() <= s.execution.goal_tolerance_rad &&
+           x.qd.cwiseAbs().maxCoeff() <= s.execution.goal_velocity_tolerance_rad_s;
   };
   long steps = 0;
   while (!settled() && steps < max_settle) {
-    simulator.step(hold, s.control_period_s);
+    simulator.step(hold, s.execution.control_period_s);
     ++steps;
     const JointState& x = simulator.state();
-    run.trajectory.push_back({static_cast<double>(k + steps) * s.control_period_s, x.q, x.qd, x.qdd,
-                              simulator.applied_jerk()});
+    run.trajectory.push_back({static_cast<double>(k + steps) * s.execution.control_period_s, x.q,
+                              x.qd, x.qdd, simulator.applied_jerk()});
   }
   return steps;
 }
@@ -105,8 +106,8 @@ Ending record_execution(Run& run, const Execution& e, long settle_steps) {
   const Simulator& simulator = *run.plugins.simulator;
   if (e.status == ControlStatus::kRunning && e.steps == e.max_steps) {
     const JointState& x = simulator.state();
-    run.trajectory.push_back({static_cast<double>(e.steps) * s.control_period_s, x.q, x.qd, x.qdd,
-                              JointVector::Zero(s.robot->dof())});
+    run.trajectory.push_back({static_cast<double>(e.steps) * s.execution.control_period_s, x.q,
+                              x.qd, x.qdd, JointVector::Zero(s.robot->dof())});
   }
   if (!run.trajectory.empty()) run.trajectory.back().jerk.setZero();
   const JointState& xf = simulator.state();
@@ -116,7 +117,7 @@ Ending record_execution(Run& run, const Execution& e, long settle_steps) {
   m["execution_time_s"] = run.trajectory.empty() ? 0.0 : run.trajectory.back().t_s;
   m["final_error_rad"] = end.error_rad;
   m["final_speed_rad_s"] = end.speed_rad_s;
-  m["settle_time_s"] = static_cast<double>(settle_steps) * s.control_period_s;
+  m["settle_time_s"] = static_cast<double>(settle_steps) * s.execution.control_period_s;
   m["controller"] = controller_metrics(e.status, run.plugins.controller->message(), e.step_times);
   m["simulator_events"] = simulator_events(simulator);
   return end;
@@ -131,8 +132,8 @@ struct Validation {
 Validation validate_execution(Run& run) {
   const Setup& s = run.setup;
   ValidationOptions vo;
-  vo.resolution_rad = s.validation_resolution_rad;
-  vo.clearance_stride = s.clearance_stride;
+  vo.resolution_rad = s.validation.resolution_rad;
+  vo.clearance_stride = s.validation.clearance_stride;
   if (s.scene.dynamic()) vo.scene = &s.scene;  // obstacles where they were at each time
   const auto t_val = Clock::now();
   const JointLimits& limits = s.robot->limits();
@@ -164,9 +165,10 @@ std::optional<std::string> failure(const Run& run, const Execution& e, const End
     return "controller '" + s.controller.plugin + "' failed: " + run.plugins.controller->message();
   if (e.status == ControlStatus::kRunning)
     return e.running_message.empty() ? "the goal was not reached within max_duration_s = " +
-                                           std::to_string(s.max_duration_s)
+                                           std::to_string(s.execution.max_duration_s)
                                      : e.running_message;
-  if (end.error_rad > s.goal_tolerance_rad || end.speed_rad_s > s.goal_velocity_tolerance)
+  if (end.error_rad > s.execution.goal_tolerance_rad ||
+      end.speed_rad_s > s.execution.goal_velocity_tolerance_rad_s)
     return "not converged: final error " + std::to_string(end.error_rad) + " rad, speed " +
            std::to_string(end.speed_rad_s) + " rad/s";
   if (!v.report.collision_free)
@@ -181,7 +183,7 @@ std::optional<std::string> failure(const Run& run, const Execution& e, const End
 }  // namespace
 
 long max_control_steps(const Setup& s) {
-  return static_cast<long>(std::ceil(s.max_duration_s / s.control_period_s));
+  return static_cast<long>(std::ceil(s.execution.max_duration_s / s.execution.control_period_s));
 }
 
 RunOutcome finish(Run& run, bool success, const std::string& message) {

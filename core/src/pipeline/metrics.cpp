@@ -98,7 +98,7 @@ nlohmann::json validation_metrics(const Setup& s, const ValidationReport& report
                                   const ConsistencyReport& consistency, nlohmann::json additional,
                                   double time_s) {
   return {{"plugin", s.validation_collision.plugin},
-          {"resolution_rad", s.validation_resolution_rad},
+          {"resolution_rad", s.validation.resolution_rad},
           {"configurations_checked", report.configurations_checked},
           {"within_limits", report.within_limits},
           {"consistent", consistency.consistent},

@@ -176,7 +176,7 @@ online::LoopInput loop_input(Run& run, OnlineCheckers& checkers) {
   in.limits = &s.robot->limits();
   in.start = s.start;
   in.goal = s.goal;
-  in.control_period_s = s.control_period_s;
+  in.control_period_s = s.execution.control_period_s;
   in.max_steps = max_control_steps(s);
   in.seed = s.seed;
   in.first_plan_budget_s = s.planning_time_s;

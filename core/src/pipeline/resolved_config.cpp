@@ -43,7 +43,7 @@ nlohmann::json record_validator(ConfigNode& resolved, const Setup& s) {
   return {{"plugin", st.plugin},
           {"params", params},
           {"exact", is_exact_collision_backend(st.plugin)},
-          {"resolution_rad", s.validation_resolution_rad}};
+          {"resolution_rad", s.validation.resolution_rad}};
 }
 
 ConfigNode absolute_list(const ConfigNode& list) {

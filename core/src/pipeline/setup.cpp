@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <iostream>
 #include <sstream>
+#include <string_view>
 
 #include <recede/pipeline.hpp>
 
@@ -19,8 +20,7 @@ namespace pipeline {
 namespace {
 
 Stage read_stage(const ConfigNode& config, const std::string& key,
-                 const std::string& default_plugin,
-                 const std::vector<std::string>& extra_keys = {}) {
+                 const std::string& default_plugin) {
   Stage s;
   s.node = config.find(key);
   s.plugin = default_plugin;
@@ -29,9 +29,7 @@ Stage read_stage(const ConfigNode& config, const std::string& key,
     if (default_plugin.empty()) config.fail("missing required section '" + key + "'");
     return s;
   }
-  std::vector<std::string> allowed = {"plugin", "params"};
-  allowed.insert(allowed.end(), extra_keys.begin(), extra_keys.end());
-  s.node->require_keys_in(allowed, "'" + key + "'");
+  s.node->require_keys_in({"plugin", "params"}, "'" + key + "'");
   if (const ConfigNode* p = s.node->find("plugin")) {
     s.plugin = p->scalar();
   } else if (default_plugin.empty()) {
@@ -76,59 +74,22 @@ std::string num_text(double v) {
   return os.str();
 }
 
-/// A real in [lo, hi]; the message names the key, the range and the value.
-double real_in(const ConfigNode& v, double lo, double hi, const std::string& key,
-               const char* unit) {
-  const double x = v.as_double();
-  if (!(x >= lo && x <= hi))
-    v.fail(key + " must be in [" + num_text(lo) + ", " + num_text(hi) + "] " + unit + " (got " +
-           v.scalar() + ")");
-  return x;
-}
-
-/// A real in (0, hi].
-double positive_up_to(const ConfigNode& v, double hi, const std::string& key, const char* unit) {
-  const double x = v.as_double();
-  if (!(x > 0 && x <= hi))
-    v.fail(key + " must be in (0, " + num_text(hi) + "] " + unit + " (got " + v.scalar() + ")");
-  return x;
-}
-
-std::uint64_t read_seed(const ConfigNode& config) {
-  const ConfigNode* v = config.find("seed");
-  if (v == nullptr) return 1;
-  const std::int64_t seed = v->as_int();
-  if (seed < 0 || static_cast<std::uint64_t>(seed) > kMaxSeed)
-    v->fail("seed must be in [0, 2^53 = 9007199254740992] (got " + v->scalar() + ")");
-  return static_cast<std::uint64_t>(seed);
-}
-
 RobotModel read_robot(const ConfigNode& config) {
   return RobotModel::load(read_robot_section(config.at("robot")));
 }
 
-void read_execution(const ConfigNode& e, Setup& s) {
-  e.require_keys_in(
-      {"control_period_s", "max_duration_s", "goal_tolerance_rad", "goal_velocity_tolerance_rad_s",
-       "settle_time_s", "preflight_check", "preflight_replans"},
-      "'execution'");
-  if (const ConfigNode* v = e.find("control_period_s"))
-    s.control_period_s =
-        real_in(*v, kMinControlPeriodS, kMaxControlPeriodS, "control_period_s", "s");
-  if (const ConfigNode* v = e.find("max_duration_s"))
-    s.max_duration_s = positive_up_to(*v, kMaxDurationS, "max_duration_s", "s");
-  if (const ConfigNode* v = e.find("goal_tolerance_rad"))
-    s.goal_tolerance_rad = positive_up_to(*v, 1.0, "goal_tolerance_rad", "rad");
-  if (const ConfigNode* v = e.find("goal_velocity_tolerance_rad_s"))
-    s.goal_velocity_tolerance = positive_up_to(*v, 10.0, "goal_velocity_tolerance_rad_s", "rad/s");
-  if (const ConfigNode* v = e.find("settle_time_s"))
-    s.settle_time_s = real_in(*v, 0.0, 600.0, "settle_time_s", "s");
-  if (const ConfigNode* v = e.find("preflight_check")) s.preflight_check = v->as_bool();
-  if (const ConfigNode* v = e.find("preflight_replans")) {
-    const std::int64_t r = v->as_int();
-    if (r < 0 || r > 100) v->fail("preflight_replans must be in [0, 100]");
-    s.preflight_replans = static_cast<int>(r);
-  }
+/// A core section's values: validated against its binding's schema, then bound.
+template <class Section>
+Section read_section(const ParamBinding<Section>& binding, const ConfigNode& node,
+                     const std::string& name) {
+  return binding.bind(validate_section(binding.schema(), node, name));
+}
+
+/// `node` without `key` (a value validate_params cannot type, read by hand).
+ConfigNode without(const ConfigNode& node, std::string_view key) {
+  ConfigNode out = node;
+  if (out.is_map()) out.erase(key);
+  return out;
 }
 
 /// Parameters that must keep their exact value for a backend to stay exact (e.g. fcl without
@@ -174,24 +135,17 @@ void read_validation(const ConfigNode& config, Setup& s) {
   s.validation_collision.params =
       ConfigNode::make_map(config.mark(), "validation.collision.params");
   const ConfigNode* v = config.find("validation");
-  const ConfigNode* c = v != nullptr ? v->find("collision") : nullptr;
+  const ConfigNode* c = v != nullptr && v->is_map() ? v->find("collision") : nullptr;
   if (v != nullptr) {
-    v->require_keys_in({"collision", "additional", "resolution_rad", "clearance_stride"},
-                       "'validation'");
+    // `additional` is a list, which the schema's types cannot express: read_additional checks it.
+    s.validation = read_section(validation_binding(), without(*v, "additional"), "validation");
     if (c != nullptr) {
       c->require_keys_in({"plugin", "params"}, "'validation.collision'");
       if (const ConfigNode* p = c->find("plugin")) s.validation_collision.plugin = p->scalar();
       if (const ConfigNode* p = c->find("params")) s.validation_collision.params = *p;
     }
-    if (const ConfigNode* a = v->find("additional")) s.validation_additional = read_additional(*a);
-    if (const ConfigNode* x = v->find("resolution_rad"))
-      s.validation_resolution_rad =
-          real_in(*x, kMinResolutionRad, kMaxResolutionRad, "resolution_rad", "rad");
-    if (const ConfigNode* x = v->find("clearance_stride")) {
-      const std::int64_t n = x->as_int();
-      if (n < 1 || n > 1000000) x->fail("clearance_stride must be in [1, 1000000]");
-      s.clearance_stride = static_cast<int>(n);
-    }
+    if (const ConfigNode* a = v->is_map() ? v->find("additional") : nullptr)
+      s.validation_additional = read_additional(*a);
   }
   require_exact_validator(c, s.validation_collision);
   // The independent check must not share the planner's shortcuts: the default validator is `fcl`
@@ -204,62 +158,58 @@ void read_validation(const ConfigNode& config, Setup& s) {
   }
 }
 
-void read_online(const ConfigNode& o, Setup& s) {
-  o.require_keys_in({"lookahead_s", "check_period_s", "check_resolution_rad", "replan_budget_s",
-                     "retry_period_s", "safety_margin_m", "stop_policy", "timing_margin",
-                     "escape_budget_s", "moving_replan", "moving_replan_budget_s"},
-                    "'online'");
-  auto positive = [&](const char* key, double& out, double max) {
-    if (const ConfigNode* v = o.find(key)) {
-      out = v->as_double();
-      if (!(out > 0) || out > max)
-        v->fail(std::string(key) + " must be in (0, " + std::to_string(max) + "]");
-    }
-  };
-  positive("lookahead_s", s.online.lookahead_s, 10.0);
-  positive("replan_budget_s", s.online.replan_budget_s, 60.0);
-  positive("escape_budget_s", s.online.escape_budget_s, 10.0);
-  positive("moving_replan_budget_s", s.online.moving_replan_budget_s, 60.0);
-  if (const ConfigNode* v = o.find("check_period_s"))
-    s.online.check_period_s = real_in(*v, 1e-4, 1.0, "check_period_s", "s");
-  if (const ConfigNode* v = o.find("check_resolution_rad"))
-    s.online.check_resolution_rad =
-        real_in(*v, kMinResolutionRad, kMaxResolutionRad, "check_resolution_rad", "rad");
-  if (const ConfigNode* v = o.find("retry_period_s"))
-    s.online.retry_period_s = real_in(*v, 1e-4, 10.0, "retry_period_s", "s");
-  if (const ConfigNode* v = o.find("timing_margin")) {
-    s.online.timing_margin = v->as_double();
-    if (!(s.online.timing_margin >= 0) || s.online.timing_margin > 1)
-      v->fail("timing_margin must be in [0, 1] (seconds of timing error per second ahead)");
+/// `online`; a moving replan's budget, when given, must be positive (unset: replan_budget_s).
+online::Settings read_online(const ConfigNode& o) {
+  const auto binding = online_binding();
+  const Params p = validate_section(binding.schema(), o, "online");
+  if (p.was_set("moving_replan_budget_s") && !(p.get_real("moving_replan_budget_s") > 0))
+    throw ConfigError(
+        "section 'online', parameter 'moving_replan_budget_s': when given it must be in (0, 60] "
+        "s; leave it out to use replan_budget_s",
+        p.mark("moving_replan_budget_s"), "online.moving_replan_budget_s");
+  return binding.bind(p);
+}
+
+/// `planner`: its stage and the core's time limit of each plan.
+void read_planner(const ConfigNode& config, Setup& s) {
+  s.planner.node = config.find("planner");
+  s.planner.params = ConfigNode::make_map(config.mark(), "planner.params");
+  if (s.planner.node == nullptr || s.planner.node->is_null()) {
+    s.planner.plugin = PlannerSection{}.plugin;
+    return;
   }
-  if (const ConfigNode* v = o.find("safety_margin_m")) {
-    s.online.safety_margin_m = v->as_double();
-    if (!(s.online.safety_margin_m >= 0) || s.online.safety_margin_m > 0.5)
-      v->fail("safety_margin_m must be in [0, 0.5]");
-  }
-  if (const ConfigNode* v = o.find("moving_replan")) {
-    const std::string b = v->scalar();
-    if (b != "true" && b != "false")
-      v->fail(
-          "moving_replan must be true or false (replan from the moving state, or only at "
-          "rest)");
-    s.online.moving_replan = b == "true";
-  }
-  if (const ConfigNode* v = o.find("stop_policy")) {
-    s.online.stop_policy = v->scalar();
-    if (s.online.stop_policy != "brake")
-      v->fail("stop_policy '" + s.online.stop_policy +
-              "' is not known (brake: decelerate to rest at the jerk/acceleration limits, then "
-              "replan)");
-  }
+  const auto binding = planner_binding();
+  const Params p = validate_section(binding.schema(), *s.planner.node, "planner");
+  const PlannerSection planner = binding.bind(p);
+  s.planner.plugin = planner.plugin;
+  if (p.was_set("params")) s.planner.params = planner.params;
+  s.planning_time_s = planner.time_limit_s;
+}
+
+/// The top level: its keys, the format version (first, so a newer config says so), its values.
+std::uint64_t read_top(const ConfigNode& config) {
+  const auto binding = top_binding();
+  std::vector<std::string> allowed;
+  for (const ParamSpec& spec : binding.schema().specs()) allowed.push_back(spec.name);
+  allowed.insert(allowed.end(), {"plugin_paths", "robot", "scene", "task", "planner", "controller",
+                                 "collision", "simulator", "execution", "validation", "online"});
+  config.require_keys_in(allowed, "the pipeline config");
+  if (const ConfigNode* v = config.find("schema"))
+    if (v->as_int() != 1)
+      v->fail("unsupported config schema " + v->scalar() + " (this recede reads schema 1)");
+  ConfigNode values = ConfigNode::make_map(config.mark(), "");
+  for (const ParamSpec& spec : binding.schema().specs())
+    if (const ConfigNode* v = config.find(spec.name)) values.set(spec.name, *v);
+  return read_section(binding, values, "top").seed;
 }
 
 /// Refuses a config whose worst-case work (docs/config_reference.md, "Work ceilings") is above
 /// kMaxControlWork or kMaxValidationWork, naming the parameter to change.
 void check_work(const ConfigNode& config, const Setup& s) {
   const double bodies = std::max(1, s.robot->num_collision_bodies());
-  const double duration_s = s.max_duration_s + s.settle_time_s;
-  const double steps = std::ceil(duration_s / s.control_period_s);
+  const ExecutionSection& e = s.execution;
+  const double duration_s = e.max_duration_s + e.settle_time_s;
+  const double steps = std::ceil(duration_s / e.control_period_s);
   const double control = steps * bodies;
   if (control > kMaxControlWork)
     fail_at(config, "execution", "control_period_s",
@@ -269,14 +219,14 @@ void check_work(const ConfigNode& config, const Setup& s) {
                 num_text(kMaxControlWork) +
                 ": raise execution.control_period_s or lower execution.max_duration_s");
   const double vmax = s.robot->limits().velocity().maxCoeff();
-  const double plans = 1.0 + (s.preflight_check ? 1.0 + s.preflight_replans : 0.0);
-  const double configurations = 2 * steps + duration_s * vmax / s.validation_resolution_rad;
+  const double plans = 1.0 + (e.preflight_check ? 1.0 + e.preflight_replans : 0.0);
+  const double configurations = 2 * steps + duration_s * vmax / s.validation.resolution_rad;
   const double validation = configurations * bodies * plans;
   if (validation > kMaxValidationWork)
     fail_at(config, "validation", "resolution_rad",
             "validating the run may take up to " + num_text(configurations) +
                 " configurations (velocity limit " + num_text(vmax) + " rad/s over " +
-                num_text(duration_s) + " s at " + num_text(s.validation_resolution_rad) +
+                num_text(duration_s) + " s at " + num_text(s.validation.resolution_rad) +
                 " rad) x " + num_text(bodies) + " bodies x " + num_text(plans) + " checks = " +
                 num_text(validation) + ", above the ceiling of " + num_text(kMaxValidationWork) +
                 ": raise validation.resolution_rad or lower execution.max_duration_s");
@@ -310,15 +260,8 @@ void check_plugin_scene(const ConfigNode& config, const Scene& scene) {
 
 Setup read_setup(const ConfigNode& config, std::optional<std::uint64_t> seed_override) {
   if (!config.is_map()) config.fail("a pipeline config must be a map");
-  config.require_keys_in(
-      {"schema", "name", "description", "seed", "plugin_paths", "robot", "scene", "task", "planner",
-       "controller", "collision", "simulator", "execution", "validation", "online"},
-      "the pipeline config");
   Setup s;
-  if (const ConfigNode* v = config.find("schema"))
-    if (v->as_int() != 1)
-      v->fail("unsupported config schema " + v->scalar() + " (this recede reads schema 1)");
-  s.seed = read_seed(config);
+  s.seed = read_top(config);
   if (seed_override) {
     if (*seed_override > kMaxSeed)
       throw Error("--seed must be in [0, 2^53 = 9007199254740992] (got " +
@@ -348,15 +291,13 @@ Setup read_setup(const ConfigNode& config, std::optional<std::uint64_t> seed_ove
   s.goal = read_configuration(t.at("goal"), *s.robot, "task.goal");
 
   s.collision = read_stage(config, "collision", "fcl");
-  s.planner = read_stage(config, "planner", "direct", {"time_limit_s"});
-  if (s.planner.node != nullptr)
-    if (const ConfigNode* tl = s.planner.node->find("time_limit_s"))
-      s.planning_time_s = positive_up_to(*tl, kMaxDurationS, "time_limit_s", "s");
+  read_planner(config, s);
   s.controller = read_stage(config, "controller", "");
   s.simulator = read_stage(config, "simulator", "kinematic");
-  if (const ConfigNode* e = config.find("execution")) read_execution(*e, s);
+  if (const ConfigNode* e = config.find("execution"))
+    s.execution = read_section(execution_binding(), *e, "execution");
   read_validation(config, s);
-  if (const ConfigNode* o = config.find("online")) read_online(*o, s);
+  if (const ConfigNode* o = config.find("online")) s.online = read_online(*o);
   check_work(config, s);
   return s;
 }

@@ -15,6 +15,7 @@
 #include <recede/scene_source.hpp>
 
 #include "../online.hpp"
+#include "sections.hpp"
 
 namespace recede::pipeline {
 
@@ -57,18 +58,11 @@ struct Stage {
 struct Setup {
   std::optional<RobotModel> robot;
   Scene scene;
-  std::uint64_t seed = 0;
+  std::uint64_t seed = 0;  ///< the config's, or the command line's
   JointVector start, goal;
-  double planning_time_s = 10.0;
-  double control_period_s = 1e-3;
-  double max_duration_s = 60.0;
-  double goal_tolerance_rad = 1e-3;
-  double goal_velocity_tolerance = 1e-3;
-  double settle_time_s = 2.0;   ///< after the controller finishes, hold the goal this long at most
-  bool preflight_check = true;  ///< check the controller's predicted motion before executing it
-  int preflight_replans = 2;    ///< new plans (new seeds) after a predicted collision
-  double validation_resolution_rad = 0.005;
-  int clearance_stride = 10;
+  double planning_time_s = 10.0;  ///< planner.time_limit_s
+  ExecutionSection execution;
+  ValidationSection validation;  ///< its numbers; the validator's stages are below
   Stage scene_stage, collision, planner, controller, simulator, validation_collision;
   std::vector<Stage> validation_additional;  ///< approximate checkers that only add verdicts
   bool scene_from_plugin = false;

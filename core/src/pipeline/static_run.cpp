@@ -72,10 +72,10 @@ std::optional<std::string> preflight(Run& run, Planning& p) {
   };
   for (int attempt = 0;; ++attempt) {
     const ControlTask pre{JointState::at_rest(s.start), p.plan.path, &s.robot->limits(),
-                          s.control_period_s};
+                          s.execution.control_period_s};
     preflight::Hit hit;
     try {
-      hit = preflight::check_predicted_motion(*shadow, pre, *exact, s.validation_resolution_rad,
+      hit = preflight::check_predicted_motion(*shadow, pre, *exact, s.validation.resolution_rad,
                                               max_steps);
     } catch (const TaskError&) {
       break;  // the executing controller refuses the same task, with the reason
@@ -83,7 +83,7 @@ std::optional<std::string> preflight(Run& run, Planning& p) {
     if (!hit.collides) break;
     rejected.push_back({{"seed", p.problem.seed}, {"t_s", hit.t_s}, {"bodies", hit.bodies}});
     record();
-    if (attempt >= s.preflight_replans) {
+    if (attempt >= s.execution.preflight_replans) {
       std::ostringstream msg;
       msg << "not executed: the controller's predicted motion collides for every one of "
           << attempt + 1 << " plan(s) (first at t=" << rejected.front()["t_s"].get<double>()
@@ -104,7 +104,7 @@ RunOutcome execute(Run& run, const Path& path) {
   Controller& controller = *run.plugins.controller;
   Simulator& simulator = *run.plugins.simulator;
   const ControlTask task{JointState::at_rest(s.start), path, &s.robot->limits(),
-                         s.control_period_s};
+                         s.execution.control_period_s};
   const auto t_ctrl0 = Clock::now();
   try {
     controller.start(task);
@@ -124,7 +124,7 @@ RunOutcome execute(Run& run, const Path& path) {
   e.max_steps = max_control_steps(s);
   e.step_times.reserve(static_cast<std::size_t>(std::min<long>(e.max_steps, 1000000)));
   for (; e.steps < e.max_steps; ++e.steps) {
-    const double t = static_cast<double>(e.steps) * s.control_period_s;
+    const double t = static_cast<double>(e.steps) * s.execution.control_period_s;
     const JointState& x = simulator.state();
     const auto t0 = Clock::now();
     e.status = controller.step(t, x, cmd);
@@ -133,7 +133,7 @@ RunOutcome execute(Run& run, const Path& path) {
     e.controller_time_s += dt_step;
     run.trajectory.push_back({t, x.q, x.qd, x.qdd, cmd.jerk_begin});
     if (e.status != ControlStatus::kRunning) break;
-    simulator.step(cmd, s.control_period_s);
+    simulator.step(cmd, s.execution.control_period_s);
     // A dynamic simulator's jerk is what the arm did (finite difference), not what was asked.
     if (run.plugins.dynamic_sim) run.trajectory.back().jerk = simulator.applied_jerk();
   }
@@ -146,7 +146,7 @@ RunOutcome run_static(Run& run) {
   const Setup& s = run.setup;
   Planning p{{s.start, s.goal, run.plugins.checker.get(), &s.robot->limits(), s.seed}, {}, 0.0};
   if (auto error = make_plan(run, p)) return finish(run, false, *error);
-  if (s.preflight_check)
+  if (s.execution.preflight_check)
     if (auto error = preflight(run, p)) return finish(run, false, *error);
   return execute(run, p.plan.path);
 }
