@@ -1,5 +1,5 @@
 add_executable(recede main.cpp commands.cpp conformance.cpp experiment.cpp validate_trajectory.cpp
-  child_process.cpp isolation.cpp)
+  child_process.cpp isolation.cpp schema.cpp)
 target_link_libraries(recede PRIVATE recede_core CLI11::CLI11 recede_warnings)
 # `recede experiment` times the MPC's re-solve steps with its schedule (recede/mpc/receding_horizon.hpp).
 target_link_libraries(recede PRIVATE recede_qp)
