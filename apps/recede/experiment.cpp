@@ -39,18 +39,6 @@ using Clock = std::chrono::steady_clock;
 /// JSON and CSV numbers here carry 9 significant digits.
 std::string json_num(double v) { return json_number(v, 9); }
 
-std::string json_str(const std::string& s) {
-  std::string o = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') o += '\\';
-    if (c == '\n') {
-      o += "\\n";
-      continue;
-    }
-    o += c;
-  }
-  return o + "\"";
-}
 
 struct Stage {
   std::string plugin;
@@ -234,11 +222,11 @@ std::string p2p_summary_json(const ExperimentArgs& args, const P2pSettings& s,
                              const std::string& controller, const std::string& simulator,
                              const P2pTotals& tot, double wall) {
   std::ostringstream js;
-  js << "{\n  \"experiment\": \"p2p\",\n  \"config\": " << json_str(args.config)
+  js << "{\n  \"experiment\": \"p2p\",\n  \"config\": " << json_string(args.config)
      << ",\n  \"seed\": " << s.seed << ",\n  \"pairs\": " << s.pairs
      << ",\n  \"converged\": " << tot.converged << ",\n  \"refused\": " << tot.refused
-     << ",\n  \"controller\": " << json_str(controller)
-     << ",\n  \"simulator\": " << json_str(simulator)
+     << ",\n  \"controller\": " << json_string(controller)
+     << ",\n  \"simulator\": " << json_string(simulator)
      << ",\n  \"tolerance\": {\"position_rad\": " << json_num(s.tol_q)
      << ", \"velocity_rad_s\": " << json_num(s.tol_qd)
      << ", \"acceleration_rad_s2\": " << json_num(s.tol_qdd)
@@ -536,7 +524,7 @@ void record_dynamic_run(const RunOutcome& o, int i, const std::string& name,
 std::string dynamic_summary_json(const ExperimentArgs& args, const DynamicSettings& s,
                                  const DynamicTotals& tot) {
   std::ostringstream js;
-  js << "{\n  \"experiment\": \"dynamic\",\n  \"config\": " << json_str(args.config)
+  js << "{\n  \"experiment\": \"dynamic\",\n  \"config\": " << json_string(args.config)
      << ",\n  \"seed\": " << s.seed << ",\n  \"runs\": " << s.runs << ",\n  \"success\": " << tot.ok
      << ",\n  \"collisions\": " << tot.collisions << ",\n  \"safe_stops\": " << tot.safe_stops
      << ",\n  \"replans\": " << tot.total_replans
