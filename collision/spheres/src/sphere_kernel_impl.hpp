@@ -437,6 +437,80 @@ __attribute__((always_inline)) inline Mt<T> table_lookup(const ModelData<T>& m,
   return Lanes<T>::from_bits(maybe);
 }
 
+// Poses moving link i (its joint frame from the parent's pose, then the joint's motion q) in
+// every lane; `qv` holds the block's joint values when have_q. Inlined into run_block.
+template <class T>
+[[gnu::always_inline]] inline void pose_link(const ModelData<T>& m, Scratch<T>& s, int i, int kind,
+                                             const double* const* qs, bool have_q,
+                                             const Vt<T>* qv) {
+  using L = Lanes<T>;
+  using V = Vt<T>;
+  const T* X = m.X_PJ + 12 * i;
+  V* Ri = s.R[i];
+  V* Pi = s.P[i];
+  const int par = frame_slot<T>(m.fk_parent[i]);
+  const V* Rp = s.R[par];
+  const V* Pp = s.P[par];
+  const int* pm = m.perm + 3 * i;
+  for (int a = 0; a < 3; ++a) {
+    V p = Pp[a];
+    for (int c = 0; c < 3; ++c)
+      if (X[9 + c] != 0) p = p + Rp[3 * a + c] * X[9 + c];
+    Pi[a] = p;
+  }
+  const T* ax = m.axis + 3 * i;
+  V q = have_q ? qv[m.dof_index[i]] : L::load_q(qs, m.dof_index[i]);
+  if (pm[0] >= 0 && kind == kRevoluteZ) {
+    // Signed-permutation joint frame (every Panda joint) times Rz(q): column b of X_PJ.R is
+    // sign_b e_{perm_b}, so R = Rp X_PJ.R Rz needs no products with X_PJ.R at all.
+    const T* sg = m.perm_sign + 3 * i;
+    V sn, cs;
+    L::sincos(q * ax[2], sn, cs);
+    const V cs0 = cs * sg[0], sn1 = sn * sg[1], cs1 = cs * sg[1], sn0 = sn * sg[0];
+    for (int a = 0; a < 3; ++a) {
+      const V c0 = Rp[3 * a + pm[0]], c1 = Rp[3 * a + pm[1]], c2 = Rp[3 * a + pm[2]];
+      Ri[3 * a] = cs0 * c0 + sn1 * c1;
+      Ri[3 * a + 1] = cs1 * c1 - sn0 * c0;
+      Ri[3 * a + 2] = sg[2] > 0 ? c2 : -c2;
+    }
+  } else {
+    if (pm[0] >= 0) {  // X_PJ.R is a signed permutation
+      const T* sg = m.perm_sign + 3 * i;
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b) Ri[3 * a + b] = Rp[3 * a + pm[b]] * sg[b];
+    } else {
+      for (int a = 0; a < 3; ++a)
+        for (int b = 0; b < 3; ++b)
+          Ri[3 * a + b] = Rp[3 * a] * X[b] + Rp[3 * a + 1] * X[3 + b] + Rp[3 * a + 2] * X[6 + b];
+    }
+    if (kind == kPrismatic) {
+      for (int a = 0; a < 3; ++a)
+        Pi[a] = Pi[a] + (Ri[3 * a] * ax[0] + Ri[3 * a + 1] * ax[1] + Ri[3 * a + 2] * ax[2]) * q;
+    } else {
+      if (kind == kRevoluteZ) q = q * ax[2];
+      V sn, cs;
+      L::sincos(q, sn, cs);
+      if (kind == kRevoluteZ) {
+        for (int a = 0; a < 3; ++a) {
+          const V c0 = Ri[3 * a], c1 = Ri[3 * a + 1];
+          Ri[3 * a] = cs * c0 + sn * c1;
+          Ri[3 * a + 1] = cs * c1 - sn * c0;
+        }
+      } else {  // Rodrigues: R_J = c I + s [k]x + (1 - c) k k^T; R = R R_J
+        const T kx = ax[0], ky = ax[1], kz = ax[2];
+        const V v = 1 - cs;
+        const V J[9] = {cs + v * (kx * kx),      v * (kx * ky) - sn * kz, v * (kx * kz) + sn * ky,
+                        v * (kx * ky) + sn * kz, cs + v * (ky * ky),      v * (ky * kz) - sn * kx,
+                        v * (kx * kz) - sn * ky, v * (ky * kz) + sn * kx, cs + v * (kz * kz)};
+        for (int a = 0; a < 3; ++a) {
+          const V r0 = Ri[3 * a], r1 = Ri[3 * a + 1], r2 = Ri[3 * a + 2];
+          for (int b = 0; b < 3; ++b) Ri[3 * a + b] = r0 * J[b] + r1 * J[3 + b] + r2 * J[6 + b];
+        }
+      }
+    }
+  }
+}
+
 // One block of configurations. Moving links are posed one by one (links on fixed joints reuse
 // their owner's frame); each link's spheres are tested against the scene (scene AABB, then the
 // link's bounding sphere per obstacle, then its spheres) and against already-posed non-allowed
@@ -467,74 +541,7 @@ Mt<T> run_block(const ModelData<T>& m, const double* const* qs, Mt<T>* sure_out 
     s.placed[i] = false;
     s.cplaced[i] = s.centred[i] = 0;
     const int kind = m.kind[i];
-    if (kind != kFixed) {
-      const T* X = m.X_PJ + 12 * i;
-      V* Ri = s.R[i];
-      V* Pi = s.P[i];
-      const int par = frame_slot<T>(m.fk_parent[i]);
-      const V* Rp = s.R[par];
-      const V* Pp = s.P[par];
-      const int* pm = m.perm + 3 * i;
-      for (int a = 0; a < 3; ++a) {
-        V p = Pp[a];
-        for (int c = 0; c < 3; ++c)
-          if (X[9 + c] != 0) p = p + Rp[3 * a + c] * X[9 + c];
-        Pi[a] = p;
-      }
-      const T* ax = m.axis + 3 * i;
-      V q = have_q ? qv[m.dof_index[i]] : L::load_q(qs, m.dof_index[i]);
-      if (pm[0] >= 0 && kind == kRevoluteZ) {
-        // Signed-permutation joint frame (every Panda joint) times Rz(q): column b of X_PJ.R is
-        // sign_b e_{perm_b}, so R = Rp X_PJ.R Rz needs no products with X_PJ.R at all.
-        const T* sg = m.perm_sign + 3 * i;
-        V sn, cs;
-        L::sincos(q * ax[2], sn, cs);
-        const V cs0 = cs * sg[0], sn1 = sn * sg[1], cs1 = cs * sg[1], sn0 = sn * sg[0];
-        for (int a = 0; a < 3; ++a) {
-          const V c0 = Rp[3 * a + pm[0]], c1 = Rp[3 * a + pm[1]], c2 = Rp[3 * a + pm[2]];
-          Ri[3 * a] = cs0 * c0 + sn1 * c1;
-          Ri[3 * a + 1] = cs1 * c1 - sn0 * c0;
-          Ri[3 * a + 2] = sg[2] > 0 ? c2 : -c2;
-        }
-      } else {
-        if (pm[0] >= 0) {  // X_PJ.R is a signed permutation
-          const T* sg = m.perm_sign + 3 * i;
-          for (int a = 0; a < 3; ++a)
-            for (int b = 0; b < 3; ++b) Ri[3 * a + b] = Rp[3 * a + pm[b]] * sg[b];
-        } else {
-          for (int a = 0; a < 3; ++a)
-            for (int b = 0; b < 3; ++b)
-              Ri[3 * a + b] =
-                  Rp[3 * a] * X[b] + Rp[3 * a + 1] * X[3 + b] + Rp[3 * a + 2] * X[6 + b];
-        }
-        if (kind == kPrismatic) {
-          for (int a = 0; a < 3; ++a)
-            Pi[a] = Pi[a] + (Ri[3 * a] * ax[0] + Ri[3 * a + 1] * ax[1] + Ri[3 * a + 2] * ax[2]) * q;
-        } else {
-          if (kind == kRevoluteZ) q = q * ax[2];
-          V sn, cs;
-          L::sincos(q, sn, cs);
-          if (kind == kRevoluteZ) {
-            for (int a = 0; a < 3; ++a) {
-              const V c0 = Ri[3 * a], c1 = Ri[3 * a + 1];
-              Ri[3 * a] = cs * c0 + sn * c1;
-              Ri[3 * a + 1] = cs * c1 - sn * c0;
-            }
-          } else {  // Rodrigues: R_J = c I + s [k]x + (1 - c) k k^T; R = R R_J
-            const T kx = ax[0], ky = ax[1], kz = ax[2];
-            const V v = 1 - cs;
-            const V J[9] = {
-                cs + v * (kx * kx),      v * (kx * ky) - sn * kz, v * (kx * kz) + sn * ky,
-                v * (kx * ky) + sn * kz, cs + v * (ky * ky),      v * (ky * kz) - sn * kx,
-                v * (kx * kz) - sn * ky, v * (ky * kz) + sn * kx, cs + v * (kz * kz)};
-            for (int a = 0; a < 3; ++a) {
-              const V r0 = Ri[3 * a], r1 = Ri[3 * a + 1], r2 = Ri[3 * a + 2];
-              for (int b = 0; b < 3; ++b) Ri[3 * a + b] = r0 * J[b] + r1 * J[3 + b] + r2 * J[6 + b];
-            }
-          }
-        }
-      }
-    }
+    if (kind != kFixed) pose_link<T>(m, s, i, kind, qs, have_q, qv);
     if (kind != kFixed && m.gbound[4 * i + 3] > 0) {
       const T* c = m.gbound + 4 * i;
       for (int a = 0; a < 3; ++a)
