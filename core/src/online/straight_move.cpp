@@ -23,7 +23,6 @@ double straight_move_time(const JointVector& d, const JointLimits& limits) {
 Move straight_move(const JointVector& from, const JointVector& to, const JointLimits& limits,
                    double dt, long hold_steps) {
   Move mv;
-  mv.target = to;
   const JointVector d = to - from;
   const auto steps =
       std::max(1L, static_cast<long>(std::ceil(straight_move_time(d, limits) / dt - 1e-9)));

@@ -14,7 +14,6 @@ double straight_move_time(const JointVector& d, const JointLimits& limits);
 /// position at its start (q.size() == jerk.size() + 1).
 struct Move {
   std::vector<JointVector> jerk, q;
-  JointVector target;
 };
 
 Move straight_move(const JointVector& from, const JointVector& to, const JointLimits& limits,
