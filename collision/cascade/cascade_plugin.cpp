@@ -1,37 +1,44 @@
 // collision: cascade — descriptor and factory only (the checker is cascade_checker.*).
+#include <string>
+
 #include <recede/context.hpp>
 #include <recede/error.hpp>
+#include <recede/param_binding.hpp>
 #include <recede/plugin_export.hpp>
 
 #include "cascade_checker.hpp"
 
 namespace {
 
-recede::ParamSchema schema() {
-  recede::ParamSchema s;
-  s.string(
-      "fast", "spheres",
-      "collision plugin asked first; must be conservative w.r.t. `exact` (its 'free' is final)");
-  recede::ParamSpec fast_params;
-  fast_params.name = "fast_params";
-  fast_params.type = recede::ParamType::kNode;
-  fast_params.required = true;
-  fast_params.doc =
-      "parameters of the fast plugin (a map, validated against its schema; required: spheres "
-      "needs {model: FILE}, give {} for a plugin without required parameters)";
-  s.add(fast_params);
-  s.string("exact", "fcl", "collision plugin that decides where the fast one reports a collision");
-  s.node("exact_params", "parameters of the exact plugin (a map, validated against its schema)");
-  return s;
+struct CascadeOptions {
+  std::string fast = "spheres";
+  recede::ConfigNode fast_params;
+  std::string exact = "fcl";
+  recede::ConfigNode exact_params;
+};
+
+recede::ParamBinding<CascadeOptions> binding() {
+  using O = CascadeOptions;
+  return recede::ParamBinding<O>()
+      .string("fast", &O::fast,
+              "collision plugin asked first; must be conservative w.r.t. `exact` (its 'free' is "
+              "final)")
+      .node("fast_params", &O::fast_params,
+            "parameters of the fast plugin (a map, validated against its schema; required: "
+            "spheres needs {model: FILE}, give {} for a plugin without required parameters)",
+            /*required=*/true)
+      .string("exact", &O::exact,
+              "collision plugin that decides where the fast one reports a collision")
+      .node("exact_params", &O::exact_params,
+            "parameters of the exact plugin (a map, validated against its schema)");
 }
 
-recede::PluginPtr<recede::CollisionChecker> make_inner(const recede::Params& p,
-                                                       recede::Context& context,
-                                                       const char* name_key,
-                                                       const char* params_key) {
-  const std::string& name = p.get_string(name_key);
+recede::ParamSchema schema() { return binding().schema(); }
+
+recede::PluginPtr<recede::CollisionChecker> make_inner(
+    const recede::Params& p, recede::Context& context, const std::string& name,
+    const recede::ConfigNode& params, const char* name_key, const char* params_key) {
   if (name == "cascade") p.fail(name_key, "cascade cannot nest itself");
-  const recede::ConfigNode& params = p.get_node(params_key);
   if (!params.is_map() && !params.is_null())
     p.fail(params_key, "expected a map of the '" + name + "' plugin's parameters");
   try {
@@ -47,8 +54,9 @@ recede::PluginPtr<recede::CollisionChecker> make_inner(const recede::Params& p,
 }
 
 std::unique_ptr<recede::PluginObject> create(const recede::Params& p, recede::Context& context) {
-  auto fast = make_inner(p, context, "fast", "fast_params");
-  auto exact = make_inner(p, context, "exact", "exact_params");
+  const CascadeOptions o = binding().bind(p);
+  auto fast = make_inner(p, context, o.fast, o.fast_params, "fast", "fast_params");
+  auto exact = make_inner(p, context, o.exact, o.exact_params, "exact", "exact_params");
   return std::make_unique<recede::collision::CascadeChecker>(std::move(fast), std::move(exact));
 }
 

@@ -1,5 +1,6 @@
 // collision: fcl — descriptor and factory only.
 #include <recede/context.hpp>
+#include <recede/param_binding.hpp>
 #include <recede/plugin_export.hpp>
 #include <recede/robot_model.hpp>
 
@@ -7,38 +8,42 @@
 
 namespace {
 
-recede::ParamSchema schema() {
-  recede::ParamSchema s;
-  s.real("padding_m", 0.0, "m", 0.0, 0.5,
-         "safety margin around every robot body (primitives inflated, meshes by distance)");
-  s.node("link_padding_m", "extra margin per link, {link_name: metres}, added to padding_m");
-  s.boolean("self_collision", true, "check robot self-collision (non-allowed link pairs)");
-  s.boolean(
-      "self_padding", false,
-      "apply padding to self-collision pairs too (default: padding is a margin to obstacles)");
-  s.boolean("use_meshes", true, "use mesh collision geometry of the robot as BVHs");
-  s.real("occupancy_threshold", 0.5, "", 0.5, 0.999,
-         "octree cells with occupancy probability >= this are obstacles");
-  s.real("max_step_m", 0.0, "m", 0.0, 1.0,
-         "motion checks: max Cartesian displacement of any robot point between samples (0: off)");
-  s.choice("narrow_phase", "gjk", {"gjk", "fcl"},
-           "primitive pairs: recede's allocation-free GJK/EPA, or FCL's libccd (allocates; use it "
-           "for an independent check)");
-  return s;
+/// FclOptions plus the YAML form of link_padding_m, checked against the robot's links in create().
+struct FclParams : recede::collision::FclOptions {
+  recede::ConfigNode link_padding_m;  ///< {link_name: metres}; hides the checked map of the base
+};
+
+recede::ParamBinding<FclParams> binding() {
+  using O = FclParams;
+  using NarrowPhase = recede::collision::FclOptions::NarrowPhase;
+  return recede::ParamBinding<O>()
+      .real("padding_m", &O::padding_m, "m", 0.0, 0.5,
+            "safety margin around every robot body (primitives inflated, meshes by distance)")
+      .node("link_padding_m", &O::link_padding_m,
+            "extra margin per link, {link_name: metres}, added to padding_m")
+      .boolean("self_collision", &O::self_collision,
+               "check robot self-collision (non-allowed link pairs)")
+      .boolean(
+          "self_padding", &O::self_padding,
+          "apply padding to self-collision pairs too (default: padding is a margin to obstacles)")
+      .boolean("use_meshes", &O::use_meshes, "use mesh collision geometry of the robot as BVHs")
+      .real("occupancy_threshold", &O::occupancy_threshold, "", 0.5, 0.999,
+            "octree cells with occupancy probability >= this are obstacles")
+      .real("max_step_m", &O::max_step_m, "m", 0.0, 1.0,
+            "motion checks: max Cartesian displacement of any robot point between samples (0: "
+            "off)")
+      .choice("narrow_phase", &O::narrow_phase,
+              {{"gjk", NarrowPhase::kGjk}, {"fcl", NarrowPhase::kFcl}},
+              "primitive pairs: recede's allocation-free GJK/EPA, or FCL's libccd (allocates; use "
+              "it for an independent check)");
 }
 
+recede::ParamSchema schema() { return binding().schema(); }
+
 std::unique_ptr<recede::PluginObject> create(const recede::Params& p, recede::Context& context) {
-  recede::collision::FclOptions o;
-  o.padding_m = p.get_real("padding_m");
-  o.self_collision = p.get_bool("self_collision");
-  o.self_padding = p.get_bool("self_padding");
-  o.use_meshes = p.get_bool("use_meshes");
-  o.occupancy_threshold = p.get_real("occupancy_threshold");
-  o.max_step_m = p.get_real("max_step_m");
-  o.narrow_phase = p.get_string("narrow_phase") == "fcl"
-                       ? recede::collision::FclOptions::NarrowPhase::kFcl
-                       : recede::collision::FclOptions::NarrowPhase::kGjk;
-  const recede::ConfigNode& lp = p.get_node("link_padding_m");
+  const FclParams params = binding().bind(p);
+  recede::collision::FclOptions o = params;
+  const recede::ConfigNode& lp = params.link_padding_m;
   if (lp.is_map()) {
     for (const auto& [link, value] : lp.items()) {
       if (context.robot().link_index(link) < 0) {

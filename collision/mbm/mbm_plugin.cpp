@@ -1,5 +1,6 @@
 // scene: mbm — the obstacles of one MotionBenchMaker problem file (data/mbm/<family>/*.yaml).
 #include <recede/mbm/problem.hpp>
+#include <recede/param_binding.hpp>
 #include <recede/plugin_export.hpp>
 #include <recede/scene_source.hpp>
 
@@ -16,20 +17,24 @@ class MbmScene final : public recede::SceneSource {
   std::filesystem::path file_;
 };
 
-recede::ParamSchema schema() {
-  recede::ParamSchema s;
-  s.path(
-      "file", "",
+struct MbmOptions {
+  std::filesystem::path file;
+};
+
+recede::ParamBinding<MbmOptions> binding() {
+  return recede::ParamBinding<MbmOptions>().path(
+      "file", &MbmOptions::file,
       "MBM problem YAML (boxes: full sizes; cylinders along z; meshes relative to the mbm folder)",
       true);
-  return s;
 }
 
+recede::ParamSchema schema() { return binding().schema(); }
+
 std::unique_ptr<recede::PluginObject> create(const recede::Params& p, recede::Context&) {
-  const std::filesystem::path file = p.get_path("file");
-  if (!std::filesystem::exists(file))
-    p.fail("file", "MBM problem file '" + file.string() + "' does not exist");
-  return std::make_unique<MbmScene>(file);
+  const MbmOptions o = binding().bind(p);
+  if (!std::filesystem::exists(o.file))
+    p.fail("file", "MBM problem file '" + o.file.string() + "' does not exist");
+  return std::make_unique<MbmScene>(o.file);
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 // absolute path, and collision backends (fcl) load it again for their own structures.
 #include <recede/octomap/octree_io.hpp>
 #include <recede/octomap/scene_params.hpp>
+#include <recede/param_binding.hpp>
 #include <recede/plugin_export.hpp>
 #include <recede/scene_source.hpp>
 
@@ -28,20 +29,27 @@ class OctomapScene final : public recede::SceneSource {
   std::string name_;
 };
 
-recede::ParamSchema schema() {
-  recede::ParamSchema s;
-  s.path("file", "", "OctoMap file: .bt (binary) or .ot (full, with log-odds)", true);
-  recede::collision::add_frame_pose_params(s, "octree frame");
-  s.string("name", "octomap", "obstacle name (appears in distance results)");
-  return s;
+struct OctomapOptions {
+  std::filesystem::path file;
+  recede::collision::FramePoseParams pose;
+  std::string name = "octomap";
+};
+
+recede::ParamBinding<OctomapOptions> binding() {
+  return recede::ParamBinding<OctomapOptions>()
+      .path("file", &OctomapOptions::file,
+            "OctoMap file: .bt (binary) or .ot (full, with log-odds)", true)
+      .nested(&OctomapOptions::pose, recede::collision::frame_pose_binding("octree frame"))
+      .string("name", &OctomapOptions::name, "obstacle name (appears in distance results)");
 }
 
+recede::ParamSchema schema() { return binding().schema(); }
+
 std::unique_ptr<recede::PluginObject> create(const recede::Params& p, recede::Context&) {
-  const std::filesystem::path file = p.get_path("file");
-  if (!std::filesystem::exists(file))
-    p.fail("file", "octree file '" + file.string() + "' does not exist");
-  return std::make_unique<OctomapScene>(file, recede::collision::read_frame_pose(p),
-                                        p.get_string("name"));
+  const OctomapOptions o = binding().bind(p);
+  if (!std::filesystem::exists(o.file))
+    p.fail("file", "octree file '" + o.file.string() + "' does not exist");
+  return std::make_unique<OctomapScene>(o.file, recede::collision::frame_pose(o.pose, p), o.name);
 }
 
 }  // namespace

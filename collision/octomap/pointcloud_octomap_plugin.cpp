@@ -8,6 +8,7 @@
 #include <recede/error.hpp>
 #include <recede/octomap/octree_io.hpp>
 #include <recede/octomap/scene_params.hpp>
+#include <recede/param_binding.hpp>
 #include <recede/plugin_export.hpp>
 #include <recede/registry.hpp>
 #include <recede/scene_source.hpp>
@@ -62,26 +63,38 @@ class PointCloudScene final : public recede::SceneSource {
   std::string name_;
 };
 
-recede::ParamSchema schema() {
-  recede::ParamSchema s;
-  s.path("cloud", "", "point cloud: .ply (ascii/binary) or .xyz/.txt ('x y z' per line) [m]", true);
-  recede::collision::add_cloud_octree_params(s);
-  s.string("output", "",
-           "octree file (.bt/.ot) relative to the run's output folder (empty: "
-           "octomap/<cloud stem>.bt); absolute only with --allow-absolute-output");
-  recede::collision::add_frame_pose_params(s, "cloud frame");
-  s.string("name", "pointcloud", "obstacle name (appears in distance results)");
-  return s;
+struct PointCloudOctomapOptions {
+  fs::path cloud;
+  recede::collision::CloudOctreeParams octree;
+  std::string output;
+  recede::collision::FramePoseParams pose;
+  std::string name = "pointcloud";
+};
+
+recede::ParamBinding<PointCloudOctomapOptions> binding() {
+  using O = PointCloudOctomapOptions;
+  return recede::ParamBinding<O>()
+      .path("cloud", &O::cloud,
+            "point cloud: .ply (ascii/binary) or .xyz/.txt ('x y z' per line) [m]", true)
+      .nested(&O::octree, recede::collision::cloud_octree_binding())
+      .string("output", &O::output,
+              "octree file (.bt/.ot) relative to the run's output folder (empty: "
+              "octomap/<cloud stem>.bt); absolute only with --allow-absolute-output")
+      .nested(&O::pose, recede::collision::frame_pose_binding("cloud frame"))
+      .string("name", &O::name, "obstacle name (appears in distance results)");
 }
 
+recede::ParamSchema schema() { return binding().schema(); }
+
 std::unique_ptr<recede::PluginObject> create(const recede::Params& p, recede::Context&) {
-  const fs::path cloud = p.get_path("cloud");
-  if (!fs::exists(cloud))
-    p.fail("cloud", "point cloud file '" + cloud.string() + "' does not exist");
-  const recede::collision::PointCloudOctreeOptions o =
-      recede::collision::read_cloud_octree_options(p);
+  const PointCloudOctomapOptions o = binding().bind(p);
+  if (!fs::exists(o.cloud))
+    p.fail("cloud", "point cloud file '" + o.cloud.string() + "' does not exist");
+  const recede::collision::PointCloudOctreeOptions octree =
+      recede::collision::cloud_octree_options(o.octree, p);
   return std::make_unique<PointCloudScene>(
-      cloud, o, recede::collision::checked_output_param(p, "output", true), recede::collision::read_frame_pose(p), p.get_string("name"));
+      o.cloud, octree, recede::collision::checked_output_param(p, "output", o.output, true),
+      recede::collision::frame_pose(o.pose, p), o.name);
 }
 
 }  // namespace

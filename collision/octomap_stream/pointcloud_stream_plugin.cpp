@@ -13,6 +13,7 @@
 #include <recede/error.hpp>
 #include <recede/octomap/octree_io.hpp>
 #include <recede/octomap/scene_params.hpp>
+#include <recede/param_binding.hpp>
 #include <recede/plugin_export.hpp>
 #include <recede/registry.hpp>
 #include <recede/scene_stream.hpp>
@@ -109,24 +110,35 @@ class PointCloudStream final : public recede::SceneStream {
   fs::path dir_;  // where this load's snapshots go; empty in a dry run
 };
 
-recede::ParamSchema schema() {
-  recede::ParamSchema s;
-  s.path("frames", "",
-         "YAML list of {t_s, file}: point clouds (.ply/.xyz) with strictly increasing times [s] "
-         "since the start of execution (the first at t_s = 0); files relative to the list",
-         true);
-  recede::collision::add_cloud_octree_params(s);
-  s.string("output_dir", "",
-           "folder for the octree snapshots, relative to the run's output folder (empty: "
-           "octomap_stream/; without one, a private temporary folder); absolute only with "
-           "--allow-absolute-output");
-  recede::collision::add_frame_pose_params(s, "cloud frame");
-  s.string("name", "pointcloud_stream", "obstacle name (appears in distance results)");
-  return s;
+struct PointCloudStreamOptions {
+  fs::path frames;
+  recede::collision::CloudOctreeParams octree;
+  std::string output_dir;
+  recede::collision::FramePoseParams pose;
+  std::string name = "pointcloud_stream";
+};
+
+recede::ParamBinding<PointCloudStreamOptions> binding() {
+  using O = PointCloudStreamOptions;
+  return recede::ParamBinding<O>()
+      .path("frames", &O::frames,
+            "YAML list of {t_s, file}: point clouds (.ply/.xyz) with strictly increasing times "
+            "[s] since the start of execution (the first at t_s = 0); files relative to the list",
+            true)
+      .nested(&O::octree, recede::collision::cloud_octree_binding())
+      .string("output_dir", &O::output_dir,
+              "folder for the octree snapshots, relative to the run's output folder (empty: "
+              "octomap_stream/; without one, a private temporary folder); absolute only with "
+              "--allow-absolute-output")
+      .nested(&O::pose, recede::collision::frame_pose_binding("cloud frame"))
+      .string("name", &O::name, "obstacle name (appears in distance results)");
 }
 
+recede::ParamSchema schema() { return binding().schema(); }
+
 std::unique_ptr<recede::PluginObject> create(const recede::Params& p, recede::Context&) {
-  const fs::path list = p.get_path("frames");
+  const PointCloudStreamOptions o = binding().bind(p);
+  const fs::path& list = o.frames;
   if (!fs::exists(list)) p.fail("frames", "frame list '" + list.string() + "' does not exist");
   const recede::ConfigNode doc = recede::load_yaml_file(list);
   const recede::ConfigNode& seq = doc.has("frames") ? doc.at("frames") : doc;
@@ -144,11 +156,12 @@ std::unique_ptr<recede::PluginObject> create(const recede::Params& p, recede::Co
       e.at("file").fail("point cloud '" + f.file.string() + "' does not exist");
     frames.push_back(std::move(f));
   }
-  const recede::collision::PointCloudOctreeOptions o =
-      recede::collision::read_cloud_octree_options(p);
-  const recede::Pose X_WO = recede::collision::read_frame_pose(p);
-  return std::make_unique<PointCloudStream>(std::move(frames), o, recede::collision::checked_output_param(p, "output_dir", false), X_WO,
-                                            p.get_string("name"));
+  const recede::collision::PointCloudOctreeOptions octree =
+      recede::collision::cloud_octree_options(o.octree, p);
+  const recede::Pose X_WO = recede::collision::frame_pose(o.pose, p);
+  return std::make_unique<PointCloudStream>(
+      std::move(frames), octree,
+      recede::collision::checked_output_param(p, "output_dir", o.output_dir, false), X_WO, o.name);
 }
 
 }  // namespace

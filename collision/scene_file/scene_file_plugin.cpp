@@ -1,4 +1,5 @@
 // scene: scene_file — obstacles (primitives, meshes) from a recede scene YAML file.
+#include <recede/param_binding.hpp>
 #include <recede/plugin_export.hpp>
 #include <recede/scene_source.hpp>
 
@@ -13,18 +14,23 @@ class SceneFile final : public recede::SceneSource {
   std::filesystem::path file_;
 };
 
-recede::ParamSchema schema() {
-  recede::ParamSchema s;
-  s.path("file", "",
-         "scene YAML: {obstacles: [{type, size|radius|length, position, orientation_xyzw}]}", true);
-  return s;
+struct SceneFileOptions {
+  std::filesystem::path file;
+};
+
+recede::ParamBinding<SceneFileOptions> binding() {
+  return recede::ParamBinding<SceneFileOptions>().path(
+      "file", &SceneFileOptions::file,
+      "scene YAML: {obstacles: [{type, size|radius|length, position, orientation_xyzw}]}", true);
 }
 
+recede::ParamSchema schema() { return binding().schema(); }
+
 std::unique_ptr<recede::PluginObject> create(const recede::Params& p, recede::Context&) {
-  const std::filesystem::path file = p.get_path("file");
-  if (!std::filesystem::exists(file))
-    p.fail("file", "scene file '" + file.string() + "' does not exist");
-  return std::make_unique<SceneFile>(file);
+  const SceneFileOptions o = binding().bind(p);
+  if (!std::filesystem::exists(o.file))
+    p.fail("file", "scene file '" + o.file.string() + "' does not exist");
+  return std::make_unique<SceneFile>(o.file);
 }
 
 }  // namespace

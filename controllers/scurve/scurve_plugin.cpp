@@ -1,20 +1,27 @@
 // controller: scurve — descriptor and factory only.
+#include <recede/param_binding.hpp>
 #include <recede/plugin_export.hpp>
 
 #include "scurve.hpp"
 
 namespace {
 
-recede::ParamSchema schema() {
-  recede::ParamSchema s;
-  s.real("time_scale", 1.0, "", 0.01, 1.0,
-         "fraction of the velocity limit used (acceleration scales with its square, jerk with its "
-         "cube)");
-  return s;
+struct SCurveOptions {
+  double time_scale = 1.0;
+};
+
+recede::ParamBinding<SCurveOptions> binding() {
+  return recede::ParamBinding<SCurveOptions>().real(
+      "time_scale", &SCurveOptions::time_scale, "", 0.01, 1.0,
+      "fraction of the velocity limit used (acceleration scales with its square, jerk with its "
+      "cube)");
 }
 
+recede::ParamSchema schema() { return binding().schema(); }
+
 std::unique_ptr<recede::PluginObject> create(const recede::Params& p, recede::Context&) {
-  return std::make_unique<recede::control::SCurveController>(p.get_real("time_scale"));
+  const SCurveOptions o = binding().bind(p);
+  return std::make_unique<recede::control::SCurveController>(o.time_scale);
 }
 
 }  // namespace

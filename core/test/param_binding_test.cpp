@@ -78,6 +78,71 @@ TEST(ParamBinding, UnsetParametersKeepTheStructDefaults) {
   EXPECT_EQ(o.weights, (std::vector<double>{1.0, 0.5}));
 }
 
+TEST(ParamBinding, GivenDefaultsAreTheSchemaDefaultsAndFillUnsetFields) {
+  Options defaults;
+  defaults.iterations = 8;
+  defaults.mode = "exact";
+  const auto b = ParamBinding<Options>(defaults)
+                     .integer("iterations", &Options::iterations, 1, 1e6, "iterations")
+                     .choice("mode", &Options::mode, {"fast", "exact"}, "mode");
+  EXPECT_EQ(b.schema().find("iterations")->default_value, "8");
+  EXPECT_EQ(b.schema().find("mode")->default_value, "exact");
+  const Options o =
+      b.bind(validate_params(b.schema(), parse_yaml("mode: fast", "<test>"), "test.plugin"));
+  EXPECT_EQ(o.iterations, 8);
+  EXPECT_EQ(o.mode, "fast");
+  EXPECT_EQ(o.step_size_rad, 0.3);  // undeclared: the given defaults' value
+}
+
+TEST(ParamBinding, FieldsOfABaseOfTheOptionsStructBindToo) {
+  struct Extended : Options {
+    std::string file;
+  };
+  const auto b = ParamBinding<Extended>()
+                     .integer("iterations", &Extended::iterations, 1, 1e6, "iterations")
+                     .real("step_size_rad", &Extended::step_size_rad, "rad", 1e-6, 10, "step")
+                     .string("file", &Extended::file, "file");
+  EXPECT_EQ(b.schema().find("iterations")->default_value, "100");
+  const Extended o = b.bind(validate_params(
+      b.schema(), parse_yaml("iterations: 5\nstep_size_rad: 1\nfile: a", "<test>"), "test.plugin"));
+  EXPECT_EQ(o.iterations, 5);
+  EXPECT_EQ(o.step_size_rad, 1.0);
+  EXPECT_EQ(o.file, "a");
+}
+
+TEST(ParamBinding, AChoiceBindsToAnEnumField) {
+  enum class Solver { kIpm, kAdmm };
+  struct WithEnum {
+    Solver solver = Solver::kAdmm;
+  };
+  const auto b = ParamBinding<WithEnum>().choice(
+      "solver", &WithEnum::solver, {{"ipm", Solver::kIpm}, {"admm", Solver::kAdmm}}, "solver");
+  EXPECT_EQ(b.schema().find("solver")->default_value, "admm");
+  EXPECT_EQ(b.schema().find("solver")->choices, (std::vector<std::string>{"ipm", "admm"}));
+  const WithEnum o =
+      b.bind(validate_params(b.schema(), parse_yaml("solver: ipm", "<test>"), "test.plugin"));
+  EXPECT_EQ(o.solver, Solver::kIpm);
+  EXPECT_THROW(validate_params(b.schema(), parse_yaml("solver: qp", "<test>"), "test.plugin"),
+               ConfigError);
+  EXPECT_THROW(ParamBinding<WithEnum>().choice("solver", &WithEnum::solver, {{"ipm", Solver::kIpm}},
+                                               "solver"),
+               std::logic_error);
+}
+
+TEST(ParamBinding, ARequiredNodeHasNoDefaultAndMustBeGiven) {
+  struct WithNode {
+    ConfigNode inner_params;
+  };
+  const auto b = ParamBinding<WithNode>().node("inner_params", &WithNode::inner_params, "inner",
+                                               /*required=*/true);
+  EXPECT_TRUE(b.schema().find("inner_params")->required);
+  EXPECT_EQ(b.schema().find("inner_params")->default_value, "");
+  EXPECT_THROW(validate_params(b.schema(), parse_yaml("{}", "<test>"), "test.plugin"), ConfigError);
+  const WithNode o = b.bind(
+      validate_params(b.schema(), parse_yaml("inner_params: {a: 1}", "<test>"), "test.plugin"));
+  EXPECT_TRUE(o.inner_params.is_map());
+}
+
 TEST(ParamBinding, RangeChecksAndRemovedKeysStillApply) {
   const auto b = binding();
   EXPECT_THROW(validate_params(b.schema(), parse_yaml("iterations: 0", "<test>"), "test.plugin"),

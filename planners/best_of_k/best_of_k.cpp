@@ -16,6 +16,7 @@
 #include <recede/collision.hpp>
 #include <recede/context.hpp>
 #include <recede/controller.hpp>
+#include <recede/param_binding.hpp>
 #include <recede/planner.hpp>
 #include <recede/plugin_export.hpp>
 #include <recede/registry.hpp>
@@ -26,7 +27,7 @@ namespace recede::planners {
 namespace {
 
 struct BestOfKOptions {
-  std::string inner;
+  std::string inner = "rrt";
   ConfigNode inner_params;
   int k = 4;
   int threads = 0;
@@ -171,32 +172,29 @@ class BestOfK final : public Planner {
   PluginPtr<Controller> scorer_;
 };
 
-ParamSchema schema() {
-  ParamSchema s;
-  s.string("inner", "rrt", "the planner plugin run K times (any planner name)");
-  s.node("inner_params", "parameters of the inner planner (validated against its schema)");
-  s.integer("k", 4, 1, 1000, "number of runs (candidates), each with its own seed");
-  s.integer("threads", 0, 0, 256, "parallel runs (0 = the number of hardware threads, at most k)");
-  s.string("scorer", "",
-           "controller plugin whose path_cost scores candidates; \"\" = joint-space path length "
-           "(the default until mpc.tracking is the standard scorer)");
-  s.node("scorer_params", "parameters of the scorer controller");
-  s.real("control_period_s", 1e-3, "s", 1e-6, 1.0, "control period passed to the scorer's task");
-  s.integer("seed", 0, 0, 9007199254740992.0,
-            "offset: candidate i plans with seed mix(problem seed, seed + i)");
-  return s;
+ParamBinding<BestOfKOptions> binding() {
+  using O = BestOfKOptions;
+  return ParamBinding<O>()
+      .string("inner", &O::inner, "the planner plugin run K times (any planner name)")
+      .node("inner_params", &O::inner_params,
+            "parameters of the inner planner (validated against its schema)")
+      .integer("k", &O::k, 1, 1000, "number of runs (candidates), each with its own seed")
+      .integer("threads", &O::threads, 0, 256,
+               "parallel runs (0 = the number of hardware threads, at most k)")
+      .string("scorer", &O::scorer,
+              "controller plugin whose path_cost scores candidates; \"\" = joint-space path "
+              "length (the default until mpc.tracking is the standard scorer)")
+      .node("scorer_params", &O::scorer_params, "parameters of the scorer controller")
+      .real("control_period_s", &O::control_period_s, "s", 1e-6, 1.0,
+            "control period passed to the scorer's task")
+      .integer("seed", &O::seed, 0, 9007199254740992.0,
+               "offset: candidate i plans with seed mix(problem seed, seed + i)");
 }
 
+ParamSchema schema() { return binding().schema(); }
+
 std::unique_ptr<PluginObject> create(const Params& p, Context& context) {
-  BestOfKOptions o;
-  o.inner = p.get_string("inner");
-  o.inner_params = p.get_node("inner_params");
-  o.k = static_cast<int>(p.get_int("k"));
-  o.threads = static_cast<int>(p.get_int("threads"));
-  o.scorer = p.get_string("scorer");
-  o.scorer_params = p.get_node("scorer_params");
-  o.control_period_s = p.get_real("control_period_s");
-  o.seed = static_cast<std::uint64_t>(p.get_int("seed"));
+  BestOfKOptions o = binding().bind(p);
   if (o.inner == "best_of_k") p.fail("inner", "best_of_k cannot nest itself");
   // Unknown names are the registry's PluginError (it lists what is available); bad inner
   // parameters are ConfigErrors here, at load time, not at the first plan().

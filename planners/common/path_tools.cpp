@@ -24,42 +24,29 @@ double path_length(const Path& path) {
   return length;
 }
 
-void add_postprocess_params(ParamSchema& schema, int default_shortcut_iterations,
-                            bool default_simplify) {
-  schema.integer("shortcut_iterations", default_shortcut_iterations, 0, 1e7,
-                 "random shortcut attempts on the found path (seeded, motion-checked; 0 = none)");
-  schema.integer("shortcut_idle_limit", 0, 0, 1e7,
-                 "stop shortcutting after this many attempts in a row that did not shorten the "
-                 "path (0 = run all shortcut_iterations; OMPL's maxEmptySteps)");
-  schema.integer(
-      "postprocess_lazy_factor", 4, 0, 64,
-      "accept shortcut / redundant-waypoint candidates on a motion check this many times "
-      "coarser than resolution_rad; the final re-check verifies every edge at the final "
-      "resolution and, if one fails, the steps are redone at full resolution (0, 1 = off)");
-  schema.real("shortcut_range_ratio", 1.0, "", 1e-3, 1.0,
-              "a random shortcut's two points are at most this fraction of the path length apart "
-              "(OMPL's rangeRatio is 0.33; 1 = anywhere on the path)");
-  schema.real("shortcut_min_gain_rad", 0.01, "rad", 0.0, 10.0,
-              "a random shortcut is tried only if it would shorten the path by at least this much "
-              "(joint-space length; 0 = any shortening)");
-  schema.boolean("simplify", default_simplify,
-                 "remove redundant waypoints (collinear, or skippable by a valid straight edge)");
-  schema.real("final_check_resolution_rad", kDefaultFinalCheckResolutionRad, "rad", 1e-5, 0.1,
-              "every edge of the returned path is re-checked at the finer of this and "
-              "resolution_rad (0.005 = the independent validator's: 2-3x cheaper on meshes)");
-}
-
-PostProcessOptions read_postprocess_params(const Params& params, double resolution_rad) {
-  PostProcessOptions o;
-  o.shortcut_iterations = static_cast<int>(params.get_int("shortcut_iterations"));
-  o.shortcut_idle_limit = static_cast<int>(params.get_int("shortcut_idle_limit"));
-  o.shortcut_range_ratio = params.get_real("shortcut_range_ratio");
-  o.shortcut_min_gain_rad = params.get_real("shortcut_min_gain_rad");
-  o.lazy_factor = static_cast<int>(params.get_int("postprocess_lazy_factor"));
-  o.simplify = params.get_bool("simplify");
-  o.resolution_rad = resolution_rad;
-  o.final_check_resolution_rad = params.get_real("final_check_resolution_rad");
-  return o;
+ParamBinding<PostProcessOptions> postprocess_binding() {
+  using O = PostProcessOptions;
+  return ParamBinding<O>()
+      .integer("shortcut_iterations", &O::shortcut_iterations, 0, 1e7,
+               "random shortcut attempts on the found path (seeded, motion-checked; 0 = none)")
+      .integer("shortcut_idle_limit", &O::shortcut_idle_limit, 0, 1e7,
+               "stop shortcutting after this many attempts in a row that did not shorten the "
+               "path (0 = run all shortcut_iterations; OMPL's maxEmptySteps)")
+      .integer("postprocess_lazy_factor", &O::lazy_factor, 0, 64,
+               "accept shortcut / redundant-waypoint candidates on a motion check this many times "
+               "coarser than resolution_rad; the final re-check verifies every edge at the final "
+               "resolution and, if one fails, the steps are redone at full resolution (0, 1 = off)")
+      .real("shortcut_range_ratio", &O::shortcut_range_ratio, "", 1e-3, 1.0,
+            "a random shortcut's two points are at most this fraction of the path length apart "
+            "(OMPL's rangeRatio is 0.33; 1 = anywhere on the path)")
+      .real("shortcut_min_gain_rad", &O::shortcut_min_gain_rad, "rad", 0.0, 10.0,
+            "a random shortcut is tried only if it would shorten the path by at least this much "
+            "(joint-space length; 0 = any shortening)")
+      .boolean("simplify", &O::simplify,
+               "remove redundant waypoints (collinear, or skippable by a valid straight edge)")
+      .real("final_check_resolution_rad", &O::final_check_resolution_rad, "rad", 1e-5, 0.1,
+            "every edge of the returned path is re-checked at the finer of this and "
+            "resolution_rad (0.005 = the independent validator's: 2-3x cheaper on meshes)");
 }
 
 int remove_collinear(Path& path, double tol) {

@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include <recede/param_binding.hpp>
 #include <recede/params.hpp>
 #include <recede/planner.hpp>
 #include <recede/types.hpp>
@@ -33,7 +34,9 @@ inline constexpr double kValidatorResolutionRad = 0.005;
 /// which a re-check at 0.005 rad fails (rrt on planner.wall: an edge grazing between samples).
 inline constexpr double kDefaultFinalCheckResolutionRad = 0.001;
 
-/// Post-processing options, read from the common parameters (see add_postprocess_params).
+/// Post-processing options; the planner parameters of postprocess_binding() (field = YAML key,
+/// except lazy_factor: key postprocess_lazy_factor, prefixed to tell it from a planner's own
+/// lazy_search_factor in the one parameter list).
 struct PostProcessOptions {
   int shortcut_iterations = 100;  ///< random shortcut attempts (0 = none)
   int shortcut_idle_limit = 0;  ///< stop after this many non-shortening attempts in a row (0: off)
@@ -44,7 +47,9 @@ struct PostProcessOptions {
   /// resolution, redo at full resolution if that fails (0, 1: off).
   int lazy_factor = 4;
   bool simplify = true;  ///< remove redundant waypoints (collinear or skippable); false: keep all
-  double resolution_rad = 0.005;  ///< motion-check resolution of new edges [rad]
+  /// Motion-check resolution of new edges [rad]; not a parameter here: the planner's own
+  /// resolution_rad, copied in by the planner.
+  double resolution_rad = 0.005;
   /// Resolution of the final re-check of every edge of the returned path [rad]; the finer of
   /// this and resolution_rad is used.
   double final_check_resolution_rad = kDefaultFinalCheckResolutionRad;
@@ -55,11 +60,10 @@ struct PostProcessOptions {
   bool fallback = true;
 };
 
-/// Adds `shortcut_iterations`, `simplify` and `final_check_resolution_rad` to a schema (the
-/// planner declares `resolution_rad` itself).
-void add_postprocess_params(ParamSchema& schema, int default_shortcut_iterations = 100,
-                            bool default_simplify = true);
-PostProcessOptions read_postprocess_params(const Params& params, double resolution_rad);
+/// The post-processing parameters (shortcut_*, postprocess_lazy_factor, simplify,
+/// final_check_resolution_rad), to nest in a planner's binding; the planner declares
+/// `resolution_rad` itself.
+ParamBinding<PostProcessOptions> postprocess_binding();
 
 /// Edges (a, b) one checker passed at one resolution, compared bit for bit (the motion check is
 /// deterministic, so the verdict of a repeat is known). A short list: linear lookups.

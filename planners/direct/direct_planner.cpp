@@ -1,5 +1,6 @@
 // planner: direct — the straight joint-space segment start -> goal, if the motion check passes.
 #include <recede/collision.hpp>
+#include <recede/param_binding.hpp>
 #include <recede/planner.hpp>
 #include <recede/plugin_export.hpp>
 
@@ -36,15 +37,21 @@ class DirectPlanner final : public recede::Planner {
   double resolution_rad_;
 };
 
-recede::ParamSchema schema() {
-  recede::ParamSchema s;
-  s.real("resolution_rad", 0.01, "rad", 1e-5, 0.5,
-         "largest joint step between motion-check samples");
-  return s;
+struct DirectOptions {
+  double resolution_rad = 0.01;
+};
+
+recede::ParamBinding<DirectOptions> binding() {
+  return recede::ParamBinding<DirectOptions>().real(
+      "resolution_rad", &DirectOptions::resolution_rad, "rad", 1e-5, 0.5,
+      "largest joint step between motion-check samples");
 }
 
+recede::ParamSchema schema() { return binding().schema(); }
+
 std::unique_ptr<recede::PluginObject> create(const recede::Params& p, recede::Context&) {
-  return std::make_unique<DirectPlanner>(p.get_real("resolution_rad"));
+  const DirectOptions o = binding().bind(p);
+  return std::make_unique<DirectPlanner>(o.resolution_rad);
 }
 
 }  // namespace

@@ -73,6 +73,7 @@
 #include <recede/collision.hpp>
 #include <recede/context.hpp>
 #include <recede/error.hpp>
+#include <recede/param_binding.hpp>
 #include <recede/planner.hpp>
 #include <recede/plugin_export.hpp>
 
@@ -305,6 +306,8 @@ class SeededSampler final : public ob::RealVectorStateSampler {
 /// Where samples concentrate besides the uniform draw: a share `fraction` of sampleUniform calls
 /// draw a Gaussian sample (per-joint standard deviation sigma_rad [rad], clamped to the bounds)
 /// around the start or the goal, equally often. Off when fraction is 0.
+/// fraction and sigma_rad are the endpoint_sample_fraction / endpoint_sample_sigma_rad
+/// parameters (the prefix names this struct in the planner's parameter list).
 struct EndpointBias {
   double fraction = 0.0;
   double sigma_rad = 0.3;
@@ -491,57 +494,6 @@ int default_lazy_factor(const char* capabilities) {
                                                                                                : 8;
 }
 
-ParamSchema make_schema(Allocator alloc, const std::string& plugin, const char* capabilities) {
-  ParamSchema s;
-  s.real("resolution_rad", 0.005, "rad", 1e-5, 0.1,
-         "motion-check resolution: largest per-joint step between checked samples");
-  s.boolean("simplify", false,
-            "simplify the solution with OMPL's PathSimplifier (before recede's shortcutting, if "
-            "any; off by default: recede's is faster and shorter on MotionBenchMaker, "
-            "docs/planners.md)");
-  s.integer("lazy_search_factor", default_lazy_factor(capabilities), 0, 64,
-            "> 1: OMPL's motion checks (search and PathSimplifier) at this many times "
-            "resolution_rad; the returned path is then re-checked at the final resolution and, if "
-            "it fails, the planner starts again with half the factor (1 = exact) in the time left; "
-            "0, 1: every motion check at resolution_rad (the default for optimizing planners: the "
-            "anytime ones leave no time for a restart)");
-  s.real("simplify_time_s", 1.0, "s", 0.0, 3600.0,
-         "time budget for the PathSimplifier (also bounded by the planning time left)");
-  s.integer(
-      "seed", 0, 0, 9007199254740992.0,
-      "offset mixed with the problem's seed; seeds OMPL's global RNG before the planner is built");
-  s.boolean("stop_at_first_solution", false,
-            "stop anytime/optimizing planners at their first exact solution (else they use the "
-            "whole time limit)");
-  s.real("goal_tolerance_rad", 1e-3, "rad", 0.0, 1.0,
-         "OMPL goal threshold; the exact goal is then appended with a motion check");
-  s.integer("shortcut_iterations", 100, 0, 1e7,
-            "recede's post-processing after OMPL: redundant-waypoint removal and this many random "
-            "shortcuts (seeded, motion-checked; 0 = none)");
-  s.real("final_check_resolution_rad", kDefaultFinalCheckResolutionRad, "rad", 1e-5, 0.1,
-         "every edge of the returned path is re-checked at the finer of this and resolution_rad "
-         "(0.005 = the independent validator's: 2-3x cheaper on meshes)");
-  s.real("endpoint_sample_fraction", 0.0, "", 0.0, 1.0,
-         "share of uniform samples drawn instead from a Gaussian around the start or the goal "
-         "(equally often; clamped to the limits): lets one-tree planners (BIT*, RRT*) into a goal "
-         "in a pocket; informed samplers use it only before the first solution (0 = off)");
-  s.real("endpoint_sample_sigma_rad", 0.3, "rad", 1e-3, 10.0,
-         "per-joint standard deviation of those samples");
-  s.choice("ompl_log_level", "warn", {"debug", "info", "warn", "error", "none"},
-           "OMPL console log level (process-wide)");
-  std::vector<ParamSpec> specs;
-  ompl_params(alloc, &specs, nullptr, plugin);
-  const bool batch = std::any_of(specs.begin(), specs.end(),
-                                 [](const ParamSpec& p) { return p.name == "num_samples"; });
-  if (batch)
-    s.real("num_samples_per_s", kDefaultSamplesPerS, "1/s", 0.0, 1e7,
-           "batch size per second of the time limit: num_samples = ceil(this x time limit), so the "
-           "batch is connected within the limit (0 = OMPL's num_samples; an explicit num_samples "
-           "wins)");
-  for (auto& spec : specs) s.add(std::move(spec));
-  return s;
-}
-
 // ------------------------------------------------------------------ the planner
 
 struct OmplOptions {
@@ -549,7 +501,8 @@ struct OmplOptions {
   Allocator alloc = nullptr;
   std::map<std::string, std::string> ompl_values;  // only parameters given in the config
   double resolution_rad = 0.005;
-  int lazy_factor = 1;  ///< > 1: OMPL's motion checks this many times coarser, restarts halve it
+  /// > 1: OMPL's motion checks this many times coarser, restarts halve it.
+  int lazy_search_factor = 1;
   /// The planner improves its solution until the limit (capabilities; false when told to stop at
   /// a solution).
   bool anytime = false;
@@ -561,7 +514,88 @@ struct OmplOptions {
   double num_samples_per_s = 0.0;  ///< batch size per second of time limit (FMT, BFMT); 0 = off
   EndpointBias bias;               ///< fraction and sigma; start and goal are the problem's
   PostProcessOptions post;
+  std::string ompl_log_level = "warn";
 };
+
+ParamBinding<EndpointBias> endpoint_bias_binding() {
+  return ParamBinding<EndpointBias>()
+      .real("endpoint_sample_fraction", &EndpointBias::fraction, "", 0.0, 1.0,
+            "share of uniform samples drawn instead from a Gaussian around the start or the goal "
+            "(equally often; clamped to the limits): lets one-tree planners (BIT*, RRT*) into a "
+            "goal in a pocket; informed samplers use it only before the first solution (0 = off)")
+      .real("endpoint_sample_sigma_rad", &EndpointBias::sigma_rad, "rad", 1e-3, 10.0,
+            "per-joint standard deviation of those samples");
+}
+
+/// The two post-processing parameters of OMPL planners (the others keep their defaults).
+ParamBinding<PostProcessOptions> ompl_postprocess_binding() {
+  return ParamBinding<PostProcessOptions>()
+      .integer("shortcut_iterations", &PostProcessOptions::shortcut_iterations, 0, 1e7,
+               "recede's post-processing after OMPL: redundant-waypoint removal and this many "
+               "random shortcuts (seeded, motion-checked; 0 = none)")
+      .real("final_check_resolution_rad", &PostProcessOptions::final_check_resolution_rad, "rad",
+            1e-5, 0.1,
+            "every edge of the returned path is re-checked at the finer of this and "
+            "resolution_rad (0.005 = the independent validator's: 2-3x cheaper on meshes)");
+}
+
+/// recede's own parameters of one OMPL planner: the lazy factor's default depends on its
+/// capabilities, num_samples_per_s exists for batch planners (OMPL parameter num_samples) only.
+ParamBinding<OmplOptions> binding(const char* capabilities, bool batch) {
+  using O = OmplOptions;
+  O defaults;
+  defaults.lazy_search_factor = default_lazy_factor(capabilities);
+  if (batch) defaults.num_samples_per_s = kDefaultSamplesPerS;
+  auto b =
+      ParamBinding<O>(defaults)
+          .real("resolution_rad", &O::resolution_rad, "rad", 1e-5, 0.1,
+                "motion-check resolution: largest per-joint step between checked samples")
+          .boolean("simplify", &O::simplify,
+                   "simplify the solution with OMPL's PathSimplifier (before recede's "
+                   "shortcutting, if any; off by default: recede's is faster and shorter on "
+                   "MotionBenchMaker, docs/planners.md)")
+          .integer("lazy_search_factor", &O::lazy_search_factor, 0, 64,
+                   "> 1: OMPL's motion checks (search and PathSimplifier) at this many times "
+                   "resolution_rad; the returned path is then re-checked at the final resolution "
+                   "and, if it fails, the planner starts again with half the factor (1 = exact) "
+                   "in the time left; 0, 1: every motion check at resolution_rad (the default "
+                   "for optimizing planners: the anytime ones leave no time for a restart)")
+          .real("simplify_time_s", &O::simplify_time_s, "s", 0.0, 3600.0,
+                "time budget for the PathSimplifier (also bounded by the planning time left)")
+          .integer("seed", &O::seed, 0, 9007199254740992.0,
+                   "offset mixed with the problem's seed; seeds OMPL's global RNG before the "
+                   "planner is built")
+          .boolean("stop_at_first_solution", &O::stop_at_first_solution,
+                   "stop anytime/optimizing planners at their first exact solution (else they "
+                   "use the whole time limit)")
+          .real("goal_tolerance_rad", &O::goal_tolerance_rad, "rad", 0.0, 1.0,
+                "OMPL goal threshold; the exact goal is then appended with a motion check")
+          .nested(&O::post, ompl_postprocess_binding())
+          .nested(&O::bias, endpoint_bias_binding())
+          .choice("ompl_log_level", &O::ompl_log_level, {"debug", "info", "warn", "error", "none"},
+                  "OMPL console log level (process-wide)");
+  if (batch)
+    b.real("num_samples_per_s", &O::num_samples_per_s, "1/s", 0.0, 1e7,
+           "batch size per second of the time limit: num_samples = ceil(this x time limit), so "
+           "the batch is connected within the limit (0 = OMPL's num_samples; an explicit "
+           "num_samples wins)");
+  return b;
+}
+
+bool is_batch(const std::vector<OmplParam>& names) {
+  return std::any_of(names.begin(), names.end(),
+                     [](const OmplParam& op) { return op.ompl_name == "num_samples"; });
+}
+
+/// recede's parameters, then the planner's OMPL ParamSet (passed on as text, see to_ompl_value).
+ParamSchema make_schema(Allocator alloc, const std::string& plugin, const char* capabilities) {
+  std::vector<ParamSpec> specs;
+  std::vector<OmplParam> names;
+  ompl_params(alloc, &specs, &names, plugin);
+  ParamSchema s = binding(capabilities, is_batch(names)).schema();
+  for (auto& spec : specs) s.add(std::move(spec));
+  return s;
+}
 
 /// Sets OMPL parameter values on a planner. BIT* and ABIT* reserve their plain names for the
 /// r-disc version and print a warning (then rename themselves) when use_k_nearest is switched on
@@ -685,7 +719,7 @@ class OmplPlanner final : public Planner {
       space->setStateSamplerAllocator(sampler);
       si = std::make_shared<ob::SpaceInformation>(space);
       si->setStateValidityChecker(std::make_shared<Validity>(si, &pool, dof));
-      motion = std::make_shared<Motion>(si, &pool, dof, o_.resolution_rad * o_.lazy_factor,
+      motion = std::make_shared<Motion>(si, &pool, dof, o_.resolution_rad * o_.lazy_search_factor,
                                         &motion_deadline);
       si->setMotionValidator(motion);
       si->setup();
@@ -729,7 +763,7 @@ class OmplPlanner final : public Planner {
     // Lazy search: OMPL's motion checks at factor x resolution_rad; the path's final re-check at
     // `fine` decides, and a failure starts the planner again with half the factor (down to 1, the
     // exact checks) in the time left.
-    int factor = o_.lazy_factor;
+    int factor = o_.lazy_search_factor;
     for (int restart = 0;; ++restart) {
       if (restart > 0) {
         factor = std::max(1, factor / 2);
@@ -915,29 +949,17 @@ std::string to_ompl_value(const Params& p, const OmplParam& op) {
 
 std::unique_ptr<PluginObject> make_planner(const char* name, Allocator alloc,
                                            const char* capabilities, const Params& p) {
-  OmplOptions o;
+  std::vector<OmplParam> names;
+  ompl_params(alloc, nullptr, &names);
+  OmplOptions o = binding(capabilities, is_batch(names)).bind(p);
   o.name = name;
   o.alloc = alloc;
   o.anytime = has_capability(capabilities, "anytime");
-  o.resolution_rad = p.get_real("resolution_rad");
-  o.lazy_factor = std::max(1, static_cast<int>(p.get_int("lazy_search_factor")));
-  o.simplify = p.get_bool("simplify");
-  o.simplify_time_s = p.get_real("simplify_time_s");
-  o.seed = static_cast<std::uint64_t>(p.get_int("seed"));
-  o.stop_at_first_solution = p.get_bool("stop_at_first_solution");
-  o.goal_tolerance_rad = p.get_real("goal_tolerance_rad");
-  o.bias.fraction = p.get_real("endpoint_sample_fraction");
-  o.bias.sigma_rad = p.get_real("endpoint_sample_sigma_rad");
-  o.post.shortcut_iterations = static_cast<int>(p.get_int("shortcut_iterations"));
+  // 0 and 1 both mean exact checks; the restarts halve the factor down to 1.
+  o.lazy_search_factor = std::max(1, o.lazy_search_factor);
   o.post.simplify = o.post.shortcut_iterations > 0;
   o.post.resolution_rad = o.resolution_rad;
-  o.post.final_check_resolution_rad = p.get_real("final_check_resolution_rad");
-  ompl::msg::setLogLevel(log_level(p.get_string("ompl_log_level")));
-  std::vector<OmplParam> names;
-  ompl_params(alloc, nullptr, &names);
-  if (std::any_of(names.begin(), names.end(),
-                  [](const OmplParam& op) { return op.ompl_name == "num_samples"; }))
-    o.num_samples_per_s = p.get_real("num_samples_per_s");
+  ompl::msg::setLogLevel(log_level(o.ompl_log_level));
   for (const OmplParam& op : names) {
     // Keep OMPL's own default (some are computed in setup) unless recede overrides it.
     if (!p.was_set(op.recede_name) && default_override(name, op.ompl_name) == nullptr) continue;

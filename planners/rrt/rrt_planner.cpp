@@ -16,6 +16,7 @@
 #include <recede/collision.hpp>
 #include <recede/context.hpp>
 #include <recede/error.hpp>
+#include <recede/param_binding.hpp>
 #include <recede/planner.hpp>
 #include <recede/plugin_export.hpp>
 
@@ -38,10 +39,10 @@ struct RrtOptions {
   /// RRT-Connect: greedy (as greedy_extend) for a tree whose fraction of advancing sample
   /// extensions is below this (0: never).
   double greedy_below_rate = 0.3;
-  bool balance = true;             ///< RRT-Connect: extend the smaller tree (else alternate)
-  double domain_radius_rad = 0.0;  ///< dynamic domain: a failed node's first radius; 0 = off
-  double domain_alpha = 1e-4;      ///< dynamic domain: relative shrink / growth per extension
-  double domain_min_radius_rad = 1.0;
+  bool balance_trees = true;  ///< RRT-Connect: extend the smaller tree (else alternate)
+  double dynamic_domain_radius_rad = 0.0;  ///< a failed node's first radius; 0 = off
+  double dynamic_domain_alpha = 1e-4;      ///< relative shrink / growth per extension
+  double dynamic_domain_min_radius_rad = 1.0;
   PostProcessOptions post;
 };
 
@@ -197,15 +198,15 @@ class RrtPlanner final : public Planner {
     const Extend e = extend_from(run, tree, near, q, added);  // may grow tree.domain
     double& radius = tree.domain[node];
     if (e == Extend::kTrapped) {
-      radius = std::isinf(radius)
-                   ? o_.domain_radius_rad
-                   : std::max(radius * (1.0 - o_.domain_alpha), o_.domain_min_radius_rad);
+      radius = std::isinf(radius) ? o_.dynamic_domain_radius_rad
+                                  : std::max(radius * (1.0 - o_.dynamic_domain_alpha),
+                                             o_.dynamic_domain_min_radius_rad);
     } else if (!std::isinf(radius)) {
-      radius *= 1.0 + o_.domain_alpha;
+      radius *= 1.0 + o_.dynamic_domain_alpha;
     }
     return e;
   }
-  bool dynamic_domain() const { return o_.domain_radius_rad > 0.0; }
+  bool dynamic_domain() const { return o_.dynamic_domain_radius_rad > 0.0; }
 
   /// One step of `tree` from node `near` towards q.
   Extend extend_from(Run& run, Tree& tree, int near, const JointVector& q, int& added) const {
@@ -387,7 +388,7 @@ class RrtPlanner final : public Planner {
     while (!term.expired() && run.nodes < o_.max_nodes) {
       ++iterations;
       // Balanced: the smaller tree extends towards the sample (ties: the start tree).
-      if (o_.balance) a = trees[0].nn.size() <= trees[1].nn.size() ? 0 : 1;
+      if (o_.balance_trees) a = trees[0].nn.size() <= trees[1].nn.size() ? 0 : 1;
       sample_uniform(run);
       int added_a = -1;
       Extend ea = extend(run, trees[a], run.sample, added_a, true);
@@ -431,69 +432,61 @@ class RrtPlanner final : public Planner {
   RrtOptions o_;
 };
 
-ParamSchema schema() {
-  ParamSchema s;
-  s.real("step_size_rad", 0.3, "rad", 1e-4, 100.0,
-         "largest Euclidean joint-space distance a new node is placed from its parent");
-  s.real("goal_bias", 0.05, "", 0.0, 1.0,
-         "probability of sampling the goal instead of a uniform sample (single-tree RRT only)");
-  s.real("goal_tolerance_rad", 0.3, "rad", 0.0, 100.0,
-         "a node this close (Euclidean) to the goal is connected to it if the edge is valid");
-  s.real("resolution_rad", 0.005, "rad", 1e-5, 0.1,
-         "motion-check resolution: largest per-joint step between checked samples (the validator "
-         "uses 0.005)");
-  s.boolean("bidirectional", false, "RRT-Connect: grow trees from start and goal and connect them");
-  s.integer("seed", 0, 0, 9007199254740992.0,
-            "offset mixed with the problem's seed (the run seed); same seeds give the same path");
-  s.integer("max_nodes", 1000000, 2, 1e9, "node budget; exhausted = infeasible");
-  s.integer("lazy_search_factor", 16, 0, 64,
-            "> 1: the search checks tree edges at this many times resolution_rad; a found path's "
-            "edges are then checked at resolution_rad and a failing edge's subtree is removed (the "
-            "search goes on). 0, 1: every tree edge at resolution_rad");
-  s.boolean("greedy_extend", false,
-            "RRT-Connect: the extending tree also steps on towards its sample until blocked");
-  s.real("greedy_below_rate", 0.3, "", 0.0, 1.0,
-         "RRT-Connect: a tree whose fraction of sample extensions that advanced is below this "
-         "(counted from a prior of " +
-             std::to_string(static_cast<int>(kGreedyPrior)) +
-             " advancing tries) extends greedily as with greedy_extend; 0 = never");
-  s.boolean(
-      "balance_trees", true,
-      "RRT-Connect: the smaller tree extends towards each sample (false: the trees take turns)");
-  s.real("dynamic_domain_radius_rad", 0.0, "rad", 0.0, 100.0,
-         "dynamic-domain sampling (Yershova et al. 2005): a node whose extension failed only "
-         "accepts samples within this distance (then shrinking / growing by "
-         "dynamic_domain_alpha per failed / successful extension); 0 = off");
-  s.real("dynamic_domain_alpha", 1e-4, "", 0.0, 0.5,
-         "dynamic domain: relative change of a node's radius per extension from it");
-  s.real("dynamic_domain_min_radius_rad", 1.0, "rad", 0.0, 100.0,
-         "dynamic domain: a node's radius never shrinks below this (<= dynamic_domain_radius_rad)");
-  add_postprocess_params(s);
-  return s;
+ParamBinding<RrtOptions> binding() {
+  using O = RrtOptions;
+  return ParamBinding<O>()
+      .real("step_size_rad", &O::step_size_rad, "rad", 1e-4, 100.0,
+            "largest Euclidean joint-space distance a new node is placed from its parent")
+      .real("goal_bias", &O::goal_bias, "", 0.0, 1.0,
+            "probability of sampling the goal instead of a uniform sample (single-tree RRT only)")
+      .real("goal_tolerance_rad", &O::goal_tolerance_rad, "rad", 0.0, 100.0,
+            "a node this close (Euclidean) to the goal is connected to it if the edge is valid")
+      .real("resolution_rad", &O::resolution_rad, "rad", 1e-5, 0.1,
+            "motion-check resolution: largest per-joint step between checked samples (the "
+            "validator uses 0.005)")
+      .boolean("bidirectional", &O::bidirectional,
+               "RRT-Connect: grow trees from start and goal and connect them")
+      .integer("seed", &O::seed, 0, 9007199254740992.0,
+               "offset mixed with the problem's seed (the run seed); same seeds give the same path")
+      .integer("max_nodes", &O::max_nodes, 2, 1e9, "node budget; exhausted = infeasible")
+      .integer("lazy_search_factor", &O::lazy_search_factor, 0, 64,
+               "> 1: the search checks tree edges at this many times resolution_rad; a found "
+               "path's edges are then checked at resolution_rad and a failing edge's subtree is "
+               "removed (the search goes on). 0, 1: every tree edge at resolution_rad")
+      .boolean("greedy_extend", &O::greedy_extend,
+               "RRT-Connect: the extending tree also steps on towards its sample until blocked")
+      .real("greedy_below_rate", &O::greedy_below_rate, "", 0.0, 1.0,
+            "RRT-Connect: a tree whose fraction of sample extensions that advanced is below this "
+            "(counted from a prior of " +
+                std::to_string(static_cast<int>(kGreedyPrior)) +
+                " advancing tries) extends greedily as with greedy_extend; 0 = never")
+      .boolean("balance_trees", &O::balance_trees,
+               "RRT-Connect: the smaller tree extends towards each sample (false: the trees take "
+               "turns)")
+      .real("dynamic_domain_radius_rad", &O::dynamic_domain_radius_rad, "rad", 0.0, 100.0,
+            "dynamic-domain sampling (Yershova et al. 2005): a node whose extension failed only "
+            "accepts samples within this distance (then shrinking / growing by "
+            "dynamic_domain_alpha per failed / successful extension); 0 = off")
+      .real("dynamic_domain_alpha", &O::dynamic_domain_alpha, "", 0.0, 0.5,
+            "dynamic domain: relative change of a node's radius per extension from it")
+      .real("dynamic_domain_min_radius_rad", &O::dynamic_domain_min_radius_rad, "rad", 0.0, 100.0,
+            "dynamic domain: a node's radius never shrinks below this (<= "
+            "dynamic_domain_radius_rad)")
+      .nested(&O::post, postprocess_binding());
 }
 
+ParamSchema schema() { return binding().schema(); }
+
 std::unique_ptr<PluginObject> create(const Params& p, Context&) {
-  RrtOptions o;
-  o.step_size_rad = p.get_real("step_size_rad");
-  o.goal_bias = p.get_real("goal_bias");
-  o.goal_tolerance_rad = p.get_real("goal_tolerance_rad");
-  o.resolution_rad = p.get_real("resolution_rad");
-  o.bidirectional = p.get_bool("bidirectional");
-  o.seed = static_cast<std::uint64_t>(p.get_int("seed"));
-  o.max_nodes = p.get_int("max_nodes");
-  o.lazy_search_factor = static_cast<int>(p.get_int("lazy_search_factor"));
-  o.greedy_extend = p.get_bool("greedy_extend");
-  o.greedy_below_rate = p.get_real("greedy_below_rate");
-  o.balance = p.get_bool("balance_trees");
-  o.domain_radius_rad = p.get_real("dynamic_domain_radius_rad");
-  o.domain_alpha = p.get_real("dynamic_domain_alpha");
-  o.domain_min_radius_rad = p.get_real("dynamic_domain_min_radius_rad");
-  if (o.domain_radius_rad > 0.0 && o.domain_min_radius_rad > o.domain_radius_rad)
-    throw ConfigError(
-        "rrt: dynamic_domain_min_radius_rad (" + std::to_string(o.domain_min_radius_rad) +
-            ") exceeds dynamic_domain_radius_rad (" + std::to_string(o.domain_radius_rad) + ")",
-        p.mark("dynamic_domain_min_radius_rad"), "dynamic_domain_min_radius_rad");
-  o.post = read_postprocess_params(p, o.resolution_rad);
+  RrtOptions o = binding().bind(p);
+  if (o.dynamic_domain_radius_rad > 0.0 &&
+      o.dynamic_domain_min_radius_rad > o.dynamic_domain_radius_rad)
+    throw ConfigError("rrt: dynamic_domain_min_radius_rad (" +
+                          std::to_string(o.dynamic_domain_min_radius_rad) +
+                          ") exceeds dynamic_domain_radius_rad (" +
+                          std::to_string(o.dynamic_domain_radius_rad) + ")",
+                      p.mark("dynamic_domain_min_radius_rad"), "dynamic_domain_min_radius_rad");
+  o.post.resolution_rad = o.resolution_rad;  // new edges are checked at the planner's resolution
   return std::make_unique<RrtPlanner>(o);
 }
 

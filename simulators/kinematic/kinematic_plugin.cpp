@@ -1,5 +1,6 @@
 // simulator: kinematic — descriptor and factory only.
 #include <recede/context.hpp>
+#include <recede/param_binding.hpp>
 #include <recede/plugin_export.hpp>
 #include <recede/robot_model.hpp>
 
@@ -7,16 +8,22 @@
 
 namespace {
 
-recede::ParamSchema schema() {
-  recede::ParamSchema s;
-  s.real("limit_tolerance_rel", 1e-9, "", 0.0, 0.1,
-         "relative tolerance before a limit violation is reported");
-  return s;
+struct KinematicOptions {
+  double limit_tolerance_rel = 1e-9;
+};
+
+recede::ParamBinding<KinematicOptions> binding() {
+  return recede::ParamBinding<KinematicOptions>().real(
+      "limit_tolerance_rel", &KinematicOptions::limit_tolerance_rel, "", 0.0, 0.1,
+      "relative tolerance before a limit violation is reported");
 }
 
+recede::ParamSchema schema() { return binding().schema(); }
+
 std::unique_ptr<recede::PluginObject> create(const recede::Params& p, recede::Context& context) {
+  const KinematicOptions o = binding().bind(p);
   return std::make_unique<recede::sim::KinematicSimulator>(context.robot().limits(),
-                                                           p.get_real("limit_tolerance_rel"));
+                                                           o.limit_tolerance_rel);
 }
 
 }  // namespace

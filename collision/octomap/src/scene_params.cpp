@@ -7,16 +7,17 @@
 
 namespace recede::collision {
 
-void add_frame_pose_params(ParamSchema& schema, const std::string& frame) {
-  schema.reals("position", "[0, 0, 0]", "m", -1e3, 1e3, frame + " origin in the robot base frame",
-               3);
-  schema.reals("orientation_xyzw", "[0, 0, 0, 1]", "", -1, 1, frame + " orientation (quaternion)",
-               4);
+ParamBinding<FramePoseParams> frame_pose_binding(const std::string& frame) {
+  return ParamBinding<FramePoseParams>()
+      .reals("position", &FramePoseParams::position, "m", -1e3, 1e3,
+             frame + " origin in the robot base frame", 3)
+      .reals("orientation_xyzw", &FramePoseParams::orientation_xyzw, "", -1, 1,
+             frame + " orientation (quaternion)", 4);
 }
 
-Pose read_frame_pose(const Params& params) {
-  const auto& x = params.get_reals("position");
-  const auto& r = params.get_reals("orientation_xyzw");
+Pose frame_pose(const FramePoseParams& pose, const Params& params) {
+  const auto& x = pose.position;
+  const auto& r = pose.orientation_xyzw;
   try {
     return Pose::from_position_quaternion({x[0], x[1], x[2]}, r[0], r[1], r[2], r[3]);
   } catch (const std::exception& e) {
@@ -24,21 +25,23 @@ Pose read_frame_pose(const Params& params) {
   }
 }
 
-void add_cloud_octree_params(ParamSchema& schema) {
-  schema.real("resolution_m", 0.02, "m", 1e-4, 10.0, "octree leaf size (must be > 0)");
-  schema.reals("sensor_origin", "[0, 0, 0]", "m", -1e3, 1e3,
-               "ray start for free-space carving, in the cloud frame", 3);
-  schema.real("max_range_m", -1.0, "m", -1.0, 1e3,
-              "truncate rays longer than this (<= 0: unlimited)");
+ParamBinding<CloudOctreeParams> cloud_octree_binding() {
+  using O = CloudOctreeParams;
+  return ParamBinding<O>()
+      .real("resolution_m", &O::resolution_m, "m", 1e-4, 10.0, "octree leaf size (must be > 0)")
+      .reals("sensor_origin", &O::sensor_origin, "m", -1e3, 1e3,
+             "ray start for free-space carving, in the cloud frame", 3)
+      .real("max_range_m", &O::max_range_m, "m", -1.0, 1e3,
+            "truncate rays longer than this (<= 0: unlimited)");
 }
 
-PointCloudOctreeOptions read_cloud_octree_options(const Params& params) {
+PointCloudOctreeOptions cloud_octree_options(const CloudOctreeParams& cloud, const Params& params) {
   PointCloudOctreeOptions o;
-  o.resolution_m = params.get_real("resolution_m");
+  o.resolution_m = cloud.resolution_m;
   if (!(o.resolution_m > 0)) params.fail("resolution_m", "resolution_m must be > 0");
-  const auto& so = params.get_reals("sensor_origin");
+  const auto& so = cloud.sensor_origin;
   o.sensor_origin = {so[0], so[1], so[2]};
-  o.max_range_m = params.get_real("max_range_m");
+  o.max_range_m = cloud.max_range_m;
   return o;
 }
 
@@ -58,8 +61,8 @@ bool inside(const fs::path& p, const fs::path& dir) {
 
 }  // namespace
 
-fs::path checked_output_param(const Params& params, const std::string& key, bool file) {
-  const std::string text = params.get_string(key);
+fs::path checked_output_param(const Params& params, const std::string& key, const std::string& text,
+                              bool file) {
   const fs::path output = fs::path(text).lexically_normal();
   if (output.empty()) return output;
   if (file && output.extension() != ".bt" && output.extension() != ".ot")

@@ -1023,7 +1023,8 @@ struct ConvexRegionMpc::Impl {
     prob.jerk_max = limits.jerk().head(n);
     prob.q_weight = Eigen::MatrixXd::Zero(3, 3 * n);
     for (int j = 0; j < n; ++j)
-      for (int c = 0; c < 3; ++c) prob.q_weight(c, 3 * j + c) = opt.q_weight[c];
+      for (int c = 0; c < 3; ++c)
+        prob.q_weight(c, 3 * j + c) = opt.q_weight[static_cast<std::size_t>(c)];
     prob.r_weight = Eigen::MatrixXd::Constant(n, 1, opt.r_weight);
     prob.u0_fixed = true;
     prob.u0 = Eigen::VectorXd::Zero(n);

@@ -17,6 +17,7 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <Eigen/Core>
 
@@ -45,7 +46,7 @@ struct ConvexMpcOptions {
   /// (ADMM meets the region rows to its tolerance only).
   double region_tolerance_rad = 1e-3;
   double interior_margin_rad = 0.01;  ///< intersection points keep this inside both regions
-  double q_weight[3] = {1.0, 1.0, 1.0};
+  std::vector<double> q_weight = {1.0, 1.0, 1.0};  ///< per joint: q, qd, qdd (3 values)
   double r_weight = 1e-6;
   double limit_margin_rel = 1e-2;
   double position_margin_rad = 1e-4;

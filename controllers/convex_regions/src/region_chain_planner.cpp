@@ -6,8 +6,11 @@
 // (a copy of the regions per plan; the file is not changed); without it, or when refinement
 // fails, the plan is infeasible with the reason. The planner for mpc.convex_regions, which
 // re-derives (and refines) the same chain from the same file.
+#include <filesystem>
+
 #include <recede/collision.hpp>
 #include <recede/context.hpp>
+#include <recede/param_binding.hpp>
 #include <recede/planner.hpp>
 #include <recede/plugin_export.hpp>
 #include <recede/regions/refine.hpp>
@@ -118,35 +121,50 @@ class RegionChainPlanner final : public recede::Planner {
   recede::regions::RefineOptions ropt_;
 };
 
-recede::ParamSchema schema() {
-  recede::ParamSchema s;
-  s.path("regions_file", "", "YAML file of convex regions (recede regions generate)", true);
-  s.real("interior_margin_rad", 0.01, "rad", 0.0, 0.5,
-         "intersection points keep this inside both regions (as mpc.convex_regions)");
-  s.real("resolution_rad", 0.005, "rad", 1e-5, 0.5, "motion check of every chain segment");
-  s.boolean("refine", true,
-            "cut a region whose chain segment collides (counterexample-guided refinement) and "
-            "re-derive the chain, instead of refusing");
-  s.integer("refine_max_cuts", 60, 0, 100000, "refinement: cap on added faces");
-  s.real("refine_time_limit_s", 30.0, "s", 0.0, 3600.0, "refinement: wall-time cap");
-  s.integer("refine_max_regrow", 8, 0, 1000,
-            "refinement: regions grown at the last free configuration before a collision when a "
-            "cut loses the chain (as mpc.convex_regions)");
-  return s;
+struct RegionChainOptions {
+  std::filesystem::path regions_file;
+  double interior_margin_rad = 0.01;
+  double resolution_rad = 0.005;
+  bool refine = true;
+  int refine_max_cuts = 60;
+  double refine_time_limit_s = 30.0;
+  int refine_max_regrow = 8;
+};
+
+recede::ParamBinding<RegionChainOptions> binding() {
+  using O = RegionChainOptions;
+  return recede::ParamBinding<O>()
+      .path("regions_file", &O::regions_file,
+            "YAML file of convex regions (recede regions generate)", true)
+      .real("interior_margin_rad", &O::interior_margin_rad, "rad", 0.0, 0.5,
+            "intersection points keep this inside both regions (as mpc.convex_regions)")
+      .real("resolution_rad", &O::resolution_rad, "rad", 1e-5, 0.5,
+            "motion check of every chain segment")
+      .boolean("refine", &O::refine,
+               "cut a region whose chain segment collides (counterexample-guided refinement) and "
+               "re-derive the chain, instead of refusing")
+      .integer("refine_max_cuts", &O::refine_max_cuts, 0, 100000, "refinement: cap on added faces")
+      .real("refine_time_limit_s", &O::refine_time_limit_s, "s", 0.0, 3600.0,
+            "refinement: wall-time cap")
+      .integer("refine_max_regrow", &O::refine_max_regrow, 0, 1000,
+               "refinement: regions grown at the last free configuration before a collision when "
+               "a cut loses the chain (as mpc.convex_regions)");
 }
 
+recede::ParamSchema schema() { return binding().schema(); }
+
 std::unique_ptr<recede::PluginObject> create(const recede::Params& p, recede::Context& context) {
-  const std::filesystem::path file = p.get_path("regions_file");
-  if (file.empty()) p.fail("regions_file", "a region file is required");
-  recede::regions::RegionSet set = recede::regions::load_regions(file, context.robot().dof());
+  const RegionChainOptions o = binding().bind(p);
+  if (o.regions_file.empty()) p.fail("regions_file", "a region file is required");
+  recede::regions::RegionSet set =
+      recede::regions::load_regions(o.regions_file, context.robot().dof());
   recede::regions::RefineOptions ro;
   ro.margin_rad = -1.0;  // the file's margin_rad
-  ro.max_cuts = static_cast<int>(p.get_int("refine_max_cuts"));
-  ro.time_limit_s = p.get_real("refine_time_limit_s");
-  ro.max_regrow = static_cast<int>(p.get_int("refine_max_regrow"));
-  return std::make_unique<RegionChainPlanner>(std::move(set), p.get_real("interior_margin_rad"),
-                                              p.get_real("resolution_rad"), p.get_bool("refine"),
-                                              ro);
+  ro.max_cuts = o.refine_max_cuts;
+  ro.time_limit_s = o.refine_time_limit_s;
+  ro.max_regrow = o.refine_max_regrow;
+  return std::make_unique<RegionChainPlanner>(std::move(set), o.interior_margin_rad,
+                                              o.resolution_rad, o.refine, ro);
 }
 
 }  // namespace

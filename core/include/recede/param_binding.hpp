@@ -19,6 +19,7 @@
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -26,9 +27,22 @@
 
 namespace recede {
 
+namespace binding_detail {  // constraints on the fields a declaration binds
+template <class C, class Options>
+concept BaseOf = std::is_base_of_v<C, Options>;
+template <class E>
+concept Enum = std::is_enum_v<E>;
+}  // namespace binding_detail
+
 template <class Options>
 class ParamBinding final {
  public:
+  /// Defaults from a default-constructed Options.
+  ParamBinding() : defaults_() {}
+  /// Defaults from `defaults`, for a plugin family whose defaults differ per member (declare
+  /// parameters after construction: each takes its default from here).
+  explicit ParamBinding(Options defaults) : defaults_(std::move(defaults)) {}
+
   /// A real number with its SI unit and inclusive range.
   ParamBinding& real(std::string name, double Options::*field, std::string unit, double min,
                      double max, std::string doc) {
@@ -37,10 +51,10 @@ class ParamBinding final {
       o.*field = p.get_real(n);
     });
   }
-  /// An integer of any integral field type; the range must fit that type.
-  template <std::integral I>
-  ParamBinding& integer(std::string name, I Options::*field, double min, double max,
-                        std::string doc) {
+  /// An integer of any integral field type; the range must fit that type. The field may be a
+  /// member of a base of Options (as the other declarations' fields may, by conversion).
+  template <std::integral I, binding_detail::BaseOf<Options> C>
+  ParamBinding& integer(std::string name, I C::*field, double min, double max, std::string doc) {
     if (min < static_cast<double>(std::numeric_limits<I>::lowest()) ||
         max > static_cast<double>(std::numeric_limits<I>::max()))
       throw std::logic_error("parameter '" + name + "': range does not fit its field's type");
@@ -77,6 +91,27 @@ class ParamBinding final {
       o.*field = p.get_string(n);
     });
   }
+  /// One of the names in `choices`, stored as its enum value (the default's name is the one of
+  /// the default value). The field may be a member of a base of Options.
+  template <binding_detail::Enum E, binding_detail::BaseOf<Options> C>
+  ParamBinding& choice(std::string name, E C::*field,
+                       std::vector<std::pair<std::string, E>> choices, std::string doc) {
+    std::vector<std::string> names;
+    const std::string* def = nullptr;
+    for (const auto& [text, value] : choices) {
+      names.push_back(text);
+      if (value == defaults_.*field && def == nullptr) def = &text;
+    }
+    if (def == nullptr)
+      throw std::logic_error("parameter '" + name + "': the default value is not a choice");
+    schema_.choice(name, *def, std::move(names), std::move(doc));
+    return fill(std::move(name), [field, choices = std::move(choices)](
+                                     const Params& p, const std::string& n, Options& o) {
+      const std::string& text = p.get_string(n);
+      for (const auto& [t, value] : choices)
+        if (t == text) o.*field = value;
+    });
+  }
   /// A vector of reals, each in [min, max]; `length` 0 = any length.
   ParamBinding& reals(std::string name, std::vector<double> Options::*field, std::string unit,
                       double min, double max, std::string doc, int length = 0) {
@@ -86,9 +121,20 @@ class ParamBinding final {
       o.*field = p.get_reals(n);
     });
   }
-  /// A free-form sub-tree kept as a node (e.g. an inner plugin's parameters).
-  ParamBinding& node(std::string name, ConfigNode Options::*field, std::string doc) {
-    schema_.node(name, std::move(doc));
+  /// A free-form sub-tree kept as a node (e.g. an inner plugin's parameters); `required`: no
+  /// default, the config must give it.
+  ParamBinding& node(std::string name, ConfigNode Options::*field, std::string doc,
+                     bool required = false) {
+    if (required) {
+      ParamSpec spec;
+      spec.name = name;
+      spec.type = ParamType::kNode;
+      spec.doc = std::move(doc);
+      spec.required = true;
+      schema_.add(std::move(spec));
+    } else {
+      schema_.node(name, std::move(doc));
+    }
     return fill(std::move(name), [field](const Params& p, const std::string& n, Options& o) {
       o.*field = p.get_node(n);
     });

@@ -20,6 +20,7 @@
 #include <recede/collision.hpp>
 #include <recede/context.hpp>
 #include <recede/error.hpp>
+#include <recede/param_binding.hpp>
 #include <recede/plugin_export.hpp>
 #include <recede/robot_model.hpp>
 #include <recede/scene.hpp>
@@ -160,23 +161,32 @@ class AabbChecker final : public recede::CollisionChecker {
   std::vector<Box> boxes_;  // scratch
 };
 
-recede::ParamSchema schema() {
-  recede::ParamSchema s;
-  s.real("padding_m", 0.0, "m", 0.0, 0.5, "inflate every robot box by this margin");
-  s.boolean("self_collision", true, "check robot self-collision (boxes of non-allowed link pairs)");
-  return s;
+struct AabbOptions {
+  double padding_m = 0.0;      ///< inflates every robot box [m]
+  bool self_collision = true;  ///< check the boxes of non-allowed link pairs
+};
+
+recede::ParamBinding<AabbOptions> binding() {
+  return recede::ParamBinding<AabbOptions>()
+      .real("padding_m", &AabbOptions::padding_m, "m", 0.0, 0.5,
+            "inflate every robot box by this margin")
+      .boolean("self_collision", &AabbOptions::self_collision,
+               "check robot self-collision (boxes of non-allowed link pairs)");
 }
 
+recede::ParamSchema schema() { return binding().schema(); }
+
 std::unique_ptr<recede::PluginObject> create(const recede::Params& p, recede::Context& context) {
+  const AabbOptions o = binding().bind(p);
   auto m = std::make_shared<Model>();
   const recede::RobotModel& robot = context.robot();
   m->robot = &robot;  // the Context (and its robot) outlives the plugin
-  m->padding_m = p.get_real("padding_m");
+  m->padding_m = o.padding_m;
   for (int l = 0; l < robot.num_links(); ++l)
     for (const auto& g : robot.links()[static_cast<std::size_t>(l)].collision)
       m->geometries.push_back({l, g.X_LG, local_box(g.shape),
                                robot.links()[static_cast<std::size_t>(l)].name + "/" + g.name});
-  if (p.get_bool("self_collision")) {
+  if (o.self_collision) {
     const int n = static_cast<int>(m->geometries.size());
     for (int a = 0; a < n; ++a)
       for (int b = a + 1; b < n; ++b) {

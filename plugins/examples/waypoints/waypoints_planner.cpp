@@ -10,6 +10,7 @@
 #include <vector>
 
 #include <recede/collision.hpp>
+#include <recede/param_binding.hpp>
 #include <recede/planner.hpp>
 #include <recede/plugin_export.hpp>
 
@@ -93,21 +94,21 @@ class WaypointsPlanner final : public recede::Planner {
   WaypointsOptions o_;
 };
 
-recede::ParamSchema schema() {
-  recede::ParamSchema s;
-  s.real("resolution_rad", 0.01, "rad", 1e-4, 0.2,
-         "largest joint step between motion-check samples");
-  s.integer("max_samples", 4000, 1, 1000000, "random waypoints drawn before reporting infeasible");
-  s.integer("max_set_size", 64, 1, 10000, "waypoints kept per side (start side, goal side)");
-  return s;
+recede::ParamBinding<WaypointsOptions> binding() {
+  using O = WaypointsOptions;
+  return recede::ParamBinding<O>()
+      .real("resolution_rad", &O::resolution_rad, "rad", 1e-4, 0.2,
+            "largest joint step between motion-check samples")
+      .integer("max_samples", &O::max_samples, 1, 1000000,
+               "random waypoints drawn before reporting infeasible")
+      .integer("max_set_size", &O::max_set_size, 1, 10000,
+               "waypoints kept per side (start side, goal side)");
 }
 
+recede::ParamSchema schema() { return binding().schema(); }
+
 std::unique_ptr<recede::PluginObject> create(const recede::Params& p, recede::Context&) {
-  WaypointsOptions o;
-  o.resolution_rad = p.get_real("resolution_rad");
-  o.max_samples = static_cast<int>(p.get_int("max_samples"));
-  o.max_set_size = static_cast<int>(p.get_int("max_set_size"));
-  return std::make_unique<WaypointsPlanner>(o);
+  return std::make_unique<WaypointsPlanner>(binding().bind(p));
 }
 
 }  // namespace
