@@ -18,32 +18,12 @@ using recede::ParamBinding;
 using recede::Params;
 using recede::ParamSchema;
 
-/// The parameters; options_from() turns them into the controller's checked MpcOptions (the
-/// weights, given as 1, n, 3n... values, become dof-sized matrices there).
-struct MpcParams {
-  double final_time_s = 0.0;
-  double time_scale = 0.8;        ///< tracking only
-  double tracking_knot_s = 0.02;  ///< tracking only
-  int horizon = 20;
-  double recalc_period_s = 0.01;
-  double final_solve_below_s = 0.05;
+/// MpcOptions plus the YAML form of what it stores differently: the weights (1, n or more values,
+/// made dof-sized matrices by options_from()) and the dump file (a path, resolved against the
+/// config). These hide the base's fields of the same names.
+struct MpcParams : recede::mpc::MpcOptions {
   std::vector<double> q_weight = {1.0, 1.0, 1.0};
   std::vector<double> r_weight = {1.0e-6};
-  recede::mpc::MpcSolver solver = recede::mpc::MpcSolver::kStructured;
-  double limit_margin_rel = 1e-2;
-  double position_margin_rad = 1e-4;
-  recede::mpc::MpcStateFeedback state_feedback = recede::mpc::MpcStateFeedback::kNominal;
-  double resync_threshold_rad = 0.0;
-  double feasibility_tol = 1e-9;
-  int max_iterations = 2000;
-  double admm_eps = 1e-7;
-  int admm_max_iter = 20000;
-  bool admm_polish = true;
-  double terminal_tolerance = 1e-6;
-  bool check_final_time = true;
-  double final_time_resolution_s = 0.005;
-  double final_time_max_s = 60.0;
-  int dump_qp_step = -1;
   std::filesystem::path dump_qp_file;
 };
 
@@ -197,33 +177,10 @@ Eigen::MatrixXd r_weight_from(const std::vector<double>& v, const Params& p, int
 
 recede::mpc::MpcOptions options_from(const MpcParams& m, const Params& p, int n,
                                      recede::mpc::MpcMode mode) {
-  recede::mpc::MpcOptions o;
+  recede::mpc::MpcOptions o = m;  // the fields a parameter sets as is
   o.mode = mode;
-  o.horizon = m.horizon;
-  o.final_time_s = m.final_time_s;
-  o.recalc_period_s = m.recalc_period_s;
-  o.final_solve_below_s = m.final_solve_below_s;
   o.q_weight = q_weight_from(m.q_weight, p, n);
   o.r_weight = r_weight_from(m.r_weight, p, n);
-  o.solver = m.solver;
-  o.feasibility_tol = m.feasibility_tol;
-  o.position_margin_rad = m.position_margin_rad;
-  o.limit_margin_rel = m.limit_margin_rel;
-  o.max_iterations = m.max_iterations;
-  o.admm_eps = m.admm_eps;
-  o.admm_max_iter = m.admm_max_iter;
-  o.admm_polish = m.admm_polish;
-  o.terminal_tolerance = m.terminal_tolerance;
-  o.final_time_resolution_s = m.final_time_resolution_s;
-  o.final_time_max_s = m.final_time_max_s;
-  o.check_final_time = m.check_final_time;
-  o.state_feedback = m.state_feedback;
-  o.resync_threshold_rad = m.resync_threshold_rad;
-  if (mode == recede::mpc::MpcMode::kTracking) {
-    o.time_scale = m.time_scale;
-    o.tracking_knot_s = m.tracking_knot_s;
-  }
-  o.dump_qp_step = m.dump_qp_step;
   o.dump_qp_file = m.dump_qp_file.string();
   if (o.dump_qp_step >= 0 && o.dump_qp_file.empty())
     p.fail("dump_qp_file", "is required when dump_qp_step >= 0");
