@@ -244,7 +244,7 @@ PluginSetup check_plugins(const BenchArgs& args, const RobotModel& robot, const 
                     params_arg(args.collision_params, "--collision-params"),
                     ConfigNode::make_map({"<validator>", 0, 0}, "validation")};
   setup.validator_params.set("use_meshes", ConfigNode::make_scalar("true", {}, "use_meshes"));
-  ToolContext probe(robot, probe_scene, args.seed, logger);
+  RunContext probe(robot, probe_scene, args.seed, logger);
   auto pl = probe.make_planner(args.planner, setup.planner_params);
   auto cc = probe.make_collision(args.collision, setup.collision_params);
   return setup;
@@ -332,7 +332,7 @@ void run_problem(const BenchRunner& b, const std::vector<BenchProblem>& problems
   ++fam.problems;
   const std::string endpoint = classify_endpoints(prob, b.limits, tol, fam);
 
-  ToolContext context(b.robot, prob.scene, args.seed, b.logger);
+  RunContext context(b.robot, prob.scene, args.seed, b.logger);
   auto validator = context.make_collision("fcl", b.plugins.validator_params);
   auto checker = context.make_collision(args.collision, b.plugins.collision_params);
   const bool start_free = !validator->in_collision(prob.start);

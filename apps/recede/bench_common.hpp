@@ -16,7 +16,7 @@
 #include <recede/scene.hpp>
 #include <recede/types.hpp>
 
-#include "tool_context.hpp"
+#include "quiet_logger.hpp"
 
 namespace recede {
 class CollisionChecker;

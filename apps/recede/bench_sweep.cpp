@@ -371,7 +371,7 @@ ConfigNode check_sweep_plugins(const Experiment& e, const std::vector<std::strin
   registry.find(Kind::kSimulator, "kinematic");
   ConfigNode validator_params = ConfigNode::make_map({"<validator>", 0, 0}, "validation");
   validator_params.set("use_meshes", ConfigNode::make_scalar("true", {}, "use_meshes"));
-  ToolContext probe(robot, probe_scene, e.seed, logger);
+  RunContext probe(robot, probe_scene, e.seed, logger);
   for (const PipelineSpec& p : e.pipelines) {
     try {
       registry.find(Kind::kPlanner, p.planner);  // PluginError (exit 3) when unknown
@@ -453,7 +453,7 @@ class SweepRunner {
   const std::string shard_;
   const JointLimits planner_limits_;  ///< position bounds widened by the tolerance
   std::size_t current_problem_ = static_cast<std::size_t>(-1);
-  std::optional<ToolContext> context_;
+  std::optional<RunContext> context_;
   PluginPtr<CollisionChecker> validator_;
   std::map<std::size_t, PluginPtr<CollisionChecker>> checkers_;
 };

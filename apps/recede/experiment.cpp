@@ -28,7 +28,7 @@
 #include <recede/simulator.hpp>
 
 #include "stats.hpp"
-#include "tool_context.hpp"
+#include "quiet_logger.hpp"
 
 namespace recede::cli {
 namespace {
@@ -274,7 +274,7 @@ int experiment(const ExperimentArgs& args) {
   registry.scan(extra);
   const Scene empty_scene;
   QuietLogger logger;
-  ToolContext context(robot, empty_scene, s.seed, logger);
+  RunContext context(robot, empty_scene, s.seed, logger);
   auto controller = registry.create<Controller>(Kind::kController, cs.plugin, cs.params, context);
   auto simulator = registry.create<Simulator>(Kind::kSimulator, ss.plugin, ss.params, context);
   const ScheduleParams sched{static_cast<int>(std::lround(param_or(cs, "horizon", 20))),
@@ -437,7 +437,7 @@ int add_moving_boxes(const DynamicSettings& s, const RobotModel& robot, const Jo
       fcl_params.set("padding_m", ConfigNode::make_scalar(std::to_string(s.clearance), {}, ""));
       const Scene scene(box);
       QuietLogger logger;
-      ToolContext ctx(robot, scene, 1, logger);
+      RunContext ctx(robot, scene, 1, logger);
       auto checker =
           Registry::instance().create<CollisionChecker>(Kind::kCollision, "fcl", fcl_params, ctx);
       bool hits = false;

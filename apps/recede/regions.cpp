@@ -24,7 +24,7 @@
 #include <recede/trajectory.hpp>
 
 #include "stats.hpp"
-#include "tool_context.hpp"
+#include "quiet_logger.hpp"
 
 namespace recede::cli {
 
@@ -145,7 +145,7 @@ Generated generate(const ConfigNode& cfg, const RegionOptions& opt, std::uint64_
   const RobotModel robot = RobotModel::load(read_robot_section(cfg.at("robot")));
   Scene scene;
   QuietLogger logger("recede regions");
-  ToolContext ctx(robot, scene, seed, logger);
+  RunContext ctx(robot, scene, seed, logger);
   if (const ConfigNode* sc = cfg.find("scene"); sc != nullptr && !sc->is_null()) {
     if (sc->has("obstacles")) {
       scene = Scene(parse_obstacles(sc->at("obstacles")));

@@ -46,4 +46,24 @@ class Context {
                                                      const ConfigNode& params);
 };
 
+/// A Context over a robot, a scene, a seed and a logger that the caller owns and keeps alive for
+/// the plugins' lives; the scene may be swapped (e.g. between benchmark problems). What a run
+/// and the CLI's tools give their plugins.
+class RunContext final : public Context {
+ public:
+  RunContext(const RobotModel& robot, const Scene& scene, std::uint64_t seed, Logger& logger)
+      : robot_(robot), scene_(&scene), seed_(seed), logger_(logger) {}
+  const RobotModel& robot() const override { return robot_; }
+  const Scene& scene() const override { return *scene_; }
+  void set_scene(const Scene& scene) { scene_ = &scene; }
+  std::uint64_t seed() const override { return seed_; }
+  Logger& logger() override { return logger_; }
+
+ private:
+  const RobotModel& robot_;
+  const Scene* scene_;
+  std::uint64_t seed_;
+  Logger& logger_;
+};
+
 }  // namespace recede

@@ -29,24 +29,6 @@ class StderrLogger final : public Logger {
   bool quiet_;
 };
 
-/// The plugins' window on the run.
-class RunContext final : public Context {
- public:
-  RunContext(const RobotModel& robot, const Scene& scene, std::uint64_t seed, Logger& logger)
-      : robot_(robot), scene_(&scene), seed_(seed), logger_(logger) {}
-  const RobotModel& robot() const override { return robot_; }
-  const Scene& scene() const override { return *scene_; }
-  void set_scene(const Scene& scene) { scene_ = &scene; }
-  std::uint64_t seed() const override { return seed_; }
-  Logger& logger() override { return logger_; }
-
- private:
-  const RobotModel& robot_;
-  const Scene* scene_;
-  std::uint64_t seed_;
-  Logger& logger_;
-};
-
 /// A plugin section of the config: the plugin's name and its parameters.
 struct Stage {
   std::string plugin;
