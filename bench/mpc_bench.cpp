@@ -37,8 +37,7 @@ void BM_MpcStep(benchmark::State& state) {
   JerkMpcController c(o, "bench");
   c.start(task);
   JointState x = task.start;
-  Command cmd{JointVector::Zero(7), JointVector::Zero(7), JointVector::Zero(7),
-              JointVector::Zero(7), JointVector::Zero(7)};
+  Command cmd = Command::zeros(7);
   long k = 0, solves = 0;
   // restrict to the part of the run where every step re-solves (k < T_F - end game)
   const long k_end = 2900;

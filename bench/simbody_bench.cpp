@@ -41,8 +41,7 @@ void run(benchmark::State& st, CommandMode mode, const char* integrator) {
   JointState x0 = JointState::at_rest(q0);
   x0.qd = amp * w;
   sim.reset(x0, 0.0);
-  Command c{JointVector::Zero(7), JointVector::Zero(7), q0, JointVector::Zero(7),
-            JointVector::Zero(7)};
+  Command c = Command::hold(q0);
   long k = 0;
   for (auto _ : st) {
     const double t = static_cast<double>(++k) * dt;

@@ -242,9 +242,7 @@ void execute(Context& context, const PipelineSpec& spec, const Path& path,
     task.control_period_s = 1e-3;
     controller->start(task);
     sim->reset(task.start, 0.0);
-    const auto n = path.front().size();
-    Command cmd{JointVector::Zero(n), JointVector::Zero(n), path.front(), JointVector::Zero(n),
-                JointVector::Zero(n)};
+    Command cmd = Command::hold(path.front());
     ControlStatus status = ControlStatus::kRunning;
     const auto steps = static_cast<long>(std::ceil(max_s / task.control_period_s));
     Trajectory executed;

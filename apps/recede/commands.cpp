@@ -188,7 +188,7 @@ void md_plugin(const PluginRecord& r, const ParamSchema& schema, std::ostream& o
   os << "### " << md_heading(r) << "\n\n"
      << md_text(r.description) << "\n\n"
      << "Library " << md_code(r.library.filename().string()) << ", version " << r.version
-     << ", capabilities: " << (r.capabilities.empty() ? "(none)" : md_code(r.capabilities))
+     << ", capabilities: " << (r.capabilities().empty() ? "(none)" : md_code(r.capabilities()))
      << ".\n\n";
   if (schema.specs().empty()) {
     os << "No parameters.\n\n";
@@ -259,7 +259,7 @@ void print_broken(const std::vector<BrokenLibrary>& broken, std::ostream& os) {
 void print_plugin(const PluginRecord& r, const ParamSchema& schema, std::ostream& os) {
   os << to_string(r.kind) << " '" << r.name << "' " << r.version << " — " << r.description << "\n"
      << "  library: " << r.library.string() << "\n"
-     << "  capabilities: " << (r.capabilities.empty() ? "(none)" : r.capabilities) << "\n"
+     << "  capabilities: " << (r.capabilities().empty() ? "(none)" : r.capabilities()) << "\n"
      << "  parameters:\n";
   if (schema.specs().empty()) os << "    (none)\n";
   std::size_t name_width = 24;  // the longest name plus a space, so columns never run together

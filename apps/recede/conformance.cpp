@@ -252,7 +252,7 @@ std::string probe_records(const ConformanceArgs& args, const std::optional<Kind>
   std::string out;
   for (const auto& r : records)
     if (!kind || r.kind == *kind)
-      out += std::string("PLUGIN\t") + to_string(r.kind) + "\t" + r.name + "\t" + r.capabilities +
+      out += std::string("PLUGIN\t") + to_string(r.kind) + "\t" + r.name + "\t" + r.capabilities() +
              "\t" + r.library.string() + "\n";
   if (out.empty())
     out = "ERROR\t3\tno " + (kind ? std::string(to_string(*kind)) + " " : std::string()) +

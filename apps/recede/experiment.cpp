@@ -19,6 +19,7 @@
 #include <recede/context.hpp>
 #include <recede/controller.hpp>
 #include <recede/error.hpp>
+#include <recede/features.hpp>
 #include <recede/pipeline.hpp>
 #include <recede/planner.hpp>
 #include <recede/registry.hpp>
@@ -213,8 +214,7 @@ void play_trial(Controller& controller, Simulator& simulator, const ControlTask&
                      k_final / std::max<long>(1, sched.horizon)));
   const long k_last = k_final - sched.horizon * m;
   simulator.reset(task.start, 0.0);
-  Command cmd{JointVector::Zero(n), JointVector::Zero(n), task.start.q, JointVector::Zero(n),
-              JointVector::Zero(n)};
+  Command cmd = Command::hold(task.start.q);
   const long k_max = std::lround(s.max_s / dt);
   t.status = ControlStatus::kRunning;
   for (long k = 0; k < k_max; ++k) {
@@ -472,9 +472,10 @@ int add_moving_boxes(const DynamicSettings& s, const RobotModel& robot, const Jo
       ExperimentContext ctx(robot, 1, Scene(box));
       auto checker =
           Registry::instance().create<CollisionChecker>(Kind::kCollision, "fcl", fcl_params, ctx);
+      MovingObstacles& mover = require_feature<MovingObstacles>(*checker, "collision plugin 'fcl'");
       bool hits = false;
       for (double t = 0; t <= period && !hits; t += 0.02) {
-        checker->set_obstacle_poses(Scene(box).poses_at(t));
+        mover.set_obstacle_poses(Scene(box).poses_at(t));
         hits = checker->in_collision(q_start) || checker->in_collision(q_goal);
       }
       if (hits) continue;

@@ -11,22 +11,21 @@ CascadeChecker::CascadeChecker(PluginPtr<CollisionChecker> fast, PluginPtr<Colli
 
 CascadeChecker::~CascadeChecker() = default;
 
-bool CascadeChecker::in_collision(const JointVector& q) {
-  count_check();
+bool CascadeChecker::do_in_collision(const JointVector& q) {
   if (!fast_->in_collision(q)) return false;
   ++exact_queries_;
   return exact_->in_collision(q);
 }
 
-DistanceResult CascadeChecker::distance(const JointVector& q) { return exact_->distance(q); }
+DistanceResult CascadeChecker::do_distance(const JointVector& q) { return exact_->distance(q); }
 
-bool CascadeChecker::motion_valid(const JointVector& q0, const JointVector& q1,
-                                  double resolution_rad) {
+bool CascadeChecker::do_motion_valid(const JointVector& q0, const JointVector& q1,
+                                     double resolution_rad) {
   if (!(resolution_rad > 0.0))
     throw std::invalid_argument("motion_valid: resolution_rad must be > 0");
   const std::uint64_t before = fast_->checks();
   const bool fast_ok = fast_->motion_valid(q0, q1, resolution_rad);
-  for (std::uint64_t i = fast_->checks() - before; i > 0; --i) count_check();
+  add_checks(fast_->checks() - before);
   if (fast_ok) {
     ++fast_motion_passes_;
     return true;

@@ -23,14 +23,6 @@ class CascadeChecker final : public CollisionChecker {
   /// std::invalid_argument if either is null.
   CascadeChecker(PluginPtr<CollisionChecker> fast, PluginPtr<CollisionChecker> exact);
   ~CascadeChecker() override;
-  /// fast.in_collision(q) && exact.in_collision(q) (the exact query only when the fast one hits).
-  bool in_collision(const JointVector& q) override;
-  /// The exact backend's distance.
-  DistanceResult distance(const JointVector& q) override;
-  /// The fast backend's motion check first (a pass is final: every sample is fast-free, hence
-  /// free); if it fails, every sample of the edge (at most resolution_rad apart per joint,
-  /// endpoints included, bisection order) is re-checked with this cascade's in_collision.
-  bool motion_valid(const JointVector& q0, const JointVector& q1, double resolution_rad) override;
   std::unique_ptr<CollisionChecker> clone() const override;
   /// The exact backend's body names.
   std::string body_name(int body) const override;
@@ -41,6 +33,16 @@ class CascadeChecker final : public CollisionChecker {
   std::uint64_t fast_motion_fails() const noexcept { return fast_motion_fails_; }
 
  private:
+  /// fast.in_collision(q) && exact.in_collision(q) (the exact query only when the fast one hits).
+  bool do_in_collision(const JointVector& q) override;
+  /// The exact backend's distance.
+  DistanceResult do_distance(const JointVector& q) override;
+  /// The fast backend's motion check first (a pass is final: every sample is fast-free, hence
+  /// free; its checks count here); if it fails, every sample of the edge (at most resolution_rad
+  /// apart per joint, endpoints included, bisection order) is re-checked with this cascade's
+  /// in_collision.
+  bool do_motion_valid(const JointVector& q0, const JointVector& q1,
+                       double resolution_rad) override;
   PluginPtr<CollisionChecker> fast_;
   PluginPtr<CollisionChecker> exact_;
   std::uint64_t exact_queries_ = 0;

@@ -61,6 +61,6 @@ RECEDE_PLUGIN(cascade,
                   .version = "1.0.0",
                   .description = "a conservative fast backend (default spheres) first, an exact "
                                  "one (default fcl) where it reports a collision",
-                  .capabilities = "distance,self_collision",
+                  .properties = recede::Property::kSelfCollision,
                   .schema = &schema,
                   .create = &create}))

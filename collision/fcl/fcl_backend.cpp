@@ -340,8 +340,7 @@ bool pair_collides(S& s, fcl::CollisionObjectd& a, fcl::CollisionObjectd& b, dou
 }
 }  // namespace
 
-bool FclChecker::in_collision(const JointVector& q) {
-  count_check();
+bool FclChecker::do_in_collision(const JointVector& q) {
   const Model& m = *model_;
   Scratch& s = *scratch_;
   m.robot.forward_kinematics(q, s.X_WL);
@@ -382,7 +381,7 @@ bool FclChecker::in_collision(const JointVector& q) {
   return false;
 }
 
-DistanceResult FclChecker::distance(const JointVector& q) {
+DistanceResult FclChecker::do_distance(const JointVector& q) {
   const Model& m = *model_;
   Scratch& s = *scratch_;
   m.robot.forward_kinematics(q, s.X_WL);
@@ -449,7 +448,8 @@ int FclChecker::motion_segments(const JointVector& q0, const JointVector& q1,
   return static_cast<int>(std::clamp(segments, 1.0, 1e9));
 }
 
-bool FclChecker::motion_valid(const JointVector& q0, const JointVector& q1, double resolution_rad) {
+bool FclChecker::do_motion_valid(const JointVector& q0, const JointVector& q1,
+                                 double resolution_rad) {
   if (model_->max_step_m <= 0 || !(resolution_rad > 0))
     return motion_valid_discrete(*this, q0, q1, resolution_rad);
   const double span = (q1 - q0).cwiseAbs().maxCoeff();

@@ -40,17 +40,11 @@ struct FclOptions {
   NarrowPhase narrow_phase = NarrowPhase::kGjk;
 };
 
-class FclChecker final : public CollisionChecker {
+class FclChecker final : public CollisionChecker, public MovingObstacles {
  public:
   /// Builds the FCL model. Throws ConfigError when a mesh cannot be loaded (naming the file).
   FclChecker(const RobotModel& robot, const Scene& scene, const FclOptions& options);
   ~FclChecker() override;
-  bool in_collision(const JointVector& q) override;
-  DistanceResult distance(const JointVector& q) override;
-  /// The default bisection-order check; with max_step_m > 0 the number of samples also bounds
-  /// every robot point's Cartesian displacement between samples by max_step_m (see
-  /// joint_reach_m).
-  bool motion_valid(const JointVector& q0, const JointVector& q1, double resolution_rad) override;
   std::unique_ptr<CollisionChecker> clone() const override;
   std::string body_name(int body) const override;
   /// Moves the obstacles of this object (clones made later copy the current poses): transforms
@@ -69,6 +63,13 @@ class FclChecker final : public CollisionChecker {
   struct Model;  // immutable, shared between clones
   struct Scratch;
   FclChecker(std::shared_ptr<const Model> model);
+  bool do_in_collision(const JointVector& q) override;
+  DistanceResult do_distance(const JointVector& q) override;
+  /// The default bisection-order check; with max_step_m > 0 the number of samples also bounds
+  /// every robot point's Cartesian displacement between samples by max_step_m (see
+  /// joint_reach_m).
+  bool do_motion_valid(const JointVector& q0, const JointVector& q1,
+                       double resolution_rad) override;
   std::shared_ptr<const Model> model_;
   std::unique_ptr<Scratch> scratch_;
 };

@@ -64,6 +64,8 @@ RECEDE_PLUGIN(fcl,
                   .name = "fcl",
                   .version = "1.3.0",
                   .description = "FCL 0.7: primitives, meshes and OctoMap octrees; self-collision",
-                  .capabilities = "distance,self_collision,meshes,octree,padding,moving_obstacles",
+                  .properties = recede::Property::kSelfCollision | recede::Property::kMeshes |
+                                recede::Property::kOctree | recede::Property::kPadding,
+                  .features = recede::features_of<recede::collision::FclChecker>(),
                   .schema = &schema,
                   .create = &create}))

@@ -38,6 +38,6 @@ RECEDE_PLUGIN(mbm, (recede::PluginInfo{.kind = recede::Kind::kScene,
                                        .name = "mbm",
                                        .version = "1.0.0",
                                        .description = "obstacles of a MotionBenchMaker problem",
-                                       .capabilities = "meshes",
+                                       .properties = recede::Property::kMeshes,
                                        .schema = &schema,
                                        .create = &create}))

@@ -51,6 +51,6 @@ RECEDE_PLUGIN(octomap,
                                   .name = "octomap",
                                   .version = "1.0.0",
                                   .description = "an OctoMap octree file (.bt/.ot) as one obstacle",
-                                  .capabilities = "octree",
+                                  .properties = recede::Property::kOctree,
                                   .schema = &schema,
                                   .create = &create}))

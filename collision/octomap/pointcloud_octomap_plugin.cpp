@@ -91,6 +91,6 @@ RECEDE_PLUGIN(pointcloud_octomap,
                                   .name = "pointcloud_octomap",
                                   .version = "1.1.0",
                                   .description = "point cloud (PLY/XYZ) -> ray-cast OctoMap octree",
-                                  .capabilities = "octree",
+                                  .properties = recede::Property::kOctree,
                                   .schema = &schema,
                                   .create = &create}))

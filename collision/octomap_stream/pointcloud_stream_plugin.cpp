@@ -1,7 +1,7 @@
 // scene: pointcloud_stream — a time-stamped sequence of point clouds (a YAML list of {t_s, file})
 // inserted one after the other into one OctoMap octree with free-space ray casting from a sensor
-// origin (occupied end points, free cells along each ray, so cells can also clear). A SceneStream
-// (capability scene_updates): load() is the octree after the frames at t_s <= 0, update(t) inserts
+// origin (occupied end points, free cells along each ray, so cells can also clear). A scene with
+// the SceneUpdates feature: load() is the octree after the frames at t_s <= 0, update(t) inserts
 // the frames whose time has come and returns the new scene. The octree travels as a .bt file
 // (a snapshot per update, under the run's output folder or a private temporary folder).
 #include <sstream>
@@ -26,7 +26,7 @@ struct Frame {
   fs::path file;
 };
 
-class PointCloudStream final : public recede::SceneStream {
+class PointCloudStream final : public recede::SceneSource, public recede::SceneUpdates {
  public:
   PointCloudStream(std::vector<Frame> frames, recede::collision::PointCloudOctreeOptions options,
                    fs::path output_dir, recede::Pose X_WO, std::string name)
@@ -159,6 +159,7 @@ RECEDE_PLUGIN(pointcloud_stream,
                                   .version = "1.0.0",
                                   .description = "time-stamped point clouds -> OctoMap octree "
                                                  "updated during the run (ray-cast free space)",
-                                  .capabilities = "octree,scene_updates",
+                                  .properties = recede::Property::kOctree,
+                                  .features = recede::features_of<PointCloudStream>(),
                                   .schema = &schema,
                                   .create = &create}))

@@ -34,6 +34,5 @@ RECEDE_PLUGIN(scene_file,
                                   .name = "scene_file",
                                   .version = "1.0.0",
                                   .description = "obstacles from a recede scene YAML file",
-                                  .capabilities = "",
                                   .schema = &schema,
                                   .create = &create}))

@@ -88,22 +88,11 @@ class SpheresChecker final : public CollisionChecker {
                  const SpheresOptions& options);
   ~SpheresChecker() override;
 
-  /// Double precision, exact primitive tests (the radii as given plus padding_m).
-  bool in_collision(const JointVector& q) override;
   /// Blocks of 16 (AVX-512) or 8 (AVX2, else the portable build) configurations in single
   /// precision. Conservative w.r.t. in_collision: radii are inflated by kFloatSlack_m to absorb
-  /// rounding. out[i] = qs[i] in collision. Precondition: every qs[i].size() == dof.
+  /// rounding. out[i] = qs[i] in collision. Precondition: every qs[i].size() == dof. Counts
+  /// `count` checks.
   void in_collision_batch(const JointVector* qs, int count, bool* out);
-  /// The CollisionChecker contract (every sample q0 + (q1 - q0) i / n, i = 0..n, n =
-  /// ceil(max_j |q1_j - q0_j| / resolution_rad), the same samples as motion_valid_discrete),
-  /// batched: the samples go lanes() per block in bisection order (endpoints, midpoint, quarters,
-  /// ...) through the float kernel, which stops at the first colliding lane; a flagged block is
-  /// confirmed sample by sample in double. So the verdict equals that of in_collision on every
-  /// sample. Throws std::invalid_argument for resolution_rad <= 0.
-  bool motion_valid(const JointVector& q0, const JointVector& q1, double resolution_rad) override;
-  /// Signed distance between robot spheres and obstacle primitives / non-allowed robot spheres
-  /// (negative = penetration depth of the sphere).
-  DistanceResult distance(const JointVector& q) override;
   std::unique_ptr<CollisionChecker> clone() const override;
   /// "panda_link3/2" (sphere 2 of that link) or "obstacle:NAME".
   std::string body_name(int body) const override;
@@ -127,6 +116,19 @@ class SpheresChecker final : public CollisionChecker {
  private:
   struct Model;
   explicit SpheresChecker(std::shared_ptr<const Model> model);
+  /// Double precision, exact primitive tests (the radii as given plus padding_m).
+  bool do_in_collision(const JointVector& q) override;
+  /// The CollisionChecker contract (every sample q0 + (q1 - q0) i / n, i = 0..n, n =
+  /// ceil(max_j |q1_j - q0_j| / resolution_rad), the same samples as motion_valid_discrete),
+  /// batched: the samples go lanes() per block in bisection order (endpoints, midpoint, quarters,
+  /// ...) through the float kernel, which stops at the first colliding lane; a flagged block is
+  /// confirmed sample by sample in double. So the verdict equals that of in_collision on every
+  /// sample. Throws std::invalid_argument for resolution_rad <= 0.
+  bool do_motion_valid(const JointVector& q0, const JointVector& q1,
+                       double resolution_rad) override;
+  /// Signed distance between robot spheres and obstacle primitives / non-allowed robot spheres
+  /// (negative = penetration depth of the sphere).
+  DistanceResult do_distance(const JointVector& q) override;
   static void build_pair_tables(Model& m, const RobotModel& robot, const std::vector<Pose>& X_fold);
   std::shared_ptr<const Model> model_;
   std::vector<float> pair_inflate_;  // motion_valid scratch: per self pair [m]

@@ -82,6 +82,6 @@ RECEDE_PLUGIN(spheres,
                   .version = "1.0.0",
                   .description =
                       "robot as covering spheres vs primitive obstacles (SoA, batched, early exit)",
-                  .capabilities = "distance,self_collision,batch",
+                  .properties = recede::Property::kSelfCollision | recede::Property::kBatch,
                   .schema = &schema,
                   .create = &create}))

@@ -21,8 +21,7 @@ using detail::cyl_sd;
 using detail::Isa;
 using detail::Vec;
 
-bool SpheresChecker::in_collision(const JointVector& q) {
-  count_check();
+bool SpheresChecker::do_in_collision(const JointVector& q) {
   RECEDE_DEMAND(q.size() == model_->dof, "spheres: q has the wrong size");
   return kernel::check_one(model_->md, q.data());
 }
@@ -35,8 +34,8 @@ void SpheresChecker::in_collision_batch(const JointVector* qs, int count, bool* 
     for (int i = 0; i < n; ++i) {
       RECEDE_DEMAND(qs[base + i].size() == model_->dof, "spheres: q has the wrong size");
       ptr[i] = qs[base + i].data();
-      count_check();
     }
+    add_checks(static_cast<std::uint64_t>(n));
     detail::check_batch(model_->isa, model_->mf, ptr, n, out + base);
   }
 }
@@ -132,7 +131,7 @@ kernel::ModelData<float> certificate_model(const detail::SpheresModel& m, long h
 template <class Sample, class AddSample, class Count>
 bool certified_samples_hit(const kernel::ModelData<float>& wide, Isa isa, int W, long h,
                            long segments, Sample&& sample, AddSample&& add_sample,
-                           Count&& count_check) {
+                           Count&& add_checks) {
   const long w = 2 * h + 1;
   const long intervals = segments / w + 1;  // interval k: samples k w .. min(k w + 2h, n)
   double cbuf[kernel::kMaxLanes][kMaxDof];
@@ -142,7 +141,7 @@ bool certified_samples_hit(const kernel::ModelData<float>& wide, Isa isa, int W,
   int cn = 0;
   auto certify_block = [&]() {  // true: a sample is in collision
     for (int l = cn; l < W; ++l) clane[l] = clane[cn - 1];
-    for (int l = 0; l < cn; ++l) count_check();
+    add_checks(cn);
     bool hit_lane[kernel::kMaxLanes];
     detail::check_batch(isa, wide, clane, W, hit_lane);
     for (int l = 0; l < cn; ++l) free_lane[l] = !hit_lane[l];
@@ -169,8 +168,8 @@ bool certified_samples_hit(const kernel::ModelData<float>& wide, Isa isa, int W,
 }
 }  // namespace
 
-bool SpheresChecker::motion_valid(const JointVector& q0, const JointVector& q1,
-                                  double resolution_rad) {
+bool SpheresChecker::do_motion_valid(const JointVector& q0, const JointVector& q1,
+                                     double resolution_rad) {
   if (!(resolution_rad > 0.0))
     throw std::invalid_argument("motion_valid: resolution_rad must be > 0");
   const Model& m = *model_;
@@ -216,7 +215,7 @@ bool SpheresChecker::motion_valid(const JointVector& q0, const JointVector& q1,
   auto block_hits = [&]() {
     const int width = block_width();
     for (int l = count; l < width; ++l) lane[l] = lane[count - 1];
-    for (int l = 0; l < count; ++l) count_check();
+    add_checks(static_cast<std::uint64_t>(count));
     unsigned sure = 0;
     const unsigned bits = detail::check_block_any(first_block ? narrow : isa, m.mf, lane, &sure);
     first_block = false;
@@ -244,7 +243,7 @@ bool SpheresChecker::motion_valid(const JointVector& q0, const JointVector& q1,
     const kernel::ModelData<float> wide =
         certificate_model(m, h, per_sample_m, frame_m, pair_inflate_);
     if (certified_samples_hit(wide, isa, W, h, segments, sample, add_sample,
-                              [this] { count_check(); }))
+                              [this](int n) { add_checks(static_cast<std::uint64_t>(n)); }))
       return false;
     return count == 0 || !block_hits();
   }
@@ -255,7 +254,7 @@ bool SpheresChecker::motion_valid(const JointVector& q0, const JointVector& q1,
   return count == 0 || !block_hits();
 }
 
-DistanceResult SpheresChecker::distance(const JointVector& q) {
+DistanceResult SpheresChecker::do_distance(const JointVector& q) {
   const Model& m = *model_;
   RECEDE_DEMAND(q.size() == m.dof, "spheres: q has the wrong size");
   std::vector<Pose> X(static_cast<std::size_t>(m.robot.num_links()));

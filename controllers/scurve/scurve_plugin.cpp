@@ -25,6 +25,6 @@ RECEDE_PLUGIN(scurve,
                   .name = "scurve",
                   .version = "1.0.0",
                   .description = "jerk-limited S-curve along each path segment, rest to rest",
-                  .capabilities = "deterministic,path_tracking",
+                  .properties = recede::Property::kDeterministic | recede::Property::kPathTracking,
                   .schema = &schema,
                   .create = &create}))

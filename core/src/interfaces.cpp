@@ -4,24 +4,24 @@
 #include <stdexcept>
 
 #include <recede/collision.hpp>
-#include <recede/error.hpp>
 #include <recede/context.hpp>
 #include <recede/controller.hpp>
+#include <recede/error.hpp>
+#include <recede/features.hpp>
 #include <recede/planner.hpp>
 #include <recede/plugin.hpp>
 #include <recede/registry.hpp>
 #include <recede/scene_source.hpp>
+#include <recede/scene_stream.hpp>
 #include <recede/simulator.hpp>
 
 namespace recede {
 
 PluginObject::~PluginObject() = default;
 CollisionChecker::~CollisionChecker() = default;
-void CollisionChecker::set_obstacle_poses(const std::vector<Pose>& X_WO) {
-  (void)X_WO;
-  throw PluginError(
-      "this collision backend does not support moving obstacles (capability 'moving_obstacles')");
-}
+MovingObstacles::~MovingObstacles() = default;
+PathCost::~PathCost() = default;
+SceneUpdates::~SceneUpdates() = default;
 Planner::~Planner() = default;
 Controller::~Controller() = default;
 Simulator::~Simulator() = default;
@@ -51,6 +51,80 @@ Kind kind_from_string(std::string_view text) {
     if (text == to_string(k)) return k;
   throw std::invalid_argument("unknown plugin kind '" + std::string(text) +
                               "' (planner, controller, collision, scene, simulator)");
+}
+
+const char* to_string(Feature feature) noexcept {
+  switch (feature) {
+    case Feature::kSceneUpdates:
+      return "scene_updates";
+    case Feature::kMovingObstacles:
+      return "moving_obstacles";
+    case Feature::kPathCost:
+      return "path_cost";
+  }
+  return "?";
+}
+
+const char* to_string(Property property) noexcept {
+  switch (property) {
+    case Property::kDeterministic:
+      return "deterministic";
+    case Property::kSeeded:
+      return "seeded";
+    case Property::kThreads:
+      return "threads";
+    case Property::kProbabilisticallyComplete:
+      return "probabilistically_complete";
+    case Property::kAnytime:
+      return "anytime";
+    case Property::kOptimizing:
+      return "optimizing";
+    case Property::kThreadSafe:
+      return "thread_safe";
+    case Property::kSelfCollision:
+      return "self_collision";
+    case Property::kMeshes:
+      return "meshes";
+    case Property::kOctree:
+      return "octree";
+    case Property::kPadding:
+      return "padding";
+    case Property::kBatch:
+      return "batch";
+    case Property::kConservative:
+      return "conservative";
+    case Property::kPathTracking:
+      return "path_tracking";
+    case Property::kDynamic:
+      return "dynamic";
+    case Property::kKinematic:
+      return "kinematic";
+  }
+  return "?";
+}
+
+std::string capability_list(FeatureSet features, Properties properties) {
+  std::string out;
+  auto add = [&out](const char* name) {
+    if (!out.empty()) out += ',';
+    out += name;
+  };
+  for (Feature f : kAllFeatures)
+    if (features.has(f)) add(to_string(f));
+  for (Property p : kAllProperties)
+    if (properties.has(p)) add(to_string(p));
+  return out;
+}
+
+FeatureSet features_in(const PluginObject& object) noexcept {
+  std::uint32_t bits = 0;
+  auto add = [&bits](bool present, Feature f) {
+    if (present) bits |= static_cast<std::uint32_t>(f);
+  };
+  add(feature<SceneUpdates>(object) != nullptr, Feature::kSceneUpdates);
+  add(feature<MovingObstacles>(object) != nullptr, Feature::kMovingObstacles);
+  add(feature<PathCost>(object) != nullptr, Feature::kPathCost);
+  return detail::FeatureAccess::make(bits);
 }
 
 const char* to_string(PlanStatus status) noexcept {
@@ -126,8 +200,8 @@ bool motion_valid_discrete(CollisionChecker& checker, const JointVector& q0, con
   return true;
 }
 
-bool CollisionChecker::motion_valid(const JointVector& q0, const JointVector& q1,
-                                    double resolution_rad) {
+bool CollisionChecker::do_motion_valid(const JointVector& q0, const JointVector& q1,
+                                       double resolution_rad) {
   return motion_valid_discrete(*this, q0, q1, resolution_rad);
 }
 

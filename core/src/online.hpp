@@ -48,15 +48,17 @@ class SweptChecker final : public CollisionChecker {
  public:
   SweptChecker(const CollisionChecker& base, const Scene& scene, double sample_dt_s);
   void set_window(double t0_s, double t1_s);
-  bool in_collision(const JointVector& q) override;
-  DistanceResult distance(const JointVector& q) override;
   std::unique_ptr<CollisionChecker> clone() const override;
   std::string body_name(int body) const override;
 
  private:
+  bool do_in_collision(const JointVector& q) override;
+  DistanceResult do_distance(const JointVector& q) override;
+  void add_copy(std::unique_ptr<CollisionChecker> copy);
   const Scene* scene_;
   double sample_dt_s_;
   std::vector<std::unique_ptr<CollisionChecker>> copies_;
+  std::vector<MovingObstacles*> moving_;  // copies_[i]'s MovingObstacles feature
   std::size_t active_ = 1;
 };
 
@@ -101,6 +103,7 @@ class TimedChecker {
 
  private:
   std::unique_ptr<CollisionChecker> checker_;
+  MovingObstacles* moving_;  // checker_'s feature
   const Scene* scene_;
   double grid_dt_s_, timing_margin_;
   std::vector<std::pair<long, std::size_t>> pairs_;  // scratch: (grid index, sample index)
@@ -114,21 +117,19 @@ class SwappableChecker final : public CollisionChecker {
   explicit SwappableChecker(PluginPtr<CollisionChecker> inner) : inner_(std::move(inner)) {}
   void reset(PluginPtr<CollisionChecker> inner) { inner_ = std::move(inner); }
   CollisionChecker& inner() { return *inner_; }
-  bool in_collision(const JointVector& q) override {
-    count_check();
-    return inner_->in_collision(q);
-  }
-  DistanceResult distance(const JointVector& q) override { return inner_->distance(q); }
-  bool motion_valid(const JointVector& q0, const JointVector& q1, double resolution_rad) override {
-    return inner_->motion_valid(q0, q1, resolution_rad);
-  }
   std::unique_ptr<CollisionChecker> clone() const override { return inner_->clone(); }
   std::string body_name(int body) const override { return inner_->body_name(body); }
-  void set_obstacle_poses(const std::vector<Pose>& X_WO) override {
-    inner_->set_obstacle_poses(X_WO);
-  }
 
  private:
+  bool do_in_collision(const JointVector& q) override { return inner_->in_collision(q); }
+  DistanceResult do_distance(const JointVector& q) override { return inner_->distance(q); }
+  bool do_motion_valid(const JointVector& q0, const JointVector& q1,
+                       double resolution_rad) override {
+    const std::uint64_t before = inner_->checks();
+    const bool valid = inner_->motion_valid(q0, q1, resolution_rad);
+    add_checks(inner_->checks() - before);
+    return valid;
+  }
   PluginPtr<CollisionChecker> inner_;
 };
 
@@ -137,12 +138,12 @@ class CombinedChecker final : public CollisionChecker {
  public:
   CombinedChecker(std::unique_ptr<CollisionChecker> static_part, SweptChecker& moving)
       : static_(std::move(static_part)), moving_(&moving) {}
-  bool in_collision(const JointVector& q) override;
-  DistanceResult distance(const JointVector& q) override;
   std::unique_ptr<CollisionChecker> clone() const override;
   std::string body_name(int body) const override { return static_->body_name(body); }
 
  private:
+  bool do_in_collision(const JointVector& q) override;
+  DistanceResult do_distance(const JointVector& q) override;
   std::unique_ptr<CollisionChecker> static_;
   SweptChecker* moving_;                          // not owned (the loop moves its window)
   std::unique_ptr<CollisionChecker> own_moving_;  // clones own their copy
@@ -180,7 +181,7 @@ struct LoopInput {
   CollisionChecker* exact_checker = nullptr;   ///< the same without padding (predicted motions)
   SweptChecker* watch = nullptr;  ///< the moving obstacles (+ safety margin) over a time window
   TimedChecker* timed = nullptr;  ///< the moving obstacles (+ safety margin), time-indexed
-  /// Streamed scenes (SceneStream): called every check period; true when the static scene
+  /// Streamed scenes (SceneUpdates): called every check period; true when the static scene
   /// changed (the checkers above were updated in place); throws when the stream broke.
   std::function<bool(double t_s)> update_scene;
   const JointLimits* limits = nullptr;

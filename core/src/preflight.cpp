@@ -7,12 +7,10 @@ namespace recede::preflight {
 Hit check_predicted_motion(Controller& controller, const ControlTask& task,
                            CollisionChecker& checker, double resolution_rad, long max_steps) {
   controller.start(task);
-  const auto n = task.start.q.size();
   const double dt = task.control_period_s;
   JointState x = task.start;
   // Sized: controllers write into the command's vectors (inline storage keeps size 0 otherwise).
-  Command cmd{JointVector::Zero(n), JointVector::Zero(n), task.start.q, JointVector::Zero(n),
-              JointVector::Zero(n)};
+  Command cmd = Command::hold(task.start.q);
   Hit hit;
   auto collides = [&](const JointVector& q, double t_s) {
     ++hit.checked;

@@ -37,19 +37,16 @@ Registry& Registry::instance() {
   return registry;
 }
 
-bool PluginRecord::has_capability(std::string_view capability) const {
-  std::string_view caps = capabilities;
-  while (!caps.empty()) {
-    const auto comma = caps.find(',');
-    std::string_view item = caps.substr(0, comma);
-    while (!item.empty() && item.front() == ' ') item.remove_prefix(1);
-    while (!item.empty() && item.back() == ' ') item.remove_suffix(1);
-    if (item == capability) return true;
-    if (comma == std::string_view::npos) break;
-    caps.remove_prefix(comma + 1);
-  }
-  return false;
+namespace {
+/// The names of the features in `bits`, e.g. "'moving_obstacles', 'path_cost'".
+std::string feature_names(std::uint32_t bits) {
+  std::string out;
+  for (Feature f : kAllFeatures)
+    if ((bits & static_cast<std::uint32_t>(f)) != 0)
+      out += (out.empty() ? "'" : ", '") + std::string(to_string(f)) + "'";
+  return out;
 }
+}  // namespace
 
 std::vector<fs::path> Registry::default_search_path() {
   std::vector<fs::path> out;
@@ -163,17 +160,23 @@ PluginRecord record_of(const Descriptor* d, const std::string& sym, const fs::pa
   if (kind < 0 || kind > static_cast<int>(Kind::kSimulator))
     throw Unusable{"invalid kind value " + std::to_string(kind), id};
   if (d->name == nullptr || *d->name == '\0' || d->create == nullptr || d->schema == nullptr ||
-      d->version == nullptr || d->description == nullptr || d->capabilities == nullptr)
+      d->version == nullptr || d->description == nullptr)
     throw Unusable{
-        "incomplete descriptor (name, version, description, capabilities, schema and create "
-        "are all required)",
+        "incomplete descriptor (name, version, description, schema and create are all required)",
         id};
+  std::uint32_t known_features = 0, known_properties = 0;
+  for (Feature f : kAllFeatures) known_features |= static_cast<std::uint32_t>(f);
+  for (Property p : kAllProperties) known_properties |= static_cast<std::uint32_t>(p);
+  if ((d->features.bits() & ~known_features) != 0 ||
+      (d->properties.bits() & ~known_properties) != 0)
+    throw Unusable{"invalid feature or property bits in the descriptor", id};
   PluginRecord r;
   r.kind = d->kind;
   r.name = d->name;
   r.version = d->version;
   r.description = d->description;
-  r.capabilities = d->capabilities;
+  r.properties = d->properties;
+  r.features = d->features;
   r.library = canonical;
   r.symbol = sym;
   r.descriptor = d;
@@ -452,6 +455,17 @@ std::unique_ptr<PluginObject> Registry::create_object(const PluginRecord& record
   }
   if (!object)
     throw PluginError("factory returned no object", record.name, record.library.string());
+  const FeatureSet implemented = features_in(*object);
+  if (implemented != record.features) {
+    const std::uint32_t extra = implemented.bits() & ~record.features.bits();
+    const std::uint32_t missing = record.features.bits() & ~implemented.bits();
+    throw PluginError(
+        "the descriptor's features do not match the created object" +
+            (extra != 0 ? "; the object implements " + feature_names(extra) + " undeclared" : "") +
+            (missing != 0 ? "; declared but not implemented: " + feature_names(missing) : "") +
+            " (set PluginInfo::features = recede::features_of<TheClass>())",
+        record.name, record.library.string());
+  }
   return object;
 }
 

@@ -5,6 +5,7 @@
 
 #include <recede/collision.hpp>
 #include <recede/error.hpp>
+#include <recede/features.hpp>
 #include <recede/scene.hpp>
 #include <recede/validator.hpp>
 
@@ -137,8 +138,11 @@ ValidationReport validate_trajectory(const Trajectory& trajectory, const JointLi
   auto between = [&](const DistanceResult& d) {
     return checker.body_name(d.body_a) + " and " + checker.body_name(d.body_b);
   };
+  MovingObstacles* const mover =
+      moving ? &require_feature<MovingObstacles>(checker, "the validation collision checker")
+             : nullptr;
   auto move_to = [&](double t) {
-    if (moving) checker.set_obstacle_poses(options.scene->poses_at(t));
+    if (mover != nullptr) mover->set_obstacle_poses(options.scene->poses_at(t));
   };
   for (std::size_t k = 0; k < trajectory.size(); ++k) {
     const TrajectorySample& s = trajectory[k];

@@ -191,8 +191,8 @@ TEST(Consistency, TimeMustStartAtZeroAndIncrease) {
 
 class NeverCollides final : public CollisionChecker {
  public:
-  bool in_collision(const JointVector&) override { return false; }
-  DistanceResult distance(const JointVector&) override { return {}; }
+  bool do_in_collision(const JointVector&) override { return false; }
+  DistanceResult do_distance(const JointVector&) override { return {}; }
   std::unique_ptr<CollisionChecker> clone() const override {
     return std::make_unique<NeverCollides>();
   }

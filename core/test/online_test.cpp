@@ -122,16 +122,15 @@ TEST(OnlineBrake, StopsFromAnyStateWithinLimits) {
 }
 
 // A point robot at (q[0], q[1], 0) and spherical obstacles of radius 0.1 m at their poses.
-class PointChecker final : public CollisionChecker {
+class PointChecker final : public CollisionChecker, public MovingObstacles {
  public:
   explicit PointChecker(std::size_t obstacles) : poses_(obstacles) {}
-  bool in_collision(const JointVector& q) override {
-    count_check();
+  bool do_in_collision(const JointVector& q) override {
     for (const Pose& p : poses_)
       if ((p.p - Eigen::Vector3d(q[0], q[1], 0)).norm() < 0.1) return true;
     return false;
   }
-  DistanceResult distance(const JointVector& q) override {
+  DistanceResult do_distance(const JointVector& q) override {
     DistanceResult d;
     d.distance_m = 1e9;
     for (const Pose& p : poses_)

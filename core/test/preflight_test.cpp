@@ -20,11 +20,11 @@ namespace {
 class ThresholdChecker final : public CollisionChecker {
  public:
   explicit ThresholdChecker(double lo, double hi = 1e9) : threshold_(lo), hi_(hi) {}
-  bool in_collision(const JointVector& q) override {
+  bool do_in_collision(const JointVector& q) override {
     asked.push_back(q);
     return q[0] > threshold_ && q[0] < hi_;
   }
-  DistanceResult distance(const JointVector& q) override {
+  DistanceResult do_distance(const JointVector& q) override {
     DistanceResult d;
     d.distance_m = threshold_ - q[0];
     return d;

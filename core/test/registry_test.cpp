@@ -7,6 +7,7 @@
 #include <recede/config.hpp>
 #include <recede/context.hpp>
 #include <recede/controller.hpp>
+#include <recede/features.hpp>
 #include <recede/planner.hpp>
 #include <recede/registry.hpp>
 #include <recede/robot_model.hpp>
@@ -61,6 +62,102 @@ TEST(Registry, DiscoversBuildTreePlugins) {
   const std::size_t before = all.size();
   r.scan();  // re-scanning adds nothing and reports no duplicates
   EXPECT_EQ(r.list().size(), before);
+}
+
+// A checker that answers every query itself; `moving` adds the MovingObstacles feature.
+class PlainChecker : public CollisionChecker {
+ public:
+  std::unique_ptr<CollisionChecker> clone() const override {
+    return std::make_unique<PlainChecker>();
+  }
+  std::string body_name(int) const override { return "?"; }
+
+ private:
+  bool do_in_collision(const JointVector& q) override { return q[0] > 0.5; }
+  DistanceResult do_distance(const JointVector& q) override { return {0.5 - q[0], 0, 1}; }
+};
+class MovingChecker final : public PlainChecker, public MovingObstacles {
+ public:
+  void set_obstacle_poses(const std::vector<Pose>& X_WO) override { poses = X_WO.size(); }
+  std::size_t poses = 0;
+};
+// Answers motion checks without a single in_collision call.
+class SilentMotionChecker final : public PlainChecker {
+  bool do_motion_valid(const JointVector&, const JointVector&, double) override { return true; }
+};
+
+TEST(Features, AreDerivedFromTheClassAndAskedForByType) {
+  static_assert(features_of<PlainChecker>() == FeatureSet());
+  static_assert(features_of<MovingChecker>().has(Feature::kMovingObstacles));
+  static_assert(!features_of<MovingChecker>().has(Feature::kPathCost));
+  MovingChecker moving;
+  PlainChecker plain;
+  CollisionChecker& as_checker = moving;
+  EXPECT_EQ(features_in(as_checker), features_of<MovingChecker>());
+  EXPECT_EQ(features_in(plain), FeatureSet());
+  ASSERT_NE(feature<MovingObstacles>(as_checker), nullptr);
+  feature<MovingObstacles>(as_checker)->set_obstacle_poses(std::vector<Pose>(3));
+  EXPECT_EQ(moving.poses, 3u);
+  EXPECT_EQ(feature<MovingObstacles>(plain), nullptr);
+  EXPECT_THROW(require_feature<MovingObstacles>(plain, "checker 'x'"), PluginError);
+  EXPECT_EQ(capability_list(features_of<MovingChecker>(),
+                            Property::kSelfCollision | Property::kDeterministic),
+            "moving_obstacles,deterministic,self_collision");
+  EXPECT_EQ(capability_list(FeatureSet(), Properties()), "");
+}
+
+TEST(Features, BuiltInDescriptorsNameTheirClassesFeatures) {
+  Registry& r = Registry::instance();
+  r.scan();
+  const PluginRecord& fcl = r.find(Kind::kCollision, "fcl");
+  EXPECT_TRUE(fcl.has(Feature::kMovingObstacles));
+  EXPECT_TRUE(fcl.has(Property::kSelfCollision));
+  EXPECT_FALSE(fcl.has(Property::kThreadSafe));
+  EXPECT_EQ(fcl.capabilities(), "moving_obstacles,self_collision,meshes,octree,padding");
+  EXPECT_TRUE(r.find(Kind::kController, "mpc.point_to_point").has(Feature::kPathCost));
+  EXPECT_FALSE(r.find(Kind::kController, "scurve").has(Feature::kPathCost));
+  EXPECT_TRUE(r.find(Kind::kSimulator, "simbody").has(Property::kDynamic));
+  TestContext ctx;
+  auto checker =
+      r.create<CollisionChecker>(Kind::kCollision, "fcl", parse_yaml("{}\n", "p.yaml"), ctx);
+  EXPECT_EQ(features_in(*checker), fcl.features);
+}
+
+TEST(CollisionChecker, CountsEveryQueryWhateverTheBackendDoes) {
+  PlainChecker c;
+  JointVector q0(1), q1(1);
+  q0 << 0.0;
+  q1 << 0.4;
+  EXPECT_FALSE(c.in_collision(q0));
+  EXPECT_EQ(c.checks(), 1u);
+  (void)c.distance(q0);  // not a check
+  EXPECT_EQ(c.checks(), 1u);
+  // The default motion check: endpoints and 3 interior samples at 0.1 rad, each counted.
+  EXPECT_TRUE(c.motion_valid(q0, q1, 0.1));
+  EXPECT_EQ(c.checks(), 1u + 5u);
+  SilentMotionChecker silent;
+  EXPECT_TRUE(silent.motion_valid(q0, q1, 0.1));
+  EXPECT_EQ(silent.checks(), 1u);  // at least one
+}
+
+TEST(Command, NamedConstruction) {
+  JointVector q(2);
+  q << 0.5, -0.25;
+  const Command hold = Command::hold(q);
+  EXPECT_EQ(hold.q_ref, q);
+  EXPECT_EQ(hold.jerk_begin, JointVector::Zero(2));
+  EXPECT_EQ(hold.jerk_end, JointVector::Zero(2));
+  EXPECT_EQ(hold.qd_ref, JointVector::Zero(2));
+  EXPECT_EQ(hold.qdd_ref, JointVector::Zero(2));
+  EXPECT_EQ(hold.torque_Nm.size(), 0);
+  const Command zeros = Command::zeros(3);
+  EXPECT_EQ(zeros.q_ref, JointVector::Zero(3));
+  EXPECT_EQ(zeros.torque_Nm.size(), 0);
+  const Command none = Command::none();
+  EXPECT_EQ(none.jerk_begin.size() + none.q_ref.size() + none.torque_Nm.size(), 0);
+  const Command jerk{.jerk_begin = q, .jerk_end = -q};
+  EXPECT_EQ(jerk.jerk_end, -q);
+  EXPECT_EQ(jerk.q_ref.size(), 0);
 }
 
 TEST(Registry, UnknownNameListsAvailableAndClosest) {

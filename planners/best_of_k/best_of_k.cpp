@@ -1,7 +1,7 @@
 // planner: best_of_k — runs an inner planner K times with different seeds, in parallel threads
 // (each run with its own planner instance from Context::make_planner and its own clone of the
-// problem's checker), scores every solved path with a controller's path_cost (or, without a
-// scorer, by joint-space path length) and returns the cheapest. Deterministic when the inner
+// problem's checker), scores every solved path with a controller's PathCost feature (or, without
+// one, by joint-space path length) and returns the cheapest. Deterministic when the inner
 // planner is: candidate i always gets seed mix(problem.seed, seed + i), ties go to the lowest i.
 #include <algorithm>
 #include <atomic>
@@ -39,7 +39,10 @@ struct BestOfKOptions {
 class BestOfK final : public Planner {
  public:
   BestOfK(BestOfKOptions o, Context& context, PluginPtr<Controller> scorer)
-      : o_(std::move(o)), context_(context), scorer_(std::move(scorer)) {}
+      : o_(std::move(o)),
+        context_(context),
+        scorer_(std::move(scorer)),
+        scorer_cost_(scorer_ ? feature<PathCost>(*scorer_) : nullptr) {}
 
   PlanResult plan(const PlanningProblem& problem, const Termination& term) override {
     if (problem.checker == nullptr || problem.limits == nullptr)
@@ -101,14 +104,14 @@ class BestOfK final : public Planner {
       ++solved;
       const double length = path_length(r.path);
       std::optional<double> cost;
-      if (scorer_) {
+      if (scorer_cost_ != nullptr) {
         ControlTask task;
         task.start = JointState::at_rest(r.path.front());
         task.path = r.path;
         task.limits = problem.limits;
         task.control_period_s = o_.control_period_s;
         try {
-          cost = scorer_->path_cost(task);
+          cost = scorer_cost_->path_cost(task);
         } catch (const std::exception& e) {
           context_.logger().warn("best_of_k: scorer '" + o_.scorer + "' failed on candidate " +
                                  std::to_string(i) + ": " + e.what());
@@ -169,6 +172,7 @@ class BestOfK final : public Planner {
   BestOfKOptions o_;
   Context& context_;
   PluginPtr<Controller> scorer_;
+  PathCost* scorer_cost_;  // scorer_'s feature; null: candidates are scored by path length
 };
 
 ParamSchema schema() {
@@ -213,12 +217,13 @@ std::unique_ptr<PluginObject> create(const Params& p, Context& context) {
 }  // namespace
 }  // namespace recede::planners
 
-RECEDE_PLUGIN(best_of_k,
-              (recede::PluginInfo{.kind = recede::Kind::kPlanner,
-                                  .name = "best_of_k",
-                                  .version = "1.0.0",
-                                  .description = "K seeded runs of an inner planner in parallel, "
-                                                 "cheapest by a controller's path_cost",
-                                  .capabilities = "threads,seeded,probabilistically_complete",
-                                  .schema = &recede::planners::schema,
-                                  .create = &recede::planners::create}))
+RECEDE_PLUGIN(best_of_k, (recede::PluginInfo{
+                             .kind = recede::Kind::kPlanner,
+                             .name = "best_of_k",
+                             .version = "1.0.0",
+                             .description = "K seeded runs of an inner planner in parallel, "
+                                            "cheapest by a controller's path_cost",
+                             .properties = recede::Property::kThreads | recede::Property::kSeeded |
+                                           recede::Property::kProbabilisticallyComplete,
+                             .schema = &recede::planners::schema,
+                             .create = &recede::planners::create}))

@@ -54,6 +54,6 @@ RECEDE_PLUGIN(direct,
                                   .name = "direct",
                                   .version = "1.0.0",
                                   .description = "straight joint-space segment, if collision-free",
-                                  .capabilities = "deterministic",
+                                  .properties = recede::Property::kDeterministic,
                                   .schema = &schema,
                                   .create = &create}))

@@ -78,7 +78,8 @@
 
 #include "path_tools.hpp"
 
-// X(Name, capabilities): the exported planners (ompl::geometric::Name, plugin "ompl.Name").
+// X(Name, properties): the exported planners (ompl::geometric::Name, plugin "ompl.Name") and
+// their Properties (the groups below).
 // deterministic: single-threaded and stops at its first solution (or, FMT/BFMT, after one batch
 //   sized by the time limit), so the same seed gives the same path; anytime/optimizing planners
 //   (they improve until the deadline), the PRM family (a roadmap thread; PRM and LazyPRM also
@@ -86,44 +87,44 @@
 // probabilistically_complete: the tree/graph planners that solve the conformance wall and
 //   narrow-passage problems within its limit (anytime planners are complete too, but would use
 //   the whole longer limit there; they are not declared).
-#define RECEDE_OMPL_PLANNERS(X)                                    \
-  X(RRT, "seeded,deterministic,probabilistically_complete")        \
-  X(RRTConnect, "seeded,deterministic,probabilistically_complete") \
-  X(RRTstar, "seeded,optimizing,anytime")                          \
-  X(InformedRRTstar, "seeded,optimizing,anytime")                  \
-  X(SORRTstar, "seeded,optimizing,anytime")                        \
-  X(RRTsharp, "seeded,optimizing,anytime")                         \
-  X(RRTXstatic, "seeded,optimizing,anytime")                       \
-  X(LazyRRT, "seeded,deterministic")                               \
-  X(LBTRRT, "seeded,optimizing,anytime")                           \
-  X(TRRT, "seeded,deterministic,probabilistically_complete")       \
-  X(BiTRRT, "seeded,deterministic,probabilistically_complete")     \
-  X(pRRT, "threads,probabilistically_complete")                    \
-  X(BITstar, "seeded,optimizing,anytime")                          \
-  X(ABITstar, "seeded,optimizing,anytime")                         \
-  X(AITstar, "seeded,optimizing,anytime")                          \
-  X(PRM, "seeded,anytime")                                         \
-  X(PRMstar, "seeded,optimizing,anytime")                          \
-  X(LazyPRM, "seeded,anytime")                                     \
-  X(LazyPRMstar, "seeded,optimizing,anytime")                      \
-  X(SPARS, "seeded,anytime")                                       \
-  X(SPARStwo, "seeded,anytime")                                    \
-  X(KPIECE1, "seeded,deterministic,probabilistically_complete")    \
-  X(BKPIECE1, "seeded,deterministic,probabilistically_complete")   \
-  X(LBKPIECE1, "seeded,deterministic,probabilistically_complete")  \
-  X(EST, "seeded,deterministic,probabilistically_complete")        \
-  X(BiEST, "seeded,deterministic,probabilistically_complete")      \
-  X(ProjEST, "seeded,deterministic,probabilistically_complete")    \
-  X(SBL, "seeded,deterministic,probabilistically_complete")        \
-  X(pSBL, "threads,probabilistically_complete")                    \
-  X(STRIDE, "seeded,deterministic,probabilistically_complete")     \
-  X(PDST, "seeded,deterministic")                                  \
-  X(FMT, "seeded,deterministic,optimizing")                        \
-  X(BFMT, "seeded,deterministic,optimizing")                       \
-  X(SST, "seeded,optimizing,anytime")                              \
-  X(RLRT, "seeded,deterministic,probabilistically_complete")       \
-  X(BiRLRT, "seeded,deterministic,probabilistically_complete")     \
-  X(CForest, "threads,optimizing,anytime")
+#define RECEDE_OMPL_PLANNERS(X)          \
+  X(RRT, kComplete)                      \
+  X(RRTConnect, kComplete)               \
+  X(RRTstar, kAnytimeOptimizing)         \
+  X(InformedRRTstar, kAnytimeOptimizing) \
+  X(SORRTstar, kAnytimeOptimizing)       \
+  X(RRTsharp, kAnytimeOptimizing)        \
+  X(RRTXstatic, kAnytimeOptimizing)      \
+  X(LazyRRT, kFirstSolution)             \
+  X(LBTRRT, kAnytimeOptimizing)          \
+  X(TRRT, kComplete)                     \
+  X(BiTRRT, kComplete)                   \
+  X(pRRT, kThreadedComplete)             \
+  X(BITstar, kAnytimeOptimizing)         \
+  X(ABITstar, kAnytimeOptimizing)        \
+  X(AITstar, kAnytimeOptimizing)         \
+  X(PRM, kAnytimeRoadmap)                \
+  X(PRMstar, kAnytimeOptimizing)         \
+  X(LazyPRM, kAnytimeRoadmap)            \
+  X(LazyPRMstar, kAnytimeOptimizing)     \
+  X(SPARS, kAnytimeRoadmap)              \
+  X(SPARStwo, kAnytimeRoadmap)           \
+  X(KPIECE1, kComplete)                  \
+  X(BKPIECE1, kComplete)                 \
+  X(LBKPIECE1, kComplete)                \
+  X(EST, kComplete)                      \
+  X(BiEST, kComplete)                    \
+  X(ProjEST, kComplete)                  \
+  X(SBL, kComplete)                      \
+  X(pSBL, kThreadedComplete)             \
+  X(STRIDE, kComplete)                   \
+  X(PDST, kFirstSolution)                \
+  X(FMT, kOneBatch)                      \
+  X(BFMT, kOneBatch)                     \
+  X(SST, kAnytimeOptimizing)             \
+  X(RLRT, kComplete)                     \
+  X(BiRLRT, kComplete)                   \
+  X(CForest, kThreadedOptimizing)
 
 namespace recede::planners {
 namespace {
@@ -132,6 +133,19 @@ namespace ob = ompl::base;
 namespace og = ompl::geometric;
 
 using Allocator = ob::PlannerPtr (*)(const ob::SpaceInformationPtr&);
+
+// The property groups of RECEDE_OMPL_PLANNERS.
+constexpr Properties kComplete =
+    Property::kSeeded | Property::kDeterministic | Property::kProbabilisticallyComplete;
+constexpr Properties kFirstSolution = Property::kSeeded | Property::kDeterministic;
+constexpr Properties kAnytimeOptimizing =
+    Property::kSeeded | Property::kOptimizing | Property::kAnytime;
+constexpr Properties kAnytimeRoadmap = Property::kSeeded | Property::kAnytime;
+constexpr Properties kOneBatch =
+    Property::kSeeded | Property::kDeterministic | Property::kOptimizing;
+constexpr Properties kThreadedComplete = Property::kThreads | Property::kProbabilisticallyComplete;
+constexpr Properties kThreadedOptimizing =
+    Property::kThreads | Property::kOptimizing | Property::kAnytime;
 
 /// Serialises OMPL's process-wide seeding with the construction of the objects that draw seeds.
 std::mutex& ompl_global_mutex() {
@@ -479,19 +493,14 @@ void ompl_params(Allocator alloc, std::vector<ParamSpec>* specs, std::vector<Omp
   });
 }
 
-/// True when the planner's capability list (RECEDE_OMPL_PLANNERS' CAPS) names `capability`.
-bool has_capability(const char* capabilities, const char* capability) {
-  return std::string(capabilities).find(capability) != std::string::npos;
-}
 /// The lazy search's default factor: 8 for planners that return their first solution, 1 (off)
 /// for optimizing ones (anytime planners use the whole limit and leave no time for a restart;
 /// FMT / BFMT size their one batch by it).
-int default_lazy_factor(const char* capabilities) {
-  return has_capability(capabilities, "anytime") || has_capability(capabilities, "optimizing") ? 1
-                                                                                               : 8;
+int default_lazy_factor(Properties capabilities) {
+  return capabilities.has(Property::kAnytime) || capabilities.has(Property::kOptimizing) ? 1 : 8;
 }
 
-ParamSchema make_schema(Allocator alloc, const std::string& plugin, const char* capabilities) {
+ParamSchema make_schema(Allocator alloc, const std::string& plugin, Properties capabilities) {
   ParamSchema s;
   s.real("resolution_rad", 0.005, "rad", 1e-5, 0.1,
          "motion-check resolution: largest per-joint step between checked samples");
@@ -914,11 +923,11 @@ std::string to_ompl_value(const Params& p, const OmplParam& op) {
 }
 
 std::unique_ptr<PluginObject> make_planner(const char* name, Allocator alloc,
-                                           const char* capabilities, const Params& p) {
+                                           Properties capabilities, const Params& p) {
   OmplOptions o;
   o.name = name;
   o.alloc = alloc;
-  o.anytime = has_capability(capabilities, "anytime");
+  o.anytime = capabilities.has(Property::kAnytime);
   o.resolution_rad = p.get_real("resolution_rad");
   o.lazy_factor = std::max(1, static_cast<int>(p.get_int("lazy_search_factor")));
   o.simplify = p.get_bool("simplify");
@@ -982,7 +991,7 @@ RECEDE_OMPL_PLANNERS(RECEDE_OMPL_FUNCTIONS)
                                     .version = "1.0.0",                                   \
                                     .description = "OMPL 1.5 geometric::" #NAME           \
                                                    " on the joint space (recede checks)", \
-                                    .capabilities = CAPS,                                 \
+                                    .properties = recede::planners::CAPS,                 \
                                     .schema = &recede::planners::schema_##NAME,           \
                                     .create = &recede::planners::create_##NAME}))
 RECEDE_OMPL_PLANNERS(RECEDE_OMPL_DESCRIPTOR)

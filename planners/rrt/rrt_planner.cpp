@@ -507,6 +507,7 @@ RECEDE_PLUGIN(
              .version = "1.0.0",
              .description =
                  "RRT with goal bias, or RRT-Connect (bidirectional); k-d tree nearest neighbour",
-             .capabilities = "deterministic,seeded,probabilistically_complete",
+             .properties = recede::Property::kDeterministic | recede::Property::kSeeded |
+                           recede::Property::kProbabilisticallyComplete,
              .schema = &recede::planners::schema,
              .create = &recede::planners::create}))

@@ -28,6 +28,6 @@ RECEDE_PLUGIN(
         .name = "kinematic",
         .version = "1.0.0",
         .description = "exact triple integrator per joint (jerk input, linear over a step)",
-        .capabilities = "deterministic,kinematic",
+        .properties = recede::Property::kDeterministic | recede::Property::kKinematic,
         .schema = &schema,
         .create = &create}))

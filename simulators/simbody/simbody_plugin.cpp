@@ -18,11 +18,12 @@ std::unique_ptr<recede::PluginObject> create(const recede::Params& p, recede::Co
 }  // namespace
 
 RECEDE_PLUGIN(simbody,
-              (recede::PluginInfo{.kind = recede::Kind::kSimulator,
-                                  .name = "simbody",
-                                  .version = "1.0.0",
-                                  .description = "Simbody multibody dynamics with joint-level "
-                                                 "position/velocity/computed-torque control",
-                                  .capabilities = "deterministic,dynamic",
-                                  .schema = &schema,
-                                  .create = &create}))
+              (recede::PluginInfo{
+                  .kind = recede::Kind::kSimulator,
+                  .name = "simbody",
+                  .version = "1.0.0",
+                  .description = "Simbody multibody dynamics with joint-level "
+                                 "position/velocity/computed-torque control",
+                  .properties = recede::Property::kDeterministic | recede::Property::kDynamic,
+                  .schema = &schema,
+                  .create = &create}))

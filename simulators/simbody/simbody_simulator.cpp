@@ -264,7 +264,10 @@ void SimbodySimulator::reset(const JointState& x0, double t0_s) {
   if (options_.mode == CommandMode::kTorque)
     backend_->gravity_torque(tau_);
   else
-    control(Command{zero, zero, x0.q, x0.qd, zero, {}}, tau_);
+    control(
+        Command{
+            .jerk_begin = zero, .jerk_end = zero, .q_ref = x0.q, .qd_ref = x0.qd, .qdd_ref = zero},
+        tau_);
   tau_ = tau_.cwiseMax(-limits_.effort()).cwiseMin(limits_.effort());
   backend_->reset(x_.q, x_.qd, tau_, t0_s);
   backend_->read(x_.q, x_.qd, x_.qdd);

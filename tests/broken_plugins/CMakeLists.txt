@@ -10,12 +10,14 @@ endfunction()
 _broken_plugin(broken_planners planners broken_planners.cpp)
 _broken_plugin(broken_collision collision broken_collision.cpp)
 _broken_plugin(broken_abi abi broken_registry.cpp)
+_broken_plugin(broken_old_abi old_abi broken_registry.cpp)
 _broken_plugin(broken_throw throw broken_registry.cpp)
 _broken_plugin(broken_dup_a duplicate broken_registry.cpp)
 _broken_plugin(broken_dup_b duplicate broken_registry.cpp)
 _broken_plugin(broken_stale unloadable broken_load.cpp)
 _broken_plugin(broken_ctor ctor broken_load.cpp)
 target_compile_definitions(recede_plugin_broken_abi PRIVATE BROKEN_CASE=1)
+target_compile_definitions(recede_plugin_broken_old_abi PRIVATE BROKEN_CASE=5)
 target_compile_definitions(recede_plugin_broken_throw PRIVATE BROKEN_CASE=2)
 target_compile_definitions(recede_plugin_broken_dup_a PRIVATE BROKEN_CASE=3)
 target_compile_definitions(recede_plugin_broken_dup_b PRIVATE BROKEN_CASE=4)
@@ -25,6 +27,7 @@ target_compile_definitions(recede_plugin_broken_ctor PRIVATE BROKEN_CASE=2)
 file(WRITE "${_broken_dir}/unloadable/libgarbage.so" "not a shared library\n")
 add_custom_target(recede_broken_plugins ALL DEPENDS
   recede_plugin_broken_planners recede_plugin_broken_collision recede_plugin_broken_abi
+  recede_plugin_broken_old_abi
   recede_plugin_broken_throw recede_plugin_broken_dup_a recede_plugin_broken_dup_b
   recede_plugin_broken_stale recede_plugin_broken_ctor)
 
@@ -90,6 +93,15 @@ _expect_test(segfault_survives 1 "common\\.metadata +PASS" "common\\.default_con
   -- ${_recede} conformance broken_segfault --plugin-path ${_broken_dir}/collision)
 _expect_test(abi_mismatch 3 "ABI mismatch" "built against recede ABI [0-9]+"
   -- ${_recede} conformance ${_broken_dir}/abi/librecede_broken_abi.so)
+# A plugin built against the previous ABI (3, capabilities as text): refused with both versions
+# named, before anything of it runs; on the search path it is skipped and listed.
+_expect_test(old_abi 3
+  "ABI mismatch: the plugin was built against recede ABI 3, this core has ABI 4. rebuild the plugin against this SDK"
+  -- ${_recede} conformance ${_broken_dir}/old_abi/librecede_broken_old_abi.so)
+_expect_test_in(old_abi old_abi_listed 0
+  "BROKEN [^ ]*librecede_broken_old_abi\\.so: plugin 'old_abi': ABI mismatch: the plugin was built against recede ABI 3"
+  "planner +direct "
+  -- ${_recede} plugins)
 _expect_test(factory_throws 1 "common\\.default_construct +FAIL .*broken_throw.*deliberate failure in the factory"
   -- ${_recede} conformance ${_broken_dir}/throw/librecede_broken_throw.so --filter common.default_construct)
 # Two libraries with the same kind and name: the first in the search order (file names sorted

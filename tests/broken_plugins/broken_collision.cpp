@@ -10,36 +10,42 @@ namespace {
 
 class Blind final : public recede::CollisionChecker {
  public:
-  bool in_collision(const recede::JointVector&) override { return false; }
-  recede::DistanceResult distance(const recede::JointVector&) override { return {1.0, -1, -1}; }
   std::unique_ptr<recede::CollisionChecker> clone() const override {
     return std::make_unique<Blind>();
   }
   std::string body_name(int) const override { return "?"; }
+
+ private:
+  bool do_in_collision(const recede::JointVector&) override { return false; }
+  recede::DistanceResult do_distance(const recede::JointVector&) override { return {1.0, -1, -1}; }
 };
 
 class Segfault final : public recede::CollisionChecker {
  public:
-  bool in_collision(const recede::JointVector& q) override {
-    volatile int* null = nullptr;
-    *null = static_cast<int>(q.size());  // SIGSEGV, deliberately
-    return false;
-  }
-  recede::DistanceResult distance(const recede::JointVector&) override { return {1.0, -1, -1}; }
   std::unique_ptr<recede::CollisionChecker> clone() const override {
     return std::make_unique<Segfault>();
   }
   std::string body_name(int) const override { return "?"; }
+
+ private:
+  bool do_in_collision(const recede::JointVector& q) override {
+    volatile int* null = nullptr;
+    *null = static_cast<int>(q.size());  // SIGSEGV, deliberately
+    return false;
+  }
+  recede::DistanceResult do_distance(const recede::JointVector&) override { return {1.0, -1, -1}; }
 };
 
 class Always final : public recede::CollisionChecker {
  public:
-  bool in_collision(const recede::JointVector&) override { return true; }
-  recede::DistanceResult distance(const recede::JointVector&) override { return {0.0, -1, -1}; }
   std::unique_ptr<recede::CollisionChecker> clone() const override {
     return std::make_unique<Always>();
   }
   std::string body_name(int) const override { return "?"; }
+
+ private:
+  bool do_in_collision(const recede::JointVector&) override { return true; }
+  recede::DistanceResult do_distance(const recede::JointVector&) override { return {0.0, -1, -1}; }
 };
 
 recede::ParamSchema no_params() { return {}; }
@@ -73,6 +79,5 @@ RECEDE_PLUGIN(broken_always,
                                   .name = "broken_always",
                                   .version = "0.0.1",
                                   .description = "BROKEN: reports a collision everywhere",
-                                  .capabilities = "distance",
                                   .schema = &no_params,
                                   .create = &make_always}))

@@ -1,5 +1,7 @@
 // Registry error cases, one library each (selected with -DBROKEN_CASE=...):
 //   1 wrong ABI version   2 the factory throws   3/4 two libraries exporting the same name
+//   5 a plugin built against ABI 3 (its descriptor as that ABI laid it out)
+#include <cstdint>
 #include <stdexcept>
 
 #include <recede/planner.hpp>
@@ -42,6 +44,27 @@ const recede::Descriptor* wrong_abi() {
 }
 }  // namespace
 BOOST_DLL_ALIAS(wrong_abi, recede_plugin_broken_abi)
+#elif BROKEN_CASE == 5
+namespace {
+// The descriptor of ABI 3: capabilities were a comma-separated string.
+struct DescriptorAbi3 {
+  std::uint32_t abi_version = 3;
+  std::uint32_t descriptor_size = sizeof(DescriptorAbi3);
+  std::uint64_t layout = 0;
+  recede::Kind kind = recede::Kind::kPlanner;
+  const char* name = "broken_old_abi";
+  const char* version = "0.0.1";
+  const char* description = "BROKEN: built against ABI 3";
+  const char* capabilities = "deterministic";
+  recede::SchemaFn schema = &no_params;
+  recede::Factory create = &make_nothing;
+};
+const DescriptorAbi3* old_abi() {
+  static const DescriptorAbi3 d;
+  return &d;
+}
+}  // namespace
+BOOST_DLL_ALIAS(old_abi, recede_plugin_broken_old_abi)
 #elif BROKEN_CASE == 2
 RECEDE_PLUGIN(broken_throw, (recede::PluginInfo{.kind = recede::Kind::kPlanner,
                                                 .name = "broken_throw",

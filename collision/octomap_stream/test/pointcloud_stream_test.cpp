@@ -10,6 +10,7 @@
 #include <recede/config.hpp>
 #include <recede/context.hpp>
 #include <recede/error.hpp>
+#include <recede/features.hpp>
 #include <recede/octomap/octree_io.hpp>
 #include <recede/registry.hpp>
 #include <recede/scene_stream.hpp>
@@ -41,7 +42,7 @@ PluginPtr<SceneSource> make(Ctx& ctx, const std::string& frames_yaml) {
   write("frames.yaml", frames_yaml);
   Registry::instance().scan({RECEDE_PLUGIN_DIR});
   EXPECT_TRUE(
-      Registry::instance().find(Kind::kScene, "pointcloud_stream").has_capability("scene_updates"));
+      Registry::instance().find(Kind::kScene, "pointcloud_stream").has(Feature::kSceneUpdates));
   Registry::instance().set_output_policy({dir() / "out", false, false});
   return Registry::instance().create<SceneSource>(
       Kind::kScene, "pointcloud_stream",
@@ -77,8 +78,8 @@ frames:
   - {t_s: 1.5, file: far.xyz}
   - {t_s: 2.0, file: far.xyz}
 )");
-  auto* stream = static_cast<SceneStream*>(src.get());
-  const Scene s0 = stream->load();
+  auto* stream = &require_feature<SceneUpdates>(*src, "pointcloud_stream");
+  const Scene s0 = src->load();
   EXPECT_EQ(occupied(s0), 1u);
   EXPECT_TRUE(occupied_near(s0, {0.575, 0.025, 0.275}));
   EXPECT_FALSE(stream->update(0.1).has_value());  // nothing new yet
@@ -113,8 +114,8 @@ TEST(PointCloudStream, BadInputBeforeTheRunAndABrokenFrameDuringIt) {
   expect_config_error("[{t_s: 0, file: a.xyz}, {t_s: 0, file: a.xyz}]", "strictly increasing");
   expect_config_error("[{t_s: 0.5, file: a.xyz}]", "t_s = 0");
   auto src = make(ctx, "[{t_s: 0, file: a.xyz}, {t_s: 1, file: broken.xyz}]");
-  auto* stream = static_cast<SceneStream*>(src.get());
-  (void)stream->load();
+  auto* stream = &require_feature<SceneUpdates>(*src, "pointcloud_stream");
+  (void)src->load();
   EXPECT_FALSE(stream->update(0.5).has_value());
   try {
     (void)stream->update(1.0);
@@ -139,7 +140,7 @@ TEST(PointCloudStream, SnapshotsStayUnderTheAllowedFolders) {
         parse_yaml("{frames: " + (dir() / "list.yaml").string() + extra + "}", "<test>"), ctx);
   };
   auto snapshot_file = [&](const std::string& extra) {
-    return fs::path(static_cast<SceneStream*>(create(extra).get())->load().obstacles()[0].shape.file);
+    return fs::path(create(extra)->load().obstacles()[0].shape.file);
   };
   const fs::path out = dir() / "run_out";
   registry.set_output_policy({out, false, false});

@@ -766,8 +766,7 @@ struct ConvexRegionMpc::Impl {
       }
       trace.push_back(q_last);
     }
-    Command cmd{JointVector::Zero(n), JointVector::Zero(n), JointVector::Zero(n),
-                JointVector::Zero(n), JointVector::Zero(n)};
+    Command cmd = Command::zeros(n);
     for (long k = 0; k < k_f; ++k) {
       const ControlStatus st = step_impl(k, x, cmd);
       // a failed re-solve plays on the previous plan, which satisfies every constraint to T_F

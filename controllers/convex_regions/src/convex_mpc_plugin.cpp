@@ -135,6 +135,6 @@ RECEDE_PLUGIN(mpc_convex_regions,
                                   .description = "jerk-model MPC through a chain of convex "
                                                  "joint-space regions (region constraints at "
                                                  "every knot, ADMM)",
-                                  .capabilities = "deterministic",
+                                  .properties = recede::Property::kDeterministic,
                                   .schema = &schema,
                                   .create = &create}))

@@ -157,6 +157,6 @@ RECEDE_PLUGIN(region_chain,
                                   .version = "0.1.0",
                                   .description = "shortest chain of intersecting convex regions "
                                                  "(region file), motion-checked",
-                                  .capabilities = "deterministic",
+                                  .properties = recede::Property::kDeterministic,
                                   .schema = &schema,
                                   .create = &create}))

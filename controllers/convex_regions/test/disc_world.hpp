@@ -17,13 +17,12 @@ namespace recede::regions::testing {
 class DiscWorld final : public CollisionChecker {
  public:
   explicit DiscWorld(std::vector<Eigen::Vector3d> discs) : discs_(std::move(discs)) {}
-  bool in_collision(const JointVector& q) override {
-    count_check();
+  bool do_in_collision(const JointVector& q) override {
     for (const auto& d : discs_)
       if (std::hypot(q[0] - d.x(), q[1] - d.y()) < d.z()) return true;
     return false;
   }
-  DistanceResult distance(const JointVector& q) override {
+  DistanceResult do_distance(const JointVector& q) override {
     double m = 1e9;
     for (const auto& d : discs_) m = std::min(m, std::hypot(q[0] - d.x(), q[1] - d.y()) - d.z());
     return {m, 0, 1};

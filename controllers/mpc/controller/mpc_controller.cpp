@@ -422,8 +422,7 @@ struct JerkMpcController::Impl {
     live = false;
     begin_run(k_f);
     JointState x = start_state;
-    Command cmd{JointVector::Zero(n), JointVector::Zero(n), JointVector::Zero(n),
-                JointVector::Zero(n), JointVector::Zero(n)};
+    Command cmd = Command::zeros(n);
     for (long k = 0; k < k_f; ++k) {
       const ControlStatus st = step_impl(k, x, cmd);
       if (st == ControlStatus::kFailed || n_failed > 0) {
@@ -803,7 +802,7 @@ std::string JerkMpcController::message() const {
   return s;
 }
 
-std::optional<double> JerkMpcController::path_cost(const ControlTask& task) {
+double JerkMpcController::path_cost(const ControlTask& task) {
   try {
     impl_->start(task);
   } catch (const TaskError&) {

@@ -85,7 +85,7 @@ enum class MpcFailure {
   kNotStarted,
 };
 
-class JerkMpcController final : public Controller {
+class JerkMpcController final : public Controller, public PathCost {
  public:
   JerkMpcController(MpcOptions options, std::string name);
   ~JerkMpcController() override;
@@ -96,7 +96,7 @@ class JerkMpcController final : public Controller {
   /// ∫_0^{T_F} (x − x_goal)ᵀ Q (x − x_goal) + uᵀ R u dt over the closed loop simulated on the exact
   /// kinematic model (the trajectory that is executed, not a QP's prediction); +inf when the task
   /// cannot be executed. Resets the controller: call start() again before step().
-  std::optional<double> path_cost(const ControlTask& task) override;
+  double path_cost(const ControlTask& task) override;
   std::optional<double> planned_duration_s() const override;
 
   /// Re-solves done by step() since start() (live run only).

@@ -205,7 +205,8 @@ RECEDE_PLUGIN(
         .name = "mpc.point_to_point",
         .version = "1.0.0",
         .description = "jerk-model shrinking-horizon MPC to the goal, exact terminal state",
-        .capabilities = "deterministic,path_cost",
+        .properties = recede::Property::kDeterministic,
+        .features = recede::features_of<recede::mpc::JerkMpcController>(),
         .schema = &p2p_schema,
         .create = &create_p2p}))
 RECEDE_PLUGIN(
@@ -215,6 +216,7 @@ RECEDE_PLUGIN(
         .name = "mpc.tracking",
         .version = "1.0.0",
         .description = "jerk-model MPC tracking a time-parametrised path, exact terminal state",
-        .capabilities = "deterministic,path_cost,path_tracking",
+        .properties = recede::Property::kDeterministic | recede::Property::kPathTracking,
+        .features = recede::features_of<recede::mpc::JerkMpcController>(),
         .schema = &tracking_schema,
         .create = &create_tracking}))

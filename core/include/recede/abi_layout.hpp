@@ -9,6 +9,7 @@
 #include <recede/collision.hpp>
 #include <recede/config.hpp>
 #include <recede/controller.hpp>
+#include <recede/features.hpp>
 #include <recede/params.hpp>
 #include <recede/planner.hpp>
 #include <recede/plugin.hpp>
@@ -28,11 +29,12 @@ inline constexpr std::uint64_t mix(std::uint64_t h, std::uint64_t v) noexcept {
 inline constexpr std::uint64_t layout_tag() noexcept {
   std::uint64_t h = 1469598103934665603ULL;
   for (std::uint64_t v :
-       {sizeof(std::string), sizeof(ConfigNode), sizeof(ParamSpec), sizeof(ParamSchema), sizeof(Params),
-        sizeof(Descriptor), sizeof(JointVector), sizeof(Pose), sizeof(JointState), sizeof(Shape),
-        sizeof(Obstacle), sizeof(Scene), sizeof(JointLimits), sizeof(Link), sizeof(RobotModel),
-        sizeof(DistanceResult), sizeof(PlanningProblem), sizeof(PlanResult), sizeof(Command),
-        sizeof(ControlTask), sizeof(SimEvent)})
+       {sizeof(std::string), sizeof(ConfigNode),     sizeof(ParamSpec),       sizeof(ParamSchema),
+        sizeof(Params),      sizeof(Descriptor),     sizeof(Properties),      sizeof(FeatureSet),
+        sizeof(JointVector), sizeof(Pose),           sizeof(JointState),      sizeof(Shape),
+        sizeof(Obstacle),    sizeof(Scene),          sizeof(JointLimits),     sizeof(Link),
+        sizeof(RobotModel),  sizeof(DistanceResult), sizeof(PlanningProblem), sizeof(PlanResult),
+        sizeof(Command),     sizeof(ControlTask),    sizeof(SimEvent)})
     h = detail::mix(h, v);
   return h;
 }
@@ -46,7 +48,8 @@ inline constexpr Descriptor make_descriptor(const PluginInfo& info) noexcept {
   d.name = info.name;
   d.version = info.version;
   d.description = info.description;
-  d.capabilities = info.capabilities;
+  d.properties = info.properties;
+  d.features = info.features;
   d.schema = info.schema;
   d.create = info.create;
   return d;

@@ -10,18 +10,28 @@
 
 namespace recede {
 
-/// One control period's command. The jerk varies linearly from jerk_begin at t to jerk_end at
-/// t + dt [rad/s^3]; the *_ref fields are the state the controller expects at t + dt (position,
-/// velocity, acceleration references for simulators that track them). torque_Nm is the joint
-/// torque [N m] over [t, t + dt] for a dynamic simulator in `torque` command mode; controllers
-/// that do not command torque leave it empty (size 0).
+/// One control period's command, [t, t + dt]. Build it with designated initialisers, or with
+/// hold() / none(); a field left empty (size 0) is "not commanded".
 struct Command {
-  JointVector jerk_begin;
-  JointVector jerk_end;
-  JointVector q_ref;
-  JointVector qd_ref;
-  JointVector qdd_ref;
-  JointVector torque_Nm{};  // default member initializer: 5-field aggregate inits stay warning-free
+  JointVector jerk_begin{};  ///< jerk at t [rad/s^3]; it varies linearly to jerk_end
+  JointVector jerk_end{};    ///< jerk at t + dt [rad/s^3]
+  JointVector q_ref{};       ///< position the controller expects at t + dt [rad]
+  JointVector qd_ref{};      ///< velocity the controller expects at t + dt [rad/s]
+  JointVector qdd_ref{};     ///< acceleration the controller expects at t + dt [rad/s^2]
+  /// Joint torque over [t, t + dt] [N m], for a dynamic simulator in `torque` command mode;
+  /// empty from controllers that do not command torque.
+  JointVector torque_Nm{};
+
+  /// Stay at rest at q: zero jerk, references q at zero velocity and acceleration, no torque.
+  static Command hold(const JointVector& q) {
+    const JointVector zero = JointVector::Zero(q.size());
+    return Command{
+        .jerk_begin = zero, .jerk_end = zero, .q_ref = q, .qd_ref = zero, .qdd_ref = zero};
+  }
+  /// Every field but torque_Nm zero and sized to `dof` (a buffer a controller writes into).
+  static Command zeros(int dof) { return hold(JointVector::Zero(dof)); }
+  /// No command at all (every field empty): for simulators that do not read one (passive mode).
+  static Command none() { return Command{}; }
 };
 
 struct ControlTask {
@@ -45,14 +55,19 @@ class Controller : public PluginObject {
   virtual ControlStatus step(double t_s, const JointState& state, Command& out) noexcept = 0;
   /// Why the last step failed, or other human-readable status.
   virtual std::string message() const { return {}; }
-  /// Optimal cost of executing the task, without executing it (for path scoring). Controllers
-  /// with the "path_cost" capability implement it; others return nullopt.
-  virtual std::optional<double> path_cost(const ControlTask& task) {
-    (void)task;
-    return std::nullopt;
-  }
   /// Planned duration of the motion [s], when known after start().
   virtual std::optional<double> planned_duration_s() const { return std::nullopt; }
+};
+
+/// Optional feature of a controller: the cost of executing a task, without executing it (for
+/// path scoring, e.g. best_of_k's scorer).
+class PathCost {
+ public:
+  static constexpr Feature kFeature = Feature::kPathCost;
+  virtual ~PathCost();
+  /// Optimal cost of executing `task`; +infinity when the task cannot be executed. May leave the
+  /// controller needing start() again before step().
+  virtual double path_cost(const ControlTask& task) = 0;
 };
 
 }  // namespace recede

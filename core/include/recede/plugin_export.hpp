@@ -2,8 +2,10 @@
 // Include in the one .cpp of a plugin library that declares its plugins:
 //
 //   RECEDE_PLUGIN(direct, (recede::PluginInfo{.kind = recede::Kind::kPlanner, .name = "direct",
-//                         .version = "1.0.0", .description = "...", .schema = &schema,
-//                         .create = &create}))
+//                         .version = "1.0.0", .description = "...",
+//                         .properties = recede::Property::kDeterministic,
+//                         .features = recede::features_of<DirectPlanner>(),
+//                         .schema = &schema, .create = &create}))
 //
 // ID must be a C identifier unique within the library; the exported Boost.DLL alias is
 // recede_plugin_ID (section "boostdll"), which the registry finds without loading the library.

@@ -31,11 +31,15 @@ struct PluginRecord {
   std::string name;
   std::string version;
   std::string description;
-  std::string capabilities;
+  Properties properties;
+  FeatureSet features;  ///< of the plugin's class; every created object is checked against it
   std::filesystem::path library;
   std::string symbol;
   const Descriptor* descriptor = nullptr;
-  bool has_capability(std::string_view capability) const;
+  bool has(Property property) const noexcept { return properties.has(property); }
+  bool has(Feature feature) const noexcept { return features.has(feature); }
+  /// The capability names (features, then properties), comma-separated; "" for none.
+  std::string capabilities() const { return capability_list(features, properties); }
 };
 
 /// A library a scan skipped because it cannot be used, with the reason (`recede plugins` lists it).

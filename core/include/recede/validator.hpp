@@ -25,7 +25,7 @@ struct ValidationOptions {
   bool compute_clearance = true;      ///< min distance along the trajectory (slower)
   int clearance_stride = 1;           ///< distance every Nth sample
   /// A scene with moving obstacles: before each check the checker's obstacles are set to their
-  /// poses at that time (the checker needs set_obstacle_poses). Not owned; null = static.
+  /// poses at that time (the checker needs the MovingObstacles feature). Not owned; null = static.
   const Scene* scene = nullptr;
 };
 

@@ -4,6 +4,8 @@
 #include <limits>
 #include <stdexcept>
 
+#include <recede/features.hpp>
+
 #include "../online.hpp"
 
 namespace recede::online {
@@ -15,8 +17,13 @@ constexpr double kMaxWindowSamples = 1e5;  ///< checker copies of one window, a 
 SweptChecker::SweptChecker(const CollisionChecker& base, const Scene& scene, double sample_dt_s)
     : scene_(&scene), sample_dt_s_(sample_dt_s) {
   if (!(sample_dt_s > 0)) throw std::invalid_argument("SweptChecker: sample_dt_s must be > 0");
-  copies_.push_back(base.clone());
-  copies_.front()->set_obstacle_poses(scene.poses_at(0.0));
+  add_copy(base.clone());
+  moving_.front()->set_obstacle_poses(scene.poses_at(0.0));
+}
+
+void SweptChecker::add_copy(std::unique_ptr<CollisionChecker> copy) {
+  moving_.push_back(&require_feature<MovingObstacles>(*copy, "the collision checker"));
+  copies_.push_back(std::move(copy));
 }
 
 void SweptChecker::set_window(double t0_s, double t1_s) {
@@ -25,23 +32,22 @@ void SweptChecker::set_window(double t0_s, double t1_s) {
   if (!(samples <= kMaxWindowSamples))  // the pipeline refuses such configs before running
     throw std::invalid_argument("SweptChecker: more than 100000 obstacle samples in a window");
   const auto n = static_cast<std::size_t>(samples);
-  while (copies_.size() < n) copies_.push_back(copies_.front()->clone());
+  while (copies_.size() < n) add_copy(copies_.front()->clone());
   active_ = n;
   for (std::size_t i = 0; i < n; ++i) {
     const double t =
         n == 1 ? t0_s : t0_s + span * static_cast<double>(i) / static_cast<double>(n - 1);
-    copies_[i]->set_obstacle_poses(scene_->poses_at(t));
+    moving_[i]->set_obstacle_poses(scene_->poses_at(t));
   }
 }
 
-bool SweptChecker::in_collision(const JointVector& q) {
-  count_check();
+bool SweptChecker::do_in_collision(const JointVector& q) {
   for (std::size_t i = 0; i < active_; ++i)
     if (copies_[i]->in_collision(q)) return true;
   return false;
 }
 
-DistanceResult SweptChecker::distance(const JointVector& q) {
+DistanceResult SweptChecker::do_distance(const JointVector& q) {
   DistanceResult best;
   best.distance_m = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < active_; ++i) {
@@ -54,19 +60,19 @@ DistanceResult SweptChecker::distance(const JointVector& q) {
 std::unique_ptr<CollisionChecker> SweptChecker::clone() const {
   auto c = std::make_unique<SweptChecker>(*copies_.front(), *scene_, sample_dt_s_);
   c->copies_.clear();
-  for (const auto& k : copies_) c->copies_.push_back(k->clone());  // clones copy current poses
+  c->moving_.clear();
+  for (const auto& k : copies_) c->add_copy(k->clone());  // clones copy current poses
   c->active_ = active_;
   return c;
 }
 
 std::string SweptChecker::body_name(int body) const { return copies_.front()->body_name(body); }
 
-bool CombinedChecker::in_collision(const JointVector& q) {
-  count_check();
+bool CombinedChecker::do_in_collision(const JointVector& q) {
   return static_->in_collision(q) || moving_->in_collision(q);
 }
 
-DistanceResult CombinedChecker::distance(const JointVector& q) {
+DistanceResult CombinedChecker::do_distance(const JointVector& q) {
   const DistanceResult a = static_->distance(q), b = moving_->distance(q);
   return a.distance_m <= b.distance_m ? a : b;
 }
@@ -100,7 +106,11 @@ const std::vector<TimedConfig>& TimedMotion::samples() {
 
 TimedChecker::TimedChecker(const CollisionChecker& base, const Scene& scene, double grid_dt_s,
                            double timing_margin)
-    : checker_(base.clone()), scene_(&scene), grid_dt_s_(grid_dt_s), timing_margin_(timing_margin) {
+    : checker_(base.clone()),
+      moving_(&require_feature<MovingObstacles>(*checker_, "the collision checker")),
+      scene_(&scene),
+      grid_dt_s_(grid_dt_s),
+      timing_margin_(timing_margin) {
   if (!(grid_dt_s > 0)) throw std::invalid_argument("TimedChecker: grid_dt_s must be > 0");
   if (!(timing_margin >= 0))
     throw std::invalid_argument("TimedChecker: timing_margin must be >= 0");
@@ -130,7 +140,7 @@ double TimedChecker::first_hit(const std::vector<TimedConfig>& m, double now_s, 
   long current = std::numeric_limits<long>::min();
   for (const auto& [k, i] : pairs_) {
     if (k != current) {
-      checker_->set_obstacle_poses(scene_->poses_at(static_cast<double>(k) * grid_dt_s_));
+      moving_->set_obstacle_poses(scene_->poses_at(static_cast<double>(k) * grid_dt_s_));
       current = k;
     }
     if (checker_->in_collision(m[i].q))  // contact at the grid time, while the arm is there

@@ -74,9 +74,7 @@ nlohmann::json additional_verdicts(const Setup& s, Context& context, const Traje
 long settle(Run& run, long k) {
   const Setup& s = run.setup;
   Simulator& simulator = *run.plugins.simulator;
-  const int n = s.robot->dof();
-  const Command hold{JointVector::Zero(n), JointVector::Zero(n), s.goal, JointVector::Zero(n),
-                     JointVector::Zero(n)};
+  const Command hold = Command::hold(s.goal);
   const auto max_settle = static_cast<long>(std::ceil(s.settle_time_s / s.control_period_s));
   auto settled = [&] {
     const JointState& x = simulator.state();

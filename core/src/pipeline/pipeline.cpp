@@ -24,21 +24,11 @@ using pipeline::Run;
 using pipeline::Setup;
 using pipeline::Stage;
 
-/// The scene plugin when it updates the scene during the run, else null: asked by type (the
-/// plugin implements SceneStream); a declared `scene_updates` capability that the type does not
-/// back, or the reverse, is a plugin defect.
-SceneStream* scene_stream(const ConfigNode& config, const pipeline::PreparedRun& prepared) {
+/// The scene plugin's SceneUpdates feature when it updates the scene during the run, else null.
+SceneUpdates* scene_stream(const ConfigNode& config, const pipeline::PreparedRun& prepared) {
   const Setup& s = prepared.setup();
   if (!s.scene_from_plugin) return nullptr;
-  const PluginRecord& record = Registry::instance().find(Kind::kScene, s.scene_stage.plugin);
-  auto* stream = dynamic_cast<SceneStream*>(prepared.scene_source());
-  const bool declared = record.has_capability("scene_updates");
-  if (declared != (stream != nullptr))
-    throw PluginError("scene plugin '" + s.scene_stage.plugin + "' " +
-                          (declared ? "declares 'scene_updates' but does not implement SceneStream"
-                                    : "implements SceneStream but does not declare "
-                                      "'scene_updates'"),
-                      s.scene_stage.plugin, record.library.string());
+  auto* stream = feature<SceneUpdates>(*prepared.scene_source());
   if (stream == nullptr) return nullptr;
   if (!s.validation_additional.empty())
     pipeline::fail_at(config, "validation", "additional",
@@ -58,20 +48,20 @@ Instances create_instances(const Setup& s, Context& context) {
                                               s.controller.params, context);
   in.simulator =
       registry.create<Simulator>(Kind::kSimulator, s.simulator.plugin, s.simulator.params, context);
-  in.dynamic_sim = registry.find(Kind::kSimulator, s.simulator.plugin).has_capability("dynamic");
+  in.dynamic_sim = registry.find(Kind::kSimulator, s.simulator.plugin).has(Property::kDynamic);
   in.validator = registry.create<CollisionChecker>(Kind::kCollision, s.validation_collision.plugin,
                                                    s.validation_collision.params, context);
   return in;
 }
 
-/// Every collision stage that sees moving obstacles needs the `moving_obstacles` capability.
+/// Every collision stage that sees moving obstacles needs the MovingObstacles feature.
 void require_moving_obstacles(const Setup& s) {
   std::vector<const Stage*> stages = {&s.collision, &s.validation_collision};
   for (const Stage& st : s.validation_additional) stages.push_back(&st);
   for (const Stage* st : stages)
-    if (!Registry::instance().find(Kind::kCollision, st->plugin).has_capability("moving_obstacles"))
+    if (!Registry::instance().find(Kind::kCollision, st->plugin).has(Feature::kMovingObstacles))
       throw PluginError("the scene has moving obstacles but collision plugin '" + st->plugin +
-                            "' does not declare the 'moving_obstacles' capability",
+                            "' does not implement the feature 'moving_obstacles'",
                         st->plugin);
 }
 
@@ -93,7 +83,7 @@ std::optional<std::string> endpoint_collision(const Run& run) {
 RunOutcome run_pipeline_unguarded(const ConfigNode& config, const RunOptions& options) {
   pipeline::PreparedRun prepared(config, options.seed, options.quiet);
   const Setup& s = prepared.setup();
-  SceneStream* const stream = scene_stream(config, prepared);
+  SceneUpdates* const stream = scene_stream(config, prepared);
   pipeline::ResolvedConfig resolved = pipeline::resolve_config(config, s);
   Run run{.config = config,
           .setup = s,

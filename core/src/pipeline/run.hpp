@@ -47,7 +47,7 @@ struct Run {
   RunContext& context;
   Logger& logger;
   std::filesystem::path out_dir;  ///< empty: write nothing
-  SceneStream* stream = nullptr;  ///< a scene that changes during the run (online loop)
+  SceneUpdates* stream = nullptr;  ///< a scene that changes during the run (online loop)
   Instances plugins;
   ConfigNode resolved;  ///< config.resolved.yaml
   nlohmann::json metrics;

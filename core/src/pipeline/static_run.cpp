@@ -118,9 +118,7 @@ RunOutcome execute(Run& run, const Path& path) {
   Execution e;
   e.controller_time_s = std::chrono::duration<double>(Clock::now() - t_ctrl0).count();
   simulator.reset(task.start, 0.0);
-  const int n = s.robot->dof();
-  Command cmd{JointVector::Zero(n), JointVector::Zero(n), s.start, JointVector::Zero(n),
-              JointVector::Zero(n)};
+  Command cmd = Command::hold(s.start);
   e.max_steps = max_control_steps(s);
   e.step_times.reserve(static_cast<std::size_t>(std::min<long>(e.max_steps, 1000000)));
   for (; e.steps < e.max_steps; ++e.steps) {

@@ -110,30 +110,6 @@ class AabbChecker final : public recede::CollisionChecker {
         X_WL_(static_cast<std::size_t>(m_->robot->num_links())),
         boxes_(m_->geometries.size()) {}
 
-  bool in_collision(const recede::JointVector& q) override {
-    count_check();
-    update(q);
-    for (const Box& g : boxes_)
-      for (const Box& o : m_->obstacles)
-        if (gap(g, o) <= 0) return true;
-    for (const auto& [a, b] : m_->self_pairs)
-      if (gap(boxes_[a], boxes_[b]) <= 0) return true;
-    return false;
-  }
-
-  recede::DistanceResult distance(const recede::JointVector& q) override {
-    update(q);
-    recede::DistanceResult r;
-    r.distance_m = std::numeric_limits<double>::infinity();
-    const int ng = static_cast<int>(boxes_.size());
-    for (int g = 0; g < ng; ++g)
-      for (int o = 0; o < static_cast<int>(m_->obstacles.size()); ++o)
-        if (const double d = gap(boxes_[g], m_->obstacles[o]); d < r.distance_m) r = {d, g, ng + o};
-    for (const auto& [a, b] : m_->self_pairs)
-      if (const double d = gap(boxes_[a], boxes_[b]); d < r.distance_m) r = {d, a, b};
-    return r;
-  }
-
   std::unique_ptr<recede::CollisionChecker> clone() const override {
     return std::make_unique<AabbChecker>(m_);
   }
@@ -147,6 +123,31 @@ class AabbChecker final : public recede::CollisionChecker {
   }
 
  private:
+  // The queries: the base class's in_collision / distance / motion_valid call these and count
+  // the checks.
+  bool do_in_collision(const recede::JointVector& q) override {
+    update(q);
+    for (const Box& g : boxes_)
+      for (const Box& o : m_->obstacles)
+        if (gap(g, o) <= 0) return true;
+    for (const auto& [a, b] : m_->self_pairs)
+      if (gap(boxes_[a], boxes_[b]) <= 0) return true;
+    return false;
+  }
+
+  recede::DistanceResult do_distance(const recede::JointVector& q) override {
+    update(q);
+    recede::DistanceResult r;
+    r.distance_m = std::numeric_limits<double>::infinity();
+    const int ng = static_cast<int>(boxes_.size());
+    for (int g = 0; g < ng; ++g)
+      for (int o = 0; o < static_cast<int>(m_->obstacles.size()); ++o)
+        if (const double d = gap(boxes_[g], m_->obstacles[o]); d < r.distance_m) r = {d, g, ng + o};
+    for (const auto& [a, b] : m_->self_pairs)
+      if (const double d = gap(boxes_[a], boxes_[b]); d < r.distance_m) r = {d, a, b};
+    return r;
+  }
+
   void update(const recede::JointVector& q) {
     m_->robot->forward_kinematics(q, X_WL_);
     for (std::size_t i = 0; i < boxes_.size(); ++i) {
@@ -200,6 +201,7 @@ RECEDE_PLUGIN(aabb,
                   .name = "aabb",
                   .version = "1.0.0",
                   .description = "axis-aligned boxes around every link and obstacle (conservative)",
-                  .capabilities = "distance,self_collision,conservative",
+                  .properties = recede::Property::kSelfCollision | recede::Property::kConservative,
+                  .features = recede::features_of<AabbChecker>(),
                   .schema = &schema,
                   .create = &create}))

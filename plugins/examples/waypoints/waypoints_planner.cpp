@@ -119,6 +119,7 @@ RECEDE_PLUGIN(
         .name = "waypoints",
         .version = "1.0.0",
         .description = "straight line, else via up to two random waypoints from both ends",
-        .capabilities = "deterministic",
+        .properties = recede::Property::kDeterministic,
+        .features = recede::features_of<WaypointsPlanner>(),
         .schema = &schema,
         .create = &create}))

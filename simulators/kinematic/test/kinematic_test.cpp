@@ -31,7 +31,7 @@ TEST(Kinematic, MatchesClosedFormTripleIntegrator) {
   const double dt = 1e-3;
   for (int k = 0; k < 2000; ++k) {
     const double t = k * dt;
-    Command c{c0 + c1 * t, c0 + c1 * (t + dt), {}, {}, {}};
+    Command c{.jerk_begin = c0 + c1 * t, .jerk_end = c0 + c1 * (t + dt)};
     sim.step(c, dt);
   }
   const double T = 2.0;
@@ -51,7 +51,7 @@ TEST(Kinematic, MatchesClosedFormTripleIntegrator) {
 TEST(Kinematic, ZeroCommandFromRestStaysAtRest) {
   KinematicSimulator sim(wide(2), 1e-9);
   sim.reset(JointState::at_rest(JointVector::Constant(2, 0.3)), 0.0);
-  Command zero{JointVector::Zero(2), JointVector::Zero(2), {}, {}, {}};
+  Command zero{.jerk_begin = JointVector::Zero(2), .jerk_end = JointVector::Zero(2)};
   for (int k = 0; k < 100; ++k) sim.step(zero, 1e-3);
   EXPECT_EQ(sim.state().q, JointVector::Constant(2, 0.3));
   EXPECT_EQ(sim.state().qd, JointVector::Zero(2));
@@ -63,7 +63,8 @@ TEST(Kinematic, ReportsLimitViolations) {
                 JointVector::Constant(1, 10.0));
   KinematicSimulator sim(L, 1e-9);
   sim.reset(JointState::at_rest(JointVector::Zero(1)), 0.0);
-  Command c{JointVector::Constant(1, 20.0), JointVector::Constant(1, 20.0), {}, {}, {}};
+  Command c{.jerk_begin = JointVector::Constant(1, 20.0),
+            .jerk_end = JointVector::Constant(1, 20.0)};
   for (int k = 0; k < 1000; ++k) sim.step(c, 1e-3);
   std::set<std::string> kinds;
   for (const auto& e : sim.events()) kinds.insert(e.kind);

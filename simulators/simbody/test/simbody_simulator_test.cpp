@@ -95,12 +95,6 @@ SimbodyOptions panda_defaults(const RobotModel& robot, const std::string& mode) 
   return simbody_options(params("{command_mode: " + mode + "}"), robot);
 }
 
-Command hold(const JointVector& q) {
-  const auto n = q.size();
-  return {JointVector::Zero(n), JointVector::Zero(n), q, JointVector::Zero(n),
-          JointVector::Zero(n)};
-}
-
 // The sine-tracking task of the Panda tests: q_ref = q0 + amp sin(w t) and its derivatives.
 struct SineTask {
   JointVector q0{JointVector(7)}, amp{JointVector(7)};
@@ -115,7 +109,7 @@ struct SineTask {
     return x;
   }
   Command at(double t) const {
-    Command c = hold(q0);
+    Command c = Command::hold(q0);
     for (int i = 0; i < 7; ++i) {
       c.q_ref[i] = q0[i] + amp[i] * std::sin(w * t);
       c.qd_ref[i] = amp[i] * w * std::cos(w * t);
@@ -150,7 +144,7 @@ TEST(SimbodyPendulum, SmallAnglePeriodMatchesClosedForm) {
   double prev = q0[0];
   while (crossings.size() < 6 && sim.time_s() < 20) {
     const double t0 = sim.time_s();
-    sim.step(Command{}, dt);
+    sim.step(Command::none(), dt);
     const double q = sim.state().q[0];
     if (prev > 0 && q <= 0) crossings.push_back(t0 + dt * prev / (prev - q));
     prev = q;
@@ -173,7 +167,7 @@ TEST(SimbodyPendulum, DoublePendulumMatchesIndependentRk4) {
   Eigen::Vector4d y(q0[0], q0[1], 0, 0);
   double worst = 0;
   for (int seg = 0; seg < 30; ++seg) {  // compare every 0.1 s
-    for (int k = 0; k < 100; ++k) sim.step(Command{}, dt);
+    for (int k = 0; k < 100; ++k) sim.step(Command::none(), dt);
     y = p.rk4(y, 0.1, 1e-4);
     worst = std::max({worst, std::abs(sim.state().q[0] - y[0]), std::abs(sim.state().q[1] - y[1])});
     ASSERT_NEAR(sim.state().qd[0], y[2], 1e-5) << "t = " << sim.time_s();
@@ -203,7 +197,7 @@ TEST(SimbodyPendulum, EnergyIsConservedWithoutDampingOrControl) {
     const double e0 = sim.energy();
     double drift = 0;
     for (int k = 0; k < 10000; ++k) {
-      sim.step(Command{}, 1e-3);
+      sim.step(Command::none(), 1e-3);
       drift = std::max(drift, std::abs(sim.energy() - e0) / std::abs(e0));
     }
     EXPECT_LT(drift, bound) << c.integrator << " accuracy " << accuracy;
@@ -226,7 +220,7 @@ TEST(SimbodyPendulum, DampingDissipatesEnergy) {
   const double e0 = sim.energy();
   double e_prev = e0;
   for (int k = 0; k < 3000; ++k) {
-    sim.step(Command{}, 1e-3);
+    sim.step(Command::none(), 1e-3);
     ASSERT_LE(sim.energy(), e_prev + 1e-9);
     e_prev = sim.energy();
   }
@@ -253,7 +247,7 @@ TEST(SimbodyControl, PiecewiseConstantTorqueTakesEffectEveryStep) {
   const double dt = 1e-3;
   double q = 0, v = 0;
   for (int k = 0; k < 500; ++k) {
-    Command c = hold(JointVector::Zero(1));
+    Command c = Command::hold(JointVector::Zero(1));
     c.qdd_ref[0] = 3.0 * std::sin(0.05 * k) + (k % 7 == 0 ? 2.0 : 0.0);
     sim.step(c, dt);
     q += v * dt + c.qdd_ref[0] * dt * dt / 2;
@@ -283,7 +277,7 @@ TEST(SimbodyPanda, GravityCompensationHoldsRandomConfigurations) {
       sim.reset(JointState::at_rest(q0), 0.0);
       double worst = 0;
       for (int k = 0; k < 5000; ++k) {
-        sim.step(hold(q0), 1e-3);
+        sim.step(Command::hold(q0), 1e-3);
         worst = std::max(worst, (sim.state().q - q0).cwiseAbs().maxCoeff());
       }
       EXPECT_LT(worst, 1e-4) << "trial " << trial << (zero_gains ? " (zero gains)" : "");
@@ -337,7 +331,7 @@ TEST(SimbodyPanda, ControllerToHoldHandOverKeepsSimulatedJerkWithinLimits) {
   control::SCurveController controller(0.8);
   controller.start({JointState::at_rest(start), {start, goal}, &robot.limits(), dt});
   sim.reset(JointState::at_rest(start), 0.0);
-  Command c = hold(start);
+  Command c = Command::hold(start);
   JointVector worst = JointVector::Zero(7);
   bool rate_limited = false;
   auto step = [&](const Command& cmd) {
@@ -356,7 +350,7 @@ TEST(SimbodyPanda, ControllerToHoldHandOverKeepsSimulatedJerkWithinLimits) {
   ASSERT_LT(k, 5000) << "the controller did not finish";
   for (const auto& e : sim.events()) rate_limited |= e.kind == "torque_rate_limit";
   EXPECT_TRUE(rate_limited) << "the case no longer exercises the torque-rate limit";
-  for (int i = 0; i < 300; ++i) step(hold(goal));
+  for (int i = 0; i < 300; ++i) step(Command::hold(goal));
   for (int j = 0; j < 7; ++j) EXPECT_LE(worst[j], robot.limits().jerk()[j]) << "joint " << j + 1;
   EXPECT_LT((sim.state().q - goal).cwiseAbs().maxCoeff(), 1e-3);
   EXPECT_LT(sim.state().qd.cwiseAbs().maxCoeff(), 1e-3);
@@ -392,11 +386,11 @@ TEST(SimbodyPanda, JerkLimitFractionBoundsAFeedForwardStep) {
   q0 << 0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785;
   const double dt = 1e-3;
   sim.reset(JointState::at_rest(q0), 0.0);
-  Command c = hold(q0);
+  Command c = Command::hold(q0);
   c.qdd_ref = JointVector::Constant(7, 6.0);
   double worst = 0;
   for (int k = 0; k < 400; ++k) {
-    if (k == 100) c = hold(sim.state().q);
+    if (k == 100) c = Command::hold(sim.state().q);
     const JointVector qdd0 = sim.state().qdd;
     sim.step(c, dt);
     const JointVector jerk = (sim.state().qdd - qdd0) / dt;
@@ -456,7 +450,7 @@ TEST(SimbodyEvents, TorqueSaturationAndRateLimitAreReported) {
   JointVector target = q0;
   target[0] += 1.0;
   for (int k = 0; k < 200; ++k) {
-    sim.step(hold(target), 1e-3);
+    sim.step(Command::hold(target), 1e-3);
     ASSERT_LE(std::abs(sim.applied_torque()[0]), 87.0 + 1e-9);
   }
   EXPECT_TRUE(has_event(sim, "torque_limit", 0));
@@ -488,7 +482,7 @@ TEST(SimbodyEvents, LimitViolationsAreReported) {
   JointState x0 = JointState::at_rest(q0);
   x0.qd << 0.4;  // moving towards the upper bound, fast enough to pass it
   sim.reset(x0, 0.0);
-  for (int k = 0; k < 1500; ++k) sim.step(Command{}, 1e-3);
+  for (int k = 0; k < 1500; ++k) sim.step(Command::none(), 1e-3);
   EXPECT_TRUE(has_event(sim, "position_limit", 0));
   EXPECT_TRUE(has_event(sim, "velocity_limit", 0));
   EXPECT_TRUE(has_event(sim, "acceleration_limit", 0));
@@ -515,7 +509,7 @@ TEST(SimbodyEvents, DivergenceIsReportedNotThrown) {
   sim.reset(JointState::at_rest(JointVector::Zero(1)), 0.0);
   JointVector target(1);
   target << 0.1;
-  for (int k = 0; k < 2000; ++k) ASSERT_NO_THROW(sim.step(hold(target), 1e-3));
+  for (int k = 0; k < 2000; ++k) ASSERT_NO_THROW(sim.step(Command::hold(target), 1e-3));
   EXPECT_TRUE(sim.diverged());
   EXPECT_TRUE(has_event(sim, "divergence", 0)) << sim.divergence_reason();
   EXPECT_TRUE(sim.state().q.allFinite());
@@ -635,7 +629,7 @@ TEST(SimbodyTorqueMode, GravityTorqueHoldsAndAMissingTorqueIsAClearError) {
   // The holding torque of position mode at rest with zero error is the gravity torque.
   SimbodySimulator position(robot, panda_defaults(robot, "position"));
   position.reset(JointState::at_rest(q0), 0.0);
-  position.step(hold(q0), 1e-3);
+  position.step(Command::hold(q0), 1e-3);
   const JointVector gravity = position.applied_torque();
   SimbodySimulator sim(robot, panda_defaults(robot, "torque"));
   sim.reset(JointState::at_rest(q0), 0.0);
@@ -650,7 +644,7 @@ TEST(SimbodyTorqueMode, GravityTorqueHoldsAndAMissingTorqueIsAClearError) {
   for (int k = 0; k < 200; ++k) fall.step(c, 1e-3);
   EXPECT_GT((fall.state().q - q0).cwiseAbs().maxCoeff(), 1e-2);
   // A controller that sends no torque in torque mode: PluginError naming the mode.
-  const Command none = hold(q0);
+  const Command none = Command::hold(q0);
   expect_error(error_of([&] { sim.step(none, 1e-3); }), "command_mode 'torque'.*torque_Nm.*sent 0");
   EXPECT_THROW(sim.step(none, 1e-3), PluginError);
 }

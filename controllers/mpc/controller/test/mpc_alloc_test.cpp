@@ -38,8 +38,7 @@ TEST(MpcAllocationTest, StepDoesNotAllocateAfterStart) {
                           "x");
       c.start(task);
       JointState x = task.start;
-      Command cmd{JointVector::Zero(7), JointVector::Zero(7), JointVector::Zero(7),
-                  JointVector::Zero(7), JointVector::Zero(7)};
+      Command cmd = Command::zeros(7);
       long steps = 0;
       g_new_calls = 0;
       g_counting = true;

@@ -132,7 +132,7 @@ TEST(MpcPointToPoint, PathCostScoresTheExecutedTrajectory) {
   JerkMpcController c(default_options(MpcMode::kPointToPoint), "x");
   const ControlTask near = p2p_task(L, a, a + 0.1 * (b - a));
   const ControlTask far = p2p_task(L, a, b);
-  const double c_near = *c.path_cost(near), c_far = *c.path_cost(far);
+  const double c_near = c.path_cost(near), c_far = c.path_cost(far);
   EXPECT_GT(c_near, 0);
   EXPECT_LT(c_near, c_far);
   // equals the cost start() reports, and step() refuses to run before start()
@@ -142,7 +142,7 @@ TEST(MpcPointToPoint, PathCostScoresTheExecutedTrajectory) {
   EXPECT_DOUBLE_EQ(c.predicted_cost(), c_far);
   JointVector outside = b;
   outside[0] = 4.0;
-  EXPECT_TRUE(std::isinf(*c.path_cost(p2p_task(L, a, outside))));
+  EXPECT_TRUE(std::isinf(c.path_cost(p2p_task(L, a, outside))));
 }
 
 // --------------------------------------------------------------------------------- bad inputs
@@ -298,8 +298,7 @@ TEST(MpcTracking, StartsFromAMovingStateOnThePath) {
     // the acceleration mismatch (0.5 rad/s² against the lead-in's) may make the first attempt
     // overshoot a limit between knots and fall back to a lower time_scale: still not much slower
     EXPECT_LE(*c.planned_duration_s(), 1.25 * t_rest) << c.message() << " / " << rest.message();
-    Command first{JointVector::Zero(7), JointVector::Zero(7), JointVector::Zero(7),
-                  JointVector::Zero(7), JointVector::Zero(7)};
+    Command first = Command::zeros(7);
     ASSERT_EQ(c.step(0.0, task.start, first), ControlStatus::kRunning);
     for (int i = 0; i < 7; ++i) {
       EXPECT_LE(std::abs(first.jerk_begin[i]), L.jerk()[i] * (1 + 1e-9));
@@ -329,7 +328,7 @@ TEST(MpcTracking, PathCostPrefersTheShorterPath) {
   direct.path = {a, b};
   ControlTask around = direct;
   around.path = {a, detour, b};
-  EXPECT_LT(*c.path_cost(direct), *c.path_cost(around));
+  EXPECT_LT(c.path_cost(direct), c.path_cost(around));
 }
 
 // A joint-level servo plant (unit inertia per joint, PD on the Command's references, substepped):

@@ -57,8 +57,7 @@ ClosedLoop run_closed_loop(Controller& c, const ControlTask& task, double max_s)
   const int n = L.dof();
   const double dt = task.control_period_s;
   JointState x = task.start;
-  Command cmd{JointVector::Zero(n), JointVector::Zero(n), JointVector::Zero(n),
-              JointVector::Zero(n), JointVector::Zero(n)};
+  Command cmd = Command::zeros(n);
   const long k_max = static_cast<long>(std::ceil(max_s / dt));
   long k = 0;
   for (; k < k_max; ++k) {

@@ -92,7 +92,6 @@ inline CaseResult case_collision_shelf(Harness& h) {
 /// distance() <= 0 where the plugin reports a collision, >= 0 where it reports free; and <= 0
 /// where the reference reports a collision.
 inline CaseResult case_collision_distance_sign(Harness& h) {
-  if (!h.subject().has_capability("distance")) return skip("no 'distance' capability");
   const Scene scene = reference_scene(SceneId::kBoxes);
   auto reference = h.reference_checker(scene);
   auto subject = h.make<CollisionChecker>(h.default_params(), scene);
@@ -114,8 +113,8 @@ inline CaseResult case_collision_distance_sign(Harness& h) {
 
 /// Concurrent in_collision() calls on one object from 4 threads agree with a serial run.
 inline CaseResult case_collision_thread_safe(Harness& h) {
-  if (!h.subject().has_capability("thread_safe"))
-    return skip("no 'thread_safe' capability (clone per thread)");
+  if (!h.subject().has(Property::kThreadSafe))
+    return skip("no 'thread_safe' property (clone per thread)");
   const Scene scene = reference_scene(SceneId::kShelf);
   auto subject = h.make<CollisionChecker>(h.default_params(), scene);
   const auto qs = h.random_configurations(800, 99);
@@ -158,20 +157,14 @@ inline CaseResult case_collision_clone(Harness& h) {
               " configurations after the original is gone");
 }
 
-/// "moving_obstacles": after set_obstacle_poses() the plugin agrees with a reference `fcl` built
-/// on a scene with the obstacles at those poses (no missed collision), and a clone made afterwards
-/// sees the moved obstacles. Without the capability, set_obstacle_poses() must throw PluginError.
+/// The MovingObstacles feature: after set_obstacle_poses() the plugin agrees with a reference
+/// `fcl` built on a scene with the obstacles at those poses (no missed collision), and a clone made
+/// afterwards sees the moved obstacles (its clones implement the feature too).
 inline CaseResult case_collision_moving_obstacles(Harness& h) {
   const Scene scene = reference_scene(SceneId::kBoxes);
   auto subject = h.make<CollisionChecker>(h.default_params(), scene);
-  if (!h.subject().has_capability("moving_obstacles")) {
-    try {
-      subject->set_obstacle_poses(scene.poses_at(0.0));
-    } catch (const PluginError&) {
-      return skip("no 'moving_obstacles' capability (set_obstacle_poses refuses: correct)");
-    }
-    return fail("set_obstacle_poses() accepted poses without the 'moving_obstacles' capability");
-  }
+  MovingObstacles* const mover = feature<MovingObstacles>(*subject);
+  if (mover == nullptr) return skip("no 'moving_obstacles' feature");
   std::mt19937 rng(17);
   std::uniform_real_distribution<double> off(-0.25, 0.25);
   int checked = 0, colliding = 0;
@@ -182,9 +175,11 @@ inline CaseResult case_collision_moving_obstacles(Harness& h) {
       o.X_WO.p += Eigen::Vector3d(off(rng), off(rng), off(rng));
       poses.push_back(o.X_WO);
     }
-    subject->set_obstacle_poses(poses);
+    mover->set_obstacle_poses(poses);
     auto reference = h.reference_checker(Scene(moved));
     std::unique_ptr<CollisionChecker> later_clone = subject->clone();
+    if (feature<MovingObstacles>(*later_clone) == nullptr)
+      return fail("a clone does not implement the 'moving_obstacles' feature");
     const auto qs = h.random_configurations(400, 500 + trial);
     for (const auto& q : qs) {
       const bool ref = reference->in_collision(q);

@@ -144,10 +144,6 @@ inline CaseResult case_metadata(Harness& h) {
                                               "(-[0-9A-Za-z.-]+)?(\\+[0-9A-Za-z.-]+)?")))
     problem("version '" + r.version + "' is not a semantic version MAJOR.MINOR.PATCH");
   if (r.description.empty()) problem("empty description");
-  if (!r.capabilities.empty() &&
-      !std::regex_match(r.capabilities, std::regex("[a-z0-9_]+( *, *[a-z0-9_]+)*")))
-    problem("capabilities '" + r.capabilities +
-            "' is not a comma-separated list of lower_snake_case flags");
   ParamSchema schema;
   try {
     schema = r.descriptor->schema();

@@ -21,8 +21,7 @@ inline Execution execute(Harness& h, Controller& controller, const Path& path,
   controller.start(task);
   sim->reset(task.start, 0.0);
   const int n = h.dof();
-  Command cmd{JointVector::Zero(n), JointVector::Zero(n), path.front(), JointVector::Zero(n),
-              JointVector::Zero(n)};
+  Command cmd = Command::hold(path.front());
   Execution ex;
   const long steps = static_cast<long>(std::ceil(max_duration_s / period_s));
   const double tol = 1e-6;

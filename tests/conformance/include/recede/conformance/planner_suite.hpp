@@ -3,7 +3,7 @@
 // start and goal, stay within the limits, and be collision-free under an independent `fcl`
 // instance checking every edge at SuiteOptions::fine_resolution_rad. Where no path exists the
 // planner must return the right failure status (never throw or crash), and it must respect its
-// time limit. Planners with the capability "probabilistically_complete" must also solve the
+// time limit. Planners with the property probabilistically_complete must also solve the
 // wall and narrow-passage problems (within SuiteOptions::complete_time_limit_s); for the others
 // an unsolved problem is a PASS with a note.
 #include <chrono>
@@ -132,7 +132,7 @@ inline CaseResult planner_case(Harness& h, const std::string& which) {
   auto planner = h.make<Planner>(h.default_params(), p.scene, h.options().seed);
   auto checker = h.make_named<CollisionChecker>(Kind::kCollision, "fcl",
                                                 ConfigNode::make_map({}, "params"), p.scene, 1);
-  const bool complete = h.subject().has_capability("probabilistically_complete");
+  const bool complete = h.subject().has(Property::kProbabilisticallyComplete);
   const double limit = complete && p.expect == Expect::kMaybeSolvable
                            ? h.options().complete_time_limit_s
                            : h.options().planner_time_limit_s;
@@ -238,7 +238,7 @@ inline CaseResult case_planner_time_limit(Harness& h) {
 
 /// OMPL's sequence: solve, clear, solve again (both valid).
 inline CaseResult case_planner_solve_clear_solve(Harness& h) {
-  const bool complete = h.subject().has_capability("probabilistically_complete");
+  const bool complete = h.subject().has(Property::kProbabilisticallyComplete);
   const PlannerProblem p = planner_problem(h, complete ? "wall" : "free");
   auto planner = h.make<Planner>(h.default_params(), p.scene, h.options().seed);
   auto checker = h.reference_checker(p.scene);
@@ -272,7 +272,7 @@ inline CaseResult case_planner_determinism(Harness& h) {
     results.push_back(
         run_plan(*planner, *checker, h, p, h.options().planner_time_limit_s, 42).result);
   }
-  if (!h.subject().has_capability("deterministic")) {
+  if (!h.subject().has(Property::kDeterministic)) {
     for (int i = 0; i < 2; ++i) {
       const PlanResult& r = results[static_cast<std::size_t>(i)];
       const std::string run = "run " + std::to_string(i + 1) + ": ";

@@ -1,6 +1,6 @@
 #pragma once
 // Simulator cases: deterministic stepping, zero command from rest (stays at rest for a kinematic
-// simulator; drift is reported, not failed, for one with the "dynamic" capability), limit
+// simulator; drift is reported, not failed, for one with the dynamic property), limit
 // violations reported as events.
 #include <recede/conformance/common_suite.hpp>
 
@@ -46,7 +46,7 @@ inline CaseResult case_simulator_rest(Harness& h) {
   char msg[128];
   std::snprintf(msg, sizeof msg, "after 1 s of zero command: drift %.3g rad, speed %.3g rad/s",
                 drift, speed);
-  if (h.subject().has_capability("dynamic")) return pass(std::string("dynamic simulator, ") + msg);
+  if (h.subject().has(Property::kDynamic)) return pass(std::string("dynamic simulator, ") + msg);
   if (drift > 1e-12 || speed > 1e-12) return fail(msg);
   if (std::abs(sim->time_s() - 1.0) > 1e-9)
     return fail("time_s() is " + std::to_string(sim->time_s()));
