@@ -99,7 +99,7 @@ _expect_test(old_abi 3
   "ABI mismatch: the plugin was built against recede ABI 3, this core has ABI 4. rebuild the plugin against this SDK"
   -- ${_recede} conformance ${_broken_dir}/old_abi/librecede_broken_old_abi.so)
 _expect_test_in(old_abi old_abi_listed 0
-  "BROKEN [^ ]*librecede_broken_old_abi\\.so: plugin 'old_abi': ABI mismatch: the plugin was built against recede ABI 3"
+  "BROKEN [^ ]*librecede_broken_old_abi\\.so: plugin 'broken_old_abi': ABI mismatch: the plugin was built against recede ABI 3"
   "planner +direct "
   -- ${_recede} plugins)
 _expect_test(factory_throws 1 "common\\.default_construct +FAIL .*broken_throw.*deliberate failure in the factory"
