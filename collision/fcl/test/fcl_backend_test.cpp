@@ -170,7 +170,9 @@ TEST(Fcl, GjkNarrowPhaseAgreesWithFclsOnThePanda) {
                                                     robot.limits().upper()[j])(rng);
     const double d = gjk.distance(q).distance_m;
     const double d_ref = ref.distance(q).distance_m;
-    if (d_ref > 1e-3) EXPECT_NEAR(d, d_ref, 2e-3) << "configuration " << k;
+    if (d_ref > 1e-3) {
+      EXPECT_NEAR(d, d_ref, 2e-3) << "configuration " << k;
+    }
     EXPECT_EQ(d < 0, gjk.in_collision(q)) << "configuration " << k;
     if (std::abs(d) < 1e-3) continue;
     ++compared;

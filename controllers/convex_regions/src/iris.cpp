@@ -216,7 +216,7 @@ CoverageResult cover(CollisionChecker& checker, const Eigen::VectorXd& lower,
   auto grow = [&](const Eigen::VectorXd& seed) {
     GrowStats gs;
     Polytope p = grow_region(checker, lower, upper, seed, opt.grow, rng, &gs);
-    p.name = "r" + std::to_string(res.set.regions.size());
+    p.name = std::string("r").append(std::to_string(res.set.regions.size()));
     res.collision_checks += gs.collision_checks;
     if (!gs.certified) ++res.uncertified;
     res.set.regions.push_back(std::move(p));
