@@ -28,7 +28,7 @@ add_test(NAME cli.self_collision
 # `recede schema`: the core sections listed, and one section's keys in the format of `plugins NAME`.
 add_test(NAME cli.schema.list
   COMMAND ${CMAKE_COMMAND} "-DRECEDE=$<TARGET_FILE:recede>" -DARGS=schema -DEXIT=0
-          "-DREGEX=^top +the config's top level[^\n]*\nplanner +[^\n]*\nexecution +[^\n]*\nvalidation +[^\n]*\nonline +[^\n]*\n5 core sections"
+          "-DREGEX=^top +the config's top level[^\n]*\nrobot +[^\n]*\ntask +[^\n]*\nplanner +[^\n]*\nexecution +[^\n]*\nvalidation +[^\n]*\nonline +[^\n]*\n7 core sections"
           -P ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs/check_cli.cmake)
 add_test(NAME cli.schema.section
   COMMAND ${CMAKE_COMMAND} "-DRECEDE=$<TARGET_FILE:recede>" "-DARGS=schema execution" -DEXIT=0

@@ -24,7 +24,7 @@ const char* to_string(ParamType type) noexcept {
     case ParamType::kChoice:
       return "choice";
     case ParamType::kNode:
-      return "map";
+      return "yaml";
   }
   return "?";
 }

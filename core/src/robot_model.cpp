@@ -7,6 +7,8 @@
 #include <recede/config.hpp>
 #include <recede/robot_model.hpp>
 
+#include "pipeline/sections.hpp"
+
 namespace recede {
 
 std::vector<ConfiguredLink> read_links_without_collision(const ConfigNode& robot) {
@@ -25,8 +27,7 @@ std::vector<ConfiguredLink> read_links_without_collision(const ConfigNode& robot
 }
 
 RobotLoadOptions read_robot_section(const ConfigNode& robot) {
-  robot.require_keys_in(
-      {"urdf", "limits", "srdf", "package_paths", "allow_links_without_collision"}, "'robot'");
+  robot.require_keys_in(pipeline::keys_of(pipeline::robot_schema()), "'robot'");
   auto existing = [](const ConfigNode& n, const char* what) {
     const std::filesystem::path p = n.as_path();
     if (!std::filesystem::exists(p))

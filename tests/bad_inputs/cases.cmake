@@ -35,7 +35,7 @@ recede_bad_input(bad_schema_version 2 "unsupported config schema 7" validate ${D
 recede_bad_input(core_section_unknown_key 2 "core_section_typo\\.yaml:5:[0-9]+: key 'execution\\.max_duraton_s'.*section 'execution' has no parameter 'max_duraton_s'; did you mean 'max_duration_s'" validate ${BAD}/core_section_typo.yaml)
 recede_bad_input(core_section_out_of_range 2 "core_section_range\\.yaml:4:[0-9]+: key 'online\\.timing_margin'.*section 'online', parameter 'timing_margin': value 1\\.5 is out of range \\[0, 1\\] s/s" validate ${BAD}/core_section_range.yaml)
 recede_bad_input(core_section_wrong_type 2 "core_section_type\\.yaml:4:[0-9]+: key 'validation\\.clearance_stride'.*section 'validation', parameter 'clearance_stride'.*integer" validate ${BAD}/core_section_type.yaml)
-recede_bad_input(schema_unknown_section 2 "schema: no core section named 'exection'; did you mean 'execution'\\?.*sections: top, planner, execution, validation, online" schema exection)
+recede_bad_input(schema_unknown_section 2 "schema: no core section named 'exection'; did you mean 'execution'\\?.*sections: top, robot, task, planner, execution, validation, online" schema exection)
 # Moving obstacles.
 set(DYNAMIC ${PROJECT_SOURCE_DIR}/configs/experiments/dynamic_slide.yaml)
 recede_bad_input(dynamic_times_not_increasing 2 "dynamic_bad_times\\.yaml:10:[0-9]+: key 'obstacles\\[0\\]\\.waypoints\\[2\\]\\.t_s'.*strictly increasing" validate ${DYNAMIC} --set scene.params.file=${BAD}/dynamic_bad_times.yaml)

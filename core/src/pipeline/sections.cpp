@@ -17,6 +17,16 @@ namespace {
 /// The smallest positive double: a schema range is closed, so "(0, max]" is [kPositive, max].
 constexpr double kPositive = std::numeric_limits<double>::denorm_min();
 
+/// A list-valued key (default empty), checked by the code that reads it.
+ParamSpec list_spec(std::string name, std::string doc) {
+  ParamSpec s;
+  s.name = std::move(name);
+  s.type = ParamType::kNode;
+  s.default_value = "[]";
+  s.doc = std::move(doc);
+  return s;
+}
+
 }  // namespace
 
 ParamBinding<TopSection> top_binding() {
@@ -103,6 +113,47 @@ ParamBinding<online::Settings> online_binding() {
             "replan_budget_s");
 }
 
+ParamSchema robot_schema() {
+  ParamSchema s;
+  s.path("urdf", "",
+         "the robot's URDF; must exist. Collision geometry: primitives and meshes; visual meshes "
+         "are never read",
+         true);
+  s.path("limits", "",
+         "joint limits file (velocity, acceleration, jerk per joint); must exist. Required in "
+         "practice: without it loading fails (a URDF has no acceleration or jerk limits)");
+  s.path("srdf", "",
+         "optional SRDF; must exist when given. Read: <disable_collisions> (self-collision pairs "
+         "never checked), <group>, <group_state> (named states for task.start / task.goal)");
+  s.add(list_spec("package_paths",
+                   "a list of folders: roots for package://NAME/... and relative mesh URIs, tried "
+                   "after the URDF's own folder and before RECEDE_PACKAGE_PATH's"));
+  s.add(list_spec("allow_links_without_collision",
+                   "a list of link names that may have <visual> but no <collision> geometry "
+                   "(model integrity); each must be a link of the URDF without collision "
+                   "geometry, listed once; listing every link allows a robot without any "
+                   "collision geometry"));
+  return s;
+}
+
+ParamSchema task_schema() {
+  ParamSchema s;
+  const double inf = std::numeric_limits<double>::infinity();
+  s.add({"start", ParamType::kNode, "", "rad", -inf, inf, {},
+         "a named state of the SRDF (e.g. ready), or one angle per actuated joint; must lie "
+         "within the position limits (tolerance 1e-9 rad)",
+         true});
+  s.add({"goal", ParamType::kNode, "", "rad", -inf, inf, {},
+         "the same, for the goal (reached at rest)", true});
+  return s;
+}
+
+std::vector<std::string> keys_of(const ParamSchema& schema) {
+  std::vector<std::string> keys;
+  for (const ParamSpec& spec : schema.specs()) keys.push_back(spec.name);
+  return keys;
+}
+
 Params validate_section(const ParamSchema& schema, const ConfigNode& node,
                         const std::string& section) {
   try {
@@ -127,6 +178,8 @@ std::vector<CoreSection> core_sections() {
   return {
       {"top", "the config's top level: format version, free text, the run's seed",
        pipeline::top_binding().schema()},
+      {"robot", "the robot: URDF, joint limits, SRDF, mesh folders", pipeline::robot_schema()},
+      {"task", "the motion asked for: start and goal configurations", pipeline::task_schema()},
       {"planner", "the planner stage: its plugin and the core's time limit of each plan",
        pipeline::planner_binding().schema()},
       {"execution", "the control loop: period, duration, goal tolerances, preflight check",

@@ -3,6 +3,7 @@
 // as the YAML keys, defaults as member values) declared once with a ParamBinding.
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include <recede/config.hpp>
 #include <recede/param_binding.hpp>
@@ -49,6 +50,13 @@ ParamBinding<PlannerSection> planner_binding();
 ParamBinding<ExecutionSection> execution_binding();
 ParamBinding<ValidationSection> validation_binding();
 ParamBinding<online::Settings> online_binding();
+/// `robot` and `task`: their values are files, lists and joint configurations, checked where
+/// they are read (read_robot_section, the pipeline's set-up); the schemas give their keys (the
+/// unknown-key check) and their listing.
+ParamSchema robot_schema();
+ParamSchema task_schema();
+/// The names a schema declares.
+std::vector<std::string> keys_of(const ParamSchema& schema);
 
 /// validate_params for a core section (`section` as in the config, "" for the top level):
 /// the same checks and message form as a plugin's parameters, naming the section.

@@ -286,7 +286,7 @@ Setup read_setup(const ConfigNode& config, std::optional<std::uint64_t> seed_ove
   }
 
   const ConfigNode& t = config.at("task");
-  t.require_keys_in({"start", "goal"}, "'task'");
+  t.require_keys_in(keys_of(task_schema()), "'task'");
   s.start = read_configuration(t.at("start"), *s.robot, "task.start");
   s.goal = read_configuration(t.at("goal"), *s.robot, "task.goal");
 
