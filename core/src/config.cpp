@@ -263,10 +263,11 @@ bool needs_quotes(const std::string& s) {
   static const std::array<std::string_view, 4> nulls = {"null", "Null", "NULL", "~"};
   return std::find(nulls.begin(), nulls.end(), s) != nulls.end();
 }
-// Code points YAML treats as line breaks or byte-order marks, and the C1 controls: escaped.
+// Code points YAML treats as line breaks or byte-order marks, the C1 controls, and what is not
+// UTF-8 text (surrogates and values past U+10FFFF, which YAML escapes can produce): escaped.
 bool needs_escape(char32_t c) {
   return c < 0x20 || c == 0x7f || (c >= 0x80 && c <= 0x9f) || c == 0x2028 || c == 0x2029 ||
-         c == 0xfeff;
+         c == 0xfeff || (c >= 0xd800 && c <= 0xdfff) || c > 0x10ffff;
 }
 constexpr char32_t kInvalidUtf8 = 0xffffffff;
 // Decodes the UTF-8 sequence at s[i] (config text is checked to be UTF-8); an invalid byte is
@@ -297,9 +298,21 @@ std::string quote(const std::string& s) {
       out += static_cast<char>(c);
     } else if (c == '\n') {
       out += "\\n";
-    } else if (c != kInvalidUtf8 && needs_escape(c)) {
-      out += "\\u";
-      for (int shift = 12; shift >= 0; shift -= 4) out += hex[(c >> shift) & 15];
+    } else if (c == kInvalidUtf8) {
+      // yaml-cpp reads the escapes \_ and \N as the single bytes 0xa0 and 0x85 (not UTF-8):
+      // written back the same way; any other such byte cannot come from YAML text.
+      const auto u = static_cast<unsigned char>(s[i]);
+      if (u == 0xa0) {
+        out += "\\_";
+      } else if (u == 0x85) {
+        out += "\\N";
+      } else {
+        out += s[i];
+      }
+    } else if (needs_escape(c)) {
+      const bool wide = c > 0xffff;
+      out += wide ? "\\U" : "\\u";
+      for (int shift = wide ? 28 : 12; shift >= 0; shift -= 4) out += hex[(c >> shift) & 15];
     } else {
       out.append(s, i, n);
     }
@@ -333,7 +346,13 @@ std::string ConfigNode::to_yaml(int indent) const {
   if (type_ == Type::kMap && !items_.empty()) {
     for (const auto& [k, v] : items_) {
       const std::string iv = inline_value(v);
-      os << pad << (needs_quotes(k) ? quote(k) : k) << ":";
+      const std::string key = needs_quotes(k) ? quote(k) : k;
+      // YAML limits implicit keys to 1024 characters; a longer one is written as an explicit key.
+      if (key.size() > 1000) {
+        os << pad << "? " << key << "\n" << pad << ":";
+      } else {
+        os << pad << key << ":";
+      }
       if (!iv.empty()) {
         os << " " << iv << "\n";
       } else {

@@ -209,6 +209,7 @@ class PlyParser {
   // One element's rows: vertices (x, y, z) and faces (fan-triangulated polygons); any other
   // element is read and dropped.
   void read_element(const Element& e, TriangleMesh& mesh) {
+    if (e.properties.empty()) return;  // its rows hold nothing (a huge count must not loop)
     if (format_ != 0) check_binary_size(e);
     const bool vertex = e.name == "vertex", face = e.name == "face";
     int ix = -1, iy = -1, iz = -1;
